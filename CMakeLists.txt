@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.20)
+project(triax VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRIAX_WERROR "Treat warnings as errors" OFF)
+option(TRIAX_BUILD_TESTS "Build the test suite" ON)
+option(TRIAX_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(FastFloat REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(triax_warnings INTERFACE)
+target_compile_options(triax_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null
+  $<$<BOOL:${TRIAX_WERROR}>:-Werror>)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(TRIAX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TRIAX_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+include(CMakePackageConfigHelpers)
+include(GNUInstallDirs)
+install(DIRECTORY include/triax DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT triaxTargets NAMESPACE triax:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/triax)
+configure_package_config_file(cmake/triaxConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/triaxConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/triax)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/triaxConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/triaxConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/triaxConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/triax)

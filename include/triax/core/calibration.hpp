@@ -1,0 +1,53 @@
+// The one result type every calibration method returns.
+//
+//   x_hat = A (x_m - b)
+//
+// x_m is the raw reading in the file's unit, b the offset in that unit, and x_hat the
+// calibrated value in the reference's unit (g or m/s^2 for the accelerometer, the field
+// unit for the magnetometer, the input unit for the gyroscope bias).
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "triax/core/sensor.hpp"
+
+namespace triax {
+
+// How well a fit explains its own data.
+struct FitStatistics {
+  // RMS of 1 - |x_hat| / reference over the samples used, before and after.
+  double norm_rms_before = 0.0;
+  double norm_rms_after = 0.0;
+  // Six-position only: RMS of x_hat - expected over the static samples, per axis.
+  std::optional<Eigen::Vector3d> axis_rms_after;
+  int iterations = 0;     // 0 for closed-form methods
+  bool converged = true;  // false only for iterative methods that stopped early
+  double condition = 0.0; // condition number of the problem the method solved (0: n/a)
+};
+
+struct Calibration {
+  Sensor sensor = Sensor::accelerometer;
+  std::string method;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Matrix3d> A_std;  // standard errors, where the method knows them
+  std::optional<Eigen::Vector3d> b_std;
+
+  bool centered = true;        // mean removed before the fit
+  double reference = 1.0;      // expected |x_hat|: gravity or field strength
+  bool reference_estimated = false;
+  std::string unit;            // unit of x_hat, e.g. "g", "m/s^2", "uT", "input"
+  std::size_t samples = 0;     // samples the fit used
+  std::size_t intervals = 0;   // static intervals the fit used (0: all samples)
+  FitStatistics stats;
+  std::map<std::string, std::string> options;  // method options, for the record
+  std::vector<std::string> warnings;
+
+  Eigen::Vector3d apply(const Eigen::Vector3d& raw) const { return A * (raw - b); }
+};
+
+}  // namespace triax

@@ -1,0 +1,47 @@
+// Accelerometer calibration from arbitrary still poses: minimise over all still samples
+//   sum_i ( |A (a_i - b)| - g )^2
+// with Ceres (Levenberg-Marquardt, automatic derivatives), started from the Li &
+// Griffiths ellipsoid of the same samples. Only A^T A is observable: A is fixed
+// upper-triangular, so the sensor x axis defines the frame and the sensor y axis lies
+// in its x-y plane. Needs at least 9 poses spread over the sphere.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/fit/method.hpp"
+#include "triax/static/static_detector.hpp"
+
+namespace triax {
+
+inline constexpr std::size_t kMinNormPoses = 9;
+
+// The residual of one sample; shared by the solver and by the tests.
+struct NormResidual {
+  Eigen::Vector3d a;
+  double g;
+  template <class T>
+  bool operator()(const T* upper, const T* b, T* r) const {
+    const T x0 = T(a[0]) - b[0], x1 = T(a[1]) - b[1], x2 = T(a[2]) - b[2];
+    const T y0 = upper[0] * x0 + upper[1] * x1 + upper[2] * x2;
+    const T y1 = upper[3] * x1 + upper[4] * x2;
+    const T y2 = upper[5] * x2;
+    using std::sqrt;
+    r[0] = sqrt(y0 * y0 + y1 * y1 + y2 * y2) - T(g);
+    return true;
+  }
+};
+
+// Smallest eigenvalue of the mean outer product of the poses' unit directions about
+// `centre`: 1/3 for poses spread evenly, 0 when they all lie in a plane.
+double pose_spread(const std::vector<Eigen::Vector3d>& means, const Eigen::Vector3d& centre);
+
+Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vector<StaticInterval>& intervals,
+                                     const FitOptions& options);
+
+// All still samples of the intervals, side by side.
+Eigen::Matrix3Xd still_samples(const Eigen::Matrix3Xd& x, const std::vector<StaticInterval>& intervals);
+
+}  // namespace triax

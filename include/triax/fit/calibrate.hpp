@@ -1,0 +1,33 @@
+// One entry point per sensor: finds the still intervals where the method needs them,
+// picks the method for --method auto, fits, and says what it did.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/fit/method.hpp"
+#include "triax/io/recording.hpp"
+#include "triax/static/static_detector.hpp"
+
+namespace triax {
+
+struct CalibrateOptions {
+  Method method = Method::automatic;
+  FitOptions fit;            // reference 0: gravity 1 for the accelerometer, estimated field
+  StaticOptions still;
+};
+
+struct CalibrationRun {
+  Calibration calibration;
+  std::optional<StaticDetection> detection;  // when still intervals were used
+  std::string method_reason;                 // why auto chose what it chose
+};
+
+Expected<CalibrationRun> calibrate(const io::Recording& recording, Sensor sensor, const CalibrateOptions& options);
+
+// The method `auto` stands for, given the still intervals (accelerometer only).
+Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals);
+
+}  // namespace triax

@@ -1,0 +1,69 @@
+// A recording: timestamps and the triaxial sensors found in a file, in the file's
+// own units. Columns are found by header name or given explicitly.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "triax/core/expected.hpp"
+#include "triax/core/sensor.hpp"
+#include "triax/io/text_table.hpp"
+
+namespace triax::io {
+
+// 0-based column indices of the time and of each sensor's x, y, z.
+struct ColumnMap {
+  std::optional<int> time;
+  std::array<std::optional<std::array<int, 3>>, 3> sensors;  // indexed by Sensor
+
+  std::optional<std::array<int, 3>>& operator[](Sensor s) { return sensors[static_cast<int>(s)]; }
+  const std::optional<std::array<int, 3>>& operator[](Sensor s) const { return sensors[static_cast<int>(s)]; }
+};
+
+// Finds columns by header name, case-insensitively and ignoring '_', '.', '-' and a
+// bracketed unit: t/time/timestamp; ax, acc_x, accel_x; gx, gyr_x, gyro_x; mx, mag_x.
+// `explicit_spec` ("ax=2,ay=3,az=4,t=1", 1-based numbers or header names) overrides.
+// Generic x, y, z columns (a headerless 3- or 4-column file) are given to
+// `primary`, the sensor the command is about.
+Expected<ColumnMap> resolve_columns(const TextFormat& format, const std::string& explicit_spec,
+                                    std::optional<Sensor> primary);
+
+enum class TimeUnit { s, ms, us, ns };
+std::optional<TimeUnit> time_unit_from_string(std::string_view name);
+
+struct Recording {
+  std::string path;
+  std::vector<std::int64_t> t_ns;  // empty without a time column
+  double rate_hz = 0.0;            // from the timestamps, or given; 0: unknown
+  std::array<std::optional<Eigen::Matrix3Xd>, 3> sensors;  // one column per sample
+
+  std::size_t size() const;
+  bool has(Sensor s) const { return sensors[static_cast<int>(s)].has_value(); }
+  const Eigen::Matrix3Xd& operator[](Sensor s) const { return *sensors[static_cast<int>(s)]; }
+  Eigen::Matrix3Xd& operator[](Sensor s) { return *sensors[static_cast<int>(s)]; }
+  // Seconds since the first sample, from timestamps or the rate.
+  double time_s(std::size_t i) const;
+};
+
+struct LoadOptions {
+  std::size_t skip_lines = 0;
+  std::string columns;                // explicit column spec, see resolve_columns
+  std::vector<Sensor> required;       // error if any of these is not in the file
+  std::optional<Sensor> primary;      // gets generic x, y, z columns
+  double rate_hz = 0.0;               // used when there is no time column
+  TimeUnit time_unit = TimeUnit::s;
+  int threads = 0;
+  ProgressCallback progress;
+};
+
+// Reads the sensors found in the file (all of them, or at least `required`).
+Expected<Recording> load_recording(const std::string& path, const LoadOptions& options);
+
+// Builds a recording from an already read table.
+Expected<Recording> recording_from_table(const Table& table, const ColumnMap& map, const LoadOptions& options);
+
+}  // namespace triax::io

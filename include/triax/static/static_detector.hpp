@@ -1,0 +1,65 @@
+// Finding the still intervals of a recording.
+//
+// The moving-window variance (summed over the three axes) of the accelerometer, and
+// of the gyroscope where present, is compared with threshold = factor x noise
+// variance. The noise variance comes from an initial still period when the recording
+// starts with one (its median windowed variance), else from a robust estimate (the
+// 10th percentile of the windowed variance over the whole recording, which lies inside
+// the still parts whenever at least a tenth of the recording is still). A sample is
+// still when some window containing it is still on every sensor; runs of still samples
+// are merged across short gaps when their mean directions agree, trimmed at both ends
+// and kept when they last at least `min_static_s`.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "triax/core/expected.hpp"
+#include "triax/io/recording.hpp"
+
+namespace triax {
+
+struct StaticOptions {
+  double window_s = 0.5;       // moving-variance window
+  double min_static_s = 1.0;   // shortest interval kept
+  double threshold_factor = 4.0;  // threshold = factor x noise variance
+  double merge_gap_s = 0.3;    // gaps shorter than this are bridged...
+  double merge_angle_deg = 2.0;   // ...when the means on both sides agree this well
+  double trim_s = 0.1;         // removed from both ends of every interval
+  double min_init_s = 2.0;     // shortest initial still period used for the noise level
+  bool use_gyro = true;        // require a still gyroscope too, where present
+
+  Status validate() const;
+};
+
+struct StaticInterval {
+  std::size_t begin = 0;  // first sample
+  std::size_t end = 0;    // one past the last sample
+  std::array<std::optional<Eigen::Vector3d>, 3> mean;  // per sensor present, indexed by Sensor
+
+  std::size_t size() const { return end - begin; }
+};
+
+struct StaticDetection {
+  std::vector<StaticInterval> intervals;
+  std::size_t window = 0;  // samples
+  // Per detecting sensor (accelerometer, gyroscope): noise variance and threshold,
+  // in squared file units summed over axes.
+  std::array<double, 3> noise_variance{};
+  std::array<double, 3> threshold{};
+  std::array<bool, 3> used{};
+  // The initial still period that set the noise level, if there was one.
+  std::optional<std::pair<std::size_t, std::size_t>> initial;
+  std::string noise_source;  // "initial still period" or "robust estimate"
+};
+
+// Needs the sample rate (timestamps or --rate) and an accelerometer or a gyroscope.
+Expected<StaticDetection> detect_static(const io::Recording& recording, const StaticOptions& options);
+
+// Mean of `x` over samples [begin, end).
+Eigen::Vector3d interval_mean(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_t end);
+
+}  // namespace triax

@@ -1,0 +1,26 @@
+add_library(triax
+  core/sensor.cpp
+  io/text_table.cpp
+  io/recording.cpp
+  model/ellipsoid.cpp
+  static/static_detector.cpp
+  fit/method.cpp
+  fit/quadric_scatter.cpp
+  fit/ellipsoid_li.cpp
+  fit/merayo.cpp
+  fit/frosio.cpp
+  fit/six_position.cpp
+  fit/accel_norm.cpp
+  fit/gyro_bias.cpp
+  fit/calibrate.cpp
+  quality/residuals.cpp
+  sim/simulator.cpp
+)
+add_library(triax::triax ALIAS triax)
+target_include_directories(triax PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(triax
+  PUBLIC Eigen3::Eigen
+  PRIVATE Ceres::ceres fmt::fmt FastFloat::fast_float Threads::Threads $<BUILD_INTERFACE:triax_warnings>)
+install(TARGETS triax EXPORT triaxTargets)

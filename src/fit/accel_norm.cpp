@@ -1,0 +1,140 @@
+#include "triax/fit/accel_norm.hpp"
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "triax/fit/ellipsoid_li.hpp"
+#include "triax/model/ellipsoid.hpp"
+#include "triax/quality/residuals.hpp"
+
+namespace triax {
+
+Eigen::Matrix3Xd still_samples(const Eigen::Matrix3Xd& x, const std::vector<StaticInterval>& intervals) {
+  Eigen::Index total = 0;
+  for (const auto& iv : intervals) total += static_cast<Eigen::Index>(iv.size());
+  Eigen::Matrix3Xd out(3, total);
+  Eigen::Index k = 0;
+  for (const auto& iv : intervals) {
+    const auto n = static_cast<Eigen::Index>(iv.size());
+    out.middleCols(k, n) = x.middleCols(static_cast<Eigen::Index>(iv.begin), n);
+    k += n;
+  }
+  return out;
+}
+
+double pose_spread(const std::vector<Eigen::Vector3d>& means, const Eigen::Vector3d& centre) {
+  if (means.empty()) return 0.0;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& m : means) {
+    const Eigen::Vector3d d = (m - centre).normalized();
+    scatter += d * d.transpose();
+  }
+  scatter /= static_cast<double>(means.size());
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues().minCoeff();
+}
+
+Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vector<StaticInterval>& intervals,
+                                     const FitOptions& options) {
+  if (auto why = options.validate(); !why.empty()) return Error{why};
+  const double g = options.reference > 0 ? options.reference : 1.0;
+  if (intervals.size() < kMinNormPoses) {
+    return Error{fmt::format("norm needs at least {} still poses spread over the sphere; found {} still interval{}",
+                             kMinNormPoses, intervals.size(), intervals.size() == 1 ? "" : "s")};
+  }
+  const Eigen::Matrix3Xd samples = still_samples(acc, intervals);
+  std::vector<Eigen::Vector3d> means;
+  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]);
+
+  // Start: the algebraic ellipsoid of the pose means, else a sphere about their midrange.
+  FitOptions li_options = options;
+  li_options.reference = g;
+  Eigen::Matrix<double, 6, 1> upper;
+  Eigen::Vector3d b;
+  Eigen::Matrix3Xd mean_matrix(3, static_cast<Eigen::Index>(means.size()));
+  for (std::size_t i = 0; i < means.size(); ++i) mean_matrix.col(static_cast<Eigen::Index>(i)) = means[i];
+  if (auto start = fit_li(Sensor::accelerometer, mean_matrix, li_options)) {
+    const Eigen::Matrix3d U = model::upper_cholesky(start->A.transpose() * start->A);
+    upper << U(0, 0), U(0, 1), U(0, 2), U(1, 1), U(1, 2), U(2, 2);
+    b = start->b;
+  } else {
+    b = (mean_matrix.rowwise().minCoeff() + mean_matrix.rowwise().maxCoeff()) / 2;
+    const double radius = (mean_matrix.colwise() - b).colwise().norm().mean();
+    upper << g / radius, 0, 0, g / radius, 0, g / radius;
+  }
+  const double spread = pose_spread(means, b);
+  if (spread < 0.02) {
+    return Error{fmt::format("the {} still poses do not span 3-D (spread {:.3f}; 0.333 is ideal): "
+                             "turn the unit so that every axis points up and down at some pose",
+                             means.size(), spread)};
+  }
+
+  ceres::Problem problem;
+  for (Eigen::Index i = 0; i < samples.cols(); ++i) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NormResidual, 1, 6, 3>(new NormResidual{samples.col(i), g}),
+                             nullptr, upper.data(), b.data());
+  }
+  ceres::Solver::Options solver;
+  solver.max_num_iterations = options.max_iterations;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.function_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-14;
+  solver.gradient_tolerance = 1e-16;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (!summary.IsSolutionUsable() || !upper.allFinite() || !b.allFinite()) {
+    return Error{"norm: the solver found no usable solution: " + summary.message};
+  }
+
+  Calibration cal;
+  cal.sensor = Sensor::accelerometer;
+  cal.method = "norm";
+  cal.centered = options.center;
+  cal.reference = g;
+  cal.unit = options.unit;
+  cal.A << upper[0], upper[1], upper[2], 0, upper[3], upper[4], 0, 0, upper[5];
+  if (cal.A.diagonal().minCoeff() < 0) {
+    // Same A^T A with a positive diagonal: flip the sign of the rows that need it.
+    for (int r = 0; r < 3; ++r) {
+      if (cal.A(r, r) < 0) cal.A.row(r) *= -1;
+    }
+  }
+  cal.b = b;
+  cal.samples = static_cast<std::size_t>(samples.cols());
+  cal.intervals = intervals.size();
+  cal.stats.iterations = static_cast<int>(summary.iterations.size());
+  cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
+  cal.stats.norm_rms_before = norm_rms(samples, g);
+  cal.stats.norm_rms_after = norm_rms(samples, cal);
+  if (!cal.stats.converged) {
+    cal.warnings.push_back("norm: the solver stopped before converging: " + summary.message);
+  }
+  if (spread < 0.1) {
+    cal.warnings.push_back(fmt::format("the poses are poorly spread over the sphere (spread {:.3f}; 0.333 is ideal)",
+                                       spread));
+  }
+  // Standard errors from the covariance at the optimum, scaled by the residual variance.
+  const double dof = static_cast<double>(samples.cols()) - 9.0;
+  ceres::Covariance::Options cov_options;
+  ceres::Covariance covariance(cov_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {
+      {upper.data(), upper.data()}, {b.data(), b.data()}};
+  if (dof > 0 && covariance.Compute(blocks, &problem)) {
+    const double sigma2 = 2.0 * summary.final_cost / dof;
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> cu;
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> cb;
+    covariance.GetCovarianceBlock(upper.data(), upper.data(), cu.data());
+    covariance.GetCovarianceBlock(b.data(), b.data(), cb.data());
+    Eigen::Matrix3d A_std = Eigen::Matrix3d::Zero();
+    const int rows[6] = {0, 0, 0, 1, 1, 2}, cols[6] = {0, 1, 2, 1, 2, 2};
+    for (int k = 0; k < 6; ++k) A_std(rows[k], cols[k]) = std::sqrt(std::max(0.0, sigma2 * cu(k, k)));
+    cal.A_std = A_std;
+    cal.b_std = (sigma2 * cb.diagonal()).cwiseMax(0.0).cwiseSqrt();
+  }
+  return cal;
+}
+
+}  // namespace triax

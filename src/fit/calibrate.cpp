@@ -1,0 +1,114 @@
+#include "triax/fit/calibrate.hpp"
+
+#include <fmt/format.h>
+
+#include "triax/fit/accel_norm.hpp"
+#include "triax/fit/ellipsoid_li.hpp"
+#include "triax/fit/frosio.hpp"
+#include "triax/fit/gyro_bias.hpp"
+#include "triax/fit/merayo.hpp"
+#include "triax/fit/six_position.hpp"
+#include "triax/quality/residuals.hpp"
+
+namespace triax {
+namespace {
+
+std::vector<Eigen::Vector3d> accel_means(const std::vector<StaticInterval>& intervals) {
+  std::vector<Eigen::Vector3d> means;
+  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]);
+  return means;
+}
+
+bool method_allowed(Sensor sensor, Method method) {
+  for (Method m : methods_for(sensor)) {
+    if (m == method) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals) {
+  switch (sensor) {
+    case Sensor::gyroscope: return Method::bias;
+    case Sensor::magnetometer: return Method::li;
+    case Sensor::accelerometer:
+      return is_six_position(assign_axes(accel_means(intervals))) ? Method::six_position : Method::norm;
+  }
+  return Method::li;
+}
+
+Expected<CalibrationRun> calibrate(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options) {
+  if (!rec.has(sensor)) return Error{fmt::format("{}: the file has no {} columns", rec.path, to_string(sensor))};
+  if (!method_allowed(sensor, options.method)) {
+    return Error{fmt::format("method {} does not apply to the {}", to_string(options.method), to_string(sensor))};
+  }
+  CalibrationRun run;
+  FitOptions fit = options.fit;
+  const Eigen::Matrix3Xd& x = rec[sensor];
+  Method method = options.method;
+
+  if (sensor == Sensor::magnetometer) {
+    // Every sample counts: the magnetometer is fitted over the whole turn.
+    if (method == Method::automatic) {
+      method = Method::li;
+      run.method_reason = "li: the paper's choice for the magnetometer";
+    }
+    if (method == Method::frosio && !(fit.reference > 0)) {
+      // Frosio needs |h|; without --field take li's estimate, as the other methods report.
+      auto li = fit_li(sensor, x, fit);
+      if (!li) return li.error();
+      fit.reference = li->reference;
+    }
+    Expected<Calibration> cal = method == Method::li       ? fit_li(sensor, x, fit)
+                                : method == Method::merayo ? fit_merayo(sensor, x, fit)
+                                                           : fit_frosio(sensor, x, fit);
+    if (!cal) return cal.error();
+    run.calibration = std::move(*cal);
+    return run;
+  }
+
+  auto detection = detect_static(rec, options.still);
+  if (!detection) return detection.error();
+  const auto& intervals = detection->intervals;
+  if (sensor == Sensor::gyroscope) {
+    auto cal = fit_gyro_bias(x, intervals, fit.unit);
+    if (!cal) return cal.error();
+    run.calibration = std::move(*cal);
+    if (method == Method::automatic) run.method_reason = "bias: the paper's gyroscope calibration";
+    run.detection = std::move(*detection);
+    return run;
+  }
+
+  if (!(fit.reference > 0)) fit.reference = 1.0;
+  if (method == Method::automatic) {
+    method = automatic_method(sensor, intervals);
+    run.method_reason = method == Method::six_position
+                            ? "six-position: the still poses are the six axis-aligned ones"
+                            : fmt::format("norm: the {} still poses are not the six axis-aligned ones",
+                                          intervals.size());
+  }
+  Expected<Calibration> cal = Error{""};
+  if (method == Method::six_position) {
+    cal = fit_six_position(x, intervals, fit);
+  } else if (method == Method::norm) {
+    cal = fit_accel_norm(x, intervals, fit);
+  } else {
+    // The ellipsoid methods on the still samples, as the paper compares them.
+    const Eigen::Matrix3Xd still = still_samples(x, intervals);
+    if (intervals.size() < kMinNormPoses) {
+      return Error{fmt::format("{} needs at least {} still poses spread over the sphere; found {}", to_string(method),
+                               kMinNormPoses, intervals.size())};
+    }
+    cal = method == Method::li       ? fit_li(sensor, still, fit)
+          : method == Method::merayo ? fit_merayo(sensor, still, fit)
+                                     : fit_frosio(sensor, still, fit);
+    if (cal) cal->intervals = intervals.size();
+  }
+  if (!cal) return cal.error();
+  run.calibration = std::move(*cal);
+  run.detection = std::move(*detection);
+  return run;
+}
+
+}  // namespace triax

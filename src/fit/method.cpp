@@ -1,0 +1,44 @@
+#include "triax/fit/method.hpp"
+
+#include <cmath>
+
+namespace triax {
+
+std::string_view to_string(Method method) {
+  switch (method) {
+    case Method::automatic: return "auto";
+    case Method::bias: return "bias";
+    case Method::six_position: return "six-position";
+    case Method::norm: return "norm";
+    case Method::li: return "li";
+    case Method::merayo: return "merayo";
+    case Method::frosio: return "frosio";
+  }
+  return "?";
+}
+
+std::optional<Method> method_from_string(std::string_view name) {
+  for (Method m : {Method::automatic, Method::bias, Method::six_position, Method::norm, Method::li, Method::merayo,
+                   Method::frosio}) {
+    if (name == to_string(m)) return m;
+  }
+  return std::nullopt;
+}
+
+std::vector<Method> methods_for(Sensor sensor) {
+  switch (sensor) {
+    case Sensor::accelerometer:
+      return {Method::automatic, Method::six_position, Method::norm, Method::li, Method::merayo, Method::frosio};
+    case Sensor::gyroscope: return {Method::automatic, Method::bias};
+    case Sensor::magnetometer: return {Method::automatic, Method::li, Method::merayo, Method::frosio};
+  }
+  return {};
+}
+
+std::string FitOptions::validate() const {
+  if (!(reference >= 0) || !std::isfinite(reference)) return "the reference magnitude must be finite and > 0";
+  if (max_iterations < 1) return "max iterations must be >= 1";
+  return {};
+}
+
+}  // namespace triax

@@ -1,0 +1,252 @@
+#include "triax/io/recording.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+
+namespace triax::io {
+namespace {
+
+// "Acc_X [m/s^2]" -> "accx": lower case, no unit, no separators.
+std::string normalise_name(std::string_view name) {
+  std::string out;
+  int depth = 0;
+  for (char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '[' || c == '(') ++depth;
+    if (c == ']' || c == ')') {
+      depth = std::max(0, depth - 1);
+      continue;
+    }
+    if (depth > 0) continue;
+    if (std::isalnum(c)) out += static_cast<char>(std::tolower(c));
+  }
+  return out;
+}
+
+const std::vector<std::string>& stems(Sensor s) {
+  static const std::vector<std::string> accel = {"a", "acc", "accel", "accelerometer", "acceleration"};
+  static const std::vector<std::string> gyro = {"g", "gyr", "gyro", "gyroscope", "w", "omega"};
+  static const std::vector<std::string> mag = {"m", "mag", "magn", "magnetometer", "h"};
+  switch (s) {
+    case Sensor::accelerometer: return accel;
+    case Sensor::gyroscope: return gyro;
+    case Sensor::magnetometer: return mag;
+  }
+  return accel;
+}
+
+const std::vector<std::string> kTimeNames = {"t", "time", "timestamp", "ts", "times", "sec", "seconds"};
+
+std::optional<int> find_name(const std::vector<std::string>& normalised, const std::string& wanted) {
+  for (std::size_t c = 0; c < normalised.size(); ++c) {
+    if (normalised[c] == wanted) return static_cast<int>(c);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::array<int, 3>> find_axes(const std::vector<std::string>& normalised,
+                                            const std::vector<std::string>& names) {
+  for (const std::string& stem : names) {
+    std::array<int, 3> cols{};
+    bool all = true;
+    for (int k = 0; k < 3; ++k) {
+      const auto c = find_name(normalised, stem + static_cast<char>('x' + k));
+      if (!c) {
+        all = false;
+        break;
+      }
+      cols[static_cast<std::size_t>(k)] = *c;
+    }
+    if (all) return cols;
+  }
+  return std::nullopt;
+}
+
+// Keys of the explicit spec: t, ax..az, gx..gz, mx..mz.
+Expected<int> parse_spec_value(const TextFormat& format, std::string_view key, std::string_view value) {
+  int number = 0;
+  const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), number);
+  if (ec == std::errc() && ptr == value.data() + value.size()) {
+    if (number < 1 || static_cast<std::size_t>(number) > format.names.size()) {
+      return Error{fmt::format("--columns {}={}: the file has columns 1..{}", key, value, format.names.size())};
+    }
+    return number - 1;
+  }
+  for (std::size_t c = 0; c < format.names.size(); ++c) {
+    if (format.names[c] == value) return static_cast<int>(c);
+  }
+  return Error{fmt::format("--columns {}={}: expected a 1-based column number or a header name ({})", key,
+                           value, fmt::join(format.names, ", "))};
+}
+
+Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& map) {
+  std::array<std::array<std::optional<int>, 3>, 3> axes{};
+  std::size_t pos = 0;
+  while (pos < spec.size()) {
+    std::size_t comma = spec.find(',', pos);
+    if (comma == std::string::npos) comma = spec.size();
+    const std::string_view item(spec.data() + pos, comma - pos);
+    pos = comma + 1;
+    if (item.empty()) continue;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string_view::npos) {
+      return Error{fmt::format("--columns: found \"{}\", expected KEY=COLUMN such as ax=2", item)};
+    }
+    const std::string_view key = item.substr(0, eq);
+    auto column = parse_spec_value(format, key, item.substr(eq + 1));
+    if (!column) return column.error();
+    if (key == "t" || key == "time") {
+      map.time = *column;
+      continue;
+    }
+    bool known = false;
+    if (key.size() == 2 && key[1] >= 'x' && key[1] <= 'z') {
+      for (Sensor s : kAllSensors) {
+        if (key[0] == column_prefix(s)) {
+          axes[static_cast<std::size_t>(s)][static_cast<std::size_t>(key[1] - 'x')] = *column;
+          known = true;
+        }
+      }
+    }
+    if (!known) {
+      return Error{fmt::format("--columns: unknown key \"{}\", expected t, ax, ay, az, gx, gy, gz, mx, my or mz",
+                               key)};
+    }
+  }
+  for (Sensor s : kAllSensors) {
+    const auto& a = axes[static_cast<std::size_t>(s)];
+    const int given = (a[0] ? 1 : 0) + (a[1] ? 1 : 0) + (a[2] ? 1 : 0);
+    if (given == 0) continue;
+    if (given != 3) {
+      const char p = column_prefix(s);
+      return Error{fmt::format("--columns: give all three of {0}x, {0}y, {0}z for the {1}", p, to_string(s))};
+    }
+    map[s] = std::array<int, 3>{*a[0], *a[1], *a[2]};
+  }
+  return Ok{};
+}
+
+}  // namespace
+
+std::optional<TimeUnit> time_unit_from_string(std::string_view name) {
+  if (name == "s") return TimeUnit::s;
+  if (name == "ms") return TimeUnit::ms;
+  if (name == "us") return TimeUnit::us;
+  if (name == "ns") return TimeUnit::ns;
+  return std::nullopt;
+}
+
+Expected<ColumnMap> resolve_columns(const TextFormat& format, const std::string& explicit_spec,
+                                    std::optional<Sensor> primary) {
+  std::vector<std::string> normalised;
+  for (const auto& n : format.names) normalised.push_back(normalise_name(n));
+  ColumnMap map;
+  for (const auto& name : kTimeNames) {
+    if (auto c = find_name(normalised, name)) {
+      map.time = *c;
+      break;
+    }
+  }
+  for (Sensor s : kAllSensors) map[s] = find_axes(normalised, stems(s));
+  if (primary && !map[*primary]) {
+    map[*primary] = find_axes(normalised, {""});  // plain x, y, z
+  }
+  if (!explicit_spec.empty()) {
+    if (auto s = apply_spec(format, explicit_spec, map); !s) return s.error();
+  }
+  return map;
+}
+
+std::size_t Recording::size() const {
+  for (const auto& s : sensors) {
+    if (s) return static_cast<std::size_t>(s->cols());
+  }
+  return t_ns.size();
+}
+
+double Recording::time_s(std::size_t i) const {
+  if (!t_ns.empty()) return static_cast<double>(t_ns[i] - t_ns.front()) * 1e-9;
+  return rate_hz > 0 ? static_cast<double>(i) / rate_hz : static_cast<double>(i);
+}
+
+Expected<Recording> recording_from_table(const Table& table, const ColumnMap& map, const LoadOptions& options) {
+  Recording rec;
+  rec.path = table.format.path;
+  auto slot = [&](int column) -> const std::vector<double>& {
+    const auto it = std::find(table.columns.begin(), table.columns.end(), column);
+    return table.values[static_cast<std::size_t>(it - table.columns.begin())];
+  };
+  const auto n = static_cast<Eigen::Index>(table.rows);
+  for (Sensor s : kAllSensors) {
+    if (!map[s]) continue;
+    Eigen::Matrix3Xd x(3, n);
+    for (int k = 0; k < 3; ++k) {
+      const auto& v = slot((*map[s])[static_cast<std::size_t>(k)]);
+      for (Eigen::Index i = 0; i < n; ++i) x(k, i) = v[static_cast<std::size_t>(i)];
+    }
+    rec.sensors[static_cast<int>(s)] = std::move(x);
+  }
+  if (map.time) {
+    const auto& t = slot(*map.time);
+    const double to_ns = options.time_unit == TimeUnit::s    ? 1e9
+                         : options.time_unit == TimeUnit::ms ? 1e6
+                         : options.time_unit == TimeUnit::us ? 1e3
+                                                             : 1.0;
+    rec.t_ns.reserve(t.size());
+    for (double v : t) rec.t_ns.push_back(std::llround(v * to_ns));
+    if (rec.t_ns.size() >= 2) {
+      std::vector<std::int64_t> dt(rec.t_ns.size() - 1);
+      for (std::size_t i = 1; i < rec.t_ns.size(); ++i) dt[i - 1] = rec.t_ns[i] - rec.t_ns[i - 1];
+      std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+      const auto median = dt[dt.size() / 2];
+      if (median <= 0) {
+        return Error{fmt::format("{}: the timestamps do not advance (median step {} ns at --time-unit); "
+                                 "check the time column and --time-unit",
+                                 rec.path, median)};
+      }
+      rec.rate_hz = 1e9 / static_cast<double>(median);
+    }
+  } else {
+    rec.rate_hz = options.rate_hz;
+  }
+  return rec;
+}
+
+Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
+  auto format = inspect_text(path, options.skip_lines);
+  if (!format) return format.error();
+  auto map = resolve_columns(*format, options.columns, options.primary);
+  if (!map) return map.error();
+  for (Sensor s : options.required) {
+    if (!(*map)[s]) {
+      const char p = column_prefix(s);
+      return Error{fmt::format(
+          "{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
+          "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
+          path, to_string(s), fmt::arg("p", p), fmt::arg("cols", fmt::join(format->names, ", ")))};
+    }
+  }
+  ReadOptions read;
+  read.threads = options.threads;
+  read.progress = options.progress;
+  if (map->time) {
+    read.columns.push_back(*map->time);
+    read.increasing_column = *map->time;
+  }
+  for (Sensor s : kAllSensors) {
+    if (!(*map)[s]) continue;
+    for (int c : *(*map)[s]) {
+      if (std::find(read.columns.begin(), read.columns.end(), c) == read.columns.end()) read.columns.push_back(c);
+    }
+  }
+  auto table = read_text_table(*format, read);
+  if (!table) return table.error();
+  return recording_from_table(*table, *map, options);
+}
+
+}  // namespace triax::io

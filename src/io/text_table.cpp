@@ -1,0 +1,377 @@
+#include "triax/io/text_table.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include "line_fields.hpp"
+
+namespace triax::io {
+namespace detail {
+
+std::string describe_token(std::string_view token) {
+  constexpr std::size_t kMax = 24;
+  std::string out = "\"";
+  for (std::size_t i = 0; i < token.size() && i < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(token[i]);
+    if (c < 0x20 || c >= 0x7F) {
+      out += fmt::format("\\x{:02x}", c);
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (token.size() > kMax) out += "...";
+  out += "\"";
+  return out;
+}
+
+std::string_view strip_quotes(std::string_view name) {
+  if (name.size() >= 2 && (name.front() == '"' || name.front() == '\'') && name.back() == name.front()) {
+    return name.substr(1, name.size() - 2);
+  }
+  return name;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::Field;
+using detail::LineKind;
+
+std::string location(const std::string& path, std::uint64_t line, std::uint64_t column) {
+  return fmt::format("{}:{}:{}", path, line, column);
+}
+
+Delimiter detect_delimiter(std::string_view line) {
+  if (line.find(',') != std::string_view::npos) return Delimiter::comma;
+  if (line.find(';') != std::string_view::npos) return Delimiter::semicolon;
+  if (line.find('\t') != std::string_view::npos) return Delimiter::tab;
+  return Delimiter::whitespace;
+}
+
+std::string binary_error(const std::string& path, std::uint64_t line, std::uint32_t offset,
+                         unsigned char byte) {
+  return fmt::format("{}: found binary data (byte 0x{:02x}), expected text", location(path, line, offset + 1),
+                     byte);
+}
+
+// One worker's share of a block: whole lines only.
+struct BlockResult {
+  std::vector<std::vector<double>> values;
+  std::size_t rows = 0;
+  std::uint64_t lines = 0;        // lines consumed, for the next block's numbering
+  std::uint64_t first_row_line = 0;  // relative line of the first data row (1-based), 0: none
+  bool failed = false;
+  std::uint64_t error_line = 0;   // relative, 1-based
+  std::string error_text;         // message without the location prefix
+  std::uint64_t error_column = 0;
+};
+
+class BlockParser {
+ public:
+  BlockParser(const TextFormat& format, const ReadOptions& options, std::size_t expected_fields)
+      : format_(format), options_(options), expected_fields_(expected_fields) {
+    int max_col = -1;
+    for (int c : options.columns) max_col = std::max(max_col, c);
+    slot_of_column_.assign(static_cast<std::size_t>(std::max(max_col + 1, 0)), -1);
+    for (std::size_t k = 0; k < options.columns.size(); ++k) {
+      slot_of_column_[static_cast<std::size_t>(options.columns[k])] = static_cast<int>(k);
+      if (options.columns[k] == options.increasing_column) increasing_slot_ = static_cast<int>(k);
+    }
+  }
+
+  int increasing_slot() const { return increasing_slot_; }
+
+  void parse(const char* begin, const char* end, BlockResult& out) const {
+    out.values.assign(options_.columns.size(), {});
+    std::vector<Field> fields;
+    fields.reserve(expected_fields_ + 4);
+    const char* p = begin;
+    std::uint64_t line_no = 0;
+    double previous = 0.0;
+    bool have_previous = false;
+    while (p < end) {
+      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+      const char* line_end = nl ? nl : end;
+      ++line_no;
+      std::string_view line(p, static_cast<std::size_t>(line_end - p));
+      p = nl ? nl + 1 : end;
+      if (detail::classify(line) != LineKind::data) continue;
+      if (auto bad = detail::split_fields(line, format_.delimiter, fields)) {
+        fail(out, line_no, *bad + 1,
+             fmt::format("found binary data (byte 0x{:02x}), expected text",
+                         static_cast<unsigned char>(line[*bad])));
+        return;
+      }
+      if (fields.size() != expected_fields_) {
+        const std::uint64_t column = fields.size() < expected_fields_
+                                         ? line.size() + 1
+                                         : fields[expected_fields_].begin + 1;
+        fail(out, line_no, column,
+             fmt::format("found {} fields, expected {} ({})", fields.size(), expected_fields_,
+                         format_.has_header ? fmt::format("as in the header on line {}", format_.header_line)
+                                            : std::string("as in the first data row")));
+        return;
+      }
+      for (std::size_t c = 0; c < slot_of_column_.size(); ++c) {
+        const int slot = slot_of_column_[c];
+        if (slot < 0) continue;
+        const Field f = fields[c];
+        double value = 0.0;
+        const auto status = detail::parse_number(line.data() + f.begin, line.data() + f.end, value);
+        if (status != detail::NumberStatus::ok) {
+          const std::string_view token = line.substr(f.begin, f.end - f.begin);
+          fail(out, line_no, f.begin + 1,
+               fmt::format("found {} in column {} ({}), expected {}", detail::describe_token(token), c + 1,
+                           format_.names[c],
+                           status == detail::NumberStatus::not_finite ? "a finite number" : "a number"));
+          return;
+        }
+        if (slot == increasing_slot_) {
+          if (have_previous && !(value > previous)) {
+            fail(out, line_no, f.begin + 1,
+                 fmt::format("found time {} after {}, expected strictly increasing timestamps",
+                             detail::describe_token(line.substr(f.begin, f.end - f.begin)), previous));
+            return;
+          }
+          previous = value;
+          have_previous = true;
+        }
+        out.values[static_cast<std::size_t>(slot)].push_back(value);
+      }
+      if (out.rows == 0) out.first_row_line = line_no;
+      ++out.rows;
+    }
+    out.lines = line_no;
+  }
+
+ private:
+  static void fail(BlockResult& out, std::uint64_t line, std::uint64_t column, std::string text) {
+    out.failed = true;
+    out.error_line = line;
+    out.error_column = column;
+    out.error_text = std::move(text);
+  }
+
+  const TextFormat& format_;
+  const ReadOptions& options_;
+  std::size_t expected_fields_;
+  std::vector<int> slot_of_column_;
+  int increasing_slot_ = -1;
+};
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
+
+Expected<FilePtr> open_file(const std::string& path) {
+  FilePtr file(std::fopen(path.c_str(), "rb"));
+  if (!file) return Error{fmt::format("{}: cannot open: {}", path, std::strerror(errno))};
+  return file;
+}
+
+}  // namespace
+
+std::string_view delimiter_name(Delimiter delimiter) {
+  switch (delimiter) {
+    case Delimiter::comma: return "comma";
+    case Delimiter::semicolon: return "semicolon";
+    case Delimiter::tab: return "tab";
+    case Delimiter::whitespace: return "whitespace";
+  }
+  return "?";
+}
+
+Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_lines) {
+  auto file = open_file(path);
+  if (!file) return file.error();
+  std::ifstream in(path, std::ios::binary);
+  TextFormat format;
+  format.path = path;
+  format.skip_lines = skip_lines;
+  std::string line;
+  std::uint64_t line_no = 0;
+  bool any_bytes = false;
+  std::vector<Field> fields;
+  while (std::getline(in, line)) {
+    ++line_no;
+    any_bytes = true;
+    if (line_no <= skip_lines) continue;
+    if (detail::classify(line) != LineKind::data) continue;
+    format.delimiter = detect_delimiter(line);
+    if (auto bad = detail::split_fields(line, format.delimiter, fields)) {
+      return Error{binary_error(path, line_no, *bad, static_cast<unsigned char>(line[*bad]))};
+    }
+    bool all_numbers = true;
+    for (const Field& f : fields) {
+      double value = 0.0;
+      if (detail::parse_number(line.data() + f.begin, line.data() + f.end, value) ==
+          detail::NumberStatus::not_a_number) {
+        all_numbers = false;
+      }
+    }
+    if (!all_numbers) {
+      format.has_header = true;
+      format.header_line = line_no;
+      for (const Field& f : fields) {
+        format.names.emplace_back(detail::strip_quotes(std::string_view(line).substr(f.begin, f.end - f.begin)));
+      }
+      for (std::size_t c = 0; c < format.names.size(); ++c) {
+        if (format.names[c].empty()) {
+          return Error{fmt::format("{}: found an empty header name in column {}, expected a column name",
+                                   location(path, line_no, fields[c].begin + 1), c + 1)};
+        }
+      }
+    } else if (fields.size() == 4) {
+      format.names = {"t", "x", "y", "z"};
+    } else if (fields.size() == 3) {
+      format.names = {"x", "y", "z"};
+    } else {
+      for (std::size_t c = 0; c < fields.size(); ++c) format.names.push_back(std::to_string(c + 1));
+    }
+    return format;
+  }
+  if (!any_bytes) return Error{fmt::format("{}: the file is empty, expected a header or rows of numbers", path)};
+  if (line_no <= skip_lines) {
+    return Error{fmt::format("{}: the file has only {} lines, all skipped by --skip-lines {}", path, line_no,
+                             skip_lines)};
+  }
+  return Error{fmt::format("{}: found only comments and blank lines, expected rows of numbers", path)};
+}
+
+Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& options) {
+  auto opened = open_file(format.path);
+  if (!opened) return opened.error();
+  std::FILE* file = opened->get();
+  std::fseek(file, 0, SEEK_END);
+  const auto total_bytes = static_cast<std::uint64_t>(std::max(0L, std::ftell(file)));
+  std::fseek(file, 0, SEEK_SET);
+
+  for (int c : options.columns) {
+    if (c < 0 || static_cast<std::size_t>(c) >= format.names.size()) {
+      return Error{fmt::format("{}: column {} was asked for, but the file has {} columns", format.path, c + 1,
+                               format.names.size())};
+    }
+  }
+
+  Table table;
+  table.format = format;
+  table.columns = options.columns;
+  table.values.assign(options.columns.size(), {});
+  const std::size_t expected_fields = format.names.size();
+  const BlockParser parser(format, options, expected_fields);
+  const int threads = options.threads > 0 ? options.threads
+                                          : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
+
+  constexpr std::size_t kBlock = 16u << 20;
+  constexpr std::size_t kParallelMin = 1u << 20;
+  std::vector<char> buffer(kBlock);
+  std::size_t carried = 0;  // bytes of an unfinished line kept from the last read
+  std::uint64_t lines_done = 0;
+  std::uint64_t bytes_done = 0;
+  // The preamble (and the header with the comments above it) is passed over once.
+  std::size_t lines_to_skip = format.has_header ? format.header_line : format.skip_lines;
+  double last_increasing = 0.0;
+  bool have_last_increasing = false;
+
+  auto merge = [&](BlockResult& part, std::uint64_t line_offset) -> Status {
+    if (part.failed) {
+      return Error{fmt::format("{}: {}", location(format.path, line_offset + part.error_line, part.error_column),
+                               part.error_text)};
+    }
+    if (part.rows > 0) {
+      const int slot = parser.increasing_slot();
+      if (slot >= 0) {
+        const double first = part.values[static_cast<std::size_t>(slot)].front();
+        if (have_last_increasing && !(first > last_increasing)) {
+          return Error{fmt::format("{}: found time {} after {}, expected strictly increasing timestamps",
+                                   location(format.path, line_offset + part.first_row_line, 1), first,
+                                   last_increasing)};
+        }
+        last_increasing = part.values[static_cast<std::size_t>(slot)].back();
+        have_last_increasing = true;
+      }
+      for (std::size_t k = 0; k < part.values.size(); ++k) {
+        table.values[k].insert(table.values[k].end(), part.values[k].begin(), part.values[k].end());
+      }
+      table.rows += part.rows;
+    }
+    return Ok{};
+  };
+
+  bool eof = false;
+  while (!eof) {
+    if (carried == buffer.size()) buffer.resize(buffer.size() * 2);  // one very long line
+    const std::size_t got = std::fread(buffer.data() + carried, 1, buffer.size() - carried, file);
+    if (got == 0 && std::ferror(file)) {
+      return Error{fmt::format("{}: read error: {}", format.path, std::strerror(errno))};
+    }
+    eof = got == 0 || std::feof(file);
+    const std::size_t filled = carried + got;
+    bytes_done += got;
+    // The parse covers whole lines; at the end of the file the last line may lack its '\n'.
+    std::size_t usable = filled;
+    if (!eof) {
+      const char* last_nl = nullptr;
+      for (std::size_t i = filled; i > 0; --i) {
+        if (buffer[i - 1] == '\n') {
+          last_nl = buffer.data() + i - 1;
+          break;
+        }
+      }
+      if (!last_nl) {
+        carried = filled;
+        continue;
+      }
+      usable = static_cast<std::size_t>(last_nl - buffer.data()) + 1;
+    }
+    const char* begin = buffer.data();
+    const char* end = buffer.data() + usable;
+    // Skip the preamble and header lines, once.
+    while (lines_to_skip > 0 && begin < end) {
+      const char* nl = static_cast<const char*>(std::memchr(begin, '\n', static_cast<std::size_t>(end - begin)));
+      begin = nl ? nl + 1 : end;
+      ++lines_done;
+      --lines_to_skip;
+    }
+    if (threads > 1 && static_cast<std::size_t>(end - begin) >= kParallelMin) {
+      const char* middle = begin + (end - begin) / 2;
+      const char* split = static_cast<const char*>(std::memchr(middle, '\n', static_cast<std::size_t>(end - middle)));
+      split = split ? split + 1 : end;
+      BlockResult first, second;
+      std::thread worker([&] { parser.parse(split, end, second); });
+      parser.parse(begin, split, first);
+      worker.join();
+      if (auto s = merge(first, lines_done); !s) return s.error();
+      lines_done += first.lines;
+      if (auto s = merge(second, lines_done); !s) return s.error();
+      lines_done += second.lines;
+    } else {
+      BlockResult part;
+      parser.parse(begin, end, part);
+      if (auto s = merge(part, lines_done); !s) return s.error();
+      lines_done += part.lines;
+    }
+    carried = filled - usable;
+    if (carried > 0) std::memmove(buffer.data(), buffer.data() + usable, carried);
+    if (options.progress) options.progress(bytes_done, total_bytes);
+  }
+  if (table.rows == 0) {
+    if (format.has_header) {
+      return Error{fmt::format("{}:{}: found a header but no data rows, expected rows of numbers below it",
+                               format.path, format.header_line)};
+    }
+    return Error{fmt::format("{}: found no data rows, expected rows of numbers", format.path)};
+  }
+  return table;
+}
+
+}  // namespace triax::io
