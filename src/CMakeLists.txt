@@ -2,6 +2,10 @@ add_library(triax
   core/sensor.cpp
   io/text_table.cpp
   io/recording.cpp
+  io/recording_writer.cpp
+  io/apply_file.cpp
+  io/atomic_file.cpp
+  io/calibration_json.cpp
   model/ellipsoid.cpp
   static/static_detector.cpp
   fit/method.cpp
@@ -14,6 +18,7 @@ add_library(triax
   fit/gyro_bias.cpp
   fit/calibrate.cpp
   quality/residuals.cpp
+  quality/evaluate.cpp
   sim/simulator.cpp
 )
 add_library(triax::triax ALIAS triax)
@@ -22,5 +27,5 @@ target_include_directories(triax PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(triax
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres fmt::fmt FastFloat::fast_float Threads::Threads $<BUILD_INTERFACE:triax_warnings>)
+  PRIVATE Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float Threads::Threads $<BUILD_INTERFACE:triax_warnings>)
 install(TARGETS triax EXPORT triaxTargets)

@@ -233,3 +233,16 @@ Expected<Simulation> simulate(const SimulationOptions& o) {
 }
 
 }  // namespace triax::sim
+
+namespace triax::sim {
+
+io::Recording to_recording(const Simulation& sim, const std::string& path) {
+  io::Recording rec;
+  rec.path = path;
+  rec.t_ns = sim.t_ns;
+  rec.sensors = sim.readings;
+  if (sim.t_ns.size() >= 2) rec.rate_hz = 1e9 / static_cast<double>(sim.t_ns[1] - sim.t_ns[0]);
+  return rec;
+}
+
+}  // namespace triax::sim

@@ -70,3 +70,10 @@ Expected<Simulation> simulate(const SimulationOptions& options);
 SimulationOptions worst_case(Scenario scenario, std::uint64_t seed);
 
 }  // namespace triax::sim
+
+#include "triax/io/recording.hpp"
+
+namespace triax::sim {
+// The simulated readings as a recording, as if read from `path`.
+io::Recording to_recording(const Simulation& sim, const std::string& path = "simulation");
+}  // namespace triax::sim

@@ -1,0 +1,109 @@
+#include "cli_common.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace triax::cli {
+
+bool stderr_is_terminal() { return ::isatty(2) == 1; }
+
+void add_input_flags(CLI::App* app, InputFlags& flags) {
+  app->add_option("--columns", flags.columns,
+                  "Columns by 1-based number or header name, e.g. t=1,ax=2,ay=3,az=4 (default: from the header)");
+  app->add_option("--skip-lines", flags.skip_lines, "Lines of preamble to skip before the header or data");
+  app->add_option("--rate", flags.rate, "Sample rate in Hz when the file has no time column");
+  app->add_option("--time-unit", flags.time_unit, "Unit of the time column: s, ms, us or ns")
+      ->capture_default_str();
+}
+
+Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Sensor> primary,
+                                       std::vector<Sensor> required) {
+  io::LoadOptions o;
+  o.columns = flags.columns;
+  o.skip_lines = flags.skip_lines;
+  if (flags.rate < 0 || !std::isfinite(flags.rate)) return Error{fmt::format("--rate {}: expected a rate > 0 Hz", flags.rate)};
+  o.rate_hz = flags.rate;
+  auto unit = io::time_unit_from_string(flags.time_unit);
+  if (!unit) return Error{fmt::format("--time-unit {}: expected s, ms, us or ns", flags.time_unit)};
+  o.time_unit = *unit;
+  o.primary = primary;
+  o.required = std::move(required);
+  return o;
+}
+
+Expected<io::Recording> load(const std::string& path, const io::LoadOptions& options) {
+  io::LoadOptions o = options;
+  const bool tty = stderr_is_terminal();
+  auto last = std::chrono::steady_clock::now();
+  bool shown = false;
+  if (tty) {
+    o.progress = [&](std::uint64_t done, std::uint64_t total) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::milliseconds(200) && done < total) return;
+      last = now;
+      shown = true;
+      const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
+      std::fprintf(stderr, "\rreading %s: %5.1f%% (%.0f MB)", path.c_str(), pct, static_cast<double>(done) / 1e6);
+      std::fflush(stderr);
+    };
+  }
+  auto rec = io::load_recording(path, o);
+  if (shown) std::fprintf(stderr, "\r\033[K");
+  return rec;
+}
+
+void add_static_flags(CLI::App* app, StaticOptions& o) {
+  app->add_option("--min-static", o.min_static_s, "Shortest still interval kept, in seconds")->capture_default_str();
+  app->add_option("--static-window", o.window_s, "Moving-variance window, in seconds")->capture_default_str();
+  app->add_option("--static-threshold", o.threshold_factor, "Still when the windowed variance is below this many "
+                                                            "times the noise variance")
+      ->capture_default_str();
+  app->add_flag("!--no-gyro-static", o.use_gyro, "Find still intervals from the accelerometer alone");
+}
+
+int fail(const Error& error) {
+  std::fprintf(stderr, "triax: error: %s\n", error.message.c_str());
+  return kExitInput;
+}
+
+void warn(const std::string& message) { std::fprintf(stderr, "triax: warning: %s\n", message.c_str()); }
+
+std::string matrix_text(const Eigen::Matrix3d& m, int indent) {
+  std::string out;
+  for (int r = 0; r < 3; ++r) {
+    out += fmt::format("{:{}}[{:12.6g} {:12.6g} {:12.6g}]\n", "", indent, m(r, 0), m(r, 1), m(r, 2));
+  }
+  return out;
+}
+
+std::string vector_text(const Eigen::Vector3d& v) { return fmt::format("[{:.6g}, {:.6g}, {:.6g}]", v[0], v[1], v[2]); }
+
+std::string accel_unit(double gravity) {
+  if (gravity == 1.0) return "g";
+  if (std::abs(gravity - 9.80665) < 1e-12) return "m/s^2";
+  return fmt::format("units of gravity = {}", gravity);
+}
+
+nlohmann::json intervals_json(const io::Recording& rec, const StaticDetection& det) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& iv : det.intervals) {
+    nlohmann::json j;
+    j["start_s"] = rec.time_s(iv.begin);
+    j["end_s"] = rec.time_s(iv.end - 1);
+    j["begin_sample"] = iv.begin;
+    j["end_sample"] = iv.end;
+    j["samples"] = iv.size();
+    for (Sensor s : kAllSensors) {
+      const auto& m = iv.mean[static_cast<std::size_t>(s)];
+      if (m) j["mean"][std::string(to_string(s))] = {(*m)[0], (*m)[1], (*m)[2]};
+    }
+    list.push_back(j);
+  }
+  return list;
+}
+
+}  // namespace triax::cli

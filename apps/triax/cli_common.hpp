@@ -1,0 +1,69 @@
+// What every command shares: input flags, progress on a terminal, printing.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/io/recording.hpp"
+#include "triax/static/static_detector.hpp"
+
+namespace triax::cli {
+
+// Exit statuses: 0 success, 2 bad input or data that cannot be calibrated.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInput = 2;
+
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+
+struct InputFlags {
+  std::string columns;
+  std::size_t skip_lines = 0;
+  double rate = 0.0;
+  std::string time_unit = "s";
+};
+void add_input_flags(CLI::App* app, InputFlags& flags);
+Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Sensor> primary,
+                                       std::vector<Sensor> required);
+// Loads with a progress line on a terminal.
+Expected<io::Recording> load(const std::string& path, const io::LoadOptions& options);
+
+void add_static_flags(CLI::App* app, StaticOptions& options);
+
+// Prints "triax: error: ..." to stderr and returns kExitInput.
+int fail(const Error& error);
+void warn(const std::string& message);
+bool stderr_is_terminal();
+
+std::string matrix_text(const Eigen::Matrix3d& m, int indent);
+std::string vector_text(const Eigen::Vector3d& v);
+std::string accel_unit(double gravity);
+
+nlohmann::json intervals_json(const io::Recording& rec, const StaticDetection& det);
+
+Command add_static_command(CLI::App& root);
+Command add_calibrate_command(CLI::App& root);
+Command add_apply_command(CLI::App& root);
+Command add_evaluate_command(CLI::App& root);
+Command add_compare_command(CLI::App& root);
+Command add_simulate_command(CLI::App& root);
+Command add_demo_command(CLI::App& root);
+
+}  // namespace triax::cli
+
+#include "triax/quality/evaluate.hpp"
+
+namespace triax::cli {
+// The paper's Table 1 (accelerometer) or Table 2 (magnetometer) layout.
+std::string comparison_text(const Comparison& cmp);
+nlohmann::json comparison_json(const Comparison& cmp);
+nlohmann::json figures_json(const Figures& f);
+}  // namespace triax::cli

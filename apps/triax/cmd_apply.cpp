@@ -1,0 +1,38 @@
+// triax apply CAL.json IN -o OUT
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli_common.hpp"
+#include "triax/io/apply_file.hpp"
+
+namespace triax::cli {
+
+Command add_apply_command(CLI::App& root) {
+  struct Flags {
+    std::string calibration, input, output;
+    InputFlags in;
+  };
+  auto f = std::make_shared<Flags>();
+  CLI::App* app = root.add_subcommand("apply", "Write a calibrated copy of a recording");
+  app->footer("Every other column, the header, comments and the row count are kept.\n"
+              "Example: triax apply cal.json rec.csv -o rec_calibrated.csv");
+  app->add_option("CAL", f->calibration, "Calibration file (CAL.json)")->required();
+  app->add_option("IN", f->input, "Recording to calibrate")->required();
+  app->add_option("-o,--output", f->output, "Calibrated recording")->required();
+  add_input_flags(app, f->in);
+  return {app, [f]() -> int {
+            auto cal = io::read_calibration(f->calibration);
+            if (!cal) return fail(cal.error());
+            auto options = load_options(f->in, std::nullopt, {});
+            if (!options) return fail(options.error());
+            auto result = io::apply_to_file(*cal, f->input, f->output, *options);
+            if (!result) return fail(result.error());
+            std::string names;
+            for (Sensor s : result->applied) names += (names.empty() ? "" : ", ") + std::string(to_string(s));
+            fmt::print("{}: calibrated {} in {} rows, written to {}\n", f->input, names, result->rows, f->output);
+            return kExitOk;
+          }};
+}
+
+}  // namespace triax::cli

@@ -1,0 +1,86 @@
+// triax evaluate IN CAL.json: the paper's figures before and after calibration.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli_common.hpp"
+#include "triax/io/calibration_json.hpp"
+
+namespace triax::cli {
+
+Command add_evaluate_command(CLI::App& root) {
+  struct Flags {
+    std::string input, calibration;
+    bool json = false;
+    InputFlags in;
+    StaticOptions still;
+  };
+  auto f = std::make_shared<Flags>();
+  CLI::App* app = root.add_subcommand("evaluate", "The paper's error figures before and after calibration");
+  app->footer("Example: triax evaluate rec.csv cal.json --json");
+  app->add_option("IN", f->input, "Recording")->required();
+  app->add_option("CAL", f->calibration, "Calibration file (CAL.json)")->required();
+  app->add_flag("--json", f->json, "Print JSON");
+  add_input_flags(app, f->in);
+  add_static_flags(app, f->still);
+  return {app, [f]() -> int {
+            auto cal = io::read_calibration(f->calibration);
+            if (!cal) return fail(cal.error());
+            std::optional<Sensor> primary;
+            int count = 0;
+            for (Sensor s : kAllSensors) {
+              if ((*cal)[s]) {
+                primary = s;
+                ++count;
+              }
+            }
+            if (count != 1) primary.reset();
+            auto options = load_options(f->in, primary, {});
+            if (!options) return fail(options.error());
+            auto rec = load(f->input, *options);
+            if (!rec) return fail(rec.error());
+            auto ev = evaluate(*rec, *cal, f->still);
+            if (!ev) return fail(ev.error());
+            if (f->json) {
+              nlohmann::json j;
+              for (const auto& s : ev->sensors) {
+                nlohmann::json e;
+                e["samples"] = s.samples;
+                e["reference"] = s.reference;
+                e["six_position"] = s.six_position;
+                if (s.sensor == Sensor::gyroscope) {
+                  e["before"]["still_rms"] = {s.before.still_rms[0], s.before.still_rms[1], s.before.still_rms[2]};
+                  e["after"]["still_rms"] = {s.after.still_rms[0], s.after.still_rms[1], s.after.still_rms[2]};
+                } else {
+                  e["before"] = figures_json(s.before);
+                  e["after"] = figures_json(s.after);
+                }
+                j[std::string(to_string(s.sensor))] = e;
+              }
+              fmt::print("{}\n", j.dump(2));
+              return kExitOk;
+            }
+            for (const auto& s : ev->sensors) {
+              if (s.sensor == Sensor::gyroscope) {
+                fmt::print("gyroscope, RMS over {} still samples: before {}, after {}\n", s.samples,
+                           vector_text(s.before.still_rms), vector_text(s.after.still_rms));
+                continue;
+              }
+              fmt::print("{}, {} samples, reference {:.6g}\n", to_string(s.sensor), s.samples, s.reference);
+              fmt::print("  {:>28} {:>10} {:>10}\n", "", "before", "after");
+              if (s.six_position) {
+                const char* rows[3] = {"x", "y", "z"};
+                for (int r = 0; r < 3; ++r) {
+                  fmt::print("  {:>28} {:>10.5f} {:>10.5f}\n", fmt::format("RMS calibrated - expected, {}", rows[r]),
+                             (*s.before.axis_rms)[r], (*s.after.axis_rms)[r]);
+                }
+                fmt::print("  {:>28} {:>10.5f} {:>10.5f}\n", "all", *s.before.overall_rms, *s.after.overall_rms);
+              }
+              fmt::print("  {:>28} {:>10.5f} {:>10.5f}\n", "RMS of 1 - |x|/reference", s.before.norm_rms,
+                         s.after.norm_rms);
+            }
+            return kExitOk;
+          }};
+}
+
+}  // namespace triax::cli

@@ -1,0 +1,23 @@
+// `triax apply`: rewrites a recording with calibrated values in the sensor columns,
+// keeping every other column, the header, comments and the row count exactly as they
+// were. Streams line by line.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "triax/core/expected.hpp"
+#include "triax/io/calibration_json.hpp"
+#include "triax/io/recording.hpp"
+
+namespace triax::io {
+
+struct ApplyResult {
+  std::vector<Sensor> applied;  // sensors present in both the file and the calibration
+  std::size_t rows = 0;
+};
+
+Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const std::string& input,
+                                    const std::string& output, const LoadOptions& options);
+
+}  // namespace triax::io

@@ -1,0 +1,73 @@
+// The paper's figures for a calibration on a recording, before and after:
+//  - accelerometer: over the still samples, per-axis and overall RMS of calibrated
+//    minus expected (+-g on the nearest axis) when the poses are the six axis-aligned
+//    ones, and always the RMS of 1 - |a| / g;
+//  - magnetometer: RMS of 1 - |h| / H over all samples;
+//  - gyroscope: RMS of the calibrated still samples (what is left of the bias).
+// "Overall" is the RMS of the error vector's length, as in the paper's Table 1.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/fit/calibrate.hpp"
+#include "triax/io/calibration_json.hpp"
+#include "triax/io/recording.hpp"
+#include "triax/static/static_detector.hpp"
+
+namespace triax {
+
+struct Figures {
+  std::optional<Eigen::Vector3d> axis_rms;  // six-position only
+  std::optional<double> overall_rms;        // |axis_rms|
+  double norm_rms = 0.0;                    // 1 - |x| / reference (accelerometer, magnetometer)
+  Eigen::Vector3d still_rms = Eigen::Vector3d::Zero();  // gyroscope
+};
+
+struct SensorEvaluation {
+  Sensor sensor;
+  std::size_t samples = 0;
+  double reference = 0.0;
+  bool six_position = false;
+  Figures before;  // raw readings taken as calibrated (A = I, b = 0)
+  Figures after;
+};
+
+// Figures of `cal` on the samples of one sensor; `still` is needed for the
+// accelerometer and gyroscope (their still intervals), ignored for the magnetometer.
+SensorEvaluation evaluate_sensor(const io::Recording& rec, const Calibration& cal,
+                                 const std::vector<StaticInterval>& still);
+
+struct Evaluation {
+  std::vector<SensorEvaluation> sensors;
+  std::optional<StaticDetection> detection;
+};
+
+// Every sensor present in both the recording and the file.
+Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFile& file, const StaticOptions& still);
+
+// `triax compare`: every method, with and without mean removal, on one recording.
+struct MethodOutcome {
+  std::string method;  // "none" for the raw readings
+  bool centered = true;
+  std::optional<Calibration> calibration;
+  std::string failure;  // why there is no calibration
+  Figures figures;
+};
+
+struct Comparison {
+  Sensor sensor;
+  bool six_position = false;
+  double reference = 0.0;
+  bool reference_estimated = false;
+  std::size_t samples = 0;
+  std::vector<MethodOutcome> outcomes;
+};
+
+Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options);
+
+}  // namespace triax

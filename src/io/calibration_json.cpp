@@ -1,0 +1,200 @@
+#include "triax/io/calibration_json.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "triax/core/version.hpp"
+#include "triax/io/atomic_file.hpp"
+
+namespace triax::io {
+namespace {
+
+using nlohmann::json;
+
+json matrix_json(const Eigen::Matrix3d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2)});
+  return rows;
+}
+
+json vector_json(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
+
+json calibration_json(const Calibration& c) {
+  json j;
+  j["A"] = matrix_json(c.A);
+  j["b"] = vector_json(c.b);
+  if (c.A_std) j["A_std"] = matrix_json(*c.A_std);
+  if (c.b_std) j["b_std"] = vector_json(*c.b_std);
+  j["method"] = c.method;
+  j["centered"] = c.centered;
+  j["reference"] = c.reference;
+  j["reference_estimated"] = c.reference_estimated;
+  j["unit"] = c.unit;
+  j["samples"] = c.samples;
+  j["intervals"] = c.intervals;
+  json stats;
+  stats["norm_rms_before"] = c.stats.norm_rms_before;
+  stats["norm_rms_after"] = c.stats.norm_rms_after;
+  if (c.stats.axis_rms_after) stats["axis_rms_after"] = vector_json(*c.stats.axis_rms_after);
+  stats["iterations"] = c.stats.iterations;
+  stats["converged"] = c.stats.converged;
+  if (c.stats.condition > 0) stats["condition"] = c.stats.condition;
+  j["statistics"] = stats;
+  j["options"] = c.options;
+  j["warnings"] = c.warnings;
+  return j;
+}
+
+struct Reader {
+  const std::string& path;
+
+  Error error(const std::string& where, const std::string& what) const {
+    return Error{fmt::format("{}: {}: {}", path, where, what)};
+  }
+
+  Expected<Eigen::Matrix3d> matrix(const json& j, const std::string& where) const {
+    if (!j.is_array() || j.size() != 3) return error(where, "expected 3 rows of 3 numbers");
+    Eigen::Matrix3d m;
+    for (int r = 0; r < 3; ++r) {
+      const json& row = j[static_cast<std::size_t>(r)];
+      if (!row.is_array() || row.size() != 3) return error(where, fmt::format("row {}: expected 3 numbers", r + 1));
+      for (int c = 0; c < 3; ++c) {
+        const json& v = row[static_cast<std::size_t>(c)];
+        if (!v.is_number() || !std::isfinite(v.get<double>())) {
+          return error(where, fmt::format("row {} column {}: found {}, expected a finite number", r + 1, c + 1, v.dump()));
+        }
+        m(r, c) = v.get<double>();
+      }
+    }
+    return m;
+  }
+
+  Expected<Eigen::Vector3d> vector(const json& j, const std::string& where) const {
+    if (!j.is_array() || j.size() != 3) return error(where, "expected 3 numbers");
+    Eigen::Vector3d v;
+    for (int k = 0; k < 3; ++k) {
+      const json& e = j[static_cast<std::size_t>(k)];
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        return error(where, fmt::format("element {}: found {}, expected a finite number", k + 1, e.dump()));
+      }
+      v[k] = e.get<double>();
+    }
+    return v;
+  }
+
+  Expected<Calibration> calibration(const json& j, Sensor sensor) const {
+    const std::string name(to_string(sensor));
+    if (!j.is_object()) return error(name, "expected an object with A and b");
+    if (!j.contains("A") || !j.contains("b")) return error(name, "expected both \"A\" (3x3) and \"b\" (3)");
+    Calibration c;
+    c.sensor = sensor;
+    auto A = matrix(j["A"], name + ".A");
+    if (!A) return A.error();
+    c.A = *A;
+    auto b = vector(j["b"], name + ".b");
+    if (!b) return b.error();
+    c.b = *b;
+    if (j.contains("A_std")) {
+      auto s = matrix(j["A_std"], name + ".A_std");
+      if (!s) return s.error();
+      c.A_std = *s;
+    }
+    if (j.contains("b_std")) {
+      auto s = vector(j["b_std"], name + ".b_std");
+      if (!s) return s.error();
+      c.b_std = *s;
+    }
+    c.method = j.value("method", std::string("unknown"));
+    c.centered = j.value("centered", true);
+    c.reference = j.value("reference", 0.0);
+    c.reference_estimated = j.value("reference_estimated", false);
+    c.unit = j.value("unit", std::string());
+    c.samples = j.value("samples", std::size_t{0});
+    c.intervals = j.value("intervals", std::size_t{0});
+    if (j.contains("statistics") && j["statistics"].is_object()) {
+      const json& s = j["statistics"];
+      c.stats.norm_rms_before = s.value("norm_rms_before", 0.0);
+      c.stats.norm_rms_after = s.value("norm_rms_after", 0.0);
+      c.stats.iterations = s.value("iterations", 0);
+      c.stats.converged = s.value("converged", true);
+      c.stats.condition = s.value("condition", 0.0);
+    }
+    if (j.contains("options") && j["options"].is_object()) {
+      for (const auto& [k, v] : j["options"].items()) c.options[k] = v.is_string() ? v.get<std::string>() : v.dump();
+    }
+    if (j.contains("warnings") && j["warnings"].is_array()) {
+      for (const auto& w : j["warnings"]) {
+        if (w.is_string()) c.warnings.push_back(w.get<std::string>());
+      }
+    }
+    return c;
+  }
+};
+
+}  // namespace
+
+std::string to_json(const CalibrationFile& file, int indent) {
+  json j;
+  j["triax_version"] = kVersion;
+  j["convention"] = kConvention;
+  for (Sensor s : kAllSensors) {
+    if (file[s]) j[std::string(to_string(s))] = calibration_json(*file[s]);
+  }
+  return j.dump(indent) + "\n";
+}
+
+Expected<CalibrationFile> calibration_from_json(const std::string& text, const std::string& path) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // Turn the byte offset into a line and column.
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string what = e.what();
+    const auto colon = what.rfind(": ");
+    if (colon != std::string::npos) what = what.substr(colon + 2);
+    return Error{fmt::format("{}:{}:{}: not valid JSON: {}", path, line, column, what)};
+  }
+  if (!j.is_object()) return Error{fmt::format("{}: expected a JSON object with sensor entries", path)};
+  const Reader reader{path};
+  CalibrationFile file;
+  bool any = false;
+  for (Sensor s : kAllSensors) {
+    const std::string name(to_string(s));
+    if (!j.contains(name)) continue;
+    auto c = reader.calibration(j[name], s);
+    if (!c) return c.error();
+    file[s] = std::move(*c);
+    any = true;
+  }
+  if (!any) {
+    return Error{fmt::format("{}: found no \"accelerometer\", \"gyroscope\" or \"magnetometer\" entry", path)};
+  }
+  return file;
+}
+
+Expected<CalibrationFile> read_calibration(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{fmt::format("{}: cannot open: {}", path, std::strerror(errno))};
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return calibration_from_json(buffer.str(), path);
+}
+
+Status write_calibration(const std::string& path, const CalibrationFile& file) {
+  return write_file_atomically(path, to_json(file));
+}
+
+}  // namespace triax::io
