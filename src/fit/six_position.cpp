@@ -19,6 +19,32 @@ std::vector<Eigen::Vector3d> accel_means(const std::vector<StaticInterval>& inte
   return means;
 }
 
+// The centre the poses are seen from: a sphere through the means (|m|^2 = 2 c.m + k,
+// linear least squares) when they span 3-D, which stays right when a direction is
+// missing; else the per-axis midrange.
+Eigen::Vector3d pose_centre(const std::vector<Eigen::Vector3d>& means) {
+  Eigen::Vector3d lo = means.front(), hi = means.front();
+  for (const auto& m : means) {
+    lo = lo.cwiseMin(m);
+    hi = hi.cwiseMax(m);
+  }
+  const Eigen::Vector3d midrange = (lo + hi) / 2;
+  if (means.size() < 4) return midrange;
+  const double scale = std::max((hi - lo).maxCoeff(), 1e-300);
+  Eigen::MatrixX4d X(static_cast<Eigen::Index>(means.size()), 4);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(means.size()));
+  for (std::size_t i = 0; i < means.size(); ++i) {
+    const Eigen::Vector3d u = (means[i] - midrange) / scale;
+    X.row(static_cast<Eigen::Index>(i)) << 2 * u.x(), 2 * u.y(), 2 * u.z(), 1.0;
+    y[static_cast<Eigen::Index>(i)] = u.squaredNorm();
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixX4d> qr(X);
+  qr.setThreshold(1e-6);
+  if (qr.rank() < 4) return midrange;
+  const Eigen::Vector4d c = qr.solve(y);
+  return midrange + scale * c.head<3>();
+}
+
 }  // namespace
 
 std::string AxisAssignment::missing() const {
@@ -32,12 +58,7 @@ std::string AxisAssignment::missing() const {
 AxisAssignment assign_axes(const std::vector<Eigen::Vector3d>& means) {
   AxisAssignment a;
   if (means.empty()) return a;
-  Eigen::Vector3d lo = means.front(), hi = means.front();
-  for (const auto& m : means) {
-    lo = lo.cwiseMin(m);
-    hi = hi.cwiseMax(m);
-  }
-  const Eigen::Vector3d centre = (lo + hi) / 2;
+  const Eigen::Vector3d centre = pose_centre(means);
   for (const auto& m : means) {
     const Eigen::Vector3d d = m - centre;
     Eigen::Index axis = 0;

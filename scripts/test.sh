@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Fresh machine to test results: install, build everything, run every test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh -DTRIAX_BUILD_TESTS=ON -DTRIAX_BUILD_BENCHMARKS=ON
+ctest --test-dir build --output-on-failure -j2

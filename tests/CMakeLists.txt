@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(triax_tests
+  test_helpers.cpp
+  io/text_table_test.cpp
+  io/recording_test.cpp
+  io/calibration_json_test.cpp
+  io/apply_file_test.cpp
+  model/ellipsoid_test.cpp
+  static/static_detector_test.cpp
+  fit/quadric_scatter_test.cpp
+  fit/ellipsoid_li_test.cpp
+  fit/merayo_test.cpp
+  fit/frosio_test.cpp
+  fit/six_position_test.cpp
+  fit/accel_norm_test.cpp
+  fit/gyro_bias_test.cpp
+  quality/evaluate_test.cpp
+  sim/simulator_test.cpp
+  cli/cli_test.cpp
+)
+target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main triax_warnings)
+target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(triax_tests PRIVATE
+  TRIAX_BINARY="$<TARGET_FILE:triax_cli>"
+  TRIAX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+add_dependencies(triax_tests triax_cli)
+gtest_discover_tests(triax_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,120 @@
+// End to end through the built binary: simulate -> calibrate -> evaluate -> apply.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_helpers.hpp"
+#include "triax/io/calibration_json.hpp"
+
+namespace triax {
+namespace {
+
+using test::run;
+using test::TempDir;
+
+const std::string kTriax = TRIAX_BINARY;
+
+TEST(Cli, SimulateCalibrateEvaluateApply) {
+  TempDir dir;
+  const auto rec = dir.file("six.csv"), truth = dir.file("truth.json"), cal = dir.file("cal.json");
+  std::string out;
+  ASSERT_EQ(run(kTriax + " simulate six-position --seed 4 -o " + rec + " --truth " + truth, &out), 0) << out;
+  ASSERT_EQ(run(kTriax + " calibrate accel " + rec + " -o " + cal, &out), 0) << out;
+  EXPECT_NE(out.find("method six-position"), std::string::npos) << out;
+  ASSERT_EQ(run(kTriax + " calibrate gyro " + rec + " -o " + cal + " --update", &out), 0) << out;
+  auto file = io::read_calibration(cal);
+  ASSERT_TRUE(file) << file.error().message;
+  ASSERT_TRUE((*file)[Sensor::accelerometer]);
+  ASSERT_TRUE((*file)[Sensor::gyroscope]) << "--update merged";
+  auto t = io::read_calibration(truth);
+  ASSERT_TRUE(t);
+  // Through the CSV (shortest exact numbers) the result is the in-memory one.
+  EXPECT_LT(((*file)[Sensor::accelerometer]->A - (*t)[Sensor::accelerometer]->A).cwiseAbs().maxCoeff(), 1e-3);
+
+  ASSERT_EQ(run(kTriax + " evaluate " + rec + " " + cal + " --json", &out), 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_LT(j["accelerometer"]["after"]["overall_rms"].get<double>(), 0.004);
+  EXPECT_GT(j["accelerometer"]["before"]["overall_rms"].get<double>(), 0.01);
+
+  const auto applied = dir.file("applied.csv");
+  ASSERT_EQ(run(kTriax + " apply " + cal + " " + rec + " -o " + applied, &out), 0) << out;
+  // Same header and row count; the calibrated file evaluates as calibrated already.
+  const std::string original = test::read_text(rec), calibrated = test::read_text(applied);
+  EXPECT_EQ(std::count(original.begin(), original.end(), '\n'), std::count(calibrated.begin(), calibrated.end(), '\n'));
+  EXPECT_EQ(original.substr(0, original.find('\n')), calibrated.substr(0, calibrated.find('\n')));
+}
+
+TEST(Cli, MagnetometerFromAHeaderlessFile) {
+  TempDir dir;
+  const auto rec = dir.file("tumble.csv");
+  std::string out;
+  ASSERT_EQ(run(kTriax + " simulate tumble --worst-case --sensors mag -o " + rec), 0);
+  // Strip the header and the time: a plain "x y z" file as many tools write.
+  std::string text = test::read_text(rec), plain;
+  std::size_t pos = text.find('\n') + 1;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    std::string line = text.substr(pos, end - pos);
+    line = line.substr(line.find(',') + 1);
+    std::replace(line.begin(), line.end(), ',', ' ');
+    plain += line + "\n";
+    pos = end + 1;
+  }
+  const auto xyz = dir.write("mag.txt", plain);
+  ASSERT_EQ(run(kTriax + " calibrate mag " + xyz + " -o " + dir.file("cal.json"), &out), 0) << out;
+  EXPECT_NE(out.find("method li"), std::string::npos) << out;
+  ASSERT_EQ(run(kTriax + " compare " + xyz + " --sensor mag", &out), 0) << out;
+  EXPECT_NE(out.find("without mean removal"), std::string::npos) << out;
+}
+
+TEST(Cli, BadInputExitsTwoWithFileLineColumnAndKeepsOutputs) {
+  TempDir dir;
+  const auto bad = dir.write("bad.csv", "t,ax,ay,az\n0,1,2,3\n0.01,1,2\n");
+  const auto cal = dir.write("cal.json", "keep me\n");
+  std::string out;
+  EXPECT_EQ(run(kTriax + " calibrate accel " + bad + " -o " + cal, &out), 2);
+  EXPECT_NE(out.find(bad + ":3:9: found 3 fields, expected 4"), std::string::npos) << out;
+  EXPECT_EQ(test::read_text(cal), "keep me\n");
+  EXPECT_EQ(run(kTriax + " calibrate accel /nonexistent.csv -o " + cal, &out), 2);
+  EXPECT_NE(out.find("cannot open"), std::string::npos);
+  EXPECT_EQ(run(kTriax + " calibrate wheel " + bad, &out), 2);
+  EXPECT_EQ(run(kTriax + " frobnicate", &out), 2);
+  EXPECT_EQ(run(kTriax + " calibrate accel " + bad + " --method li --gravity -1", &out), 2);
+}
+
+TEST(Cli, DegenerateDataIsExplainedNotFitted) {
+  TempDir dir;
+  // A yaw-only magnetometer turn: a circle.
+  std::string text = "mx,my,mz\n";
+  for (int i = 0; i < 400; ++i) {
+    const double a = 6.283185307 * i / 400;
+    text += std::to_string(30 * std::cos(a) + 5) + "," + std::to_string(30 * std::sin(a)) + ",-40\n";
+  }
+  const auto yaw = dir.write("yaw.csv", text);
+  std::string out;
+  EXPECT_EQ(run(kTriax + " calibrate mag " + yaw + " -o " + dir.file("c.json"), &out), 2);
+  EXPECT_NE(out.find("plane"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.json")));
+}
+
+TEST(Cli, DemoRunsAndPrintsBothTables) {
+  std::string out;
+  ASSERT_EQ(run(kTriax + " demo", &out), 0) << out;
+  EXPECT_NE(out.find("Table 1"), std::string::npos);
+  EXPECT_NE(out.find("Table 2"), std::string::npos);
+  EXPECT_NE(out.find("no conv."), std::string::npos);
+}
+
+TEST(Cli, StaticListsIntervals) {
+  TempDir dir;
+  const auto rec = dir.file("m.csv");
+  ASSERT_EQ(run(kTriax + " simulate multi-position --poses 10 -o " + rec), 0);
+  std::string out;
+  ASSERT_EQ(run(kTriax + " static " + rec + " --json", &out), 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["intervals"].size(), 10u);
+  EXPECT_TRUE(j["intervals"][0]["mean"].contains("accelerometer"));
+}
+
+}  // namespace
+}  // namespace triax

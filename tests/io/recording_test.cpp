@@ -1,0 +1,81 @@
+#include "triax/io/recording.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_helpers.hpp"
+
+namespace triax::io {
+namespace {
+
+using test::TempDir;
+
+TEST(Recording, FindsColumnsByHeaderNameAnyCase) {
+  TempDir dir;
+  const auto p = dir.write("r.csv", "Timestamp,Acc_X,ACC_Y,acc_z,Gyro_X [rad/s],gyro_y,gyro_z,mag.x,mag.y,mag.z,temp\n"
+                                    "0,1,2,3,4,5,6,7,8,9,25\n0.01,1,2,3,4,5,6,7,8,9,25\n");
+  auto rec = load_recording(p, {});
+  ASSERT_TRUE(rec) << rec.error().message;
+  EXPECT_TRUE(rec->has(Sensor::accelerometer));
+  EXPECT_TRUE(rec->has(Sensor::gyroscope));
+  EXPECT_TRUE(rec->has(Sensor::magnetometer));
+  EXPECT_EQ((*rec)[Sensor::gyroscope](0, 1), 4.0);
+  EXPECT_EQ((*rec)[Sensor::magnetometer](2, 0), 9.0);
+  EXPECT_NEAR(rec->rate_hz, 100.0, 1e-9);
+}
+
+TEST(Recording, ShortNamesAndExplicitColumns) {
+  TempDir dir;
+  const auto p = dir.write("r.csv", "idx,a,b,c\n0,1,2,3\n1,4,5,6\n");
+  LoadOptions o;
+  o.columns = "ax=2,ay=b,az=4";
+  o.rate_hz = 50;
+  auto rec = load_recording(p, o);
+  ASSERT_TRUE(rec) << rec.error().message;
+  EXPECT_EQ((*rec)[Sensor::accelerometer](1, 1), 5.0);
+  EXPECT_EQ(rec->rate_hz, 50.0);
+  LoadOptions bad;
+  bad.columns = "ax=2,ay=3";
+  EXPECT_EQ(load_recording(p, bad).error().message, "--columns: give all three of ax, ay, az for the accelerometer");
+  bad.columns = "ax=9,ay=3,az=4";
+  EXPECT_EQ(load_recording(p, bad).error().message, "--columns ax=9: the file has columns 1..4");
+  bad.columns = "qx=1";
+  EXPECT_NE(load_recording(p, bad).error().message.find("unknown key \"qx\""), std::string::npos);
+}
+
+TEST(Recording, HeaderlessXYZGoesToThePrimarySensor) {
+  TempDir dir;
+  const auto p = dir.write("m.txt", "1 2 3\n4 5 6\n");
+  LoadOptions o;
+  o.primary = Sensor::magnetometer;
+  o.required = {Sensor::magnetometer};
+  auto rec = load_recording(p, o);
+  ASSERT_TRUE(rec) << rec.error().message;
+  EXPECT_EQ((*rec)[Sensor::magnetometer](0, 1), 4.0);
+  EXPECT_FALSE(rec->has(Sensor::accelerometer));
+}
+
+TEST(Recording, MissingSensorColumnsAreAClearError) {
+  TempDir dir;
+  const auto p = dir.write("r.csv", "t,foo,bar\n0,1,2\n");
+  LoadOptions o;
+  o.required = {Sensor::magnetometer};
+  auto rec = load_recording(p, o);
+  ASSERT_FALSE(rec);
+  EXPECT_EQ(rec.error().message,
+            p + ": found no magnetometer columns, expected mx,my,mz (or acc_x/gyro_x/mag_x style names); the file's "
+                "columns are: t, foo, bar; name them with --columns mx=N,my=N,mz=N");
+}
+
+TEST(Recording, TimeUnits) {
+  TempDir dir;
+  const auto p = dir.write("r.csv", "t,ax,ay,az\n0,1,2,3\n5000000,1,2,3\n10000000,1,2,3\n");
+  LoadOptions o;
+  o.time_unit = TimeUnit::ns;
+  auto rec = load_recording(p, o);
+  ASSERT_TRUE(rec);
+  EXPECT_NEAR(rec->rate_hz, 200.0, 1e-9);
+  EXPECT_EQ(rec->t_ns[2], 10000000);
+}
+
+}  // namespace
+}  // namespace triax::io

@@ -1,0 +1,37 @@
+// Shared test utilities: temporary files and simulated data with known truth.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+
+#include "triax/sim/random.hpp"
+
+namespace triax::test {
+
+// A fresh directory under the system temp dir, removed at destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& contents) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string read_text(const std::string& path);
+
+// Points on the ellipsoid x = A_inv * (H * unit) + b, directions uniform on the sphere,
+// plus Gaussian noise per axis.
+Eigen::Matrix3Xd ellipsoid_points(sim::Random& rng, int n, const Eigen::Matrix3d& A_inv, const Eigen::Vector3d& b,
+                                  double H, double noise);
+
+// Rotation-invariant comparison: largest element of |A1^T A1 - A2^T A2|.
+double metric_error(const Eigen::Matrix3d& A1, const Eigen::Matrix3d& A2);
+
+// Runs a command line, returns its exit status; stdout and stderr go to `output`.
+int run(const std::string& command, std::string* output = nullptr);
+
+}  // namespace triax::test
