@@ -134,6 +134,11 @@ Command add_compare_command(CLI::App& root) {
             }
             auto options = load_options(f->in, *sensor, {*sensor});
             if (!options) return fail(options.error());
+            if (*sensor == Sensor::magnetometer) {
+              // Every sample counts and time plays no part: read the three columns only.
+              options->only_required = true;
+              options->read_time = false;
+            }
             auto rec = load(f->input, *options);
             if (!rec) return fail(rec.error());
             CalibrateOptions co;

@@ -1,6 +1,7 @@
 #include "triax/fit/quadric_scatter.hpp"
 
 #include <cmath>
+#include <thread>
 
 namespace triax {
 namespace {
@@ -58,26 +59,57 @@ void QuadricScatter::add(const Eigen::Vector3d& x) {
 void QuadricScatter::add(const Eigen::Matrix3Xd& x) {
   if (x.cols() == 0) return;
   if (!started_) start(x.col(0));
-  // Blocks of structure-of-arrays powers so the compiler can vectorise the sums.
+  // Large inputs: the second half on another core, same shift, then merged.
+  constexpr Eigen::Index kParallelMin = 200000;
+  if (x.cols() >= kParallelMin && std::thread::hardware_concurrency() > 1) {
+    const Eigen::Index half = x.cols() / 2;
+    QuadricScatter other;
+    other.start(shift_);
+    std::thread worker([&] { other.add_block_range(x, half, x.cols()); });
+    add_block_range(x, 0, half);
+    worker.join();
+    merge(other);
+    return;
+  }
+  add_block_range(x, 0, x.cols());
+}
+
+void QuadricScatter::add_block_range(const Eigen::Matrix3Xd& x, Eigen::Index first_col, Eigen::Index end_col) {
+  // Blocks of structure-of-arrays powers; Eigen's reductions keep several partial sums,
+  // so the 35 power sums vectorise without reassociating anything by hand.
   constexpr Eigen::Index kBlock = 256;
-  alignas(64) double pu[5][kBlock], pv[5][kBlock], pw[5][kBlock];
-  for (Eigen::Index first = 0; first < x.cols(); first += kBlock) {
-    const Eigen::Index m = std::min(kBlock, x.cols() - first);
+  using Row = Eigen::Array<double, 1, kBlock>;
+  Row pu[5], pv[5], pw[5], uv;
+  pu[0].setOnes();
+  pv[0].setOnes();
+  pw[0].setOnes();
+  for (Eigen::Index first = first_col; first < end_col; first += kBlock) {
+    const Eigen::Index m = std::min(kBlock, end_col - first);
+    if (m < kBlock) {
+      // The tail: zero powers contribute nothing, except to the constant sums.
+      for (int p = 1; p < 5; ++p) {
+        pu[p].setZero();
+        pv[p].setZero();
+        pw[p].setZero();
+      }
+    }
     for (Eigen::Index t = 0; t < m; ++t) {
-      const double u = x(0, first + t) - shift_.x(), v = x(1, first + t) - shift_.y(), w = x(2, first + t) - shift_.z();
-      pu[0][t] = 1; pv[0][t] = 1; pw[0][t] = 1;
-      pu[1][t] = u; pv[1][t] = v; pw[1][t] = w;
-      pu[2][t] = u * u; pv[2][t] = v * v; pw[2][t] = w * w;
-      pu[3][t] = pu[2][t] * u; pv[3][t] = pv[2][t] * v; pw[3][t] = pw[2][t] * w;
-      pu[4][t] = pu[2][t] * pu[2][t]; pv[4][t] = pv[2][t] * pv[2][t]; pw[4][t] = pw[2][t] * pw[2][t];
+      pu[1][t] = x(0, first + t) - shift_.x();
+      pv[1][t] = x(1, first + t) - shift_.y();
+      pw[1][t] = x(2, first + t) - shift_.z();
+    }
+    for (int p = 2; p < 5; ++p) {
+      pu[p] = pu[p - 1] * pu[1];
+      pv[p] = pv[p - 1] * pv[1];
+      pw[p] = pw[p - 1] * pw[1];
     }
     int index = 0;
     for (int a = 0; a <= 4; ++a) {
       for (int b = 0; a + b <= 4; ++b) {
+        uv = pu[a] * pv[b];
         for (int c = 0; a + b + c <= 4; ++c) {
-          double s = 0;
-          for (Eigen::Index t = 0; t < m; ++t) s += pu[a][t] * pv[b][t] * pw[c][t];
-          sums_[static_cast<std::size_t>(index++)] += s;
+          const double sum = (a + b + c == 0) ? static_cast<double>(m) : (uv * pw[c]).sum();
+          sums_[static_cast<std::size_t>(index++)] += sum;
         }
       }
     }

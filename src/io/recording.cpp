@@ -8,6 +8,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "huge_pages.hpp"
+
 namespace triax::io {
 namespace {
 
@@ -174,48 +176,87 @@ double Recording::time_s(std::size_t i) const {
   return rate_hz > 0 ? static_cast<double>(i) / rate_hz : static_cast<double>(i);
 }
 
-Expected<Recording> recording_from_table(const Table& table, const ColumnMap& map, const LoadOptions& options) {
-  Recording rec;
-  rec.path = table.format.path;
-  auto slot = [&](int column) -> const std::vector<double>& {
-    const auto it = std::find(table.columns.begin(), table.columns.end(), column);
-    return table.values[static_cast<std::size_t>(it - table.columns.begin())];
-  };
-  const auto n = static_cast<Eigen::Index>(table.rows);
-  for (Sensor s : kAllSensors) {
-    if (!map[s]) continue;
-    Eigen::Matrix3Xd x(3, n);
-    for (int k = 0; k < 3; ++k) {
-      const auto& v = slot((*map[s])[static_cast<std::size_t>(k)]);
-      for (Eigen::Index i = 0; i < n; ++i) x(k, i) = v[static_cast<std::size_t>(i)];
+namespace {
+
+// Fills the recording block by block, straight from the reader's buffers.
+class RecordingBuilder {
+ public:
+  RecordingBuilder(Recording& rec, const ColumnMap& map, const std::vector<int>& columns, double to_ns)
+      : rec_(rec), to_ns_(to_ns) {
+    auto slot = [&](int column) {
+      return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), column) - columns.begin());
+    };
+    if (map.time) time_slot_ = static_cast<int>(slot(*map.time));
+    for (Sensor s : kAllSensors) {
+      if (!map[s]) continue;
+      const auto& cols = *map[s];
+      sensors_.push_back({s, {slot(cols[0]), slot(cols[1]), slot(cols[2])}});
+      rec_.sensors[static_cast<int>(s)] = Eigen::Matrix3Xd();
     }
-    rec.sensors[static_cast<int>(s)] = std::move(x);
   }
-  if (map.time) {
-    const auto& t = slot(*map.time);
-    const double to_ns = options.time_unit == TimeUnit::s    ? 1e9
-                         : options.time_unit == TimeUnit::ms ? 1e6
-                         : options.time_unit == TimeUnit::us ? 1e3
-                                                             : 1.0;
-    rec.t_ns.reserve(t.size());
-    for (double v : t) rec.t_ns.push_back(std::llround(v * to_ns));
-    if (rec.t_ns.size() >= 2) {
-      std::vector<std::int64_t> dt(rec.t_ns.size() - 1);
-      for (std::size_t i = 1; i < rec.t_ns.size(); ++i) dt[i - 1] = rec.t_ns[i] - rec.t_ns[i - 1];
-      std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-      const auto median = dt[dt.size() / 2];
-      if (median <= 0) {
-        return Error{fmt::format("{}: the timestamps do not advance (median step {} ns at --time-unit); "
-                                 "check the time column and --time-unit",
-                                 rec.path, median)};
+
+  void add(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t expected_rows) {
+    reserve(std::max(expected_rows, size_ + rows));
+    if (time_slot_ >= 0) {
+      for (double v : block[static_cast<std::size_t>(time_slot_)]) rec_.t_ns.push_back(std::llround(v * to_ns_));
+    }
+    for (const auto& [sensor, slots] : sensors_) {
+      Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(sensor)];
+      for (int k = 0; k < 3; ++k) {
+        const std::vector<double>& v = block[slots[static_cast<std::size_t>(k)]];
+        for (std::size_t i = 0; i < rows; ++i) x(k, static_cast<Eigen::Index>(size_ + i)) = v[i];
       }
-      rec.rate_hz = 1e9 / static_cast<double>(median);
     }
-  } else {
-    rec.rate_hz = options.rate_hz;
+    size_ += rows;
   }
-  return rec;
+
+  void finish() {
+    for (const auto& entry : sensors_) {
+      rec_.sensors[static_cast<int>(entry.first)]->conservativeResize(3, static_cast<Eigen::Index>(size_));
+    }
+  }
+
+ private:
+  void reserve(std::size_t rows) {
+    if (rows <= capacity_) return;
+    capacity_ = std::max(rows, 2 * capacity_);
+    if (time_slot_ >= 0) rec_.t_ns.reserve(capacity_);
+    for (const auto& entry : sensors_) {
+      Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(entry.first)];
+      x.conservativeResize(3, static_cast<Eigen::Index>(capacity_));
+      detail::advise_huge_pages(x.data() + 3 * size_, 3 * (capacity_ - size_) * sizeof(double));
+    }
+  }
+
+  Recording& rec_;
+  double to_ns_;
+  int time_slot_ = -1;
+  std::vector<std::pair<Sensor, std::array<std::size_t, 3>>> sensors_;
+  std::size_t size_ = 0;
+  std::size_t capacity_ = 0;
+};
+
+Status finish_timing(Recording& rec, const LoadOptions& options) {
+  if (rec.t_ns.empty()) {
+    rec.rate_hz = options.rate_hz;
+    return Ok{};
+  }
+  if (rec.t_ns.size() < 2) return Ok{};
+  // The median step: robust to dropped samples and jitter.
+  std::vector<std::int64_t> dt(rec.t_ns.size() - 1);
+  for (std::size_t i = 1; i < rec.t_ns.size(); ++i) dt[i - 1] = rec.t_ns[i] - rec.t_ns[i - 1];
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const auto median = dt[dt.size() / 2];
+  if (median <= 0) {
+    return Error{fmt::format("{}: the timestamps do not advance at --time-unit resolution (median step {} ns); "
+                             "check the time column and --time-unit",
+                             rec.path, median)};
+  }
+  rec.rate_hz = 1e9 / static_cast<double>(median);
+  return Ok{};
 }
+
+}  // namespace
 
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
   auto format = inspect_text(path, options.skip_lines);
@@ -231,6 +272,12 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
           path, to_string(s), fmt::arg("p", p), fmt::arg("cols", fmt::join(format->names, ", ")))};
     }
   }
+  if (options.only_required) {
+    for (Sensor s : kAllSensors) {
+      if (std::find(options.required.begin(), options.required.end(), s) == options.required.end()) (*map)[s].reset();
+    }
+  }
+  if (!options.read_time) map->time.reset();
   ReadOptions read;
   read.threads = options.threads;
   read.progress = options.progress;
@@ -244,9 +291,21 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
       if (std::find(read.columns.begin(), read.columns.end(), c) == read.columns.end()) read.columns.push_back(c);
     }
   }
+  Recording rec;
+  rec.path = path;
+  const double to_ns = options.time_unit == TimeUnit::s    ? 1e9
+                       : options.time_unit == TimeUnit::ms ? 1e6
+                       : options.time_unit == TimeUnit::us ? 1e3
+                                                           : 1.0;
+  RecordingBuilder builder(rec, *map, read.columns, to_ns);
+  read.sink = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t expected) {
+    builder.add(block, rows, expected);
+  };
   auto table = read_text_table(*format, read);
   if (!table) return table.error();
-  return recording_from_table(*table, *map, options);
+  builder.finish();
+  if (auto s = finish_timing(rec, options); !s) return s.error();
+  return rec;
 }
 
 }  // namespace triax::io

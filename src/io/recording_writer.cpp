@@ -6,7 +6,7 @@
 
 namespace triax::io {
 
-Status write_recording_csv(const std::string& path, const Recording& rec) {
+Status write_recording_csv(const std::string& path, const Recording& rec, int digits) {
   AtomicFile file(path);
   if (auto s = file.open(); !s) return s;
   fmt::memory_buffer out;
@@ -33,7 +33,11 @@ Status write_recording_csv(const std::string& path, const Recording& rec) {
       const auto col = rec[s].col(static_cast<Eigen::Index>(i));
       for (int k = 0; k < 3; ++k) {
         if (!first) out.push_back(',');
-        fmt::format_to(std::back_inserter(out), "{}", col[k]);
+        if (digits > 0) {
+          fmt::format_to(std::back_inserter(out), "{:.{}g}", col[k], digits);
+        } else {
+          fmt::format_to(std::back_inserter(out), "{}", col[k]);
+        }
         first = false;
       }
     }

@@ -10,6 +10,7 @@
 #include <memory>
 #include <thread>
 
+#include "huge_pages.hpp"
 #include "line_fields.hpp"
 
 namespace triax::io {
@@ -67,6 +68,7 @@ struct BlockResult {
   std::vector<std::vector<double>> values;
   std::size_t rows = 0;
   std::uint64_t lines = 0;        // lines consumed, for the next block's numbering
+  std::uint64_t bytes = 0;        // bytes parsed
   std::uint64_t first_row_line = 0;  // relative line of the first data row (1-based), 0: none
   bool failed = false;
   std::uint64_t error_line = 0;   // relative, 1-based
@@ -89,10 +91,20 @@ class BlockParser {
 
   int increasing_slot() const { return increasing_slot_; }
 
+  // `out` is reused from block to block so its buffers keep their capacity.
   void parse(const char* begin, const char* end, BlockResult& out) const {
-    out.values.assign(options_.columns.size(), {});
+    const std::size_t slots = options_.columns.size();
+    out.values.resize(slots);
+    for (auto& v : out.values) v.clear();
+    out.rows = 0;
+    out.lines = 0;
+    out.first_row_line = 0;
+    out.bytes = static_cast<std::uint64_t>(end - begin);
+    // One vectorisable pass decides whether the careful path must check every byte.
+    const bool binary = has_binary_byte(begin, end);
     std::vector<Field> fields;
     fields.reserve(expected_fields_ + 4);
+    std::vector<double> row(slots);
     const char* p = begin;
     std::uint64_t line_no = 0;
     double previous = 0.0;
@@ -104,53 +116,110 @@ class BlockParser {
       std::string_view line(p, static_cast<std::size_t>(line_end - p));
       p = nl ? nl + 1 : end;
       if (detail::classify(line) != LineKind::data) continue;
-      if (auto bad = detail::split_fields(line, format_.delimiter, fields)) {
-        fail(out, line_no, *bad + 1,
-             fmt::format("found binary data (byte 0x{:02x}), expected text",
-                         static_cast<unsigned char>(line[*bad])));
-        return;
+      if (binary || !fast_row(line, row.data())) {
+        if (!careful_row(line, line_no, fields, row.data(), out)) return;
       }
-      if (fields.size() != expected_fields_) {
-        const std::uint64_t column = fields.size() < expected_fields_
-                                         ? line.size() + 1
-                                         : fields[expected_fields_].begin + 1;
-        fail(out, line_no, column,
-             fmt::format("found {} fields, expected {} ({})", fields.size(), expected_fields_,
-                         format_.has_header ? fmt::format("as in the header on line {}", format_.header_line)
-                                            : std::string("as in the first data row")));
-        return;
-      }
-      for (std::size_t c = 0; c < slot_of_column_.size(); ++c) {
-        const int slot = slot_of_column_[c];
-        if (slot < 0) continue;
-        const Field f = fields[c];
-        double value = 0.0;
-        const auto status = detail::parse_number(line.data() + f.begin, line.data() + f.end, value);
-        if (status != detail::NumberStatus::ok) {
-          const std::string_view token = line.substr(f.begin, f.end - f.begin);
+      if (increasing_slot_ >= 0) {
+        const double value = row[static_cast<std::size_t>(increasing_slot_)];
+        if (have_previous && !(value > previous)) {
+          careful_row(line, line_no, fields, row.data(), out);  // for the token's position
+          const Field f = fields[static_cast<std::size_t>(options_.increasing_column)];
           fail(out, line_no, f.begin + 1,
-               fmt::format("found {} in column {} ({}), expected {}", detail::describe_token(token), c + 1,
-                           format_.names[c],
-                           status == detail::NumberStatus::not_finite ? "a finite number" : "a number"));
+               fmt::format("found time {} after {}, expected strictly increasing timestamps",
+                           detail::describe_token(line.substr(f.begin, f.end - f.begin)), previous));
           return;
         }
-        if (slot == increasing_slot_) {
-          if (have_previous && !(value > previous)) {
-            fail(out, line_no, f.begin + 1,
-                 fmt::format("found time {} after {}, expected strictly increasing timestamps",
-                             detail::describe_token(line.substr(f.begin, f.end - f.begin)), previous));
-            return;
-          }
-          previous = value;
-          have_previous = true;
-        }
-        out.values[static_cast<std::size_t>(slot)].push_back(value);
+        previous = value;
+        have_previous = true;
       }
+      for (std::size_t k = 0; k < slots; ++k) out.values[k].push_back(row[k]);
       if (out.rows == 0) out.first_row_line = line_no;
       ++out.rows;
     }
     out.lines = line_no;
   }
+
+ private:
+  static bool has_binary_byte(const char* begin, const char* end) {
+    unsigned char any = 0;
+    for (const char* q = begin; q < end; ++q) any |= detail::is_binary_byte(static_cast<unsigned char>(*q)) ? 1 : 0;
+    return any != 0;
+  }
+
+  // The common case in one pass: every field well formed. Anything unusual (a '+',
+  // a wrong field count, a non-number, NaN) returns false for the careful path.
+  bool fast_row(std::string_view line, double* row) const {
+    const char* s = line.data();
+    const char* e = s + line.size();
+    if (e > s && e[-1] == '\r') --e;
+    const bool ws = format_.delimiter == Delimiter::whitespace;
+    const char sep = format_.delimiter == Delimiter::comma ? ',' : format_.delimiter == Delimiter::semicolon ? ';' : '\t';
+    const char* q = s;
+    std::size_t column = 0;
+    while (true) {
+      while (q < e && (*q == ' ' || (*q == '\t' && (ws || sep != '\t')))) ++q;
+      if (ws && q == e) break;
+      if (column >= expected_fields_) return false;
+      const int slot = column < slot_of_column_.size() ? slot_of_column_[column] : -1;
+      if (slot >= 0) {
+        double value;
+        const auto result = fast_float::from_chars(q, e, value);
+        if (result.ec != std::errc() || !std::isfinite(value)) return false;
+        row[slot] = value;
+        q = result.ptr;
+        while (q < e && (*q == ' ' || (*q == '\t' && sep != '\t'))) ++q;
+        if (ws ? (q < e && *q != ' ' && *q != '\t') : (q < e && *q != sep)) return false;
+      } else if (ws) {
+        while (q < e && *q != ' ' && *q != '\t') ++q;
+      } else {
+        while (q < e && *q != sep) ++q;  // fields are short: a loop beats memchr's call
+      }
+      ++column;
+      if (!ws) {
+        if (q == e) break;
+        ++q;  // the separator
+      }
+    }
+    return column == expected_fields_;
+  }
+
+  // Field by field with exact diagnostics; false (and `out` failed) on an error.
+  bool careful_row(std::string_view line, std::uint64_t line_no, std::vector<Field>& fields, double* row,
+                   BlockResult& out) const {
+    if (auto bad = detail::split_fields(line, format_.delimiter, fields)) {
+      fail(out, line_no, *bad + 1,
+           fmt::format("found binary data (byte 0x{:02x}), expected text", static_cast<unsigned char>(line[*bad])));
+      return false;
+    }
+    if (fields.size() != expected_fields_) {
+      const std::uint64_t column =
+          fields.size() < expected_fields_ ? line.size() + 1 : fields[expected_fields_].begin + 1;
+      fail(out, line_no, column,
+           fmt::format("found {} fields, expected {} ({})", fields.size(), expected_fields_,
+                       format_.has_header ? fmt::format("as in the header on line {}", format_.header_line)
+                                          : std::string("as in the first data row")));
+      return false;
+    }
+    for (std::size_t c = 0; c < slot_of_column_.size(); ++c) {
+      const int slot = slot_of_column_[c];
+      if (slot < 0) continue;
+      const Field f = fields[c];
+      double value = 0.0;
+      const auto status = detail::parse_number(line.data() + f.begin, line.data() + f.end, value);
+      if (status != detail::NumberStatus::ok) {
+        const std::string_view token = line.substr(f.begin, f.end - f.begin);
+        fail(out, line_no, f.begin + 1,
+             fmt::format("found {} in column {} ({}), expected {}", detail::describe_token(token), c + 1,
+                         format_.names[c],
+                         status == detail::NumberStatus::not_finite ? "a finite number" : "a number"));
+        return false;
+      }
+      row[slot] = value;
+    }
+    return true;
+  }
+
+ public:
 
  private:
   static void fail(BlockResult& out, std::uint64_t line, std::uint64_t column, std::string text) {
@@ -271,15 +340,29 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   const int threads = options.threads > 0 ? options.threads
                                           : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
 
-  constexpr std::size_t kBlock = 16u << 20;
+  constexpr std::size_t kBlock = 8u << 20;
   constexpr std::size_t kParallelMin = 1u << 20;
-  std::vector<char> buffer(kBlock);
-  std::size_t carried = 0;  // bytes of an unfinished line kept from the last read
+  // Two buffers: while one is parsed, the worker reads the next block into the other.
+  std::size_t capacity = kBlock;
+  std::unique_ptr<char[]> storage[2] = {std::unique_ptr<char[]>(new char[capacity]),
+                                        std::unique_ptr<char[]>(new char[capacity])};  // not zeroed
+  for (auto& b : storage) detail::advise_huge_pages(b.get(), capacity);
+  int cur = 0;
+  std::size_t filled = 0;  // bytes in storage[cur]
+  bool eof = false;
+  bool read_failed = false;
+  auto read_into = [&](char* dest, std::size_t room) {
+    const std::size_t got = std::fread(dest, 1, room, file);
+    if (got == 0 && std::ferror(file)) read_failed = true;
+    if (got < room) eof = true;
+    return got;
+  };
   std::uint64_t lines_done = 0;
   std::uint64_t bytes_done = 0;
   // The preamble (and the header with the comments above it) is passed over once.
   std::size_t lines_to_skip = format.has_header ? format.header_line : format.skip_lines;
   double last_increasing = 0.0;
+  std::size_t expected_rows = 0;
   bool have_last_increasing = false;
 
   auto merge = [&](BlockResult& part, std::uint64_t line_offset) -> Status {
@@ -288,6 +371,15 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
                                part.error_text)};
     }
     if (part.rows > 0) {
+      if (table.rows == 0) {
+        // The density of rows in the first block predicts the whole file.
+        const double rows_per_byte =
+            static_cast<double>(part.rows) / static_cast<double>(std::max<std::uint64_t>(part.bytes, 1));
+        expected_rows = static_cast<std::size_t>(rows_per_byte * static_cast<double>(total_bytes) * 1.02) + 16;
+        if (!options.sink) {
+          for (auto& v : table.values) v.reserve(expected_rows);
+        }
+      }
       const int slot = parser.increasing_slot();
       if (slot >= 0) {
         const double first = part.values[static_cast<std::size_t>(slot)].front();
@@ -299,42 +391,43 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
         last_increasing = part.values[static_cast<std::size_t>(slot)].back();
         have_last_increasing = true;
       }
-      for (std::size_t k = 0; k < part.values.size(); ++k) {
-        table.values[k].insert(table.values[k].end(), part.values[k].begin(), part.values[k].end());
+      if (options.sink) {
+        options.sink(part.values, part.rows, std::max(expected_rows, table.rows + part.rows));
+      } else {
+        for (std::size_t k = 0; k < part.values.size(); ++k) {
+          table.values[k].insert(table.values[k].end(), part.values[k].begin(), part.values[k].end());
+        }
       }
       table.rows += part.rows;
     }
     return Ok{};
   };
 
-  bool eof = false;
-  while (!eof) {
-    if (carried == buffer.size()) buffer.resize(buffer.size() * 2);  // one very long line
-    const std::size_t got = std::fread(buffer.data() + carried, 1, buffer.size() - carried, file);
-    if (got == 0 && std::ferror(file)) {
-      return Error{fmt::format("{}: read error: {}", format.path, std::strerror(errno))};
-    }
-    eof = got == 0 || std::feof(file);
-    const std::size_t filled = carried + got;
-    bytes_done += got;
+  BlockResult first, second;  // per worker, reused
+  filled = read_into(storage[cur].get(), capacity);
+  bytes_done += filled;
+  while (true) {
+    if (read_failed) return Error{fmt::format("{}: read error: {}", format.path, std::strerror(errno))};
+    char* buffer = storage[cur].get();
     // The parse covers whole lines; at the end of the file the last line may lack its '\n'.
     std::size_t usable = filled;
     if (!eof) {
-      const char* last_nl = nullptr;
-      for (std::size_t i = filled; i > 0; --i) {
-        if (buffer[i - 1] == '\n') {
-          last_nl = buffer.data() + i - 1;
-          break;
+      while (usable > 0 && buffer[usable - 1] != '\n') --usable;
+      if (usable == 0) {  // one line longer than the buffer: grow both
+        capacity *= 2;
+        for (int k = 0; k < 2; ++k) {
+          std::unique_ptr<char[]> bigger(new char[capacity]);
+          if (k == cur) std::memcpy(bigger.get(), buffer, filled);
+          storage[k] = std::move(bigger);
         }
-      }
-      if (!last_nl) {
-        carried = filled;
+        const std::size_t got = read_into(storage[cur].get() + filled, capacity - filled);
+        filled += got;
+        bytes_done += got;
         continue;
       }
-      usable = static_cast<std::size_t>(last_nl - buffer.data()) + 1;
     }
-    const char* begin = buffer.data();
-    const char* end = buffer.data() + usable;
+    const char* begin = buffer;
+    const char* end = buffer + usable;
     // Skip the preamble and header lines, once.
     while (lines_to_skip > 0 && begin < end) {
       const char* nl = static_cast<const char*>(std::memchr(begin, '\n', static_cast<std::size_t>(end - begin)));
@@ -342,12 +435,23 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
       ++lines_done;
       --lines_to_skip;
     }
+    // The unfinished last line starts the next buffer, which the worker then fills.
+    const bool more = !eof;
+    char* next = storage[1 - cur].get();
+    const std::size_t carried = filled - usable;
+    if (carried > 0) std::memcpy(next, buffer + usable, carried);
+    std::size_t next_got = 0;
+    auto read_next = [&] {
+      if (more) next_got = read_into(next + carried, capacity - carried);
+    };
     if (threads > 1 && static_cast<std::size_t>(end - begin) >= kParallelMin) {
       const char* middle = begin + (end - begin) / 2;
       const char* split = static_cast<const char*>(std::memchr(middle, '\n', static_cast<std::size_t>(end - middle)));
       split = split ? split + 1 : end;
-      BlockResult first, second;
-      std::thread worker([&] { parser.parse(split, end, second); });
+      std::thread worker([&] {
+        parser.parse(split, end, second);
+        read_next();
+      });
       parser.parse(begin, split, first);
       worker.join();
       if (auto s = merge(first, lines_done); !s) return s.error();
@@ -355,14 +459,16 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
       if (auto s = merge(second, lines_done); !s) return s.error();
       lines_done += second.lines;
     } else {
-      BlockResult part;
-      parser.parse(begin, end, part);
-      if (auto s = merge(part, lines_done); !s) return s.error();
-      lines_done += part.lines;
+      parser.parse(begin, end, first);
+      if (auto s = merge(first, lines_done); !s) return s.error();
+      lines_done += first.lines;
+      read_next();
     }
-    carried = filled - usable;
-    if (carried > 0) std::memmove(buffer.data(), buffer.data() + usable, carried);
     if (options.progress) options.progress(bytes_done, total_bytes);
+    if (!more) break;
+    bytes_done += next_got;
+    filled = carried + next_got;
+    cur = 1 - cur;
   }
   if (table.rows == 0) {
     if (format.has_header) {

@@ -32,6 +32,7 @@ class QuadricScatter {
 
  private:
   void start(const Eigen::Vector3d& shift);
+  void add_block_range(const Eigen::Matrix3Xd& x, Eigen::Index first_col, Eigen::Index end_col);
   double moment(int i, int j, int k) const;
 
   bool started_ = false;

@@ -53,6 +53,8 @@ struct LoadOptions {
   std::size_t skip_lines = 0;
   std::string columns;                // explicit column spec, see resolve_columns
   std::vector<Sensor> required;       // error if any of these is not in the file
+  bool only_required = false;         // read just the required sensors (and the time)
+  bool read_time = true;              // false: ignore the time column (no rate needed)
   std::optional<Sensor> primary;      // gets generic x, y, z columns
   double rate_hz = 0.0;               // used when there is no time column
   TimeUnit time_unit = TimeUnit::s;
@@ -62,8 +64,5 @@ struct LoadOptions {
 
 // Reads the sensors found in the file (all of them, or at least `required`).
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options);
-
-// Builds a recording from an already read table.
-Expected<Recording> recording_from_table(const Table& table, const ColumnMap& map, const LoadOptions& options);
 
 }  // namespace triax::io

@@ -1,5 +1,5 @@
 // Writing recordings as CSV: "t,ax,ay,az,gx,gy,gz,mx,my,mz" (the sensors present),
-// t in seconds, every number in its shortest exact form.
+// t in seconds.
 #pragma once
 
 #include <string>
@@ -9,6 +9,8 @@
 
 namespace triax::io {
 
-Status write_recording_csv(const std::string& path, const Recording& recording);
+// digits > 0 rounds to that many significant digits (a logger's precision);
+// 0 writes the shortest exact form.
+Status write_recording_csv(const std::string& path, const Recording& recording, int digits = 0);
 
 }  // namespace triax::io
