@@ -62,7 +62,8 @@ void add_static_flags(CLI::App* app, StaticOptions& o) {
   app->add_option("--static-threshold", o.threshold_factor, "Still when the windowed variance is below this many "
                                                             "times the noise variance")
       ->capture_default_str();
-  app->add_flag("!--no-gyro-static", o.use_gyro, "Find still intervals from the accelerometer alone");
+  app->add_flag("--gyro-static", o.use_gyro,
+                "Require a still gyroscope as well as a still accelerometer (default: the accelerometer decides)");
 }
 
 int fail(const Error& error) {
@@ -84,7 +85,7 @@ std::string vector_text(const Eigen::Vector3d& v) { return fmt::format("[{:.6g},
 
 std::string accel_unit(double gravity) {
   if (gravity == 1.0) return "g";
-  if (std::abs(gravity - 9.80665) < 1e-12) return "m/s^2";
+  if (gravity > 9.7 && gravity < 9.9) return "m/s^2";  // standard or local gravity
   return fmt::format("units of gravity = {}", gravity);
 }
 

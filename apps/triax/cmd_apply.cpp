@@ -10,7 +10,7 @@ namespace triax::cli {
 
 Command add_apply_command(CLI::App& root) {
   struct Flags {
-    std::string calibration, input, output;
+    std::string calibration, input, output, sensor;
     InputFlags in;
   };
   auto f = std::make_shared<Flags>();
@@ -20,11 +20,17 @@ Command add_apply_command(CLI::App& root) {
   app->add_option("CAL", f->calibration, "Calibration file (CAL.json)")->required();
   app->add_option("IN", f->input, "Recording to calibrate")->required();
   app->add_option("-o,--output", f->output, "Calibrated recording")->required();
+  app->add_option("--sensor", f->sensor, "The sensor of a headerless x y z file (accel, gyro, mag)");
   add_input_flags(app, f->in);
   return {app, [f]() -> int {
             auto cal = io::read_calibration(f->calibration);
             if (!cal) return fail(cal.error());
-            auto options = load_options(f->in, std::nullopt, {});
+            std::optional<Sensor> primary;
+            if (!f->sensor.empty()) {
+              primary = sensor_from_string(f->sensor);
+              if (!primary) return fail(Error{fmt::format("--sensor {}: expected accel, gyro or mag", f->sensor)});
+            }
+            auto options = load_options(f->in, primary, {});
             if (!options) return fail(options.error());
             auto result = io::apply_to_file(*cal, f->input, f->output, *options);
             if (!result) return fail(result.error());

@@ -12,6 +12,7 @@ Command add_evaluate_command(CLI::App& root) {
   struct Flags {
     std::string input, calibration;
     bool json = false;
+    std::string sensor;
     InputFlags in;
     StaticOptions still;
   };
@@ -21,11 +22,22 @@ Command add_evaluate_command(CLI::App& root) {
   app->add_option("IN", f->input, "Recording")->required();
   app->add_option("CAL", f->calibration, "Calibration file (CAL.json)")->required();
   app->add_flag("--json", f->json, "Print JSON");
+  app->add_option("--sensor", f->sensor, "Evaluate only this sensor (accel, gyro, mag); a headerless x y z file is it");
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
   return {app, [f]() -> int {
             auto cal = io::read_calibration(f->calibration);
             if (!cal) return fail(cal.error());
+            if (!f->sensor.empty()) {
+              const auto only = sensor_from_string(f->sensor);
+              if (!only) return fail(Error{fmt::format("--sensor {}: expected accel, gyro or mag", f->sensor)});
+              if (!(*cal)[*only]) {
+                return fail(Error{fmt::format("{}: has no {} calibration", f->calibration, to_string(*only))});
+              }
+              for (Sensor s : kAllSensors) {
+                if (s != *only) (*cal)[s].reset();
+              }
+            }
             std::optional<Sensor> primary;
             int count = 0;
             for (Sensor s : kAllSensors) {

@@ -28,6 +28,12 @@ bool method_allowed(Sensor sensor, Method method) {
 
 }  // namespace
 
+StaticOptions still_options_for(Sensor sensor, StaticOptions options) {
+  // The gyroscope's bias wants samples where it, too, sees no rotation.
+  if (sensor == Sensor::gyroscope) options.use_gyro = true;
+  return options;
+}
+
 Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals) {
   switch (sensor) {
     case Sensor::gyroscope: return Method::bias;
@@ -68,7 +74,7 @@ Expected<CalibrationRun> calibrate(const io::Recording& rec, Sensor sensor, cons
     return run;
   }
 
-  auto detection = detect_static(rec, options.still);
+  auto detection = detect_static(rec, still_options_for(sensor, options.still));
   if (!detection) return detection.error();
   const auto& intervals = detection->intervals;
   if (sensor == Sensor::gyroscope) {

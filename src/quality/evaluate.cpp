@@ -71,20 +71,26 @@ Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFil
   for (Sensor s : kAllSensors) {
     if (!file[s] || !rec.has(s)) continue;
     any = true;
-    if (s != Sensor::magnetometer && !out.detection) {
-      auto det = detect_static(rec, still);
+    std::vector<StaticInterval> intervals;
+    if (s != Sensor::magnetometer) {
+      // The same still intervals as the sensor's calibration used.
+      auto det = detect_static(rec, still_options_for(s, still));
       if (!det) return det.error();
       if (det->intervals.empty()) return Error{fmt::format("{}: no still intervals found to evaluate on", rec.path)};
-      out.detection = std::move(*det);
+      intervals = det->intervals;
+      if (!out.detection || s == Sensor::accelerometer) out.detection = std::move(*det);
     }
-    static const std::vector<StaticInterval> none;
     const Calibration& cal = *file[s];
     if (s != Sensor::gyroscope && !(cal.reference > 0)) {
       return Error{fmt::format("the {} calibration has no reference magnitude", to_string(s))};
     }
-    out.sensors.push_back(evaluate_sensor(rec, cal, out.detection ? out.detection->intervals : none));
+    out.sensors.push_back(evaluate_sensor(rec, cal, intervals));
   }
-  if (!any) return Error{fmt::format("{}: has no sensor that the calibration file calibrates", rec.path)};
+  if (!any) {
+    return Error{fmt::format("{}: has no columns of a sensor that the calibration file calibrates; "
+                             "for a headerless x y z file name the sensor with --sensor",
+                             rec.path)};
+  }
   return out;
 }
 

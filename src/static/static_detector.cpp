@@ -110,22 +110,16 @@ Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOp
       if (!(variances[d][i] < thr)) still_window[i] = 0;
     }
   }
-  // A sample is still when any window that contains it is still.
-  std::vector<int> cover(n + 1, 0);
-  for (std::size_t i = 0; i < nw; ++i) {
-    if (still_window[i]) {
-      ++cover[i];
-      --cover[i + w];
-    }
-  }
+  // A run is a chain of overlapping still windows, covering them all. Two chains that
+  // merely touch (a jump between concatenated recordings) stay two runs.
   std::vector<std::pair<std::size_t, std::size_t>> runs;
-  int depth = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool was = depth > 0;
-    depth += cover[i];
-    const bool is = depth > 0;
-    if (is && !was) runs.emplace_back(i, n);
-    if (!is && was) runs.back().second = i;
+  for (std::size_t i = 0; i < nw; ++i) {
+    if (!still_window[i]) continue;
+    if (!runs.empty() && i < runs.back().second) {
+      runs.back().second = i + w;
+    } else {
+      runs.emplace_back(i, i + w);
+    }
   }
   const Sensor reference = detectors.front();
   const auto gap_max = static_cast<std::size_t>(options.merge_gap_s * rec.rate_hz);

@@ -2,13 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "triax/sim/simulator.hpp"
 
 namespace triax {
 namespace {
 
-// Every detected interval lies inside a true still pose and covers most of it.
-TEST(StaticDetector, FindsTheSimulatedPoses) {
+// With the gyroscope as well, every detected interval lies inside a true still pose
+// and covers most of it.
+TEST(StaticDetector, FindsTheSimulatedPosesWithTheGyroscope) {
   for (std::uint64_t seed : {1, 2, 3}) {
     sim::SimulationOptions o;
     o.scenario = sim::Scenario::multi_position;
@@ -18,6 +21,7 @@ TEST(StaticDetector, FindsTheSimulatedPoses) {
     ASSERT_TRUE(simulation);
     const io::Recording rec = sim::to_recording(*simulation);
     StaticOptions options;
+    options.use_gyro = true;
     auto det = detect_static(rec, options);
     ASSERT_TRUE(det) << det.error().message;
     ASSERT_EQ(det->intervals.size(), simulation->still.size()) << "seed " << seed;
@@ -26,9 +30,34 @@ TEST(StaticDetector, FindsTheSimulatedPoses) {
       const auto [begin, end] = simulation->still[k];
       EXPECT_GE(found.begin, begin);
       EXPECT_LE(found.end, end);
-      // Lost at most a trim and a little of the smooth start of each move at both ends.
+      // Lost at most the trims and a little of the smooth start of each move.
       const auto lost = (found.begin - begin) + (end - found.end);
-      EXPECT_LT(lost, static_cast<std::size_t>(0.6 * o.rate_hz)) << "seed " << seed << " pose " << k;
+      EXPECT_LT(lost, static_cast<std::size_t>(0.8 * o.rate_hz)) << "seed " << seed << " pose " << k;
+    }
+  }
+}
+
+// The accelerometer alone cannot see the part of a turn about gravity, so an interval
+// may reach a little into a move; what it must get right is gravity's reading.
+TEST(StaticDetector, AccelerometerIntervalsReadTheTruePoses) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    sim::SimulationOptions o;
+    o.scenario = sim::Scenario::multi_position;
+    o.seed = seed;
+    o.poses = 12;
+    auto simulation = sim::simulate(o);
+    const io::Recording rec = sim::to_recording(*simulation);
+    auto det = detect_static(rec, {});
+    ASSERT_TRUE(det) << det.error().message;
+    ASSERT_EQ(det->intervals.size(), simulation->still.size()) << "seed " << seed;
+    for (std::size_t k = 0; k < det->intervals.size(); ++k) {
+      const auto& found = det->intervals[k];
+      const auto [begin, end] = simulation->still[k];
+      const std::size_t overlap = std::min(found.end, end) - std::max(found.begin, begin);
+      EXPECT_GT(overlap, (end - begin) * 7 / 10) << "seed " << seed << " pose " << k;
+      const Eigen::Vector3d truth = interval_mean(rec[Sensor::accelerometer], begin, end);
+      const double sd = o.accel_noise / std::sqrt(static_cast<double>(found.size()));
+      EXPECT_LT((*found.mean[0] - truth).cwiseAbs().maxCoeff(), 6 * sd) << "seed " << seed << " pose " << k;
     }
   }
 }

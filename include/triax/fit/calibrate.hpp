@@ -27,6 +27,10 @@ struct CalibrationRun {
 
 Expected<CalibrationRun> calibrate(const io::Recording& recording, Sensor sensor, const CalibrateOptions& options);
 
+// The still-interval options a sensor's calibration uses: the gyroscope's own
+// calibration also requires a still gyroscope.
+StaticOptions still_options_for(Sensor sensor, StaticOptions options);
+
 // The method `auto` stands for, given the still intervals (accelerometer only).
 Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals);
 

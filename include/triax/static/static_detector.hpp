@@ -1,13 +1,13 @@
 // Finding the still intervals of a recording.
 //
-// The moving-window variance (summed over the three axes) of the accelerometer, and
-// of the gyroscope where present, is compared with threshold = factor x noise
+// The moving-window variance (summed over the three axes) of the accelerometer (or of
+// the gyroscope, without an accelerometer or when asked) is compared with threshold = factor x noise
 // variance. The noise variance comes from an initial still period when the recording
 // starts with one (its median windowed variance), else from a robust estimate (the
 // 10th percentile of the windowed variance over the whole recording, which lies inside
-// the still parts whenever at least a tenth of the recording is still). A sample is
-// still when some window containing it is still on every sensor; runs of still samples
-// are merged across short gaps when their mean directions agree, trimmed at both ends
+// the still parts whenever at least a tenth of the recording is still). A run is a
+// chain of overlapping still windows (still on every detecting sensor); runs are merged
+// across short gaps when their mean directions agree, trimmed at both ends
 // and kept when they last at least `min_static_s`.
 #pragma once
 
@@ -28,9 +28,13 @@ struct StaticOptions {
   double threshold_factor = 4.0;  // threshold = factor x noise variance
   double merge_gap_s = 0.3;    // gaps shorter than this are bridged...
   double merge_angle_deg = 2.0;   // ...when the means on both sides agree this well
-  double trim_s = 0.1;         // removed from both ends of every interval
+  double trim_s = 0.2;         // removed from both ends of every interval
   double min_init_s = 2.0;     // shortest initial still period used for the noise level
-  bool use_gyro = true;        // require a still gyroscope too, where present
+  // Require a still gyroscope too, where there is an accelerometer. Off by default: in
+  // hand-held poses the gyroscope sees tremor far above its noise floor (tens of its
+  // noise variance on a real MPU-6050 recording) while gravity's direction holds; the
+  // gyroscope alone decides when there is no accelerometer.
+  bool use_gyro = false;
 
   Status validate() const;
 };
