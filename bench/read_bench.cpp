@@ -21,7 +21,8 @@ const std::string& imu_csv(int rows) {
   io::Recording rec = sim::to_recording(*simulation);
   for (auto& s : rec.sensors) s = s->leftCols(rows).eval();
   rec.t_ns.resize(static_cast<std::size_t>(rows));
-  const std::string path = (std::filesystem::temp_directory_path() / ("triax-bench-" + std::to_string(rows) + "-7g.csv")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("triax-bench-" + std::to_string(rows) + "-7g.csv")).string();
   (void)io::write_recording_csv(path, rec, 7);  // float32-like precision, as loggers write
   return paths[rows] = path;
 }

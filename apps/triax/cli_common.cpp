@@ -16,8 +16,7 @@ void add_input_flags(CLI::App* app, InputFlags& flags) {
                   "Columns by 1-based number or header name, e.g. t=1,ax=2,ay=3,az=4 (default: from the header)");
   app->add_option("--skip-lines", flags.skip_lines, "Lines of preamble to skip before the header or data");
   app->add_option("--rate", flags.rate, "Sample rate in Hz when the file has no time column");
-  app->add_option("--time-unit", flags.time_unit, "Unit of the time column: s, ms, us or ns")
-      ->capture_default_str();
+  app->add_option("--time-unit", flags.time_unit, "Unit of the time column: s, ms, us or ns")->capture_default_str();
 }
 
 Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Sensor> primary,
@@ -25,7 +24,8 @@ Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Se
   io::LoadOptions o;
   o.columns = flags.columns;
   o.skip_lines = flags.skip_lines;
-  if (flags.rate < 0 || !std::isfinite(flags.rate)) return Error{fmt::format("--rate {}: expected a rate > 0 Hz", flags.rate)};
+  if (flags.rate < 0 || !std::isfinite(flags.rate))
+    return Error{fmt::format("--rate {}: expected a rate > 0 Hz", flags.rate)};
   o.rate_hz = flags.rate;
   auto unit = io::time_unit_from_string(flags.time_unit);
   if (!unit) return Error{fmt::format("--time-unit {}: expected s, ms, us or ns", flags.time_unit)};
@@ -59,8 +59,9 @@ Expected<io::Recording> load(const std::string& path, const io::LoadOptions& opt
 void add_static_flags(CLI::App* app, StaticOptions& o) {
   app->add_option("--min-static", o.min_static_s, "Shortest still interval kept, in seconds")->capture_default_str();
   app->add_option("--static-window", o.window_s, "Moving-variance window, in seconds")->capture_default_str();
-  app->add_option("--static-threshold", o.threshold_factor, "Still when the windowed variance is below this many "
-                                                            "times the noise variance")
+  app->add_option("--static-threshold", o.threshold_factor,
+                  "Still when the windowed variance is below this many "
+                  "times the noise variance")
       ->capture_default_str();
   app->add_flag("--gyro-static", o.use_gyro,
                 "Require a still gyroscope as well as a still accelerometer (default: the accelerometer decides)");

@@ -15,8 +15,9 @@ Command add_apply_command(CLI::App& root) {
   };
   auto f = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("apply", "Write a calibrated copy of a recording");
-  app->footer("Every other column, the header, comments and the row count are kept.\n"
-              "Example: triax apply cal.json rec.csv -o rec_calibrated.csv");
+  app->footer(
+      "Every other column, the header, comments and the row count are kept.\n"
+      "Example: triax apply cal.json rec.csv -o rec_calibrated.csv");
   app->add_option("CAL", f->calibration, "Calibration file (CAL.json)")->required();
   app->add_option("IN", f->input, "Recording to calibrate")->required();
   app->add_option("-o,--output", f->output, "Calibrated recording")->required();

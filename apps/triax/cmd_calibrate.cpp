@@ -26,7 +26,8 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
   if (c.b_std) fmt::print("  b standard error = {}\n", vector_text(*c.b_std));
   if (c.sensor != Sensor::gyroscope) {
     fmt::print("  reference |x_hat| = {:.6g}{} {}\n", c.reference, c.reference_estimated ? " (estimated)" : "", c.unit);
-    fmt::print("  RMS of 1 - |x_hat|/ref: before {:.5f}, after {:.5f}\n", c.stats.norm_rms_before, c.stats.norm_rms_after);
+    fmt::print("  RMS of 1 - |x_hat|/ref: before {:.5f}, after {:.5f}\n", c.stats.norm_rms_before,
+               c.stats.norm_rms_after);
   }
   if (c.stats.axis_rms_after) {
     fmt::print("  RMS of x_hat - expected per axis: {}\n", vector_text(*c.stats.axis_rms_after));
@@ -72,77 +73,79 @@ Command add_calibrate_command(CLI::App& root) {
   app->add_option("--max-iterations", f->max_iterations, "Iterative methods")->capture_default_str();
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
-  return {app, [f]() -> int {
-            const auto sensor = sensor_from_string(f->sensor);
-            if (!sensor) return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro or mag", f->sensor)});
-            const auto method = method_from_string(f->method);
-            if (!method) {
-              return fail(Error{fmt::format("--method {}: expected one of auto, bias, six-position, norm, li, merayo, "
-                                            "frosio",
-                                            f->method)});
-            }
-            if (!(f->gravity > 0) || !std::isfinite(f->gravity)) {
-              return fail(Error{fmt::format("--gravity {}: expected a value > 0", f->gravity)});
-            }
-            if (f->field < 0 || !std::isfinite(f->field)) {
-              return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
-            }
-            if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
-            auto options = load_options(f->in, *sensor, {*sensor});
-            if (!options) return fail(options.error());
-            if (*sensor == Sensor::magnetometer) {
-              // Every sample counts and time plays no part: read the three columns only.
-              options->only_required = true;
-              options->read_time = false;
-            }
-            auto rec = load(f->input, *options);
-            if (!rec) return fail(rec.error());
+  return {
+      app, [f]() -> int {
+        const auto sensor = sensor_from_string(f->sensor);
+        if (!sensor) return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro or mag", f->sensor)});
+        const auto method = method_from_string(f->method);
+        if (!method) {
+          return fail(
+              Error{fmt::format("--method {}: expected one of auto, bias, six-position, norm, li, merayo, "
+                                "frosio",
+                                f->method)});
+        }
+        if (!(f->gravity > 0) || !std::isfinite(f->gravity)) {
+          return fail(Error{fmt::format("--gravity {}: expected a value > 0", f->gravity)});
+        }
+        if (f->field < 0 || !std::isfinite(f->field)) {
+          return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
+        }
+        if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
+        auto options = load_options(f->in, *sensor, {*sensor});
+        if (!options) return fail(options.error());
+        if (*sensor == Sensor::magnetometer) {
+          // Every sample counts and time plays no part: read the three columns only.
+          options->only_required = true;
+          options->read_time = false;
+        }
+        auto rec = load(f->input, *options);
+        if (!rec) return fail(rec.error());
 
-            CalibrateOptions co;
-            co.method = *method;
-            co.still = f->still;
-            co.fit.center = !f->no_center;
-            co.fit.max_iterations = f->max_iterations;
-            switch (*sensor) {
-              case Sensor::accelerometer:
-                co.fit.reference = f->gravity;
-                co.fit.unit = accel_unit(f->gravity);
-                break;
-              case Sensor::magnetometer:
-                co.fit.reference = f->field;
-                co.fit.unit = !f->field_unit.empty() ? f->field_unit
-                              : f->field > 0        ? "units of --field"
-                                                    : "input units";
-                break;
-              case Sensor::gyroscope: co.fit.unit = f->gyro_unit; break;
-            }
-            auto run = calibrate(*rec, *sensor, co);
-            if (!run) return fail(run.error());
-            Calibration& cal = run->calibration;
-            cal.options["input"] = f->input;
-            cal.options["method_requested"] = f->method;
-            if (run->detection) {
-              cal.options["min_static_s"] = fmt::format("{}", f->still.min_static_s);
-              cal.options["static_threshold"] = fmt::format("{}", f->still.threshold_factor);
-            }
+        CalibrateOptions co;
+        co.method = *method;
+        co.still = f->still;
+        co.fit.center = !f->no_center;
+        co.fit.max_iterations = f->max_iterations;
+        switch (*sensor) {
+          case Sensor::accelerometer:
+            co.fit.reference = f->gravity;
+            co.fit.unit = accel_unit(f->gravity);
+            break;
+          case Sensor::magnetometer:
+            co.fit.reference = f->field;
+            co.fit.unit = !f->field_unit.empty() ? f->field_unit : f->field > 0 ? "units of --field" : "input units";
+            break;
+          case Sensor::gyroscope:
+            co.fit.unit = f->gyro_unit;
+            break;
+        }
+        auto run = calibrate(*rec, *sensor, co);
+        if (!run) return fail(run.error());
+        Calibration& cal = run->calibration;
+        cal.options["input"] = f->input;
+        cal.options["method_requested"] = f->method;
+        if (run->detection) {
+          cal.options["min_static_s"] = fmt::format("{}", f->still.min_static_s);
+          cal.options["static_threshold"] = fmt::format("{}", f->still.threshold_factor);
+        }
 
-            io::CalibrationFile file;
-            if (f->update && std::filesystem::exists(f->output)) {
-              auto existing = io::read_calibration(f->output);
-              if (!existing) return fail(existing.error());
-              file = std::move(*existing);
-            }
-            file[*sensor] = cal;
-            if (f->output.empty()) {
-              fmt::print("{}", io::to_json(file));
-              for (const auto& w : cal.warnings) warn(w);
-              return kExitOk;
-            }
-            if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
-            print_summary(*run, f->input);
-            fmt::print("  written to {}\n", f->output);
-            return kExitOk;
-          }};
+        io::CalibrationFile file;
+        if (f->update && std::filesystem::exists(f->output)) {
+          auto existing = io::read_calibration(f->output);
+          if (!existing) return fail(existing.error());
+          file = std::move(*existing);
+        }
+        file[*sensor] = cal;
+        if (f->output.empty()) {
+          fmt::print("{}", io::to_json(file));
+          for (const auto& w : cal.warnings) warn(w);
+          return kExitOk;
+        }
+        if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
+        print_summary(*run, f->input);
+        fmt::print("  written to {}\n", f->output);
+        return kExitOk;
+      }};
 }
 
 }  // namespace triax::cli

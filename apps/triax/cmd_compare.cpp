@@ -34,8 +34,7 @@ std::string comparison_text(const Comparison& cmp) {
       for (const auto& o : cmp.outcomes) {
         if (o.method != "none" && o.centered == center) cols.push_back(&o);
       }
-      out += fmt::format("{} mean removal, RMS of {} ({} still samples, g = {:.6g})\n",
-                         center ? "with" : "without",
+      out += fmt::format("{} mean removal, RMS of {} ({} still samples, g = {:.6g})\n", center ? "with" : "without",
                          cmp.six_position ? "calibrated minus expected" : "1 - |a|/g", cmp.samples, cmp.reference);
       out += fmt::format("{:>6}", "RMS");
       for (const auto* o : cols) out += fmt::format(" {:>13}", o->method);
@@ -76,7 +75,8 @@ std::string comparison_text(const Comparison& cmp) {
     out += "\n";
   }
   for (const auto& o : cmp.outcomes) {
-    if (!o.calibration) out += fmt::format("  {} ({}): {}\n", o.method, o.centered ? "centred" : "not centred", o.failure);
+    if (!o.calibration)
+      out += fmt::format("  {} ({}): {}\n", o.method, o.centered ? "centred" : "not centred", o.failure);
   }
   return out;
 }
@@ -97,7 +97,8 @@ nlohmann::json comparison_json(const Comparison& cmp) {
     if (o.calibration) {
       m["figures"] = figures_json(o.figures);
       m["A"] = nlohmann::json::array();
-      for (int r = 0; r < 3; ++r) m["A"].push_back({o.calibration->A(r, 0), o.calibration->A(r, 1), o.calibration->A(r, 2)});
+      for (int r = 0; r < 3; ++r)
+        m["A"].push_back({o.calibration->A(r, 0), o.calibration->A(r, 1), o.calibration->A(r, 2)});
       m["b"] = {o.calibration->b[0], o.calibration->b[1], o.calibration->b[2]};
     } else {
       m["failure"] = o.failure;

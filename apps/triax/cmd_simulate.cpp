@@ -21,8 +21,9 @@ Command add_simulate_command(CLI::App& root) {
   auto f = std::make_shared<Flags>();
   sim::SimulationOptions& defaults = f->o;
   CLI::App* app = root.add_subcommand("simulate", "Write a seeded recording with known calibration truth");
-  app->footer("Scenarios: six-position, multi-position, tumble, imu.\n"
-              "Example: triax simulate tumble --seed 3 --worst-case -o tumble.csv --truth truth.json");
+  app->footer(
+      "Scenarios: six-position, multi-position, tumble, imu.\n"
+      "Example: triax simulate tumble --seed 3 --worst-case -o tumble.csv --truth truth.json");
   app->add_option("SCENARIO", f->scenario, "six-position, multi-position, tumble or imu")->required();
   app->add_option("-o,--output", f->output, "Recording to write (CSV)")->required();
   app->add_option("--truth", f->truth, "Write the true calibration here (CAL.json format)");
@@ -30,7 +31,8 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--sensors", f->sensors, "Sensors to write")->capture_default_str();
   app->add_flag("--worst-case", f->worst_case, "The paper's worst case: 150 uT hard iron, +-25 % soft iron");
   app->add_option("--rate", defaults.rate_hz, "Sample rate, Hz")->capture_default_str();
-  app->add_option("--poses", defaults.poses, "Number of still poses (0: the scenario's default)")->capture_default_str();
+  app->add_option("--poses", defaults.poses, "Number of still poses (0: the scenario's default)")
+      ->capture_default_str();
   app->add_option("--pose-time", defaults.pose_s, "Still time per pose, s")->capture_default_str();
   app->add_option("--move-time", defaults.move_s, "Time of each rotation, s")->capture_default_str();
   app->add_option("--init-static", defaults.init_static_s, "Initial still time, s (imu: 30)");
@@ -40,18 +42,21 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--accel-noise", defaults.accel_noise, "Accelerometer noise per axis, in g")->capture_default_str();
   app->add_option("--gyro-noise", defaults.gyro_noise, "Gyroscope noise per axis, rad/s")->capture_default_str();
   app->add_option("--mag-noise", defaults.mag_noise, "Magnetometer noise per axis, uT")->capture_default_str();
-  app->add_option("--accel-bias", defaults.accel_bias, "Accelerometer bias bound per axis, in g")->capture_default_str();
-  app->add_option("--accel-scale", defaults.accel_scale, "Accelerometer relative scale error bound")->capture_default_str();
+  app->add_option("--accel-bias", defaults.accel_bias, "Accelerometer bias bound per axis, in g")
+      ->capture_default_str();
+  app->add_option("--accel-scale", defaults.accel_scale, "Accelerometer relative scale error bound")
+      ->capture_default_str();
   app->add_option("--accel-misalignment", defaults.accel_misalignment, "Accelerometer misalignment bound, rad")
       ->capture_default_str();
   app->add_option("--gyro-bias", defaults.gyro_bias, "Gyroscope bias bound per axis, rad/s")->capture_default_str();
   app->add_option("--hard-iron", defaults.hard_iron, "Magnetometer offset length, uT")->capture_default_str();
-  app->add_option("--soft-iron", defaults.soft_iron, "Magnetometer relative semi-axis deviation bound")->capture_default_str();
+  app->add_option("--soft-iron", defaults.soft_iron, "Magnetometer relative semi-axis deviation bound")
+      ->capture_default_str();
   return {app, [f, app]() -> int {
             const auto scenario = sim::scenario_from_string(f->scenario);
             if (!scenario) {
-              return fail(Error{fmt::format("scenario \"{}\": expected six-position, multi-position, tumble or imu",
-                                            f->scenario)});
+              return fail(Error{
+                  fmt::format("scenario \"{}\": expected six-position, multi-position, tumble or imu", f->scenario)});
             }
             sim::SimulationOptions o = f->o;
             o.scenario = *scenario;

@@ -1,7 +1,7 @@
 // triax: calibrate accelerometers, gyroscopes and magnetometers without extra equipment.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <vector>
 
 #include "cli_common.hpp"
@@ -9,13 +9,13 @@
 
 int main(int argc, char** argv) {
   using namespace triax::cli;
-  CLI::App app{fmt::format("triax {}: IMU calibration without extra equipment ({})", triax::kVersion,
-                           triax::kConvention)};
+  CLI::App app{
+      fmt::format("triax {}: IMU calibration without extra equipment ({})", triax::kVersion, triax::kConvention)};
   app.set_version_flag("--version", std::string(triax::kVersion));
   app.require_subcommand(1);
   app.footer("Example: triax demo    |    triax calibrate mag rec.csv -o cal.json    |    triax COMMAND --help");
-  std::vector<Command> commands = {add_calibrate_command(app), add_static_command(app),   add_apply_command(app),
-                                   add_evaluate_command(app),  add_compare_command(app),  add_simulate_command(app),
+  std::vector<Command> commands = {add_calibrate_command(app), add_static_command(app),  add_apply_command(app),
+                                   add_evaluate_command(app),  add_compare_command(app), add_simulate_command(app),
                                    add_demo_command(app)};
   try {
     app.parse(argc, argv);

@@ -8,9 +8,12 @@ namespace triax {
 
 std::string_view to_string(Sensor sensor) {
   switch (sensor) {
-    case Sensor::accelerometer: return "accelerometer";
-    case Sensor::gyroscope: return "gyroscope";
-    case Sensor::magnetometer: return "magnetometer";
+    case Sensor::accelerometer:
+      return "accelerometer";
+    case Sensor::gyroscope:
+      return "gyroscope";
+    case Sensor::magnetometer:
+      return "magnetometer";
   }
   return "unknown";
 }
@@ -27,9 +30,12 @@ std::optional<Sensor> sensor_from_string(std::string_view name) {
 
 char column_prefix(Sensor sensor) {
   switch (sensor) {
-    case Sensor::accelerometer: return 'a';
-    case Sensor::gyroscope: return 'g';
-    case Sensor::magnetometer: return 'm';
+    case Sensor::accelerometer:
+      return 'a';
+    case Sensor::gyroscope:
+      return 'g';
+    case Sensor::magnetometer:
+      return 'm';
   }
   return '?';
 }

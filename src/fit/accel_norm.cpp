@@ -66,15 +66,17 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
   }
   const double spread = pose_spread(means, b);
   if (spread < 0.02) {
-    return Error{fmt::format("the {} still poses do not span 3-D (spread {:.3f}; 0.333 is ideal): "
-                             "turn the unit so that every axis points up and down at some pose",
-                             means.size(), spread)};
+    return Error{
+        fmt::format("the {} still poses do not span 3-D (spread {:.3f}; 0.333 is ideal): "
+                    "turn the unit so that every axis points up and down at some pose",
+                    means.size(), spread)};
   }
 
   ceres::Problem problem;
   for (Eigen::Index i = 0; i < samples.cols(); ++i) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NormResidual, 1, 6, 3>(new NormResidual{samples.col(i), g}),
-                             nullptr, upper.data(), b.data());
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<NormResidual, 1, 6, 3>(new NormResidual{samples.col(i), g}), nullptr,
+        upper.data(), b.data());
   }
   ceres::Solver::Options solver;
   solver.max_num_iterations = options.max_iterations;
@@ -113,15 +115,15 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
     cal.warnings.push_back("norm: the solver stopped before converging: " + summary.message);
   }
   if (spread < 0.1) {
-    cal.warnings.push_back(fmt::format("the poses are poorly spread over the sphere (spread {:.3f}; 0.333 is ideal)",
-                                       spread));
+    cal.warnings.push_back(
+        fmt::format("the poses are poorly spread over the sphere (spread {:.3f}; 0.333 is ideal)", spread));
   }
   // Standard errors from the covariance at the optimum, scaled by the residual variance.
   const double dof = static_cast<double>(samples.cols()) - 9.0;
   ceres::Covariance::Options cov_options;
   ceres::Covariance covariance(cov_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {upper.data(), upper.data()}, {b.data(), b.data()}};
+  const std::vector<std::pair<const double*, const double*>> blocks = {{upper.data(), upper.data()},
+                                                                       {b.data(), b.data()}};
   if (dof > 0 && covariance.Compute(blocks, &problem)) {
     const double sigma2 = 2.0 * summary.final_cost / dof;
     Eigen::Matrix<double, 6, 6, Eigen::RowMajor> cu;

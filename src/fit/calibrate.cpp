@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "triax/fit/accel_norm.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/frosio.hpp"
@@ -36,15 +38,19 @@ StaticOptions still_options_for(Sensor sensor, StaticOptions options) {
 
 Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals) {
   switch (sensor) {
-    case Sensor::gyroscope: return Method::bias;
-    case Sensor::magnetometer: return Method::li;
+    case Sensor::gyroscope:
+      return Method::bias;
+    case Sensor::magnetometer:
+      return Method::li;
     case Sensor::accelerometer:
       return is_six_position(assign_axes(accel_means(intervals))) ? Method::six_position : Method::norm;
   }
   return Method::li;
 }
 
-Expected<CalibrationRun> calibrate(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options) {
+namespace {
+
+Expected<CalibrationRun> calibrate_unchecked(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options) {
   if (!rec.has(sensor)) return Error{fmt::format("{}: the file has no {} columns", rec.path, to_string(sensor))};
   if (!method_allowed(sensor, options.method)) {
     return Error{fmt::format("method {} does not apply to the {}", to_string(options.method), to_string(sensor))};
@@ -89,10 +95,10 @@ Expected<CalibrationRun> calibrate(const io::Recording& rec, Sensor sensor, cons
   if (!(fit.reference > 0)) fit.reference = 1.0;
   if (method == Method::automatic) {
     method = automatic_method(sensor, intervals);
-    run.method_reason = method == Method::six_position
-                            ? "six-position: the still poses are the six axis-aligned ones"
-                            : fmt::format("norm: the {} still poses are not the six axis-aligned ones",
-                                          intervals.size());
+    run.method_reason =
+        method == Method::six_position
+            ? "six-position: the still poses are the six axis-aligned ones"
+            : fmt::format("norm: the {} still poses are not the six axis-aligned ones", intervals.size());
   }
   Expected<Calibration> cal = Error{""};
   if (method == Method::six_position) {
@@ -114,6 +120,25 @@ Expected<CalibrationRun> calibrate(const io::Recording& rec, Sensor sensor, cons
   if (!cal) return cal.error();
   run.calibration = std::move(*cal);
   run.detection = std::move(*detection);
+  return run;
+}
+
+}  // namespace
+
+Status check_finite(const Calibration& cal) {
+  const bool finite = cal.A.allFinite() && cal.b.allFinite() && std::isfinite(cal.reference) &&
+                      (!cal.A_std || cal.A_std->allFinite()) && (!cal.b_std || cal.b_std->allFinite());
+  if (!finite) {
+    return Error{fmt::format("the {} fit ({}) produced non-finite numbers: the data is out of range or degenerate",
+                             to_string(cal.sensor), cal.method)};
+  }
+  return Ok{};
+}
+
+Expected<CalibrationRun> calibrate(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options) {
+  auto run = calibrate_unchecked(rec, sensor, options);
+  if (!run) return run;
+  if (auto s = check_finite(run->calibration); !s) return s.error();
   return run;
 }
 

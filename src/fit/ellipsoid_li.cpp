@@ -13,11 +13,17 @@ namespace triax {
 
 Status check_ellipsoid_samples(const QuadricScatter& scatter) {
   if (scatter.count() < 10) {
-    return Error{fmt::format("only {} samples; an ellipsoid has 9 parameters and needs at least 10 samples, "
-                             "better thousands over all orientations",
-                             scatter.count())};
+    return Error{
+        fmt::format("only {} samples; an ellipsoid has 9 parameters and needs at least 10 samples, "
+                    "better thousands over all orientations",
+                    scatter.count())};
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter.covariance());
+  // Fourth powers of the samples are summed: beyond ~1e75 they overflow.
+  const Eigen::Matrix3d cov = scatter.covariance();
+  if (!cov.allFinite() || !scatter.mean().allFinite() || cov.cwiseAbs().maxCoeff() > 1e140) {
+    return Error{"the values are too large to fit (their fourth powers overflow): scale the data down first"};
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   const Eigen::Vector3d spread = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
   const double scale = std::max(scatter.mean().norm(), spread.maxCoeff());
   if (!(spread.maxCoeff() > 1e-9 * std::max(scale, 1e-300))) {
@@ -25,9 +31,10 @@ Status check_ellipsoid_samples(const QuadricScatter& scatter) {
   }
   // A turn about one axis only (yaw on a table) puts the samples on a circle.
   if (spread.minCoeff() < 0.05 * spread.maxCoeff()) {
-    return Error{fmt::format("the samples lie close to a plane (spread {:.3g} across it against {:.3g} along it): "
-                             "the sensor was turned about one axis only; turn it through all orientations",
-                             spread.minCoeff(), spread.maxCoeff())};
+    return Error{
+        fmt::format("the samples lie close to a plane (spread {:.3g} across it against {:.3g} along it): "
+                    "the sensor was turned about one axis only; turn it through all orientations",
+                    spread.minCoeff(), spread.maxCoeff())};
   }
   return Ok{};
 }
@@ -70,8 +77,9 @@ Expected<model::Ellipsoid> fit_li_ellipsoid(const QuadricScatter& scatter, bool 
     }
   }
   if (!found) {
-    return Error{"no ellipsoid fits the samples (no eigenvector meets 4J - I^2 > 0): "
-                 "the data is not an ellipsoid or covers too few orientations"};
+    return Error{
+        "no ellipsoid fits the samples (no eigenvector meets 4J - I^2 > 0): "
+        "the data is not an ellipsoid or covers too few orientations"};
   }
   const Eigen::Vector4d v2 = -S22inv_S21 * v1;
   Eigen::Matrix3d M;

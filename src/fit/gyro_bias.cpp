@@ -36,9 +36,10 @@ Expected<Calibration> fit_gyro_bias(const Eigen::Matrix3Xd& gyro, const std::vec
     worst = std::max(worst, ((m - cal.b).cwiseAbs().array() / (sd.array() / k).max(1e-300)).maxCoeff());
   }
   if (intervals.size() > 1 && worst > 6.0) {
-    cal.warnings.push_back(fmt::format("the gyroscope bias changes between still intervals (up to {:.1f} standard "
-                                       "errors): it drifts, e.g. with temperature",
-                                       worst));
+    cal.warnings.push_back(
+        fmt::format("the gyroscope bias changes between still intervals (up to {:.1f} standard "
+                    "errors): it drifts, e.g. with temperature",
+                    worst));
   }
   return cal;
 }

@@ -29,8 +29,8 @@ Expected<Calibration> fit_merayo(Sensor sensor, const Eigen::Matrix3Xd& x, const
     stack.topRows(10) = R;
     for (Eigen::Index t = 0; t < m; ++t) {
       const Eigen::Vector3d u = (x.col(first + t) - origin) / scale;
-      stack.row(10 + t) << u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), u.x() * u.y(), u.x() * u.z(),
-          u.y() * u.z(), u.x(), u.y(), u.z(), 1.0;
+      stack.row(10 + t) << u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), u.x() * u.y(), u.x() * u.z(), u.y() * u.z(),
+          u.x(), u.y(), u.z(), 1.0;
     }
     const Eigen::HouseholderQR<RowMatrix> qr(stack);
     R = qr.matrixQR().topRows(10).triangularView<Eigen::Upper>();

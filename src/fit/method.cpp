@@ -6,13 +6,20 @@ namespace triax {
 
 std::string_view to_string(Method method) {
   switch (method) {
-    case Method::automatic: return "auto";
-    case Method::bias: return "bias";
-    case Method::six_position: return "six-position";
-    case Method::norm: return "norm";
-    case Method::li: return "li";
-    case Method::merayo: return "merayo";
-    case Method::frosio: return "frosio";
+    case Method::automatic:
+      return "auto";
+    case Method::bias:
+      return "bias";
+    case Method::six_position:
+      return "six-position";
+    case Method::norm:
+      return "norm";
+    case Method::li:
+      return "li";
+    case Method::merayo:
+      return "merayo";
+    case Method::frosio:
+      return "frosio";
   }
   return "?";
 }
@@ -29,8 +36,10 @@ std::vector<Method> methods_for(Sensor sensor) {
   switch (sensor) {
     case Sensor::accelerometer:
       return {Method::automatic, Method::six_position, Method::norm, Method::li, Method::merayo, Method::frosio};
-    case Sensor::gyroscope: return {Method::automatic, Method::bias};
-    case Sensor::magnetometer: return {Method::automatic, Method::li, Method::merayo, Method::frosio};
+    case Sensor::gyroscope:
+      return {Method::automatic, Method::bias};
+    case Sensor::magnetometer:
+      return {Method::automatic, Method::li, Method::merayo, Method::frosio};
   }
   return {};
 }

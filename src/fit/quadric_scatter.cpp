@@ -127,7 +127,9 @@ void QuadricScatter::merge(const QuadricScatter& other) {
   n_ += other.n_;
 }
 
-double QuadricScatter::moment(int i, int j, int k) const { return sums_[static_cast<std::size_t>(monomial_index(i, j, k))]; }
+double QuadricScatter::moment(int i, int j, int k) const {
+  return sums_[static_cast<std::size_t>(monomial_index(i, j, k))];
+}
 
 Eigen::Vector3d QuadricScatter::mean() const {
   if (n_ == 0) return Eigen::Vector3d::Zero();
@@ -172,12 +174,21 @@ Matrix10d QuadricScatter::scatter(const Eigen::Vector3d& origin, double scale) c
   // d(u + c) = T d(u) with c = shift - origin (see the derivation in the header).
   const Eigen::Vector3d c = shift_ - origin;
   Matrix10d T = Matrix10d::Identity();
-  T(0, 6) = c.x(); T(0, 9) = c.x() * c.x();
-  T(1, 7) = c.y(); T(1, 9) = c.y() * c.y();
-  T(2, 8) = c.z(); T(2, 9) = c.z() * c.z();
-  T(3, 7) = c.z(); T(3, 8) = c.y(); T(3, 9) = 2 * c.y() * c.z();
-  T(4, 6) = c.z(); T(4, 8) = c.x(); T(4, 9) = 2 * c.x() * c.z();
-  T(5, 6) = c.y(); T(5, 7) = c.x(); T(5, 9) = 2 * c.x() * c.y();
+  T(0, 6) = c.x();
+  T(0, 9) = c.x() * c.x();
+  T(1, 7) = c.y();
+  T(1, 9) = c.y() * c.y();
+  T(2, 8) = c.z();
+  T(2, 9) = c.z() * c.z();
+  T(3, 7) = c.z();
+  T(3, 8) = c.y();
+  T(3, 9) = 2 * c.y() * c.z();
+  T(4, 6) = c.z();
+  T(4, 8) = c.x();
+  T(4, 9) = 2 * c.x() * c.z();
+  T(5, 6) = c.y();
+  T(5, 7) = c.x();
+  T(5, 9) = 2 * c.x() * c.y();
   T(6, 9) = 2 * c.x();
   T(7, 9) = 2 * c.y();
   T(8, 9) = 2 * c.z();

@@ -112,9 +112,10 @@ Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::v
   }
   const AxisAssignment assignment = assign_axes(accel_means(intervals));
   if (const std::string missing = assignment.missing(); !missing.empty()) {
-    return Error{fmt::format("six-position needs every axis up and down; no still pose shows {} "
-                             "(found {} intervals); use --method norm for arbitrary poses",
-                             missing, intervals.size())};
+    return Error{
+        fmt::format("six-position needs every axis up and down; no still pose shows {} "
+                    "(found {} intervals); use --method norm for arbitrary poses",
+                    missing, intervals.size())};
   }
   Eigen::Matrix3Xd samples, expected;
   six_position_samples(acc, intervals, g, samples, expected);
@@ -154,9 +155,10 @@ Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::v
   }
   for (std::size_t i = 0; i < intervals.size(); ++i) {
     if (assignment.off_axis_deg[i] > 10.0) {
-      cal.warnings.push_back(fmt::format("still interval {} is {:.1f} deg off its axis ({}): six-position assumes "
-                                         "axis-aligned poses; --method norm does not",
-                                         i + 1, assignment.off_axis_deg[i], kDirectionNames[assignment.direction[i]]));
+      cal.warnings.push_back(
+          fmt::format("still interval {} is {:.1f} deg off its axis ({}): six-position assumes "
+                      "axis-aligned poses; --method norm does not",
+                      i + 1, assignment.off_axis_deg[i], kDirectionNames[assignment.direction[i]]));
     }
   }
   cal.stats.norm_rms_before = norm_rms(samples, g);

@@ -1,9 +1,9 @@
 #include "triax/io/apply_file.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
-#include <fmt/ranges.h>
 #include <fstream>
 
 #include "line_fields.hpp"
@@ -32,9 +32,10 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
     if (calibration[s] && (*map)[s]) result.applied.push_back(s);
   }
   if (result.applied.empty()) {
-    return Error{fmt::format("{}: none of the calibrated sensors has columns in this file (columns: {}); "
-                             "name them with --columns",
-                             input, fmt::join(format->names, ", "))};
+    return Error{
+        fmt::format("{}: none of the calibrated sensors has columns in this file (columns: {}); "
+                    "name them with --columns",
+                    input, fmt::join(format->names, ", "))};
   }
   std::ifstream in(input, std::ios::binary);
   if (!in) return Error{fmt::format("{}: cannot open", input)};
@@ -59,8 +60,8 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
                                static_cast<unsigned char>(line[*bad]))};
     }
     if (fields.size() != format->names.size()) {
-      return Error{fmt::format("{}:{}:{}: found {} fields, expected {}", input, line_no, line.size() + 1,
-                               fields.size(), format->names.size())};
+      return Error{fmt::format("{}:{}:{}: found {} fields, expected {}", input, line_no, line.size() + 1, fields.size(),
+                               format->names.size())};
     }
     // Replacement text per field, applied left to right.
     std::vector<std::pair<std::size_t, std::string>> replace;

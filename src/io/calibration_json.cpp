@@ -65,7 +65,8 @@ struct Reader {
       for (int c = 0; c < 3; ++c) {
         const json& v = row[static_cast<std::size_t>(c)];
         if (!v.is_number() || !std::isfinite(v.get<double>())) {
-          return error(where, fmt::format("row {} column {}: found {}, expected a finite number", r + 1, c + 1, v.dump()));
+          return error(where,
+                       fmt::format("row {} column {}: found {}, expected a finite number", r + 1, c + 1, v.dump()));
         }
         m(r, c) = v.get<double>();
       }

@@ -2,14 +2,14 @@
 // which rewrites lines in place. Internal header.
 #pragma once
 
+#include <fast_float/fast_float.h>
+
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <fast_float/fast_float.h>
 
 #include "triax/io/text_table.hpp"
 
@@ -25,9 +25,7 @@ enum class LineKind { data, blank, comment };
 inline bool is_space(char c) { return c == ' ' || c == '\t'; }
 
 // Bytes that never occur in a text recording: a sign of a binary file.
-inline bool is_binary_byte(unsigned char c) {
-  return (c < 0x09) || (c > 0x0D && c < 0x20) || c == 0x7F;
-}
+inline bool is_binary_byte(unsigned char c) { return (c < 0x09) || (c > 0x0D && c < 0x20) || c == 0x7F; }
 
 inline LineKind classify(std::string_view line) {
   std::size_t i = 0;

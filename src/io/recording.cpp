@@ -35,9 +35,12 @@ const std::vector<std::string>& stems(Sensor s) {
   static const std::vector<std::string> gyro = {"g", "gyr", "gyro", "gyroscope", "w", "omega"};
   static const std::vector<std::string> mag = {"m", "mag", "magn", "magnetometer", "h"};
   switch (s) {
-    case Sensor::accelerometer: return accel;
-    case Sensor::gyroscope: return gyro;
-    case Sensor::magnetometer: return mag;
+    case Sensor::accelerometer:
+      return accel;
+    case Sensor::gyroscope:
+      return gyro;
+    case Sensor::magnetometer:
+      return mag;
   }
   return accel;
 }
@@ -82,8 +85,8 @@ Expected<int> parse_spec_value(const TextFormat& format, std::string_view key, s
   for (std::size_t c = 0; c < format.names.size(); ++c) {
     if (format.names[c] == value) return static_cast<int>(c);
   }
-  return Error{fmt::format("--columns {}={}: expected a 1-based column number or a header name ({})", key,
-                           value, fmt::join(format.names, ", "))};
+  return Error{fmt::format("--columns {}={}: expected a 1-based column number or a header name ({})", key, value,
+                           fmt::join(format.names, ", "))};
 }
 
 Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& map) {
@@ -116,8 +119,7 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
       }
     }
     if (!known) {
-      return Error{fmt::format("--columns: unknown key \"{}\", expected t, ax, ay, az, gx, gy, gz, mx, my or mz",
-                               key)};
+      return Error{fmt::format("--columns: unknown key \"{}\", expected t, ax, ay, az, gx, gy, gz, mx, my or mz", key)};
     }
   }
   for (Sensor s : kAllSensors) {
@@ -248,9 +250,10 @@ Status finish_timing(Recording& rec, const LoadOptions& options) {
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
   const auto median = dt[dt.size() / 2];
   if (median <= 0) {
-    return Error{fmt::format("{}: the timestamps do not advance at --time-unit resolution (median step {} ns); "
-                             "check the time column and --time-unit",
-                             rec.path, median)};
+    return Error{
+        fmt::format("{}: the timestamps do not advance at --time-unit resolution (median step {} ns); "
+                    "check the time column and --time-unit",
+                    rec.path, median)};
   }
   rec.rate_hz = 1e9 / static_cast<double>(median);
   return Ok{};
@@ -266,10 +269,10 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
   for (Sensor s : options.required) {
     if (!(*map)[s]) {
       const char p = column_prefix(s);
-      return Error{fmt::format(
-          "{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
-          "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
-          path, to_string(s), fmt::arg("p", p), fmt::arg("cols", fmt::join(format->names, ", ")))};
+      return Error{
+          fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
+                      "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
+                      path, to_string(s), fmt::arg("p", p), fmt::arg("cols", fmt::join(format->names, ", ")))};
     }
   }
   if (options.only_required) {

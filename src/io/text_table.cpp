@@ -57,22 +57,20 @@ Delimiter detect_delimiter(std::string_view line) {
   return Delimiter::whitespace;
 }
 
-std::string binary_error(const std::string& path, std::uint64_t line, std::uint32_t offset,
-                         unsigned char byte) {
-  return fmt::format("{}: found binary data (byte 0x{:02x}), expected text", location(path, line, offset + 1),
-                     byte);
+std::string binary_error(const std::string& path, std::uint64_t line, std::uint32_t offset, unsigned char byte) {
+  return fmt::format("{}: found binary data (byte 0x{:02x}), expected text", location(path, line, offset + 1), byte);
 }
 
 // One worker's share of a block: whole lines only.
 struct BlockResult {
   std::vector<std::vector<double>> values;
   std::size_t rows = 0;
-  std::uint64_t lines = 0;        // lines consumed, for the next block's numbering
-  std::uint64_t bytes = 0;        // bytes parsed
+  std::uint64_t lines = 0;           // lines consumed, for the next block's numbering
+  std::uint64_t bytes = 0;           // bytes parsed
   std::uint64_t first_row_line = 0;  // relative line of the first data row (1-based), 0: none
   bool failed = false;
-  std::uint64_t error_line = 0;   // relative, 1-based
-  std::string error_text;         // message without the location prefix
+  std::uint64_t error_line = 0;  // relative, 1-based
+  std::string error_text;        // message without the location prefix
   std::uint64_t error_column = 0;
 };
 
@@ -153,7 +151,9 @@ class BlockParser {
     const char* e = s + line.size();
     if (e > s && e[-1] == '\r') --e;
     const bool ws = format_.delimiter == Delimiter::whitespace;
-    const char sep = format_.delimiter == Delimiter::comma ? ',' : format_.delimiter == Delimiter::semicolon ? ';' : '\t';
+    const char sep = format_.delimiter == Delimiter::comma       ? ','
+                     : format_.delimiter == Delimiter::semicolon ? ';'
+                                                                 : '\t';
     const char* q = s;
     std::size_t column = 0;
     while (true) {
@@ -208,10 +208,10 @@ class BlockParser {
       const auto status = detail::parse_number(line.data() + f.begin, line.data() + f.end, value);
       if (status != detail::NumberStatus::ok) {
         const std::string_view token = line.substr(f.begin, f.end - f.begin);
-        fail(out, line_no, f.begin + 1,
-             fmt::format("found {} in column {} ({}), expected {}", detail::describe_token(token), c + 1,
-                         format_.names[c],
-                         status == detail::NumberStatus::not_finite ? "a finite number" : "a number"));
+        fail(
+            out, line_no, f.begin + 1,
+            fmt::format("found {} in column {} ({}), expected {}", detail::describe_token(token), c + 1,
+                        format_.names[c], status == detail::NumberStatus::not_finite ? "a finite number" : "a number"));
         return false;
       }
       row[slot] = value;
@@ -220,7 +220,6 @@ class BlockParser {
   }
 
  public:
-
  private:
   static void fail(BlockResult& out, std::uint64_t line, std::uint64_t column, std::string text) {
     out.failed = true;
@@ -251,10 +250,14 @@ Expected<FilePtr> open_file(const std::string& path) {
 
 std::string_view delimiter_name(Delimiter delimiter) {
   switch (delimiter) {
-    case Delimiter::comma: return "comma";
-    case Delimiter::semicolon: return "semicolon";
-    case Delimiter::tab: return "tab";
-    case Delimiter::whitespace: return "whitespace";
+    case Delimiter::comma:
+      return "comma";
+    case Delimiter::semicolon:
+      return "semicolon";
+    case Delimiter::tab:
+      return "tab";
+    case Delimiter::whitespace:
+      return "whitespace";
   }
   return "?";
 }
@@ -310,8 +313,8 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
   }
   if (!any_bytes) return Error{fmt::format("{}: the file is empty, expected a header or rows of numbers", path)};
   if (line_no <= skip_lines) {
-    return Error{fmt::format("{}: the file has only {} lines, all skipped by --skip-lines {}", path, line_no,
-                             skip_lines)};
+    return Error{
+        fmt::format("{}: the file has only {} lines, all skipped by --skip-lines {}", path, line_no, skip_lines)};
   }
   return Error{fmt::format("{}: found only comments and blank lines, expected rows of numbers", path)};
 }
@@ -337,8 +340,7 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   table.values.assign(options.columns.size(), {});
   const std::size_t expected_fields = format.names.size();
   const BlockParser parser(format, options, expected_fields);
-  const int threads = options.threads > 0 ? options.threads
-                                          : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
+  const int threads = options.threads > 0 ? options.threads : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
 
   constexpr std::size_t kBlock = 8u << 20;
   constexpr std::size_t kParallelMin = 1u << 20;
@@ -472,8 +474,8 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   }
   if (table.rows == 0) {
     if (format.has_header) {
-      return Error{fmt::format("{}:{}: found a header but no data rows, expected rows of numbers below it",
-                               format.path, format.header_line)};
+      return Error{fmt::format("{}:{}: found a header but no data rows, expected rows of numbers below it", format.path,
+                               format.header_line)};
     }
     return Error{fmt::format("{}: found no data rows, expected rows of numbers", format.path)};
   }

@@ -21,8 +21,9 @@ Expected<Ellipsoid> ellipsoid_from_quadric(const Eigen::Matrix3d& M_in, const Ei
   if (lambda.maxCoeff() <= 0) sign = -1.0;
   const Eigen::Vector3d l = sign * lambda;
   if (!(l.minCoeff() > 1e-12 * l.cwiseAbs().maxCoeff())) {
-    return Error{"the fitted quadric is not an ellipsoid (its quadratic part is not definite): "
-                 "the samples do not cover enough orientations"};
+    return Error{
+        "the fitted quadric is not an ellipsoid (its quadratic part is not definite): "
+        "the samples do not cover enough orientations"};
   }
   Ellipsoid e;
   e.M = sign * M_in;
@@ -38,8 +39,7 @@ Expected<Ellipsoid> ellipsoid_from_quadric(const Eigen::Matrix3d& M_in, const Ei
 
 Eigen::Matrix3d sqrt_spd(const Eigen::Matrix3d& G) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(G);
-  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
-         eig.eigenvectors().transpose();
+  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
 }
 
 Eigen::Matrix3d upper_cholesky(const Eigen::Matrix3d& G) {

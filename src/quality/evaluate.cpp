@@ -87,9 +87,10 @@ Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFil
     out.sensors.push_back(evaluate_sensor(rec, cal, intervals));
   }
   if (!any) {
-    return Error{fmt::format("{}: has no columns of a sensor that the calibration file calibrates; "
-                             "for a headerless x y z file name the sensor with --sensor",
-                             rec.path)};
+    return Error{
+        fmt::format("{}: has no columns of a sensor that the calibration file calibrates; "
+                    "for a headerless x y z file name the sensor with --sensor",
+                    rec.path)};
   }
   return out;
 }
@@ -149,12 +150,26 @@ Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, co
       outcome.centered = center;
       Expected<Calibration> cal = Error{""};
       switch (m) {
-        case Method::six_position: cal = fit_six_position(x, intervals, f); break;
-        case Method::norm: cal = fit_accel_norm(x, intervals, f); break;
-        case Method::li: cal = fit_li(sensor, samples, f); break;
-        case Method::merayo: cal = fit_merayo(sensor, samples, f); break;
-        case Method::frosio: cal = fit_frosio(sensor, samples, f); break;
-        default: break;
+        case Method::six_position:
+          cal = fit_six_position(x, intervals, f);
+          break;
+        case Method::norm:
+          cal = fit_accel_norm(x, intervals, f);
+          break;
+        case Method::li:
+          cal = fit_li(sensor, samples, f);
+          break;
+        case Method::merayo:
+          cal = fit_merayo(sensor, samples, f);
+          break;
+        case Method::frosio:
+          cal = fit_frosio(sensor, samples, f);
+          break;
+        default:
+          break;
+      }
+      if (cal) {
+        if (auto finite = check_finite(*cal); !finite) cal = finite.error();
       }
       if (cal) {
         outcome.figures = figures_for(*cal, samples, expected_ptr);

@@ -24,11 +24,11 @@ double norm_rms(const Eigen::Matrix3Xd& x, double reference) {
   return norm_rms_of(x, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), reference);
 }
 
-Eigen::Matrix3Xd apply(const Calibration& cal, const Eigen::Matrix3Xd& x) {
-  return cal.A * (x.colwise() - cal.b);
-}
+Eigen::Matrix3Xd apply(const Calibration& cal, const Eigen::Matrix3Xd& x) { return cal.A * (x.colwise() - cal.b); }
 
-double norm_rms(const Eigen::Matrix3Xd& x, const Calibration& cal) { return norm_rms_of(x, cal.A, cal.b, cal.reference); }
+double norm_rms(const Eigen::Matrix3Xd& x, const Calibration& cal) {
+  return norm_rms_of(x, cal.A, cal.b, cal.reference);
+}
 
 Eigen::Vector3d axis_rms(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& expected, const Calibration& cal) {
   if (x.cols() == 0) return Eigen::Vector3d::Zero();

@@ -23,7 +23,9 @@ struct Segment {
   bool still = true;
 };
 
-Segment hold(const Eigen::Quaterniond& q, double duration_s) { return {q, Eigen::Vector3d::UnitX(), 0.0, duration_s, true}; }
+Segment hold(const Eigen::Quaterniond& q, double duration_s) {
+  return {q, Eigen::Vector3d::UnitX(), 0.0, duration_s, true};
+}
 
 Segment move(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to, double duration_s) {
   const Eigen::AngleAxisd relative(from.conjugate() * to);
@@ -47,8 +49,8 @@ std::vector<Segment> plan_motion(const SimulationOptions& o, Random& rng) {
   };
   switch (o.scenario) {
     case Scenario::six_position: {
-      const Eigen::Vector3d ups[6] = {Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
-                                      -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
+      const Eigen::Vector3d ups[6] = {Eigen::Vector3d::UnitZ(),  -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                      -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitY()};
       std::vector<Eigen::Quaterniond> poses;
       const int n = o.poses > 0 ? o.poses : 6;
       for (int k = 0; k < n; ++k) poses.push_back(pose_with_up(ups[k % 6], rng.uniform(-kPi, kPi)));
@@ -107,10 +109,14 @@ Eigen::Matrix3d scale_and_misalignment(Random& rng, double scale, double misalig
 
 std::string_view to_string(Scenario s) {
   switch (s) {
-    case Scenario::six_position: return "six-position";
-    case Scenario::multi_position: return "multi-position";
-    case Scenario::tumble: return "tumble";
-    case Scenario::imu: return "imu";
+    case Scenario::six_position:
+      return "six-position";
+    case Scenario::multi_position:
+      return "multi-position";
+    case Scenario::tumble:
+      return "tumble";
+    case Scenario::imu:
+      return "imu";
   }
   return "?";
 }
@@ -216,7 +222,8 @@ Expected<Simulation> simulate(const SimulationOptions& o) {
   }
   if (in_still) sim.still.emplace_back(still_begin, static_cast<std::size_t>(n));
 
-  const std::string acc_unit = o.gravity == 1.0 ? "g" : (std::abs(o.gravity - 9.80665) < 1e-9 ? "m/s^2" : "gravity units");
+  const std::string acc_unit =
+      o.gravity == 1.0 ? "g" : (std::abs(o.gravity - 9.80665) < 1e-9 ? "m/s^2" : "gravity units");
   if (o.sensors[0]) {
     sim.readings[0] = std::move(acc);
     sim.truth[0] = make_truth(Sensor::accelerometer, acc_inv, acc_b, o.gravity, acc_unit);

@@ -97,7 +97,8 @@ Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOp
     det.noise_source = "initial still period";
     for (std::size_t d = 0; d < detectors.size(); ++d) {
       const auto k = static_cast<std::size_t>(detectors[d]);
-      std::vector<double> head(variances[d].begin(), variances[d].begin() + static_cast<std::ptrdiff_t>(initial_windows));
+      std::vector<double> head(variances[d].begin(),
+                               variances[d].begin() + static_cast<std::ptrdiff_t>(initial_windows));
       det.noise_variance[k] = quantile(std::move(head), 0.5);
       det.threshold[k] = options.threshold_factor * det.noise_variance[k];
     }

@@ -1,8 +1,7 @@
 #include "triax/fit/accel_norm.hpp"
 
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -95,7 +94,8 @@ TEST(AccelNorm, RefusesTooFewOrCoplanarPoses) {
     StaticInterval iv;
     iv.begin = static_cast<std::size_t>(k * 50);
     iv.end = iv.begin + 50;
-    for (int i = 0; i < 50; ++i) acc.col(k * 50 + i) = Eigen::Vector3d(std::cos(a), std::sin(a), 0) + rng.normal3(0.002);
+    for (int i = 0; i < 50; ++i)
+      acc.col(k * 50 + i) = Eigen::Vector3d(std::cos(a), std::sin(a), 0) + rng.normal3(0.002);
     iv.mean[0] = acc.middleCols(k * 50, 50).rowwise().mean();
     ring.push_back(iv);
   }

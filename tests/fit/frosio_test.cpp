@@ -11,18 +11,20 @@ namespace triax {
 namespace {
 
 TEST(Frosio, ConvergesFromTheIdentityWhenCentred) {
-  auto simulation = sim::simulate(sim::worst_case(sim::Scenario::tumble, 3));
-  ASSERT_TRUE(simulation);
-  const Calibration& truth = *simulation->truth[2];
-  FitOptions o;
-  o.reference = truth.reference;
-  auto cal = fit_frosio(Sensor::magnetometer, *simulation->readings[2], o);
-  ASSERT_TRUE(cal) << cal.error().message;
-  EXPECT_TRUE(cal->stats.converged);
-  EXPECT_GT(cal->stats.iterations, 1);
-  const double centre_sd = 1.25 * 0.2 * std::sqrt(3.0 / static_cast<double>(simulation->readings[2]->cols()));
-  EXPECT_LT((cal->b - truth.b).cwiseAbs().maxCoeff(), 6 * centre_sd);
-  EXPECT_LT(cal->stats.norm_rms_after, 1.25 * 0.2 / truth.reference);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    auto simulation = sim::simulate(sim::worst_case(sim::Scenario::tumble, seed));
+    ASSERT_TRUE(simulation);
+    const Calibration& truth = *simulation->truth[2];
+    FitOptions o;
+    o.reference = truth.reference;
+    auto cal = fit_frosio(Sensor::magnetometer, *simulation->readings[2], o);
+    ASSERT_TRUE(cal) << cal.error().message;
+    EXPECT_TRUE(cal->stats.converged);
+    EXPECT_GT(cal->stats.iterations, 1);
+    const double centre_sd = 1.25 * 0.2 * std::sqrt(3.0 / static_cast<double>(simulation->readings[2]->cols()));
+    EXPECT_LT((cal->b - truth.b).cwiseAbs().maxCoeff(), 6 * centre_sd);
+    EXPECT_LT(cal->stats.norm_rms_after, 1.25 * 0.2 / truth.reference) << seed;
+  }
 }
 
 TEST(Frosio, NoiseFreeIsExact) {

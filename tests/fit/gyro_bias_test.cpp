@@ -29,9 +29,7 @@ TEST(GyroBias, IsTheStillMeanWithinTheNoise) {
   }
 }
 
-TEST(GyroBias, NeedsStillData) {
-  EXPECT_FALSE(fit_gyro_bias(Eigen::Matrix3Xd::Zero(3, 10), {}, "rad/s"));
-}
+TEST(GyroBias, NeedsStillData) { EXPECT_FALSE(fit_gyro_bias(Eigen::Matrix3Xd::Zero(3, 10), {}, "rad/s")); }
 
 }  // namespace
 }  // namespace triax

@@ -9,16 +9,16 @@ namespace {
 
 Eigen::Matrix<double, 10, 1> row(const Eigen::Vector3d& u) {
   Eigen::Matrix<double, 10, 1> d;
-  d << u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), 2 * u.y() * u.z(), 2 * u.x() * u.z(), 2 * u.x() * u.y(),
-      2 * u.x(), 2 * u.y(), 2 * u.z(), 1;
+  d << u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), 2 * u.y() * u.z(), 2 * u.x() * u.z(), 2 * u.x() * u.y(), 2 * u.x(),
+      2 * u.y(), 2 * u.z(), 1;
   return d;
 }
 
 // The streamed scatter about any origin and scale equals the direct sum of d d^T.
 TEST(QuadricScatter, MatchesTheDirectSumForAnyOriginAndScale) {
   sim::Random rng(3);
-  const Eigen::Matrix3Xd x = test::ellipsoid_points(rng, 500, Eigen::Matrix3d::Identity(), {32768, 32000, 33000},
-                                                    4000, 3);
+  const Eigen::Matrix3Xd x =
+      test::ellipsoid_points(rng, 500, Eigen::Matrix3d::Identity(), {32768, 32000, 33000}, 4000, 3);
   QuadricScatter streamed, one_by_one;
   streamed.add(x);
   for (Eigen::Index i = 0; i < x.cols(); ++i) one_by_one.add(Eigen::Vector3d(x.col(i)));

@@ -11,8 +11,9 @@ using test::TempDir;
 
 TEST(Recording, FindsColumnsByHeaderNameAnyCase) {
   TempDir dir;
-  const auto p = dir.write("r.csv", "Timestamp,Acc_X,ACC_Y,acc_z,Gyro_X [rad/s],gyro_y,gyro_z,mag.x,mag.y,mag.z,temp\n"
-                                    "0,1,2,3,4,5,6,7,8,9,25\n0.01,1,2,3,4,5,6,7,8,9,25\n");
+  const auto p = dir.write("r.csv",
+                           "Timestamp,Acc_X,ACC_Y,acc_z,Gyro_X [rad/s],gyro_y,gyro_z,mag.x,mag.y,mag.z,temp\n"
+                           "0,1,2,3,4,5,6,7,8,9,25\n0.01,1,2,3,4,5,6,7,8,9,25\n");
   auto rec = load_recording(p, {});
   ASSERT_TRUE(rec) << rec.error().message;
   EXPECT_TRUE(rec->has(Sensor::accelerometer));

@@ -23,7 +23,8 @@ std::string read_error(const std::string& path, std::size_t skip = 0, int increa
 
 TEST(TextTable, ReadsCsvWithHeaderAndComments) {
   TempDir dir;
-  const auto p = dir.write("a.csv", "# recorded by hand\nt,ax,ay,az\n0.0,1,2,3\n# pause\n\n0.01, 4 ,5,6\n0.02,7,8,+9e0\n");
+  const auto p =
+      dir.write("a.csv", "# recorded by hand\nt,ax,ay,az\n0.0,1,2,3\n# pause\n\n0.01, 4 ,5,6\n0.02,7,8,+9e0\n");
   auto format = inspect_text(p);
   ASSERT_TRUE(format) << format.error().message;
   EXPECT_EQ(format->delimiter, Delimiter::comma);
@@ -108,7 +109,9 @@ TEST(TextTable, BinaryJunkIsRejected) {
   junk += "\x01\x02,3,4\n";
   const auto p = dir.write("b.csv", junk);
   EXPECT_EQ(read_error(p), p + ":3:4: found binary data (byte 0x00), expected text");
-  std::string head = "\x7f" "ELF\x02\x01";
+  std::string head =
+      "\x7f"
+      "ELF\x02\x01";
   const auto q = dir.write("elf", head);
   EXPECT_EQ(read_error(q), q + ":1:1: found binary data (byte 0x7f), expected text");
 }
@@ -125,8 +128,9 @@ TEST(TextTable, TimestampsMustIncrease) {
 
 TEST(TextTable, SkipLinesPassesOverAPreamble) {
   TempDir dir;
-  const auto p = dir.write("mpu.csv", "Fs,100\nLogging Type,0\nInitialization time,36.5\nWaiting time,3\n"
-                                      "ax,ay,az,gx,gy,gz\n1,2,3,4,5,6\n7,8,9,10,11,12\n");
+  const auto p = dir.write("mpu.csv",
+                           "Fs,100\nLogging Type,0\nInitialization time,36.5\nWaiting time,3\n"
+                           "ax,ay,az,gx,gy,gz\n1,2,3,4,5,6\n7,8,9,10,11,12\n");
   // Without the skip the preamble's ragged lines are an error naming the line.
   EXPECT_EQ(read_error(p), p + ":2:1: found \"Logging Type\" in column 1 (Fs), expected a number");
   EXPECT_EQ(read_error(p, 4), "");

@@ -39,11 +39,12 @@ TEST(Simulator, TruthInvertsTheSensorModel) {
     EXPECT_LT(norm_rms(*sim->readings[2], *sim->truth[2]), 1e-12);
     // At rest the accelerometer reads g exactly.
     for (auto [begin, end] : sim->still) {
-      const Eigen::Matrix3Xd a = sim->readings[0]->middleCols(static_cast<Eigen::Index>(begin),
-                                                              static_cast<Eigen::Index>(end - begin));
+      const Eigen::Matrix3Xd a =
+          sim->readings[0]->middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin));
       EXPECT_LT(norm_rms(a, *sim->truth[0]), 1e-12);
-      const Eigen::Matrix3Xd w = apply(*sim->truth[1], sim->readings[1]->middleCols(
-                                                           static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)));
+      const Eigen::Matrix3Xd w =
+          apply(*sim->truth[1],
+                sim->readings[1]->middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)));
       EXPECT_LT(w.cwiseAbs().maxCoeff(), 1e-12);
     }
   }

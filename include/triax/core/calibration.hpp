@@ -24,9 +24,9 @@ struct FitStatistics {
   double norm_rms_after = 0.0;
   // Six-position only: RMS of x_hat - expected over the static samples, per axis.
   std::optional<Eigen::Vector3d> axis_rms_after;
-  int iterations = 0;     // 0 for closed-form methods
-  bool converged = true;  // false only for iterative methods that stopped early
-  double condition = 0.0; // condition number of the problem the method solved (0: n/a)
+  int iterations = 0;      // 0 for closed-form methods
+  bool converged = true;   // false only for iterative methods that stopped early
+  double condition = 0.0;  // condition number of the problem the method solved (0: n/a)
 };
 
 struct Calibration {
@@ -37,12 +37,12 @@ struct Calibration {
   std::optional<Eigen::Matrix3d> A_std;  // standard errors, where the method knows them
   std::optional<Eigen::Vector3d> b_std;
 
-  bool centered = true;        // mean removed before the fit
-  double reference = 1.0;      // expected |x_hat|: gravity or field strength
+  bool centered = true;    // mean removed before the fit
+  double reference = 1.0;  // expected |x_hat|: gravity or field strength
   bool reference_estimated = false;
-  std::string unit;            // unit of x_hat, e.g. "g", "m/s^2", "uT", "input"
-  std::size_t samples = 0;     // samples the fit used
-  std::size_t intervals = 0;   // static intervals the fit used (0: all samples)
+  std::string unit;           // unit of x_hat, e.g. "g", "m/s^2", "uT", "input"
+  std::size_t samples = 0;    // samples the fit used
+  std::size_t intervals = 0;  // static intervals the fit used (0: all samples)
   FitStatistics stats;
   std::map<std::string, std::string> options;  // method options, for the record
   std::vector<std::string> warnings;

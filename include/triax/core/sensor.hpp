@@ -9,8 +9,7 @@ namespace triax {
 
 enum class Sensor { accelerometer, gyroscope, magnetometer };
 
-inline constexpr Sensor kAllSensors[] = {Sensor::accelerometer, Sensor::gyroscope,
-                                         Sensor::magnetometer};
+inline constexpr Sensor kAllSensors[] = {Sensor::accelerometer, Sensor::gyroscope, Sensor::magnetometer};
 
 // "accelerometer", "gyroscope", "magnetometer": the JSON object names.
 std::string_view to_string(Sensor sensor);

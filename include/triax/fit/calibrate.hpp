@@ -15,7 +15,7 @@ namespace triax {
 
 struct CalibrateOptions {
   Method method = Method::automatic;
-  FitOptions fit;            // reference 0: gravity 1 for the accelerometer, estimated field
+  FitOptions fit;  // reference 0: gravity 1 for the accelerometer, estimated field
   StaticOptions still;
 };
 
@@ -26,6 +26,10 @@ struct CalibrationRun {
 };
 
 Expected<CalibrationRun> calibrate(const io::Recording& recording, Sensor sensor, const CalibrateOptions& options);
+
+// An Error unless every number of the calibration is finite: nothing non-finite is
+// ever written.
+Status check_finite(const Calibration& cal);
 
 // The still-interval options a sensor's calibration uses: the gyroscope's own
 // calibration also requires a still gyroscope.

@@ -26,10 +26,10 @@ std::optional<Method> method_from_string(std::string_view name);
 std::vector<Method> methods_for(Sensor sensor);
 
 struct FitOptions {
-  bool center = true;       // remove the sample mean first (the paper's finding), add it back to b
-  double reference = 0.0;   // expected |x_hat| (gravity, field); 0: estimate (magnetometer only)
-  std::string unit;         // unit of x_hat, for the record
-  int max_iterations = 100; // iterative methods
+  bool center = true;        // remove the sample mean first (the paper's finding), add it back to b
+  double reference = 0.0;    // expected |x_hat| (gravity, field); 0: estimate (magnetometer only)
+  std::string unit;          // unit of x_hat, for the record
+  int max_iterations = 100;  // iterative methods
 
   std::string validate() const;  // empty when fine
 };

@@ -22,10 +22,10 @@
 namespace triax {
 
 struct AxisAssignment {
-  std::vector<int> direction;    // per interval: 0..5 for +x, -x, +y, -y, +z, -z
+  std::vector<int> direction;        // per interval: 0..5 for +x, -x, +y, -y, +z, -z
   std::vector<double> off_axis_deg;  // angle between the interval's mean and its axis
-  std::array<int, 6> count{};    // intervals per direction
-  std::string missing() const;   // e.g. "-y, +z"; empty when all six are there
+  std::array<int, 6> count{};        // intervals per direction
+  std::string missing() const;       // e.g. "-y, +z"; empty when all six are there
 };
 
 AxisAssignment assign_axes(const std::vector<Eigen::Vector3d>& means);

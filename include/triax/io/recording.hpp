@@ -37,8 +37,8 @@ std::optional<TimeUnit> time_unit_from_string(std::string_view name);
 
 struct Recording {
   std::string path;
-  std::vector<std::int64_t> t_ns;  // empty without a time column
-  double rate_hz = 0.0;            // from the timestamps, or given; 0: unknown
+  std::vector<std::int64_t> t_ns;                          // empty without a time column
+  double rate_hz = 0.0;                                    // from the timestamps, or given; 0: unknown
   std::array<std::optional<Eigen::Matrix3Xd>, 3> sensors;  // one column per sample
 
   std::size_t size() const;
@@ -51,12 +51,12 @@ struct Recording {
 
 struct LoadOptions {
   std::size_t skip_lines = 0;
-  std::string columns;                // explicit column spec, see resolve_columns
-  std::vector<Sensor> required;       // error if any of these is not in the file
-  bool only_required = false;         // read just the required sensors (and the time)
-  bool read_time = true;              // false: ignore the time column (no rate needed)
-  std::optional<Sensor> primary;      // gets generic x, y, z columns
-  double rate_hz = 0.0;               // used when there is no time column
+  std::string columns;            // explicit column spec, see resolve_columns
+  std::vector<Sensor> required;   // error if any of these is not in the file
+  bool only_required = false;     // read just the required sensors (and the time)
+  bool read_time = true;          // false: ignore the time column (no rate needed)
+  std::optional<Sensor> primary;  // gets generic x, y, z columns
+  double rate_hz = 0.0;           // used when there is no time column
   TimeUnit time_unit = TimeUnit::s;
   int threads = 0;
   ProgressCallback progress;

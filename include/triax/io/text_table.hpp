@@ -32,13 +32,13 @@ using ProgressCallback = std::function<void(std::uint64_t bytes_done, std::uint6
 // Receives each block's values in file order (block[k] holds column columns[k]) and
 // an estimate of the file's total rows; with a sink, Table::values stays empty, so
 // the caller can build its own layout without a second copy.
-using BlockSink = std::function<void(const std::vector<std::vector<double>>& block, std::size_t rows,
-                                     std::size_t expected_rows)>;
+using BlockSink =
+    std::function<void(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t expected_rows)>;
 
 struct ReadOptions {
-  std::vector<int> columns;      // 0-based columns to parse as numbers; the rest are only counted
-  int increasing_column = -1;    // a column (among `columns`) whose values must strictly increase
-  int threads = 0;               // 0: both cores for large files, one otherwise
+  std::vector<int> columns;    // 0-based columns to parse as numbers; the rest are only counted
+  int increasing_column = -1;  // a column (among `columns`) whose values must strictly increase
+  int threads = 0;             // 0: both cores for large files, one otherwise
   ProgressCallback progress;
   BlockSink sink;
 };

@@ -16,9 +16,9 @@
 namespace triax::model {
 
 struct Ellipsoid {
-  Eigen::Matrix3d M;   // shape, positive definite
+  Eigen::Matrix3d M;  // shape, positive definite
   Eigen::Vector3d centre;
-  double C = 1.0;      // level: (x - c)^T M (x - c) = C
+  double C = 1.0;  // level: (x - c)^T M (x - c) = C
 
   double mean_radius() const;  // geometric mean of the semi-axes
   Eigen::Vector3d semi_axes() const;

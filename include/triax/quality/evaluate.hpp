@@ -22,9 +22,9 @@
 namespace triax {
 
 struct Figures {
-  std::optional<Eigen::Vector3d> axis_rms;  // six-position only
-  std::optional<double> overall_rms;        // |axis_rms|
-  double norm_rms = 0.0;                    // 1 - |x| / reference (accelerometer, magnetometer)
+  std::optional<Eigen::Vector3d> axis_rms;              // six-position only
+  std::optional<double> overall_rms;                    // |axis_rms|
+  double norm_rms = 0.0;                                // 1 - |x| / reference (accelerometer, magnetometer)
   Eigen::Vector3d still_rms = Eigen::Vector3d::Zero();  // gyroscope
 };
 

@@ -32,25 +32,25 @@ struct SimulationOptions {
   Scenario scenario = Scenario::six_position;
   std::uint64_t seed = 1;
   double rate_hz = 100.0;
-  int poses = 0;              // 0: the scenario's default (6, 24, -, 36)
-  double pose_s = 3.0;        // still time per pose
-  double move_s = 2.0;        // time of each rotation between poses
-  double init_static_s = 0.0; // still time before the first move (imu: 30 s)
-  double duration_s = 120.0;  // tumble only
-  double gravity = 1.0;       // output unit of the accelerometer truth
-  double field = 47.95;       // field strength, uT
+  int poses = 0;               // 0: the scenario's default (6, 24, -, 36)
+  double pose_s = 3.0;         // still time per pose
+  double move_s = 2.0;         // time of each rotation between poses
+  double init_static_s = 0.0;  // still time before the first move (imu: 30 s)
+  double duration_s = 120.0;   // tumble only
+  double gravity = 1.0;        // output unit of the accelerometer truth
+  double field = 47.95;        // field strength, uT
   double dip_deg = 62.0;
-  double accel_noise = 0.002;  // per axis, in gravity units
-  double gyro_noise = 0.002;   // rad/s
-  double mag_noise = 0.2;      // uT
-  double accel_scale = 0.03;   // relative scale errors, uniform in +-
+  double accel_noise = 0.002;        // per axis, in gravity units
+  double gyro_noise = 0.002;         // rad/s
+  double mag_noise = 0.2;            // uT
+  double accel_scale = 0.03;         // relative scale errors, uniform in +-
   double accel_misalignment = 0.01;  // rad, uniform in +- per off-diagonal term
-  double accel_bias = 0.05;    // gravity units, uniform in +- per axis
-  double gyro_scale = 0.0;     // ideal by default: the core calibrates only the bias
+  double accel_bias = 0.05;          // gravity units, uniform in +- per axis
+  double gyro_scale = 0.0;           // ideal by default: the core calibrates only the bias
   double gyro_misalignment = 0.0;
-  double gyro_bias = 0.02;     // rad/s
-  double hard_iron = 30.0;     // uT, length of the offset
-  double soft_iron = 0.10;     // relative semi-axis deviations, uniform in +-
+  double gyro_bias = 0.02;  // rad/s
+  double hard_iron = 30.0;  // uT, length of the offset
+  double soft_iron = 0.10;  // relative semi-axis deviations, uniform in +-
   bool sensors[3] = {true, true, true};
 };
 
@@ -58,7 +58,7 @@ struct Simulation {
   std::vector<std::int64_t> t_ns;
   std::array<std::optional<Eigen::Matrix3Xd>, 3> readings;  // indexed by Sensor
   std::array<std::optional<Calibration>, 3> truth;
-  std::vector<std::pair<std::size_t, std::size_t>> still;   // [begin, end) sample ranges
+  std::vector<std::pair<std::size_t, std::size_t>> still;  // [begin, end) sample ranges
 };
 
 // Checks the options (a clear reason, not a crash, for nonsense values).

@@ -23,13 +23,13 @@
 namespace triax {
 
 struct StaticOptions {
-  double window_s = 0.5;       // moving-variance window
-  double min_static_s = 1.0;   // shortest interval kept
+  double window_s = 0.5;          // moving-variance window
+  double min_static_s = 1.0;      // shortest interval kept
   double threshold_factor = 4.0;  // threshold = factor x noise variance
-  double merge_gap_s = 0.3;    // gaps shorter than this are bridged...
+  double merge_gap_s = 0.3;       // gaps shorter than this are bridged...
   double merge_angle_deg = 2.0;   // ...when the means on both sides agree this well
-  double trim_s = 0.2;         // removed from both ends of every interval
-  double min_init_s = 2.0;     // shortest initial still period used for the noise level
+  double trim_s = 0.2;            // removed from both ends of every interval
+  double min_init_s = 2.0;        // shortest initial still period used for the noise level
   // Require a still gyroscope too, where there is an accelerometer. Off by default: in
   // hand-held poses the gyroscope sees tremor far above its noise floor (tens of its
   // noise variance on a real MPU-6050 recording) while gravity's direction holds; the
@@ -40,8 +40,8 @@ struct StaticOptions {
 };
 
 struct StaticInterval {
-  std::size_t begin = 0;  // first sample
-  std::size_t end = 0;    // one past the last sample
+  std::size_t begin = 0;                               // first sample
+  std::size_t end = 0;                                 // one past the last sample
   std::array<std::optional<Eigen::Vector3d>, 3> mean;  // per sensor present, indexed by Sensor
 
   std::size_t size() const { return end - begin; }
