@@ -53,4 +53,24 @@ static void BM_ReadImuCsv(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadImuCsv)->Args({1000000, 1})->Args({1000000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The parser alone: every value parsed and checked, nothing stored.
+static void BM_ParseOnly(benchmark::State& state) {
+  const std::string& path = imu_csv(static_cast<int>(state.range(0)));
+  auto format = io::inspect_text(path);
+  io::ReadOptions options;
+  for (int c = 0; c < 10; ++c) options.columns.push_back(c);
+  options.threads = static_cast<int>(state.range(1));
+  options.sink.reserve = [](std::size_t, std::size_t) {};
+  options.sink.store = [](const std::vector<std::vector<double>>& block, std::size_t, std::size_t) {
+    benchmark::DoNotOptimize(block.data());
+  };
+  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(path));
+  for (auto _ : state) {
+    auto table = io::read_text_table(*format, options);
+    if (!table) state.SkipWithError(table.error().message.c_str());
+  }
+  state.SetBytesProcessed(state.iterations() * bytes);
+}
+BENCHMARK(BM_ParseOnly)->Args({1000000, 1})->Args({1000000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace triax::bench

@@ -197,36 +197,44 @@ class RecordingBuilder {
     }
   }
 
-  void add(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t expected_rows) {
-    reserve(std::max(expected_rows, size_ + rows));
+  // Room for `rows` rows, growing to `expected_rows` at once when that is more.
+  void reserve(std::size_t rows, std::size_t expected_rows) {
+    size_ = rows;
+    if (rows <= capacity_) return;
+    capacity_ = std::max({rows, expected_rows, 2 * capacity_});
+    if (time_slot_ >= 0) rec_.t_ns.resize(capacity_);
+    for (const auto& entry : sensors_) {
+      Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(entry.first)];
+      const auto old_cols = static_cast<std::size_t>(x.cols());
+      x.conservativeResize(3, static_cast<Eigen::Index>(capacity_));
+      detail::advise_huge_pages(x.data() + 3 * old_cols, 3 * (capacity_ - old_cols) * sizeof(double));
+    }
+  }
+
+  // Rows [offset, offset + rows): safe on two threads for disjoint ranges.
+  void store(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {
     if (time_slot_ >= 0) {
-      for (double v : block[static_cast<std::size_t>(time_slot_)]) rec_.t_ns.push_back(std::llround(v * to_ns_));
+      const std::vector<double>& t = block[static_cast<std::size_t>(time_slot_)];
+      for (std::size_t i = 0; i < rows; ++i) rec_.t_ns[offset + i] = std::llround(t[i] * to_ns_);
     }
     for (const auto& [sensor, slots] : sensors_) {
       Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(sensor)];
-      for (int k = 0; k < 3; ++k) {
-        const std::vector<double>& v = block[slots[static_cast<std::size_t>(k)]];
-        for (std::size_t i = 0; i < rows; ++i) x(k, static_cast<Eigen::Index>(size_ + i)) = v[i];
+      const std::vector<double>& vx = block[slots[0]];
+      const std::vector<double>& vy = block[slots[1]];
+      const std::vector<double>& vz = block[slots[2]];
+      double* out = x.data() + 3 * offset;
+      for (std::size_t i = 0; i < rows; ++i) {
+        out[3 * i] = vx[i];
+        out[3 * i + 1] = vy[i];
+        out[3 * i + 2] = vz[i];
       }
     }
-    size_ += rows;
   }
 
   void finish() {
+    if (time_slot_ >= 0) rec_.t_ns.resize(size_);
     for (const auto& entry : sensors_) {
       rec_.sensors[static_cast<int>(entry.first)]->conservativeResize(3, static_cast<Eigen::Index>(size_));
-    }
-  }
-
- private:
-  void reserve(std::size_t rows) {
-    if (rows <= capacity_) return;
-    capacity_ = std::max(rows, 2 * capacity_);
-    if (time_slot_ >= 0) rec_.t_ns.reserve(capacity_);
-    for (const auto& entry : sensors_) {
-      Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(entry.first)];
-      x.conservativeResize(3, static_cast<Eigen::Index>(capacity_));
-      detail::advise_huge_pages(x.data() + 3 * size_, 3 * (capacity_ - size_) * sizeof(double));
     }
   }
 
@@ -301,8 +309,9 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
                        : options.time_unit == TimeUnit::us ? 1e3
                                                            : 1.0;
   RecordingBuilder builder(rec, *map, read.columns, to_ns);
-  read.sink = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t expected) {
-    builder.add(block, rows, expected);
+  read.sink.reserve = [&](std::size_t rows, std::size_t expected) { builder.reserve(rows, expected); };
+  read.sink.store = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {
+    builder.store(block, rows, offset);
   };
   auto table = read_text_table(*format, read);
   if (!table) return table.error();

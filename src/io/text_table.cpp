@@ -367,42 +367,39 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   std::size_t expected_rows = 0;
   bool have_last_increasing = false;
 
-  auto merge = [&](BlockResult& part, std::uint64_t line_offset) -> Status {
+  // Errors and the time order across blocks; the rows' place in the file.
+  auto check = [&](const BlockResult& part, std::uint64_t line_offset) -> Status {
     if (part.failed) {
       return Error{fmt::format("{}: {}", location(format.path, line_offset + part.error_line, part.error_column),
                                part.error_text)};
     }
-    if (part.rows > 0) {
-      if (table.rows == 0) {
-        // The density of rows in the first block predicts the whole file.
-        const double rows_per_byte =
-            static_cast<double>(part.rows) / static_cast<double>(std::max<std::uint64_t>(part.bytes, 1));
-        expected_rows = static_cast<std::size_t>(rows_per_byte * static_cast<double>(total_bytes) * 1.02) + 16;
-        if (!options.sink) {
-          for (auto& v : table.values) v.reserve(expected_rows);
-        }
+    if (part.rows == 0) return Ok{};
+    if (expected_rows == 0) {
+      // The density of rows in the first block predicts the whole file.
+      const double rows_per_byte =
+          static_cast<double>(part.rows) / static_cast<double>(std::max<std::uint64_t>(part.bytes, 1));
+      expected_rows = static_cast<std::size_t>(rows_per_byte * static_cast<double>(total_bytes) * 1.02) + 16;
+      if (!options.sink) {
+        for (auto& v : table.values) v.reserve(expected_rows);
       }
-      const int slot = parser.increasing_slot();
-      if (slot >= 0) {
-        const double first = part.values[static_cast<std::size_t>(slot)].front();
-        if (have_last_increasing && !(first > last_increasing)) {
-          return Error{fmt::format("{}: found time {} after {}, expected strictly increasing timestamps",
-                                   location(format.path, line_offset + part.first_row_line, 1), first,
-                                   last_increasing)};
-        }
-        last_increasing = part.values[static_cast<std::size_t>(slot)].back();
-        have_last_increasing = true;
+    }
+    const int slot = parser.increasing_slot();
+    if (slot >= 0) {
+      const double first_time = part.values[static_cast<std::size_t>(slot)].front();
+      if (have_last_increasing && !(first_time > last_increasing)) {
+        return Error{fmt::format("{}: found time {} after {}, expected strictly increasing timestamps",
+                                 location(format.path, line_offset + part.first_row_line, 1), first_time,
+                                 last_increasing)};
       }
-      if (options.sink) {
-        options.sink(part.values, part.rows, std::max(expected_rows, table.rows + part.rows));
-      } else {
-        for (std::size_t k = 0; k < part.values.size(); ++k) {
-          table.values[k].insert(table.values[k].end(), part.values[k].begin(), part.values[k].end());
-        }
-      }
-      table.rows += part.rows;
+      last_increasing = part.values[static_cast<std::size_t>(slot)].back();
+      have_last_increasing = true;
     }
     return Ok{};
+  };
+  auto append = [&](const BlockResult& part) {
+    for (std::size_t k = 0; k < part.values.size(); ++k) {
+      table.values[k].insert(table.values[k].end(), part.values[k].begin(), part.values[k].end());
+    }
   };
 
   BlockResult first, second;  // per worker, reused
@@ -456,14 +453,33 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
       });
       parser.parse(begin, split, first);
       worker.join();
-      if (auto s = merge(first, lines_done); !s) return s.error();
-      lines_done += first.lines;
-      if (auto s = merge(second, lines_done); !s) return s.error();
-      lines_done += second.lines;
+      if (auto s = check(first, lines_done); !s) return s.error();
+      if (auto s = check(second, lines_done + first.lines); !s) return s.error();
+      lines_done += first.lines + second.lines;
+      const std::size_t offset = table.rows;
+      table.rows += first.rows + second.rows;
+      if (options.sink) {
+        // Both halves stored at once: first touches of new memory are costly, share them.
+        options.sink.reserve(table.rows, std::max(expected_rows, table.rows));
+        std::thread storer([&] { options.sink.store(second.values, second.rows, offset + first.rows); });
+        options.sink.store(first.values, first.rows, offset);
+        storer.join();
+      } else {
+        append(first);
+        append(second);
+      }
     } else {
       parser.parse(begin, end, first);
-      if (auto s = merge(first, lines_done); !s) return s.error();
+      if (auto s = check(first, lines_done); !s) return s.error();
       lines_done += first.lines;
+      const std::size_t offset = table.rows;
+      table.rows += first.rows;
+      if (options.sink) {
+        options.sink.reserve(table.rows, std::max(expected_rows, table.rows));
+        options.sink.store(first.values, first.rows, offset);
+      } else {
+        append(first);
+      }
       read_next();
     }
     if (options.progress) options.progress(bytes_done, total_bytes);

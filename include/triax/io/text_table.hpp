@@ -29,11 +29,17 @@ struct TextFormat {
 // Called now and then while reading; never from more than one thread at a time.
 using ProgressCallback = std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)>;
 
-// Receives each block's values in file order (block[k] holds column columns[k]) and
-// an estimate of the file's total rows; with a sink, Table::values stays empty, so
-// the caller can build its own layout without a second copy.
-using BlockSink =
-    std::function<void(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t expected_rows)>;
+// Receives the values block by block instead of Table::values (which then stays
+// empty), so the caller builds its own layout without a second copy. For each block,
+// `reserve` is called first, on one thread, with the rows stored so far plus the
+// block's and an estimate of the whole file's; then `store` writes rows
+// [offset, offset + rows) (block[k] holds column columns[k]), possibly on two threads at
+// once for disjoint ranges.
+struct BlockSink {
+  std::function<void(std::size_t rows_needed, std::size_t expected_rows)> reserve;
+  std::function<void(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset)> store;
+  explicit operator bool() const { return static_cast<bool>(store); }
+};
 
 struct ReadOptions {
   std::vector<int> columns;    // 0-based columns to parse as numbers; the rest are only counted
