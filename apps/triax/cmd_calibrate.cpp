@@ -91,14 +91,7 @@ Command add_calibrate_command(CLI::App& root) {
           return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
         }
         if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
-        auto options = load_options(f->in, *sensor, {*sensor});
-        if (!options) return fail(options.error());
-        if (*sensor == Sensor::magnetometer) {
-          // Every sample counts and time plays no part: read the three columns only.
-          options->only_required = true;
-          options->read_time = false;
-        }
-        auto rec = load(f->input, *options);
+        auto rec = load_for(f->input, f->in, *sensor);
         if (!rec) return fail(rec.error());
 
         CalibrateOptions co;

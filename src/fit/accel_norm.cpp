@@ -45,8 +45,7 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
                              kMinNormPoses, intervals.size(), intervals.size() == 1 ? "" : "s")};
   }
   const Eigen::Matrix3Xd samples = still_samples(acc, intervals);
-  std::vector<Eigen::Vector3d> means;
-  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]);
+  const std::vector<Eigen::Vector3d> means = interval_means(intervals, Sensor::accelerometer);
 
   // Start: the algebraic ellipsoid of the pose means, else a sphere about their midrange.
   FitOptions li_options = options;
@@ -91,12 +90,7 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
     return Error{"norm: the solver found no usable solution: " + summary.message};
   }
 
-  Calibration cal;
-  cal.sensor = Sensor::accelerometer;
-  cal.method = "norm";
-  cal.centered = options.center;
-  cal.reference = g;
-  cal.unit = options.unit;
+  Calibration cal = new_calibration(Sensor::accelerometer, "norm", options, g);
   cal.A << upper[0], upper[1], upper[2], 0, upper[3], upper[4], 0, 0, upper[5];
   if (cal.A.diagonal().minCoeff() < 0) {
     // Same A^T A with a positive diagonal: flip the sign of the rows that need it.

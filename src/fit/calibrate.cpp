@@ -15,12 +15,6 @@
 namespace triax {
 namespace {
 
-std::vector<Eigen::Vector3d> accel_means(const std::vector<StaticInterval>& intervals) {
-  std::vector<Eigen::Vector3d> means;
-  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]);
-  return means;
-}
-
 bool method_allowed(Sensor sensor, Method method) {
   for (Method m : methods_for(sensor)) {
     if (m == method) return true;
@@ -43,7 +37,8 @@ Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& interv
     case Sensor::magnetometer:
       return Method::li;
     case Sensor::accelerometer:
-      return is_six_position(assign_axes(accel_means(intervals))) ? Method::six_position : Method::norm;
+      return is_six_position(assign_axes(interval_means(intervals, Sensor::accelerometer))) ? Method::six_position
+                                                                                            : Method::norm;
   }
   return Method::li;
 }
@@ -77,6 +72,7 @@ Expected<CalibrationRun> calibrate_unchecked(const io::Recording& rec, Sensor se
                                                            : fit_frosio(sensor, x, fit);
     if (!cal) return cal.error();
     run.calibration = std::move(*cal);
+    run.calibration.reference_estimated = !(options.fit.reference > 0);
     return run;
   }
 

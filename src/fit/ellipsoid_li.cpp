@@ -101,13 +101,8 @@ Expected<Calibration> fit_li(Sensor sensor, const Eigen::Matrix3Xd& x, const Fit
   if (auto s = check_ellipsoid_samples(scatter); !s) return s.error();
   auto e = fit_li_ellipsoid(scatter, options.center);
   if (!e) return e.error();
-  Calibration cal;
-  cal.sensor = sensor;
-  cal.method = "li";
-  cal.centered = options.center;
-  cal.reference_estimated = !(options.reference > 0);
-  cal.reference = cal.reference_estimated ? e->mean_radius() : options.reference;
-  cal.unit = options.unit;
+  Calibration cal =
+      new_calibration(sensor, "li", options, options.reference > 0 ? options.reference : e->mean_radius());
   cal.b = e->centre;
   cal.A = cal.reference * model::sqrt_spd(e->unit_metric());
   cal.samples = static_cast<std::size_t>(x.cols());

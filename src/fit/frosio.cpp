@@ -88,12 +88,7 @@ Expected<Calibration> fit_frosio(Sensor sensor, const Eigen::Matrix3Xd& x, const
         "(started at {:.3g}){}; mean-centring (the default) or another method helps",
         iteration, current, initial_cost, definite ? "" : " and a metric that is not positive definite")};
   }
-  Calibration cal;
-  cal.sensor = sensor;
-  cal.method = "frosio";
-  cal.centered = options.center;
-  cal.reference = g;
-  cal.unit = options.unit;
+  Calibration cal = new_calibration(sensor, "frosio", options, g);
   cal.A = model::upper_cholesky(P);
   cal.b = origin + g * theta.tail<3>();
   cal.samples = static_cast<std::size_t>(x.cols());

@@ -47,13 +47,8 @@ Expected<Calibration> fit_merayo(Sensor sensor, const Eigen::Matrix3Xd& x, const
   e.centre = origin + scale * unit->centre;
   e.M = unit->M / (scale * scale);
 
-  Calibration cal;
-  cal.sensor = sensor;
-  cal.method = "merayo";
-  cal.centered = options.center;
-  cal.reference_estimated = !(options.reference > 0);
-  cal.reference = cal.reference_estimated ? e.mean_radius() : options.reference;
-  cal.unit = options.unit;
+  Calibration cal =
+      new_calibration(sensor, "merayo", options, options.reference > 0 ? options.reference : e.mean_radius());
   cal.b = e.centre;
   cal.A = cal.reference * model::upper_cholesky(e.unit_metric());
   cal.samples = static_cast<std::size_t>(x.cols());

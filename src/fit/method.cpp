@@ -44,6 +44,17 @@ std::vector<Method> methods_for(Sensor sensor) {
   return {};
 }
 
+Calibration new_calibration(Sensor sensor, std::string_view method, const FitOptions& options, double reference) {
+  Calibration cal;
+  cal.sensor = sensor;
+  cal.method = std::string(method);
+  cal.centered = options.center;
+  cal.reference = reference;
+  cal.reference_estimated = !(options.reference > 0);
+  cal.unit = options.unit;
+  return cal;
+}
+
 std::string FitOptions::validate() const {
   if (!(reference >= 0) || !std::isfinite(reference)) return "the reference magnitude must be finite and > 0";
   if (max_iterations < 1) return "max iterations must be >= 1";

@@ -13,12 +13,6 @@ namespace {
 
 constexpr const char* kDirectionNames[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 
-std::vector<Eigen::Vector3d> accel_means(const std::vector<StaticInterval>& intervals) {
-  std::vector<Eigen::Vector3d> means;
-  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]);
-  return means;
-}
-
 // The centre the poses are seen from: a sphere through the means (|m|^2 = 2 c.m + k,
 // linear least squares) when they span 3-D, which stays right when a direction is
 // missing; else the per-axis midrange.
@@ -88,7 +82,7 @@ Eigen::Vector3d axis_vector(int direction, double g) {
 
 void six_position_samples(const Eigen::Matrix3Xd& acc, const std::vector<StaticInterval>& intervals, double g,
                           Eigen::Matrix3Xd& samples, Eigen::Matrix3Xd& expected) {
-  const AxisAssignment a = assign_axes(accel_means(intervals));
+  const AxisAssignment a = assign_axes(interval_means(intervals, Sensor::accelerometer));
   Eigen::Index total = 0;
   for (const auto& iv : intervals) total += static_cast<Eigen::Index>(iv.size());
   samples.resize(3, total);
@@ -110,7 +104,7 @@ Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::v
     return Error{fmt::format("six-position needs six still poses (each axis up and down); found {} still interval{}",
                              intervals.size(), intervals.size() == 1 ? "" : "s")};
   }
-  const AxisAssignment assignment = assign_axes(accel_means(intervals));
+  const AxisAssignment assignment = assign_axes(interval_means(intervals, Sensor::accelerometer));
   if (const std::string missing = assignment.missing(); !missing.empty()) {
     return Error{
         fmt::format("six-position needs every axis up and down; no still pose shows {} "
@@ -129,12 +123,7 @@ Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::v
   if (qr.rank() < 4) return Error{"six-position: the still samples do not determine the model (rank-deficient)"};
   const Eigen::Matrix<double, 4, 3> beta = qr.solve(Y);
 
-  Calibration cal;
-  cal.sensor = Sensor::accelerometer;
-  cal.method = "six-position";
-  cal.centered = options.center;
-  cal.reference = g;
-  cal.unit = options.unit;
+  Calibration cal = new_calibration(Sensor::accelerometer, "six-position", options, g);
   cal.A = beta.topRows<3>().transpose();
   const Eigen::FullPivLU<Eigen::Matrix3d> lu(cal.A);
   if (!lu.isInvertible()) return Error{"six-position: the fitted A is singular"};

@@ -12,12 +12,6 @@
 namespace triax {
 namespace {
 
-std::vector<Eigen::Vector3d> accel_means(const std::vector<StaticInterval>& intervals) {
-  std::vector<Eigen::Vector3d> means;
-  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]);
-  return means;
-}
-
 Figures figures_for(const Calibration& cal, const Eigen::Matrix3Xd& samples, const Eigen::Matrix3Xd* expected) {
   Figures f;
   if (cal.sensor == Sensor::gyroscope) {
@@ -52,7 +46,8 @@ SensorEvaluation evaluate_sensor(const io::Recording& rec, const Calibration& ca
   const Eigen::Matrix3Xd* expected_ptr = nullptr;
   if (cal.sensor == Sensor::magnetometer) {
     samples = x;
-  } else if (cal.sensor == Sensor::accelerometer && is_six_position(assign_axes(accel_means(still)))) {
+  } else if (cal.sensor == Sensor::accelerometer &&
+             is_six_position(assign_axes(interval_means(still, Sensor::accelerometer)))) {
     six_position_samples(x, still, cal.reference, samples, expected);
     expected_ptr = &expected;
     ev.six_position = true;
@@ -110,7 +105,7 @@ Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, co
     if (!det) return det.error();
     intervals = det->intervals;
     if (!(fit.reference > 0)) fit.reference = 1.0;
-    cmp.six_position = is_six_position(assign_axes(accel_means(intervals)));
+    cmp.six_position = is_six_position(assign_axes(interval_means(intervals, Sensor::accelerometer)));
     if (cmp.six_position) {
       six_position_samples(x, intervals, fit.reference, samples, expected);
       methods.push_back(Method::six_position);

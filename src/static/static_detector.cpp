@@ -52,6 +52,13 @@ Status StaticOptions::validate() const {
   return Ok{};
 }
 
+std::vector<Eigen::Vector3d> interval_means(const std::vector<StaticInterval>& intervals, Sensor sensor) {
+  std::vector<Eigen::Vector3d> means;
+  means.reserve(intervals.size());
+  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(sensor)]);
+  return means;
+}
+
 Eigen::Vector3d interval_mean(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_t end) {
   return x.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)).rowwise().mean();
 }

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "triax/core/calibration.hpp"
 #include "triax/core/sensor.hpp"
 
 namespace triax {
@@ -33,5 +34,8 @@ struct FitOptions {
 
   std::string validate() const;  // empty when fine
 };
+
+// A result with the fields every method fills the same way.
+Calibration new_calibration(Sensor sensor, std::string_view method, const FitOptions& options, double reference);
 
 }  // namespace triax

@@ -63,6 +63,9 @@ struct StaticDetection {
 // Needs the sample rate (timestamps or --rate) and an accelerometer or a gyroscope.
 Expected<StaticDetection> detect_static(const io::Recording& recording, const StaticOptions& options);
 
+// Each interval's mean reading of `sensor` (which the recording must hold).
+std::vector<Eigen::Vector3d> interval_means(const std::vector<StaticInterval>& intervals, Sensor sensor);
+
 // Mean of `x` over samples [begin, end).
 Eigen::Vector3d interval_mean(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_t end);
 
