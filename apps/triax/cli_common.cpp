@@ -56,6 +56,16 @@ Expected<io::Recording> load(const std::string& path, const io::LoadOptions& opt
   return rec;
 }
 
+Expected<io::Recording> load_for(const std::string& path, const InputFlags& flags, Sensor sensor) {
+  auto options = load_options(flags, sensor, {sensor});
+  if (!options) return options.error();
+  if (sensor == Sensor::magnetometer) {
+    options->only_required = true;
+    options->read_time = false;
+  }
+  return load(path, *options);
+}
+
 void add_static_flags(CLI::App* app, StaticOptions& o) {
   app->add_option("--min-static", o.min_static_s, "Shortest still interval kept, in seconds")->capture_default_str();
   app->add_option("--static-window", o.window_s, "Moving-variance window, in seconds")->capture_default_str();

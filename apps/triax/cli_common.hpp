@@ -35,6 +35,10 @@ Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Se
 // Loads with a progress line on a terminal.
 Expected<io::Recording> load(const std::string& path, const io::LoadOptions& options);
 
+// Loads what calibrating `sensor` needs: the magnetometer alone (every sample counts,
+// time plays no part), else every sensor in the file (still detection uses them).
+Expected<io::Recording> load_for(const std::string& path, const InputFlags& flags, Sensor sensor);
+
 void add_static_flags(CLI::App* app, StaticOptions& options);
 
 // Prints "triax: error: ..." to stderr and returns kExitInput.

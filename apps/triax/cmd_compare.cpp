@@ -133,14 +133,7 @@ Command add_compare_command(CLI::App& root) {
             if (!sensor || *sensor == Sensor::gyroscope) {
               return fail(Error{fmt::format("--sensor {}: expected accel or mag", f->sensor)});
             }
-            auto options = load_options(f->in, *sensor, {*sensor});
-            if (!options) return fail(options.error());
-            if (*sensor == Sensor::magnetometer) {
-              // Every sample counts and time plays no part: read the three columns only.
-              options->only_required = true;
-              options->read_time = false;
-            }
-            auto rec = load(f->input, *options);
+            auto rec = load_for(f->input, f->in, *sensor);
             if (!rec) return fail(rec.error());
             CalibrateOptions co;
             co.still = f->still;
