@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -85,6 +86,9 @@ class BlockParser {
       slot_of_column_[static_cast<std::size_t>(options.columns[k])] = static_cast<int>(k);
       if (options.columns[k] == options.increasing_column) increasing_slot_ = static_cast<int>(k);
     }
+    for (std::size_t c = 0; c < slot_of_column_.size(); ++c) {
+      if (slot_of_column_[c] >= 0) wanted_.push_back({c, slot_of_column_[c]});
+    }
   }
 
   int increasing_slot() const { return increasing_slot_; }
@@ -147,6 +151,7 @@ class BlockParser {
   // The common case in one pass: every field well formed. Anything unusual (a '+',
   // a wrong field count, a non-number, NaN) returns false for the careful path.
   bool fast_row(std::string_view line, double* row) const {
+    if (format_.delimiter != Delimiter::whitespace) return fast_delimited_row(line, row);
     const char* s = line.data();
     const char* e = s + line.size();
     if (e > s && e[-1] == '\r') --e;
@@ -181,6 +186,84 @@ class BlockParser {
       }
     }
     return column == expected_fields_;
+  }
+
+  // The delimited common case: jump over unwanted fields eight bytes at a time.
+  bool fast_delimited_row(std::string_view line, double* row) const {
+    const char* q = line.data();
+    const char* e = q + line.size();
+    if (e > q && e[-1] == '\r') --e;
+    const char sep = format_.delimiter == Delimiter::comma ? ',' : format_.delimiter == Delimiter::semicolon ? ';' : '\t';
+    const bool skip_tabs = sep != '\t';
+    std::size_t column = 0;  // the field q is in
+    for (const auto& [wanted_column, slot] : wanted_) {
+      if (wanted_column > column) {
+        q = skip_separators(q, e, sep, wanted_column - column);
+        if (!q) return false;
+        column = wanted_column;
+      }
+      while (q < e && (*q == ' ' || (*q == '\t' && skip_tabs))) ++q;
+      double value;
+      const auto result = fast_float::from_chars(q, e, value);
+      if (result.ec != std::errc() || !std::isfinite(value)) return false;
+      row[slot] = value;
+      q = result.ptr;
+      while (q < e && (*q == ' ' || (*q == '\t' && skip_tabs))) ++q;
+      if (q == e) return column + 1 == expected_fields_;
+      if (*q != sep) return false;
+      ++q;
+      ++column;
+    }
+    // The rest of the line holds the remaining fields: one separator fewer than fields.
+    return column < expected_fields_ && count_separators(q, e, sep) + 1 == expected_fields_ - column;
+  }
+
+  // Set bytes of a byte_matches() mask, without a popcount instruction (not baseline x86-64).
+  static std::size_t count_matches(std::uint64_t m) {
+    return static_cast<std::size_t>(((m >> 7) * 0x0101010101010101ull) >> 56);
+  }
+
+  // High bit of each byte of `word` that equals `byte`.
+  static std::uint64_t byte_matches(std::uint64_t word, char byte) {
+    constexpr std::uint64_t kLow7 = 0x7F7F7F7F7F7F7F7Full;
+    const std::uint64_t x = word ^ (0x0101010101010101ull * static_cast<unsigned char>(byte));
+    return ~(((x & kLow7) + kLow7) | x | kLow7);
+  }
+
+  // Just past the n-th separator from q, or nullptr when the line has fewer.
+  static const char* skip_separators(const char* q, const char* e, char sep, std::size_t n) {
+    if constexpr (std::endian::native == std::endian::little) {
+      while (e - q >= 8) {
+        std::uint64_t word;
+        std::memcpy(&word, q, 8);
+        std::uint64_t m = byte_matches(word, sep);
+        const std::size_t count = count_matches(m);
+        if (count < n) {
+          n -= count;
+          q += 8;
+          continue;
+        }
+        for (std::size_t k = 1; k < n; ++k) m &= m - 1;
+        return q + std::countr_zero(m) / 8 + 1;
+      }
+    }
+    for (; q < e; ++q) {
+      if (*q == sep && --n == 0) return q + 1;
+    }
+    return nullptr;
+  }
+
+  static std::size_t count_separators(const char* q, const char* e, char sep) {
+    std::size_t count = 0;
+    if constexpr (std::endian::native == std::endian::little) {
+      for (; e - q >= 8; q += 8) {
+        std::uint64_t word;
+        std::memcpy(&word, q, 8);
+        count += count_matches(byte_matches(word, sep));
+      }
+    }
+    for (; q < e; ++q) count += *q == sep ? 1 : 0;
+    return count;
   }
 
   // Field by field with exact diagnostics; false (and `out` failed) on an error.
@@ -232,6 +315,7 @@ class BlockParser {
   const ReadOptions& options_;
   std::size_t expected_fields_;
   std::vector<int> slot_of_column_;
+  std::vector<std::pair<std::size_t, int>> wanted_;  // (column, slot) by column
   int increasing_slot_ = -1;
 };
 
@@ -342,7 +426,7 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   const BlockParser parser(format, options, expected_fields);
   const int threads = options.threads > 0 ? options.threads : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
 
-  constexpr std::size_t kBlock = 8u << 20;
+  constexpr std::size_t kBlock = 4u << 20;
   constexpr std::size_t kParallelMin = 1u << 20;
   // Two buffers: while one is parsed, the worker reads the next block into the other.
   std::size_t capacity = kBlock;
