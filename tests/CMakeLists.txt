@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(triax_tests
   test_helpers.cpp
   io/text_table_test.cpp
+  io/line_fields_test.cpp
   io/recording_test.cpp
   io/calibration_json_test.cpp
   io/apply_file_test.cpp
@@ -21,7 +22,7 @@ add_executable(triax_tests
   cli/cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main triax_warnings)
-target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(triax_tests PRIVATE
   TRIAX_BINARY="$<TARGET_FILE:triax_cli>"
   TRIAX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -85,6 +85,57 @@ inline NumberStatus parse_number(const char* begin, const char* end, double& val
   return NumberStatus::ok;
 }
 
+// The common "-12.345e-3" with at most 19 digits and a decimal exponent within +-22,
+// converted exactly as fast_float's own fast path does (Clinger: an integer below 2^53
+// times or over an exact power of ten rounds once, correctly), without its call and
+// generality. Returns nullptr for anything else, which then goes to fast_float.
+inline const char* parse_simple_decimal(const char* p, const char* e, double& value) {
+  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  bool negative = false;
+  if (p < e && (*p == '-' || *p == '+')) {
+    negative = *p == '-';
+    ++p;
+  }
+  std::uint64_t mantissa = 0;
+  int digits = 0;
+  int exponent = 0;
+  auto is_digit = [](char c) { return static_cast<unsigned>(c - '0') < 10u; };
+  for (; p < e && is_digit(*p); ++p) {
+    if (++digits > 19) return nullptr;
+    mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+  }
+  if (p < e && *p == '.') {
+    ++p;
+    for (; p < e && is_digit(*p); ++p) {
+      if (++digits > 19) return nullptr;
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+      --exponent;
+    }
+  }
+  if (digits == 0) return nullptr;
+  if (p < e && (*p == 'e' || *p == 'E')) {
+    ++p;
+    bool negative_exponent = false;
+    if (p < e && (*p == '-' || *p == '+')) {
+      negative_exponent = *p == '-';
+      ++p;
+    }
+    if (p == e || !is_digit(*p)) return nullptr;
+    int x = 0;
+    for (; p < e && is_digit(*p); ++p) {
+      if (x > 1000) return nullptr;
+      x = x * 10 + (*p - '0');
+    }
+    exponent += negative_exponent ? -x : x;
+  }
+  if (mantissa > (std::uint64_t{1} << 53) || exponent < -22 || exponent > 22) return nullptr;
+  double v = static_cast<double>(mantissa);
+  v = exponent < 0 ? v / kPow10[-exponent] : v * kPow10[exponent];
+  value = negative ? -v : v;
+  return p;
+}
+
 // A token as shown in an error message: quoted, shortened, non-printables escaped.
 std::string describe_token(std::string_view token);
 

@@ -168,10 +168,9 @@ class BlockParser {
       const int slot = column < slot_of_column_.size() ? slot_of_column_[column] : -1;
       if (slot >= 0) {
         double value;
-        const auto result = fast_float::from_chars(q, e, value);
-        if (result.ec != std::errc() || !std::isfinite(value)) return false;
+        q = parse_value(q, e, value);
+        if (!q) return false;
         row[slot] = value;
-        q = result.ptr;
         while (q < e && (*q == ' ' || (*q == '\t' && sep != '\t'))) ++q;
         if (ws ? (q < e && *q != ' ' && *q != '\t') : (q < e && *q != sep)) return false;
       } else if (ws) {
@@ -188,12 +187,22 @@ class BlockParser {
     return column == expected_fields_;
   }
 
+  // A finite number at q: past its end, or nullptr.
+  static const char* parse_value(const char* q, const char* e, double& value) {
+    if (const char* end = detail::parse_simple_decimal(q, e, value)) return end;
+    const auto result = fast_float::from_chars(q, e, value);
+    if (result.ec != std::errc() || !std::isfinite(value)) return nullptr;
+    return result.ptr;
+  }
+
   // The delimited common case: jump over unwanted fields eight bytes at a time.
   bool fast_delimited_row(std::string_view line, double* row) const {
     const char* q = line.data();
     const char* e = q + line.size();
     if (e > q && e[-1] == '\r') --e;
-    const char sep = format_.delimiter == Delimiter::comma ? ',' : format_.delimiter == Delimiter::semicolon ? ';' : '\t';
+    const char sep = format_.delimiter == Delimiter::comma       ? ','
+                     : format_.delimiter == Delimiter::semicolon ? ';'
+                                                                 : '\t';
     const bool skip_tabs = sep != '\t';
     std::size_t column = 0;  // the field q is in
     for (const auto& [wanted_column, slot] : wanted_) {
@@ -204,10 +213,9 @@ class BlockParser {
       }
       while (q < e && (*q == ' ' || (*q == '\t' && skip_tabs))) ++q;
       double value;
-      const auto result = fast_float::from_chars(q, e, value);
-      if (result.ec != std::errc() || !std::isfinite(value)) return false;
+      q = parse_value(q, e, value);
+      if (!q) return false;
       row[slot] = value;
-      q = result.ptr;
       while (q < e && (*q == ' ' || (*q == '\t' && skip_tabs))) ++q;
       if (q == e) return column + 1 == expected_fields_;
       if (*q != sep) return false;

@@ -1,0 +1,56 @@
+// The reader's own decimal fast path must give exactly fast_float's double, bit for bit.
+#include "io/line_fields.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "triax/sim/random.hpp"
+
+namespace triax::io::detail {
+namespace {
+
+std::uint64_t bits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+TEST(LineFields, SimpleDecimalMatchesFastFloatBitForBit) {
+  sim::Random rng(17);
+  int fast = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double magnitude = std::pow(10.0, rng.uniform(-12, 12));
+    const double v = (rng.uniform() < 0.5 ? -1 : 1) * magnitude * rng.uniform();
+    const int digits = 1 + static_cast<int>(rng.uniform() * 17);
+    const std::string text = i % 3 == 0   ? fmt::format("{:.{}e}", v, digits)
+                             : i % 3 == 1 ? fmt::format("{:.{}g}", v, digits)
+                                          : fmt::format("{:.{}f}", v, digits % 9);
+    const char* b = text.data();
+    const char* e = b + text.size();
+    double ours = 0, reference = 0;
+    const auto ref = fast_float::from_chars(b, e, reference);
+    ASSERT_EQ(ref.ptr, e) << text;
+    if (const char* end = parse_simple_decimal(b, e, ours)) {
+      ++fast;
+      ASSERT_EQ(end, e) << text;
+      ASSERT_EQ(bits(ours), bits(reference)) << text;
+    }
+  }
+  EXPECT_GT(fast, 100000) << "the fast path covers the common forms";
+}
+
+TEST(LineFields, SimpleDecimalDeclinesWhatItCannotDoExactly) {
+  double v;
+  for (const char* text : {"1e23", "12345678901234567890", "9007199254740993", "nan", "inf", ".", "-", "1e", "e5"}) {
+    const char* end = parse_simple_decimal(text, text + std::strlen(text), v);
+    EXPECT_EQ(end, nullptr) << text;
+  }
+  const char* t = "-0.25e+1,";
+  EXPECT_EQ(parse_simple_decimal(t, t + 9, v), t + 8);
+  EXPECT_EQ(v, -2.5);
+}
+
+}  // namespace
+}  // namespace triax::io::detail
