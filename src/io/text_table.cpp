@@ -143,9 +143,25 @@ class BlockParser {
 
  private:
   static bool has_binary_byte(const char* begin, const char* end) {
-    unsigned char any = 0;
-    for (const char* q = begin; q < end; ++q) any |= detail::is_binary_byte(static_cast<unsigned char>(*q)) ? 1 : 0;
-    return any != 0;
+    // Eight bytes at a time: only words with a byte below 0x20 or at 0x7F (in text: the
+    // tabs, line ends and carriage returns) are looked at byte by byte.
+    constexpr std::uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
+    const char* q = begin;
+    for (; end - q >= 8; q += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, q, 8);
+      const std::uint64_t below_space = (w - kOnes * 0x20) & ~w & kHigh;
+      const std::uint64_t x = w ^ (kOnes * 0x7F);
+      const std::uint64_t del = (x - kOnes) & ~x & kHigh;
+      if ((below_space | del) == 0) continue;
+      for (int k = 0; k < 8; ++k) {
+        if (detail::is_binary_byte(static_cast<unsigned char>(q[k]))) return true;
+      }
+    }
+    for (; q < end; ++q) {
+      if (detail::is_binary_byte(static_cast<unsigned char>(*q))) return true;
+    }
+    return false;
   }
 
   // The common case in one pass: every field well formed. Anything unusual (a '+',
