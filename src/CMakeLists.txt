@@ -6,6 +6,7 @@ add_library(triax
   io/apply_file.cpp
   io/atomic_file.cpp
   io/calibration_json.cpp
+  io/npy.cpp
   model/ellipsoid.cpp
   static/static_detector.cpp
   fit/method.cpp
@@ -19,6 +20,8 @@ add_library(triax
   fit/calibrate.cpp
   quality/residuals.cpp
   quality/evaluate.cpp
+  noise/allan.cpp
+  noise/allan_curve.cpp
   sim/simulator.cpp
 )
 add_library(triax::triax ALIAS triax)

@@ -5,6 +5,7 @@ add_executable(triax_tests
   test_helpers.cpp
   io/text_table_test.cpp
   io/line_fields_test.cpp
+  io/npy_test.cpp
   io/recording_test.cpp
   io/calibration_json_test.cpp
   io/apply_file_test.cpp
@@ -19,6 +20,7 @@ add_executable(triax_tests
   fit/gyro_bias_test.cpp
   quality/evaluate_test.cpp
   sim/simulator_test.cpp
+  noise/allan_test.cpp
   cli/cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main triax_warnings)

@@ -59,6 +59,7 @@ Command add_evaluate_command(CLI::App& root);
 Command add_compare_command(CLI::App& root);
 Command add_simulate_command(CLI::App& root);
 Command add_demo_command(CLI::App& root);
+Command add_allan_command(CLI::App& root);
 
 }  // namespace triax::cli
 

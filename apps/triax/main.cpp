@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   app.footer("Example: triax demo    |    triax calibrate mag rec.csv -o cal.json    |    triax COMMAND --help");
   std::vector<Command> commands = {add_calibrate_command(app), add_static_command(app),  add_apply_command(app),
                                    add_evaluate_command(app),  add_compare_command(app), add_simulate_command(app),
-                                   add_demo_command(app)};
+                                   add_demo_command(app),      add_allan_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

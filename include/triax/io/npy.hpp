@@ -1,0 +1,35 @@
+// NumPy .npy files (format versions 1-3), float32 or float64, shape (N,) or (N, K),
+// C or Fortran order, little-endian: long still recordings are kept this way.
+// Streamed in blocks; values are checked finite like the text reader's.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "triax/core/expected.hpp"
+#include "triax/io/text_table.hpp"
+
+namespace triax::io {
+
+struct NpyHeader {
+  std::string path;
+  int item_size = 8;  // 4 (float32) or 8 (float64)
+  bool fortran_order = false;
+  std::size_t rows = 0;
+  std::size_t cols = 1;
+  std::uint64_t data_offset = 0;
+};
+
+bool is_npy_path(const std::string& path);
+Expected<NpyHeader> inspect_npy(const std::string& path);
+
+// Calls `sink(block, rows, first_row)` with block[k] holding column columns[k] (0-based)
+// for consecutive rows, in order.
+using NpySink =
+    std::function<void(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t first_row)>;
+Status read_npy_columns(const NpyHeader& header, const std::vector<int>& columns, const NpySink& sink,
+                        const ProgressCallback& progress = {});
+
+}  // namespace triax::io

@@ -1,0 +1,62 @@
+// Overlapping Allan deviation, streamed.
+//
+// For rate-like samples y_k (a gyroscope in rad/s, an accelerometer in m/s^2) and an
+// averaging factor m, with phase S_j = sum_{k<j} y_k (S_0 = 0, j = 0..N):
+//
+//   sigma^2(m) = 1 / (2 n m^2) sum_{i=0}^{n-1} (S_{i+2m} - 2 S_{i+m} + S_i)^2,   n = N + 1 - 2m,
+//
+// at tau = m / rate. This is allantools' oadev (frequency2phase then calc_adev_phase
+// with stride 1) term for term; the sample interval cancels, so sigma is in y's unit.
+// A constant taken off y first (its first sample) leaves every term unchanged and keeps
+// S small. Memory: a ring of the last 2 m_max + block phase values, whatever N is.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace triax {
+
+// Log-spaced averaging factors 1 <= m <= (n_samples - 1) / 2 (so at least two pairs),
+// `per_decade` per decade, duplicates removed; `max_factor` > 0 caps them.
+std::vector<std::size_t> averaging_factors(std::size_t n_samples, int per_decade, std::size_t max_factor = 0);
+
+class OverlappingAllan {
+ public:
+  // `threads`: 0 for both cores on long inputs, else that many.
+  explicit OverlappingAllan(std::vector<std::size_t> factors, int threads = 0);
+
+  void add(const double* y, std::size_t count);
+  void add(const float* y, std::size_t count);
+
+  std::size_t samples() const { return samples_; }
+  const std::vector<std::size_t>& factors() const { return factors_; }
+
+  struct Result {
+    std::vector<std::size_t> factors;
+    std::vector<double> deviation;   // 0 where fewer than two pairs were seen
+    std::vector<std::size_t> pairs;  // n per factor
+  };
+  // Sums what is pending; more samples may follow.
+  Result result();
+
+ private:
+  template <class T>
+  void add_any(const T* y, std::size_t count);
+  void flush();                                        // process the pending phase values
+  void accumulate(std::size_t k, std::size_t last_i);  // factor k, pairs up to last_i
+
+  std::vector<std::size_t> factors_;
+  std::vector<double> sums_;
+  std::vector<std::size_t> next_pair_;  // first pair index i not yet summed, per factor
+  std::vector<double> ring_;            // S_j at j mod size
+  std::size_t samples_ = 0;             // y values seen; phase values are samples_ + 1
+  std::size_t pending_ = 0;             // phase values written since the last flush
+  std::size_t write_ = 0;               // ring position of S_{samples_}
+  double offset_ = 0.0;
+  double phase_ = 0.0;
+  int threads_;
+  std::size_t block_;
+};
+
+}  // namespace triax

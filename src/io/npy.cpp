@@ -1,0 +1,165 @@
+#include "triax/io/npy.hpp"
+
+#include <fmt/format.h>
+
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+
+namespace triax::io {
+namespace {
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+std::string dict_value(const std::string& dict, const std::string& key) {
+  const auto k = dict.find("'" + key + "'");
+  if (k == std::string::npos) return {};
+  auto colon = dict.find(':', k);
+  if (colon == std::string::npos) return {};
+  auto start = dict.find_first_not_of(' ', colon + 1);
+  if (start == std::string::npos) return {};
+  if (dict[start] == '(') return dict.substr(start, dict.find(')', start) - start + 1);
+  if (dict[start] == '\'') return dict.substr(start + 1, dict.find('\'', start + 1) - start - 1);
+  return dict.substr(start, dict.find_first_of(",}", start) - start);
+}
+
+}  // namespace
+
+bool is_npy_path(const std::string& path) { return path.size() > 4 && path.compare(path.size() - 4, 4, ".npy") == 0; }
+
+Expected<NpyHeader> inspect_npy(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{fmt::format("{}: cannot open: {}", path, std::strerror(errno))};
+  char magic[8] = {};
+  in.read(magic, 8);
+  if (in.gcount() < 8 || std::memcmp(magic, "\x93NUMPY", 6) != 0) {
+    return Error{fmt::format("{}: not a .npy file (no \\x93NUMPY magic at the start)", path)};
+  }
+  const int major = static_cast<unsigned char>(magic[6]);
+  std::uint32_t header_len = 0;
+  unsigned char len[4] = {};
+  const int len_bytes = major == 1 ? 2 : 4;
+  if (major < 1 || major > 3)
+    return Error{fmt::format("{}: .npy format version {} is not supported (1-3)", path, major)};
+  in.read(reinterpret_cast<char*>(len), len_bytes);
+  for (int k = len_bytes - 1; k >= 0; --k) header_len = header_len * 256 + len[k];
+  std::string dict(header_len, '\0');
+  in.read(dict.data(), header_len);
+  if (static_cast<std::uint32_t>(in.gcount()) != header_len)
+    return Error{fmt::format("{}: truncated .npy header", path)};
+  NpyHeader h;
+  h.path = path;
+  h.data_offset = 8 + static_cast<std::uint64_t>(len_bytes) + header_len;
+  const std::string descr = dict_value(dict, "descr");
+  const bool little = std::endian::native == std::endian::little;
+  if ((descr == "<f8" || (descr == "=f8")) && little) {
+    h.item_size = 8;
+  } else if ((descr == "<f4" || descr == "=f4") && little) {
+    h.item_size = 4;
+  } else {
+    return Error{
+        fmt::format("{}: found dtype '{}', expected little-endian float32 or float64 ('<f4', '<f8')", path, descr)};
+  }
+  h.fortran_order = dict_value(dict, "fortran_order") == "True";
+  const std::string shape = dict_value(dict, "shape");
+  std::vector<std::size_t> dims;
+  for (std::size_t i = 0; i < shape.size();) {
+    if (std::isdigit(static_cast<unsigned char>(shape[i]))) {
+      std::size_t end = i;
+      while (end < shape.size() && std::isdigit(static_cast<unsigned char>(shape[end]))) ++end;
+      dims.push_back(std::stoull(shape.substr(i, end - i)));
+      i = end;
+    } else {
+      ++i;
+    }
+  }
+  if (dims.empty() || dims.size() > 2) {
+    return Error{fmt::format("{}: found shape {}, expected (N,) or (N, K)", path, shape.empty() ? "?" : shape)};
+  }
+  h.rows = dims[0];
+  h.cols = dims.size() == 2 ? dims[1] : 1;
+  if (h.rows == 0 || h.cols == 0) return Error{fmt::format("{}: the array is empty (shape {})", path, shape)};
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::uint64_t>(in.tellg());
+  const std::uint64_t need = h.data_offset + static_cast<std::uint64_t>(h.rows) * h.cols * h.item_size;
+  if (size < need) {
+    return Error{fmt::format("{}: truncated: shape {} needs {} bytes of data, the file has {}", path, shape,
+                             need - h.data_offset, size > h.data_offset ? size - h.data_offset : 0)};
+  }
+  return h;
+}
+
+Status read_npy_columns(const NpyHeader& h, const std::vector<int>& columns, const NpySink& sink,
+                        const ProgressCallback& progress) {
+  for (int c : columns) {
+    if (c < 0 || static_cast<std::size_t>(c) >= h.cols) {
+      return Error{fmt::format("{}: column {} was asked for, but the array has {} columns", h.path, c + 1, h.cols)};
+    }
+  }
+  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(h.path.c_str(), "rb"));
+  if (!file) return Error{fmt::format("{}: cannot open: {}", h.path, std::strerror(errno))};
+  constexpr std::size_t kRows = 1u << 16;
+  std::vector<std::vector<double>> block(columns.size());
+  std::vector<unsigned char> raw;
+  auto value_at = [&](const unsigned char* p) {
+    if (h.item_size == 8) {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    float v;
+    std::memcpy(&v, p, 4);
+    return static_cast<double>(v);
+  };
+  auto check = [&](double v, std::size_t row, int col) -> Status {
+    if (std::isfinite(v)) return Ok{};
+    return Error{fmt::format("{}: row {} column {}: found {}, expected a finite number", h.path, row + 1, col + 1, v)};
+  };
+  const std::uint64_t total = static_cast<std::uint64_t>(h.rows) * h.cols * h.item_size;
+  for (std::size_t first = 0; first < h.rows; first += kRows) {
+    const std::size_t n = std::min(kRows, h.rows - first);
+    for (auto& b : block) b.resize(n);
+    if (!h.fortran_order) {
+      raw.resize(n * h.cols * static_cast<std::size_t>(h.item_size));
+      std::fseek(file.get(), static_cast<long>(h.data_offset + first * h.cols * h.item_size), SEEK_SET);
+      if (std::fread(raw.data(), 1, raw.size(), file.get()) != raw.size()) {
+        return Error{fmt::format("{}: read error at row {}", h.path, first + 1)};
+      }
+      for (std::size_t k = 0; k < columns.size(); ++k) {
+        const auto c = static_cast<std::size_t>(columns[k]);
+        for (std::size_t r = 0; r < n; ++r) {
+          const double v = value_at(raw.data() + (r * h.cols + c) * static_cast<std::size_t>(h.item_size));
+          if (auto s = check(v, first + r, columns[k]); !s) return s;
+          block[k][r] = v;
+        }
+      }
+    } else {
+      raw.resize(n * static_cast<std::size_t>(h.item_size));
+      for (std::size_t k = 0; k < columns.size(); ++k) {
+        const auto c = static_cast<std::uint64_t>(columns[k]);
+        std::fseek(file.get(), static_cast<long>(h.data_offset + (c * h.rows + first) * h.item_size), SEEK_SET);
+        if (std::fread(raw.data(), 1, raw.size(), file.get()) != raw.size()) {
+          return Error{fmt::format("{}: read error at row {}", h.path, first + 1)};
+        }
+        for (std::size_t r = 0; r < n; ++r) {
+          const double v = value_at(raw.data() + r * static_cast<std::size_t>(h.item_size));
+          if (auto s = check(v, first + r, columns[k]); !s) return s;
+          block[k][r] = v;
+        }
+      }
+    }
+    sink(block, n, first);
+    if (progress) {
+      progress(static_cast<std::uint64_t>(first + n) * h.cols * h.item_size, total);
+    }
+  }
+  return Ok{};
+}
+
+}  // namespace triax::io
