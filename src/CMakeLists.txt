@@ -22,6 +22,9 @@ add_library(triax
   quality/evaluate.cpp
   noise/allan.cpp
   noise/allan_curve.cpp
+  noise/noise_model.cpp
+  noise/noise_sim.cpp
+  noise/noise_fit.cpp
   sim/simulator.cpp
 )
 add_library(triax::triax ALIAS triax)

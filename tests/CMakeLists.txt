@@ -21,6 +21,7 @@ add_executable(triax_tests
   quality/evaluate_test.cpp
   sim/simulator_test.cpp
   noise/allan_test.cpp
+  noise/noise_fit_test.cpp
   cli/cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main triax_warnings)

@@ -2,13 +2,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <memory>
+#include <optional>
 
 #include "cli_common.hpp"
 #include "triax/core/version.hpp"
 #include "triax/io/atomic_file.hpp"
 #include "triax/io/npy.hpp"
 #include "triax/noise/allan_curve.hpp"
+#include "triax/noise/noise_fit.hpp"
 
 namespace triax::cli {
 namespace {
@@ -79,6 +82,41 @@ Expected<AllanCurve> compute(const std::string& path, const InputFlags& in, Sens
   return curve;
 }
 
+std::array<NoiseFit, 3> fit_axes(const AllanCurve& c) {
+  std::array<NoiseFit, 3> fits;
+  for (std::size_t k = 0; k < 3; ++k) fits[k] = fit_noise(c.tau, c.adev[k], c.m, c.samples);
+  return fits;
+}
+
+nlohmann::json parameters_json(const std::array<NoiseFit, 3>& fits) {
+  nlohmann::json j;
+  const char* axes[3] = {"x", "y", "z"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (const NoiseParameter& p : fits[k].parameters) {
+      nlohmann::json e;
+      e["present"] = p.present;
+      e["value"] = p.value;
+      e["ci95"] = {p.lower, p.upper};
+      e["region_s"] = {p.tau_from, p.tau_to};
+      e["tau_read_s"] = p.tau_read;
+      e["edf"] = p.edf;
+      j[axes[k]][std::string(to_string(p.term))] = e;
+    }
+  }
+  return j;
+}
+
+// Kalibr's value for a term: the largest axis, at its interval's upper end (conservative,
+// as Kalibr users inflate anyway); 0 when no axis resolves the term.
+double kalibr_value(const std::array<NoiseFit, 3>& fits, NoiseTerm term) {
+  double v = 0;
+  for (const auto& fit : fits) {
+    const NoiseParameter& p = fit.parameters[static_cast<std::size_t>(term)];
+    if (p.present) v = std::max(v, p.upper);
+  }
+  return v;
+}
+
 nlohmann::json curve_json(const AllanCurve& c) {
   nlohmann::json j;
   j["rate_hz"] = c.rate_hz;
@@ -100,6 +138,8 @@ Command add_allan_command(CLI::App& root) {
     std::string sensor = "gyro";
     AllanOptions allan;
     InputFlags in;
+    std::string kalibr;
+    std::string rostopic = "/imu0";
   };
   auto f = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("allan", "Overlapping Allan deviation of a still recording");
@@ -108,34 +148,76 @@ Command add_allan_command(CLI::App& root) {
       "Example: triax allan still.npy --sensor gyro --rate 200 -o allan.json");
   app->add_option("FILE", f->input, "Still recording (text or .npy)")->required();
   app->add_option("-o,--output", f->output, "Write ALLAN.json here (default: print it)");
-  app->add_option("--sensor", f->sensor, "gyro, accel or mag")->capture_default_str();
+  app->add_option("--sensor", f->sensor, "gyro, accel or mag, or a list: gyro,accel")->capture_default_str();
   app->add_option("--per-decade", f->allan.per_decade, "Averaging factors per decade")->capture_default_str();
   app->add_option("--max-factor", f->allan.max_factor, "Largest averaging factor (default: (N - 1) / 2)");
   add_input_flags(app, f->in);
+  app->add_option("--kalibr", f->kalibr, "Also write Kalibr's imu.yaml (needs --sensor gyro,accel in rad/s, m/s^2)");
+  app->add_option("--rostopic", f->rostopic, "rostopic for --kalibr")->capture_default_str();
   return {app, [f]() -> int {
-            const auto sensor = sensor_from_string(f->sensor);
-            if (!sensor) return fail(Error{fmt::format("--sensor {}: expected gyro, accel or mag", f->sensor)});
-            auto curve = compute(f->input, f->in, *sensor, f->allan);
-            if (!curve) return fail(curve.error());
+            std::vector<Sensor> sensors;
+            for (std::size_t pos = 0; pos <= f->sensor.size();) {
+              std::size_t comma = f->sensor.find(',', pos);
+              if (comma == std::string::npos) comma = f->sensor.size();
+              const auto s = sensor_from_string(f->sensor.substr(pos, comma - pos));
+              if (!s)
+                return fail(Error{fmt::format("--sensor {}: expected gyro, accel or mag (or a list)", f->sensor)});
+              sensors.push_back(*s);
+              pos = comma + 1;
+            }
             nlohmann::json j;
             j["triax_version"] = kVersion;
             j["file"] = f->input;
-            j[std::string(to_string(*sensor))] = curve_json(*curve);
+            std::array<std::optional<std::array<NoiseFit, 3>>, 3> fits;
+            std::string summary;
+            double rate = 0;
+            for (Sensor sensor : sensors) {
+              auto curve = compute(f->input, f->in, sensor, f->allan);
+              if (!curve) return fail(curve.error());
+              rate = curve->rate_hz;
+              const auto axes = fit_axes(*curve);
+              fits[static_cast<std::size_t>(sensor)] = axes;
+              nlohmann::json c = curve_json(*curve);
+              c["parameters"] = parameters_json(axes);
+              j[std::string(to_string(sensor))] = c;
+              summary += fmt::format("{} of {}: {} samples at {:.6g} Hz, {} averaging times from {:.4g} to {:.4g} s\n",
+                                     to_string(sensor), f->input, curve->samples, curve->rate_hz, curve->tau.size(),
+                                     curve->tau.front(), curve->tau.back());
+              for (std::size_t t = 0; t < std::size(kNoiseTerms); ++t) {
+                std::string row = fmt::format("  {:<18}", to_string(kNoiseTerms[t]));
+                for (std::size_t k = 0; k < 3; ++k) {
+                  const NoiseParameter& p = axes[k].parameters[t];
+                  row += p.present ? fmt::format(" {:>10.4g} [{:.3g}, {:.3g}]", p.value, p.lower, p.upper)
+                                   : fmt::format(" {:>10}", "-");
+                }
+                summary += row + "\n";
+              }
+            }
+            if (!f->kalibr.empty()) {
+              const auto& gyro = fits[static_cast<std::size_t>(Sensor::gyroscope)];
+              const auto& acc = fits[static_cast<std::size_t>(Sensor::accelerometer)];
+              if (!gyro || !acc) return fail(Error{"--kalibr needs both sensors: --sensor gyro,accel"});
+              const std::string yaml = fmt::format(
+                  "# Written by triax {} from {}: the largest axis of each at the upper end of its 95 %\n"
+                  "# interval; 0 where the data did not resolve the term. Inputs in rad/s and m/s^2.\n"
+                  "accelerometer_noise_density: {:.6e}  # m/s^2/sqrt(Hz)\n"
+                  "accelerometer_random_walk: {:.6e}    # m/s^3/sqrt(Hz)\n"
+                  "gyroscope_noise_density: {:.6e}      # rad/s/sqrt(Hz)\n"
+                  "gyroscope_random_walk: {:.6e}        # rad/s^2/sqrt(Hz)\n"
+                  "rostopic: {}\n"
+                  "update_rate: {:.6g}\n",
+                  kVersion, f->input, kalibr_value(*acc, NoiseTerm::white), kalibr_value(*acc, NoiseTerm::random_walk),
+                  kalibr_value(*gyro, NoiseTerm::white), kalibr_value(*gyro, NoiseTerm::random_walk), f->rostopic,
+                  rate);
+              if (auto s = io::write_file_atomically(f->kalibr, yaml); !s) return fail(s.error());
+            }
             const std::string text = j.dump(2) + "\n";
             if (f->output.empty()) {
               fmt::print("{}", text);
               return kExitOk;
             }
             if (auto s = io::write_file_atomically(f->output, text); !s) return fail(s.error());
-            fmt::print("{}: {} samples at {:.6g} Hz, {} averaging times from {:.4g} to {:.4g} s\n", f->input,
-                       curve->samples, curve->rate_hz, curve->tau.size(), curve->tau.front(), curve->tau.back());
-            fmt::print("{:>12} {:>14} {:>14} {:>14}\n", "tau s", "adev x", "adev y", "adev z");
-            const std::size_t step = std::max<std::size_t>(1, curve->tau.size() / 12);
-            for (std::size_t k = 0; k < curve->tau.size(); k += step) {
-              fmt::print("{:>12.5g} {:>14.6g} {:>14.6g} {:>14.6g}\n", curve->tau[k], curve->adev[0][k],
-                         curve->adev[1][k], curve->adev[2][k]);
-            }
-            fmt::print("written to {}\n", f->output);
+            fmt::print("{}written to {}{}\n", summary, f->output, f->kalibr.empty() ? "" : " and " + f->kalibr);
             return kExitOk;
           }};
 }

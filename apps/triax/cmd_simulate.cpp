@@ -4,11 +4,59 @@
 #include <memory>
 
 #include "cli_common.hpp"
+#include "triax/io/atomic_file.hpp"
 #include "triax/io/calibration_json.hpp"
+#include "triax/io/npy.hpp"
 #include "triax/io/recording_writer.hpp"
+#include "triax/noise/noise_sim.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax::cli {
+
+namespace {
+
+// `triax simulate noise`: a still rate sensor with chosen IEEE 952 coefficients.
+template <class Flags>
+int simulate_noise_file(const Flags& f, double duration_s) {
+  NoiseSimOptions o;
+  o.seed = f.o.seed;
+  o.rate_hz = f.o.rate_hz;
+  o.coefficients = f.noise;
+  if (!(duration_s > 0) || !(o.rate_hz > 0)) return fail(Error{"--duration and --rate must be > 0"});
+  o.samples = static_cast<std::size_t>(std::llround(duration_s * o.rate_hz));
+  const auto sensor = sensor_from_string(f.sensors.substr(0, f.sensors.find(',')));
+  const Sensor s = sensor && f.sensors.find(',') == std::string::npos ? *sensor : Sensor::gyroscope;
+  auto y = simulate_noise(o);
+  if (!y) return fail(y.error());
+  const auto n = static_cast<std::size_t>(y->cols());
+  if (io::is_npy_path(f.output)) {
+    auto status = io::write_npy(f.output, n, 4, [&](std::size_t i, double* out) {
+      out[0] = static_cast<double>(i) / o.rate_hz;
+      for (int k = 0; k < 3; ++k) out[k + 1] = (*y)(k, static_cast<Eigen::Index>(i));
+    });
+    if (!status) return fail(status.error());
+  } else {
+    io::Recording rec;
+    rec.path = f.output;
+    rec.rate_hz = o.rate_hz;
+    for (std::size_t i = 0; i < n; ++i) rec.t_ns.push_back(std::llround(static_cast<double>(i) * 1e9 / o.rate_hz));
+    rec.sensors[static_cast<int>(s)] = std::move(*y);
+    if (auto status = io::write_recording_csv(f.output, rec); !status) return fail(status.error());
+  }
+  if (!f.truth.empty()) {
+    nlohmann::json j;
+    j["rate_hz"] = o.rate_hz;
+    j["samples"] = n;
+    j["seed"] = o.seed;
+    for (NoiseTerm t : kNoiseTerms) j["noise"][std::string(to_string(t))] = o.coefficients[t];
+    if (auto status = io::write_file_atomically(f.truth, j.dump(2) + "\n"); !status) return fail(status.error());
+  }
+  fmt::print("{}: still {} noise, seed {}, {} samples ({:.0f} s at {:.6g} Hz)\n", f.output, to_string(s), o.seed, n,
+             duration_s, o.rate_hz);
+  return kExitOk;
+}
+
+}  // namespace
 
 Command add_simulate_command(CLI::App& root) {
   struct Flags {
@@ -17,14 +65,16 @@ Command add_simulate_command(CLI::App& root) {
     std::string sensors = "accel,gyro,mag";
     bool worst_case = false;
     sim::SimulationOptions o;
+    NoiseCoefficients noise;
   };
   auto f = std::make_shared<Flags>();
   sim::SimulationOptions& defaults = f->o;
   CLI::App* app = root.add_subcommand("simulate", "Write a seeded recording with known calibration truth");
   app->footer(
-      "Scenarios: six-position, multi-position, tumble, imu.\n"
-      "Example: triax simulate tumble --seed 3 --worst-case -o tumble.csv --truth truth.json");
-  app->add_option("SCENARIO", f->scenario, "six-position, multi-position, tumble or imu")->required();
+      "Scenarios: six-position, multi-position, tumble, imu, noise (a still sensor; .csv or .npy).\n"
+      "Example: triax simulate tumble --seed 3 --worst-case -o tumble.csv --truth truth.json\n"
+      "         triax simulate noise --white 0.001 --rrw 1e-4 --duration 7200 -o still.npy");
+  app->add_option("SCENARIO", f->scenario, "six-position, multi-position, tumble, imu or noise")->required();
   app->add_option("-o,--output", f->output, "Recording to write (CSV)")->required();
   app->add_option("--truth", f->truth, "Write the true calibration here (CAL.json format)");
   app->add_option("--seed", defaults.seed, "Random seed")->capture_default_str();
@@ -52,7 +102,14 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--hard-iron", defaults.hard_iron, "Magnetometer offset length, uT")->capture_default_str();
   app->add_option("--soft-iron", defaults.soft_iron, "Magnetometer relative semi-axis deviation bound")
       ->capture_default_str();
+  app->add_option("--white", f->noise[NoiseTerm::white], "noise: rate white noise density N, unit/sqrt(Hz)");
+  app->add_option("--bias-instability", f->noise[NoiseTerm::flicker], "noise: bias instability B (flicker), unit");
+  app->add_option("--rrw", f->noise[NoiseTerm::random_walk], "noise: rate random walk K, unit*sqrt(Hz)");
+  app->add_option("--quantization", f->noise[NoiseTerm::quantization], "noise: quantisation Q, unit*s");
+  app->add_option("--ramp", f->noise[NoiseTerm::ramp], "noise: rate ramp R, unit/s");
   return {app, [f, app]() -> int {
+            if (f->scenario == "noise")
+              return simulate_noise_file(*f, app->count("--duration") ? f->o.duration_s : 3600.0);
             const auto scenario = sim::scenario_from_string(f->scenario);
             if (!scenario) {
               return fail(Error{

@@ -163,3 +163,38 @@ Status read_npy_columns(const NpyHeader& h, const std::vector<int>& columns, con
 }
 
 }  // namespace triax::io
+
+#include "triax/io/atomic_file.hpp"
+
+namespace triax::io {
+
+Status write_npy(const std::string& path, std::size_t rows, std::size_t cols,
+                 const std::function<void(std::size_t row, double* out)>& row) {
+  std::string dict = fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}", rows, cols);
+  while ((10 + dict.size() + 1) % 64 != 0) dict += ' ';
+  dict += '\n';
+  std::string head = "\x93NUMPY";
+  head += '\x01';
+  head += '\x00';
+  head += static_cast<char>(dict.size() & 0xFF);
+  head += static_cast<char>((dict.size() >> 8) & 0xFF);
+  head += dict;
+  AtomicFile file(path);
+  if (auto s = file.open(); !s) return s;
+  if (auto s = file.write(head); !s) return s;
+  std::vector<double> buffer;
+  std::vector<double> one(cols);
+  for (std::size_t i = 0; i < rows; ++i) {
+    row(i, one.data());
+    buffer.insert(buffer.end(), one.begin(), one.end());
+    if (buffer.size() >= (1u << 17) || i + 1 == rows) {
+      if (auto s = file.write({reinterpret_cast<const char*>(buffer.data()), buffer.size() * sizeof(double)}); !s) {
+        return s;
+      }
+      buffer.clear();
+    }
+  }
+  return file.commit();
+}
+
+}  // namespace triax::io

@@ -118,3 +118,35 @@ TEST(Cli, StaticListsIntervals) {
 
 }  // namespace
 }  // namespace triax
+
+namespace triax {
+namespace {
+
+TEST(Cli, AllanOfASimulatedStillRecordingWithKalibrOutput) {
+  TempDir dir;
+  const auto gyro = dir.file("gyro.npy"), acc = dir.file("acc.csv"), truth = dir.file("noise.json");
+  std::string out;
+  ASSERT_EQ(
+      run(kTriax + " simulate noise --white 0.002 --rrw 2e-4 --duration 1800 --seed 5 -o " + gyro + " --truth " + truth,
+          &out),
+      0)
+      << out;
+  ASSERT_EQ(run(kTriax + " allan " + gyro + " --sensor gyro -o " + dir.file("allan.json"), &out), 0) << out;
+  const auto j = nlohmann::json::parse(test::read_text(dir.file("allan.json")));
+  const auto& g = j["gyroscope"];
+  ASSERT_EQ(g["tau"].size(), g["adev"]["x"].size());
+  EXPECT_NEAR(g["tau"][0].get<double>(), 0.01, 1e-9);
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto& n = g["parameters"][axis]["random_walk"];
+    EXPECT_TRUE(n["present"].get<bool>());
+    EXPECT_LE(n["ci95"][0].get<double>(), 0.002);
+    EXPECT_GE(n["ci95"][1].get<double>(), 0.002);
+  }
+  // Kalibr needs both sensors; from one file with both, in SI units.
+  ASSERT_EQ(run(kTriax + " simulate noise --white 0.003 --duration 600 --sensors accel -o " + acc, &out), 0) << out;
+  EXPECT_EQ(run(kTriax + " allan " + acc + " --sensor accel --kalibr " + dir.file("imu.yaml"), &out), 2);
+  EXPECT_NE(out.find("--kalibr needs both sensors"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace triax

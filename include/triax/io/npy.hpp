@@ -33,3 +33,9 @@ Status read_npy_columns(const NpyHeader& header, const std::vector<int>& columns
                         const ProgressCallback& progress = {});
 
 }  // namespace triax::io
+
+namespace triax::io {
+// Writes an (rows, cols) float64 C-order array, row by row from `row(i, out)`.
+Status write_npy(const std::string& path, std::size_t rows, std::size_t cols,
+                 const std::function<void(std::size_t row, double* out)>& row);
+}  // namespace triax::io

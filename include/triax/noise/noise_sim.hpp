@@ -1,0 +1,30 @@
+// Seeded rate-sensor noise with chosen IEEE 952 coefficients (noise/noise_model.hpp),
+// three independent axes:
+//  - white rate noise: N sqrt(rate) per sample;
+//  - bias instability: flicker noise by Kasdin & Walter's power-law filter
+//    (h_0 = 1, h_k = h_{k-1} (k - 1/2) / k) applied by FFT to white noise of variance
+//    B^2: one-sided spectrum B^2 / (pi f), whose Allan deviation is the 0.664 B plateau
+//    (checked by a test; small m read a little higher, as discrete flicker does);
+//  - rate random walk: a bias stepping by K sqrt(dt) per sample;
+//  - quantisation: white angle noise of standard deviation Q, differenced;
+//  - rate ramp: R t.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "triax/core/expected.hpp"
+#include "triax/noise/noise_model.hpp"
+
+namespace triax {
+
+struct NoiseSimOptions {
+  std::uint64_t seed = 1;
+  double rate_hz = 100.0;
+  std::size_t samples = 360000;
+  NoiseCoefficients coefficients;
+};
+
+Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& options);
+
+}  // namespace triax

@@ -1,0 +1,62 @@
+#include "triax/noise/noise_model.hpp"
+
+#include <cmath>
+
+namespace triax {
+
+std::string_view to_string(NoiseTerm term) {
+  switch (term) {
+    case NoiseTerm::quantization:
+      return "quantization";
+    case NoiseTerm::white:
+      return "random_walk";  // angle/velocity random walk: white rate noise
+    case NoiseTerm::flicker:
+      return "bias_instability";
+    case NoiseTerm::random_walk:
+      return "rate_random_walk";
+    case NoiseTerm::ramp:
+      return "rate_ramp";
+  }
+  return "?";
+}
+
+double slope(NoiseTerm term) {
+  switch (term) {
+    case NoiseTerm::quantization:
+      return -1.0;
+    case NoiseTerm::white:
+      return -0.5;
+    case NoiseTerm::flicker:
+      return 0.0;
+    case NoiseTerm::random_walk:
+      return 0.5;
+    case NoiseTerm::ramp:
+      return 1.0;
+  }
+  return 0.0;
+}
+
+double unit_variance(NoiseTerm term, double tau) {
+  constexpr double kPi = 3.14159265358979323846;
+  switch (term) {
+    case NoiseTerm::quantization:
+      return 3.0 / (tau * tau);
+    case NoiseTerm::white:
+      return 1.0 / tau;
+    case NoiseTerm::flicker:
+      return 2.0 * std::log(2.0) / kPi;
+    case NoiseTerm::random_walk:
+      return tau / 3.0;
+    case NoiseTerm::ramp:
+      return tau * tau / 2.0;
+  }
+  return 0.0;
+}
+
+double NoiseCoefficients::variance(double tau) const {
+  double v = 0;
+  for (NoiseTerm t : kNoiseTerms) v += (*this)[t] * (*this)[t] * unit_variance(t, tau);
+  return v;
+}
+
+}  // namespace triax

@@ -1,0 +1,69 @@
+#include "triax/noise/noise_sim.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <complex>
+#include <unsupported/Eigen/FFT>
+#include <vector>
+
+#include "triax/sim/random.hpp"
+
+namespace triax {
+namespace {
+
+// Flicker noise of n samples from white noise of unit variance: the Kasdin & Walter
+// filter for alpha = 1, applied as a linear (not circular) convolution by FFT.
+std::vector<double> flicker(sim::Random& rng, std::size_t n) {
+  std::size_t size = 1;
+  while (size < 2 * n) size *= 2;
+  std::vector<double> h(size, 0.0), w(size, 0.0);
+  h[0] = 1.0;
+  for (std::size_t k = 1; k < n; ++k) h[k] = h[k - 1] * (static_cast<double>(k) - 0.5) / static_cast<double>(k);
+  for (std::size_t k = 0; k < n; ++k) w[k] = rng.normal();
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> H, W;
+  fft.fwd(H, h);
+  fft.fwd(W, w);
+  for (std::size_t k = 0; k < H.size(); ++k) W[k] *= H[k];
+  std::vector<double> out;
+  fft.inv(out, W);
+  out.resize(n);
+  return out;
+}
+
+}  // namespace
+
+Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
+  if (!(o.rate_hz > 0)) return Error{fmt::format("rate {} Hz: expected > 0", o.rate_hz)};
+  if (o.samples < 2 || o.samples > 500'000'000) return Error{"samples: expected 2..5e8"};
+  for (double c : o.coefficients.value) {
+    if (!(c >= 0) || !std::isfinite(c)) return Error{"noise coefficients must be finite and >= 0"};
+  }
+  const NoiseCoefficients& c = o.coefficients;
+  const double dt = 1.0 / o.rate_hz;
+  const auto n = static_cast<Eigen::Index>(o.samples);
+  Eigen::Matrix3Xd y = Eigen::Matrix3Xd::Zero(3, n);
+  sim::Random rng(o.seed);
+  for (int axis = 0; axis < 3; ++axis) {
+    const double white = c[NoiseTerm::white] * std::sqrt(o.rate_hz);
+    const double walk = c[NoiseTerm::random_walk] * std::sqrt(dt);
+    double bias = 0.0, previous_angle_error = c[NoiseTerm::quantization] * rng.normal();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double v = white * rng.normal();
+      bias += walk * rng.normal();
+      const double angle_error = c[NoiseTerm::quantization] * rng.normal();
+      v += bias + (angle_error - previous_angle_error) / dt + c[NoiseTerm::ramp] * static_cast<double>(i) * dt;
+      previous_angle_error = angle_error;
+      y(axis, i) = v;
+    }
+    if (c[NoiseTerm::flicker] > 0) {
+      const double scale = c[NoiseTerm::flicker];
+      const std::vector<double> f = flicker(rng, o.samples);
+      for (Eigen::Index i = 0; i < n; ++i) y(axis, i) += scale * f[static_cast<std::size_t>(i)];
+    }
+  }
+  return y;
+}
+
+}  // namespace triax

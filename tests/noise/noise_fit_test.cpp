@@ -1,0 +1,89 @@
+#include "triax/noise/noise_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "triax/noise/allan.hpp"
+#include "triax/noise/noise_sim.hpp"
+
+namespace triax {
+namespace {
+
+TEST(NoiseFit, ChiSquareQuantilesAgreeWithTables) {
+  // Standard table values.
+  EXPECT_NEAR(chi_square_quantile(0.975, 1), 5.0239, 1e-3);
+  EXPECT_NEAR(chi_square_quantile(0.025, 1), 0.000982, 1e-5);
+  EXPECT_NEAR(chi_square_quantile(0.975, 10), 20.483, 1e-3);
+  EXPECT_NEAR(chi_square_quantile(0.025, 10), 3.247, 1e-3);
+  EXPECT_NEAR(chi_square_quantile(0.5, 100), 99.334, 1e-2);
+}
+
+TEST(NoiseFit, SimulatedFlickerHasThePlateauOfItsCoefficient) {
+  NoiseSimOptions o;
+  o.samples = 1 << 18;
+  o.coefficients[NoiseTerm::flicker] = 2.0;
+  auto y = simulate_noise(o);
+  ASSERT_TRUE(y);
+  const std::vector<std::size_t> factors = {20, 50, 100, 200, 500};
+  for (int axis = 0; axis < 3; ++axis) {
+    OverlappingAllan allan(factors);
+    Eigen::VectorXd row = y->row(axis).transpose();
+    allan.add(row.data(), static_cast<std::size_t>(row.size()));
+    const auto r = allan.result();
+    for (std::size_t k = 0; k < factors.size(); ++k) {
+      // Flicker's EDF at these factors is a few thousand: a 10 % band is several sigma.
+      EXPECT_NEAR(r.deviation[k] / (0.664 * 2.0), 1.0, 0.1) << "m " << factors[k];
+    }
+  }
+}
+
+// The acceptance: over 20 seeds, the true coefficients lie inside the reported
+// 95 % intervals in at least 90 % of the cases where a term is reported (present: its
+// interval excludes zero). How often each term is reported is printed; the floor of 10 %
+// only keeps the coverage from being vacuous (43 minutes at 100 Hz resolve the rate
+// random walk in few recordings).
+TEST(NoiseFit, RecoveredCoefficientsLieInTheirOwnIntervals) {
+  NoiseSimOptions o;
+  o.rate_hz = 100;
+  o.samples = 1 << 18;
+  o.coefficients[NoiseTerm::quantization] = 2e-5;
+  o.coefficients[NoiseTerm::white] = 1e-3;
+  o.coefficients[NoiseTerm::flicker] = 4.8e-4;
+  o.coefficients[NoiseTerm::random_walk] = 1e-4;
+  int reported[5] = {}, inside[5] = {}, cases = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    o.seed = seed;
+    auto y = simulate_noise(o);
+    ASSERT_TRUE(y);
+    const auto factors = averaging_factors(o.samples, 10);
+    std::vector<double> tau;
+    for (std::size_t m : factors) tau.push_back(static_cast<double>(m) / o.rate_hz);
+    for (int axis = 0; axis < 3; ++axis) {
+      ++cases;
+      Eigen::VectorXd row = y->row(axis).transpose();
+      OverlappingAllan allan(factors);
+      allan.add(row.data(), static_cast<std::size_t>(row.size()));
+      const NoiseFit fit = fit_noise(tau, allan.result().deviation, factors, o.samples);
+      for (const NoiseParameter& p : fit.parameters) {
+        if (!p.present) continue;
+        const auto t = static_cast<int>(p.term);
+        ++reported[t];
+        const double truth = o.coefficients[p.term];
+        EXPECT_GT(truth, 0) << to_string(p.term) << " reported but not simulated";
+        if (truth >= p.lower && truth <= p.upper) ++inside[t];
+      }
+    }
+  }
+  for (NoiseTerm t : {NoiseTerm::white, NoiseTerm::flicker, NoiseTerm::random_walk}) {
+    const auto k = static_cast<int>(t);
+    EXPECT_GE(reported[k], cases / 10) << to_string(t) << " should be found in some recordings";
+    std::printf("%s: %d of %d reported, %d inside\n", std::string(to_string(t)).c_str(), reported[k], cases, inside[k]);
+    EXPECT_GE(inside[k], 0.9 * reported[k]) << to_string(t) << ": " << inside[k] << " of " << reported[k];
+  }
+  EXPECT_EQ(reported[static_cast<int>(NoiseTerm::white)], cases);
+}
+
+}  // namespace
+}  // namespace triax
