@@ -67,9 +67,7 @@ Expected<CalibrationRun> calibrate_unchecked(const io::Recording& rec, Sensor se
       if (!li) return li.error();
       fit.reference = li->reference;
     }
-    Expected<Calibration> cal = method == Method::li       ? fit_li(sensor, x, fit)
-                                : method == Method::merayo ? fit_merayo(sensor, x, fit)
-                                                           : fit_frosio(sensor, x, fit);
+    Expected<Calibration> cal = fit_method(method, sensor, x, {}, x, fit);
     if (!cal) return cal.error();
     run.calibration = std::move(*cal);
     run.calibration.reference_estimated = !(options.fit.reference > 0);
@@ -96,23 +94,15 @@ Expected<CalibrationRun> calibrate_unchecked(const io::Recording& rec, Sensor se
             ? "six-position: the still poses are the six axis-aligned ones"
             : fmt::format("norm: the {} still poses are not the six axis-aligned ones", intervals.size());
   }
-  Expected<Calibration> cal = Error{""};
-  if (method == Method::six_position) {
-    cal = fit_six_position(x, intervals, fit);
-  } else if (method == Method::norm) {
-    cal = fit_accel_norm(x, intervals, fit);
-  } else {
-    // The ellipsoid methods on the still samples, as the paper compares them.
-    const Eigen::Matrix3Xd still = still_samples(x, intervals);
-    if (intervals.size() < kMinNormPoses) {
-      return Error{fmt::format("{} needs at least {} still poses spread over the sphere; found {}", to_string(method),
-                               kMinNormPoses, intervals.size())};
-    }
-    cal = method == Method::li       ? fit_li(sensor, still, fit)
-          : method == Method::merayo ? fit_merayo(sensor, still, fit)
-                                     : fit_frosio(sensor, still, fit);
-    if (cal) cal->intervals = intervals.size();
+  const bool scalar = method != Method::six_position && method != Method::norm;
+  if (scalar && intervals.size() < kMinNormPoses) {
+    return Error{fmt::format("{} needs at least {} still poses spread over the sphere; found {}", to_string(method),
+                             kMinNormPoses, intervals.size())};
   }
+  // The ellipsoid methods on the still samples, as the paper compares them.
+  Expected<Calibration> cal =
+      fit_method(method, sensor, x, intervals, scalar ? still_samples(x, intervals) : Eigen::Matrix3Xd(), fit);
+  if (cal && scalar) cal->intervals = intervals.size();
   if (!cal) return cal.error();
   run.calibration = std::move(*cal);
   run.detection = std::move(*detection);
@@ -120,6 +110,28 @@ Expected<CalibrationRun> calibrate_unchecked(const io::Recording& rec, Sensor se
 }
 
 }  // namespace
+
+Expected<Calibration> fit_method(Method method, Sensor sensor, const Eigen::Matrix3Xd& x,
+                                 const std::vector<StaticInterval>& intervals, const Eigen::Matrix3Xd& samples,
+                                 const FitOptions& options) {
+  switch (method) {
+    case Method::six_position:
+      return fit_six_position(x, intervals, options);
+    case Method::norm:
+      return fit_accel_norm(x, intervals, options);
+    case Method::li:
+      return fit_li(sensor, samples, options);
+    case Method::merayo:
+      return fit_merayo(sensor, samples, options);
+    case Method::frosio:
+      return fit_frosio(sensor, samples, options);
+    case Method::bias:
+      return fit_gyro_bias(x, intervals, options.unit);
+    case Method::automatic:
+      break;
+  }
+  return Error{"fit_method needs a concrete method, not auto"};
+}
 
 Status check_finite(const Calibration& cal) {
   const bool finite = cal.A.allFinite() && cal.b.allFinite() && std::isfinite(cal.reference) &&

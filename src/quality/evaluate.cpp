@@ -143,26 +143,7 @@ Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, co
       MethodOutcome outcome;
       outcome.method = std::string(to_string(m));
       outcome.centered = center;
-      Expected<Calibration> cal = Error{""};
-      switch (m) {
-        case Method::six_position:
-          cal = fit_six_position(x, intervals, f);
-          break;
-        case Method::norm:
-          cal = fit_accel_norm(x, intervals, f);
-          break;
-        case Method::li:
-          cal = fit_li(sensor, samples, f);
-          break;
-        case Method::merayo:
-          cal = fit_merayo(sensor, samples, f);
-          break;
-        case Method::frosio:
-          cal = fit_frosio(sensor, samples, f);
-          break;
-        default:
-          break;
-      }
+      Expected<Calibration> cal = fit_method(m, sensor, x, intervals, samples, f);
       if (cal) {
         if (auto finite = check_finite(*cal); !finite) cal = finite.error();
       }

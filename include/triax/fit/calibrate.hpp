@@ -27,6 +27,12 @@ struct CalibrationRun {
 
 Expected<CalibrationRun> calibrate(const io::Recording& recording, Sensor sensor, const CalibrateOptions& options);
 
+// One concrete method on prepared data: six-position, norm and bias use `x` with its
+// still `intervals`; the scalar methods (li, merayo, frosio) fit `samples`.
+Expected<Calibration> fit_method(Method method, Sensor sensor, const Eigen::Matrix3Xd& x,
+                                 const std::vector<StaticInterval>& intervals, const Eigen::Matrix3Xd& samples,
+                                 const FitOptions& options);
+
 // An Error unless every number of the calibration is finite: nothing non-finite is
 // ever written.
 Status check_finite(const Calibration& cal);
