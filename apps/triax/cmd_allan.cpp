@@ -33,13 +33,36 @@ Expected<double> npy_rate(const io::NpyHeader& header, int time_column) {
   return 1.0 / step;
 }
 
-Expected<AllanCurve> compute(const std::string& path, const InputFlags& in, Sensor sensor,
-                             const AllanOptions& options) {
+// The samples in [start_s, end_s) seconds from the first (end_s <= 0: to the end).
+Expected<io::Recording> time_slice(io::Recording rec, double start_s, double end_s) {
+  if (start_s <= 0 && end_s <= 0) return rec;
+  std::size_t begin = 0, end = rec.size();
+  while (begin < end && rec.time_s(begin) < start_s) ++begin;
+  if (end_s > 0) {
+    std::size_t e = begin;
+    while (e < end && rec.time_s(e) < end_s) ++e;
+    end = e;
+  }
+  if (end <= begin) return Error{fmt::format("{}: no samples between {} s and {} s", rec.path, start_s, end_s)};
+  for (auto& x : rec.sensors) {
+    if (x) x = x->middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)).eval();
+  }
+  if (!rec.t_ns.empty())
+    rec.t_ns = std::vector<std::int64_t>(rec.t_ns.begin() + static_cast<std::ptrdiff_t>(begin),
+                                         rec.t_ns.begin() + static_cast<std::ptrdiff_t>(end));
+  return rec;
+}
+
+Expected<AllanCurve> compute(const std::string& path, const InputFlags& in, Sensor sensor, const AllanOptions& options,
+                             double start_s, double end_s) {
   if (!io::is_npy_path(path)) {
     auto rec = load_for(path, in, sensor);
     if (!rec) return rec.error();
-    return allan_of_recording(*rec, sensor, options);
+    auto part = time_slice(std::move(*rec), start_s, end_s);
+    if (!part) return part.error();
+    return allan_of_recording(*part, sensor, options);
   }
+  if (start_s > 0 || end_s > 0) return Error{"--start/--end work on text recordings; slice the .npy array instead"};
   auto header = io::inspect_npy(path);
   if (!header) return header.error();
   // Columns as for a headerless text file: 3 = x y z, 4 = t x y z, else --columns.
@@ -140,6 +163,7 @@ Command add_allan_command(CLI::App& root) {
     InputFlags in;
     std::string kalibr;
     std::string rostopic = "/imu0";
+    double start_s = 0, end_s = 0;
   };
   auto f = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("allan", "Overlapping Allan deviation of a still recording");
@@ -152,6 +176,8 @@ Command add_allan_command(CLI::App& root) {
   app->add_option("--per-decade", f->allan.per_decade, "Averaging factors per decade")->capture_default_str();
   app->add_option("--max-factor", f->allan.max_factor, "Largest averaging factor (default: (N - 1) / 2)");
   add_input_flags(app, f->in);
+  app->add_option("--start", f->start_s, "Use the samples from this time on (s from the first; text inputs)");
+  app->add_option("--end", f->end_s, "Use the samples before this time (s from the first; text inputs)");
   app->add_option("--kalibr", f->kalibr, "Also write Kalibr's imu.yaml (needs --sensor gyro,accel in rad/s, m/s^2)");
   app->add_option("--rostopic", f->rostopic, "rostopic for --kalibr")->capture_default_str();
   return {app, [f]() -> int {
@@ -172,7 +198,7 @@ Command add_allan_command(CLI::App& root) {
             std::string summary;
             double rate = 0;
             for (Sensor sensor : sensors) {
-              auto curve = compute(f->input, f->in, sensor, f->allan);
+              auto curve = compute(f->input, f->in, sensor, f->allan, f->start_s, f->end_s);
               if (!curve) return fail(curve.error());
               rate = curve->rate_hz;
               const auto axes = fit_axes(*curve);

@@ -146,6 +146,12 @@ TEST(Cli, AllanOfASimulatedStillRecordingWithKalibrOutput) {
   ASSERT_EQ(run(kTriax + " simulate noise --white 0.003 --duration 600 --sensors accel -o " + acc, &out), 0) << out;
   EXPECT_EQ(run(kTriax + " allan " + acc + " --sensor accel --kalibr " + dir.file("imu.yaml"), &out), 2);
   EXPECT_NE(out.find("--kalibr needs both sensors"), std::string::npos) << out;
+  // A time range of a text recording: [100 s, 400 s) at 100 Hz.
+  ASSERT_EQ(run(kTriax + " allan " + acc + " --sensor accel --start 100 --end 400 -o " + dir.file("part.json"), &out),
+            0)
+      << out;
+  const auto part = nlohmann::json::parse(test::read_text(dir.file("part.json")));
+  EXPECT_EQ(part["accelerometer"]["samples"].get<int>(), 30000);
 }
 
 }  // namespace
