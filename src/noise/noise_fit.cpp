@@ -87,36 +87,59 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
     if (adev[k] > 0 && std::isfinite(adev[k])) use.push_back(k);
   }
   const auto terms = static_cast<int>(std::size(kNoiseTerms));
-  // Weighted non-negative least squares by enumerating the active sets (5 terms: 31).
-  double best_cost = std::numeric_limits<double>::infinity();
+  // Weighted non-negative least squares by enumerating the active sets (5 terms: 31),
+  // iteratively reweighted: each point's standard error is sigma^2 sqrt(2 / edf) of the
+  // *model* (the measured value would favour points that happen to fall low) with the
+  // edf of the noise the model says dominates there; the first round uses the data.
   Eigen::VectorXd best = Eigen::VectorXd::Zero(terms);
-  for (int mask = 1; mask < (1 << terms); ++mask) {
-    std::vector<int> active;
-    for (int t = 0; t < terms; ++t) {
-      if (mask & (1 << t)) active.push_back(t);
-    }
-    if (active.size() > use.size()) continue;
-    Eigen::MatrixXd X(static_cast<Eigen::Index>(use.size()), static_cast<Eigen::Index>(active.size()));
-    Eigen::VectorXd y(static_cast<Eigen::Index>(use.size()));
-    for (std::size_t r = 0; r < use.size(); ++r) {
-      const std::size_t k = use[r];
-      const double var = adev[k] * adev[k];
-      // Relative residuals: each point weighs by its own size (edf scales them further,
-      // but the dominant noise is not known yet, so white frequency's is used).
-      const double w = std::sqrt(allan_edf(NoiseTerm::white, samples, m[k])) / var;
-      for (std::size_t a = 0; a < active.size(); ++a) {
-        X(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(a)) =
-            w * unit_variance(kNoiseTerms[active[a]], tau[k]);
+  std::vector<double> scale(use.size()), fit_edf(use.size());
+  for (std::size_t r = 0; r < use.size(); ++r) {
+    scale[r] = adev[use[r]] * adev[use[r]];
+    fit_edf[r] = allan_edf(NoiseTerm::white, samples, m[use[r]]);
+  }
+  for (int round = 0; round < 4; ++round) {
+    double best_cost = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd next = best;
+    for (int mask = 1; mask < (1 << terms); ++mask) {
+      std::vector<int> active;
+      for (int t = 0; t < terms; ++t) {
+        if (mask & (1 << t)) active.push_back(t);
       }
-      y[static_cast<Eigen::Index>(r)] = w * var;
+      if (active.size() > use.size()) continue;
+      Eigen::MatrixXd X(static_cast<Eigen::Index>(use.size()), static_cast<Eigen::Index>(active.size()));
+      Eigen::VectorXd y(static_cast<Eigen::Index>(use.size()));
+      for (std::size_t r = 0; r < use.size(); ++r) {
+        const std::size_t k = use[r];
+        const double w = std::sqrt(fit_edf[r]) / scale[r];
+        for (std::size_t a = 0; a < active.size(); ++a) {
+          X(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(a)) =
+              w * unit_variance(kNoiseTerms[active[a]], tau[k]);
+        }
+        y[static_cast<Eigen::Index>(r)] = w * adev[k] * adev[k];
+      }
+      const Eigen::VectorXd c = X.colPivHouseholderQr().solve(y);
+      if (!c.allFinite() || c.minCoeff() < 0) continue;
+      const double cost = (X * c - y).squaredNorm();
+      if (cost < best_cost) {
+        best_cost = cost;
+        next.setZero();
+        for (std::size_t a = 0; a < active.size(); ++a) next[active[a]] = c[static_cast<Eigen::Index>(a)];
+      }
     }
-    const Eigen::VectorXd c = X.colPivHouseholderQr().solve(y);
-    if (!c.allFinite() || c.minCoeff() < 0) continue;
-    const double cost = (X * c - y).squaredNorm();
-    if (cost < best_cost) {
-      best_cost = cost;
-      best.setZero();
-      for (std::size_t a = 0; a < active.size(); ++a) best[active[a]] = c[static_cast<Eigen::Index>(a)];
+    best = next;
+    for (std::size_t r = 0; r < use.size(); ++r) {
+      double total = 0, top = 0;
+      int dominant = 1;
+      for (int t = 0; t < terms; ++t) {
+        const double v = best[t] * unit_variance(kNoiseTerms[t], tau[use[r]]);
+        total += v;
+        if (v > top) {
+          top = v;
+          dominant = t;
+        }
+      }
+      if (total > 0) scale[r] = total;
+      fit_edf[r] = allan_edf(kNoiseTerms[dominant], samples, m[use[r]]);
     }
   }
   for (int t = 0; t < terms; ++t) fit.model[kNoiseTerms[t]] = std::sqrt(best[t]);
