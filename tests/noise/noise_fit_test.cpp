@@ -87,3 +87,52 @@ TEST(NoiseFit, RecoveredCoefficientsLieInTheirOwnIntervals) {
 
 }  // namespace
 }  // namespace triax
+
+namespace triax {
+namespace {
+
+// Quantisation (slope -1) and a rate ramp (slope +1) are found where the data show them.
+TEST(NoiseFit, QuantizationAndRampWhereTheyDominate) {
+  NoiseSimOptions o;
+  o.rate_hz = 100;
+  o.samples = 1 << 17;
+  o.coefficients[NoiseTerm::quantization] = 1e-3;
+  o.coefficients[NoiseTerm::white] = 1e-3;
+  o.coefficients[NoiseTerm::ramp] = 1e-5;
+  int reported_q = 0, inside_q = 0, reported_r = 0, inside_r = 0, cases = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    o.seed = seed;
+    auto y = simulate_noise(o);
+    ASSERT_TRUE(y);
+    const auto factors = averaging_factors(o.samples, 10);
+    std::vector<double> tau;
+    for (std::size_t m : factors) tau.push_back(static_cast<double>(m) / o.rate_hz);
+    for (int axis = 0; axis < 3; ++axis) {
+      ++cases;
+      Eigen::VectorXd row = y->row(axis).transpose();
+      OverlappingAllan allan(factors);
+      allan.add(row.data(), static_cast<std::size_t>(row.size()));
+      const NoiseFit fit = fit_noise(tau, allan.result().deviation, factors, o.samples);
+      const NoiseParameter& q = fit.parameters[static_cast<int>(NoiseTerm::quantization)];
+      const NoiseParameter& r = fit.parameters[static_cast<int>(NoiseTerm::ramp)];
+      if (q.present) {
+        ++reported_q;
+        if (q.lower <= 1e-3 && 1e-3 <= q.upper) ++inside_q;
+      }
+      if (r.present) {
+        ++reported_r;
+        if (r.lower <= 1e-5 && 1e-5 <= r.upper) ++inside_r;
+      }
+      EXPECT_FALSE(fit.parameters[static_cast<int>(NoiseTerm::flicker)].present);
+    }
+  }
+  std::printf("quantization %d/%d reported, %d inside; ramp %d/%d reported, %d inside\n", reported_q, cases, inside_q,
+              reported_r, cases, inside_r);
+  EXPECT_EQ(reported_q, cases);
+  EXPECT_GE(inside_q, 0.9 * reported_q);
+  EXPECT_GE(reported_r, cases / 2);
+  EXPECT_GE(inside_r, 0.9 * reported_r);
+}
+
+}  // namespace
+}  // namespace triax
