@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "test_helpers.hpp"
 #include "triax/io/calibration_json.hpp"
@@ -152,6 +153,24 @@ TEST(Cli, AllanOfASimulatedStillRecordingWithKalibrOutput) {
       << out;
   const auto part = nlohmann::json::parse(test::read_text(dir.file("part.json")));
   EXPECT_EQ(part["accelerometer"]["samples"].get<int>(), 30000);
+
+  // Both sensors in one file: Kalibr's imu.yaml with the white densities near the truth.
+  const auto gyro_csv = dir.file("g.csv");
+  ASSERT_EQ(run(kTriax + " simulate noise --white 0.002 --duration 600 --seed 2 -o " + gyro_csv, &out), 0) << out;
+  std::istringstream gyro_lines(test::read_text(gyro_csv)), acc_lines(test::read_text(acc));
+  std::string both, gl, al;
+  while (std::getline(gyro_lines, gl) && std::getline(acc_lines, al)) both += gl + al.substr(al.find(',')) + "\n";
+  const auto imu = dir.write("imu.csv", both);
+  ASSERT_EQ(run(kTriax + " allan " + imu + " --sensor gyro,accel -o " + dir.file("both.json") + " --kalibr " +
+                    dir.file("imu.yaml"),
+                &out),
+            0)
+      << out;
+  const std::string yaml = test::read_text(dir.file("imu.yaml"));
+  auto value = [&](const std::string& key) { return std::stod(yaml.substr(yaml.find(key + ": ") + key.size() + 2)); };
+  EXPECT_NEAR(value("gyroscope_noise_density") / 0.002, 1.0, 0.05);
+  EXPECT_NEAR(value("accelerometer_noise_density") / 0.003, 1.0, 0.05);
+  EXPECT_NE(yaml.find("update_rate: 100"), std::string::npos) << yaml;
 }
 
 }  // namespace
