@@ -11,6 +11,46 @@
 namespace triax {
 namespace {
 
+// How often each term was reported over many recordings, and how often its interval
+// held the truth.
+struct Coverage {
+  int cases = 0;
+  int reported[5] = {};
+  int inside[5] = {};
+
+  // Simulates `o` for each seed, fits every axis and counts.
+  void run(NoiseSimOptions o, int seeds) {
+    for (int seed = 1; seed <= seeds; ++seed) {
+      o.seed = static_cast<std::uint64_t>(seed);
+      auto y = simulate_noise(o);
+      ASSERT_TRUE(y);
+      const auto factors = averaging_factors(o.samples, 10);
+      std::vector<double> tau;
+      for (std::size_t m : factors) tau.push_back(static_cast<double>(m) / o.rate_hz);
+      for (int axis = 0; axis < 3; ++axis) {
+        ++cases;
+        Eigen::VectorXd row = y->row(axis).transpose();
+        OverlappingAllan allan(factors);
+        allan.add(row.data(), static_cast<std::size_t>(row.size()));
+        const NoiseFit fit = fit_noise(tau, allan.result().deviation, factors, o.samples);
+        for (const NoiseParameter& p : fit.parameters) {
+          if (!p.present) continue;
+          const auto t = static_cast<int>(p.term);
+          ++reported[t];
+          const double truth = o.coefficients[p.term];
+          EXPECT_GT(truth, 0) << to_string(p.term) << " reported but not simulated";
+          if (truth >= p.lower && truth <= p.upper) ++inside[t];
+        }
+      }
+    }
+  }
+
+  void print(NoiseTerm t) const {
+    const auto k = static_cast<int>(t);
+    std::printf("%s: %d of %d reported, %d inside\n", std::string(to_string(t)).c_str(), reported[k], cases, inside[k]);
+  }
+};
+
 TEST(NoiseFit, ChiSquareQuantilesAgreeWithTables) {
   // Standard table values.
   EXPECT_NEAR(chi_square_quantile(0.975, 1), 5.0239, 1e-3);
@@ -52,44 +92,16 @@ TEST(NoiseFit, RecoveredCoefficientsLieInTheirOwnIntervals) {
   o.coefficients[NoiseTerm::white] = 1e-3;
   o.coefficients[NoiseTerm::flicker] = 4.8e-4;
   o.coefficients[NoiseTerm::random_walk] = 1e-4;
-  int reported[5] = {}, inside[5] = {}, cases = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    o.seed = seed;
-    auto y = simulate_noise(o);
-    ASSERT_TRUE(y);
-    const auto factors = averaging_factors(o.samples, 10);
-    std::vector<double> tau;
-    for (std::size_t m : factors) tau.push_back(static_cast<double>(m) / o.rate_hz);
-    for (int axis = 0; axis < 3; ++axis) {
-      ++cases;
-      Eigen::VectorXd row = y->row(axis).transpose();
-      OverlappingAllan allan(factors);
-      allan.add(row.data(), static_cast<std::size_t>(row.size()));
-      const NoiseFit fit = fit_noise(tau, allan.result().deviation, factors, o.samples);
-      for (const NoiseParameter& p : fit.parameters) {
-        if (!p.present) continue;
-        const auto t = static_cast<int>(p.term);
-        ++reported[t];
-        const double truth = o.coefficients[p.term];
-        EXPECT_GT(truth, 0) << to_string(p.term) << " reported but not simulated";
-        if (truth >= p.lower && truth <= p.upper) ++inside[t];
-      }
-    }
-  }
+  Coverage c;
+  c.run(o, 20);
   for (NoiseTerm t : {NoiseTerm::white, NoiseTerm::flicker, NoiseTerm::random_walk}) {
     const auto k = static_cast<int>(t);
-    EXPECT_GE(reported[k], cases / 10) << to_string(t) << " should be found in some recordings";
-    std::printf("%s: %d of %d reported, %d inside\n", std::string(to_string(t)).c_str(), reported[k], cases, inside[k]);
-    EXPECT_GE(inside[k], 0.9 * reported[k]) << to_string(t) << ": " << inside[k] << " of " << reported[k];
+    c.print(t);
+    EXPECT_GE(c.reported[k], c.cases / 10) << to_string(t) << " should be found in some recordings";
+    EXPECT_GE(c.inside[k], 0.9 * c.reported[k]) << to_string(t) << ": " << c.inside[k] << " of " << c.reported[k];
   }
-  EXPECT_EQ(reported[static_cast<int>(NoiseTerm::white)], cases);
+  EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::white)], c.cases);
 }
-
-}  // namespace
-}  // namespace triax
-
-namespace triax {
-namespace {
 
 // Quantisation (slope -1) and a rate ramp (slope +1) are found where the data show them.
 TEST(NoiseFit, QuantizationAndRampWhereTheyDominate) {
@@ -99,39 +111,16 @@ TEST(NoiseFit, QuantizationAndRampWhereTheyDominate) {
   o.coefficients[NoiseTerm::quantization] = 1e-3;
   o.coefficients[NoiseTerm::white] = 1e-3;
   o.coefficients[NoiseTerm::ramp] = 1e-5;
-  int reported_q = 0, inside_q = 0, reported_r = 0, inside_r = 0, cases = 0;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    o.seed = seed;
-    auto y = simulate_noise(o);
-    ASSERT_TRUE(y);
-    const auto factors = averaging_factors(o.samples, 10);
-    std::vector<double> tau;
-    for (std::size_t m : factors) tau.push_back(static_cast<double>(m) / o.rate_hz);
-    for (int axis = 0; axis < 3; ++axis) {
-      ++cases;
-      Eigen::VectorXd row = y->row(axis).transpose();
-      OverlappingAllan allan(factors);
-      allan.add(row.data(), static_cast<std::size_t>(row.size()));
-      const NoiseFit fit = fit_noise(tau, allan.result().deviation, factors, o.samples);
-      const NoiseParameter& q = fit.parameters[static_cast<int>(NoiseTerm::quantization)];
-      const NoiseParameter& r = fit.parameters[static_cast<int>(NoiseTerm::ramp)];
-      if (q.present) {
-        ++reported_q;
-        if (q.lower <= 1e-3 && 1e-3 <= q.upper) ++inside_q;
-      }
-      if (r.present) {
-        ++reported_r;
-        if (r.lower <= 1e-5 && 1e-5 <= r.upper) ++inside_r;
-      }
-      EXPECT_FALSE(fit.parameters[static_cast<int>(NoiseTerm::flicker)].present);
-    }
-  }
-  std::printf("quantization %d/%d reported, %d inside; ramp %d/%d reported, %d inside\n", reported_q, cases, inside_q,
-              reported_r, cases, inside_r);
-  EXPECT_EQ(reported_q, cases);
-  EXPECT_GE(inside_q, 0.9 * reported_q);
-  EXPECT_GE(reported_r, cases / 2);
-  EXPECT_GE(inside_r, 0.9 * reported_r);
+  Coverage c;
+  c.run(o, 5);
+  const int q = static_cast<int>(NoiseTerm::quantization), r = static_cast<int>(NoiseTerm::ramp);
+  c.print(NoiseTerm::quantization);
+  c.print(NoiseTerm::ramp);
+  EXPECT_EQ(c.reported[q], c.cases);
+  EXPECT_GE(c.inside[q], 0.9 * c.reported[q]);
+  EXPECT_GE(c.reported[r], c.cases / 2);
+  EXPECT_GE(c.inside[r], 0.9 * c.reported[r]);
+  EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::flicker)], 0);
 }
 
 }  // namespace
