@@ -94,7 +94,7 @@ Expected<model::Ellipsoid> fit_li_ellipsoid(const QuadricScatter& scatter, bool 
   return e;
 }
 
-Expected<Calibration> fit_li(Sensor sensor, const Eigen::Matrix3Xd& x, const FitOptions& options) {
+Expected<Calibration> fit_li(Sensor sensor, const Samples& x, const FitOptions& options) {
   if (auto why = options.validate(); !why.empty()) return Error{why};
   QuadricScatter scatter;
   scatter.add(x);

@@ -36,7 +36,7 @@ double cost(const Eigen::Matrix3Xd& u, const Vector9d& theta) {
 
 }  // namespace
 
-Expected<Calibration> fit_frosio(Sensor sensor, const Eigen::Matrix3Xd& x, const FitOptions& options) {
+Expected<Calibration> fit_frosio(Sensor sensor, const Samples& x, const FitOptions& options) {
   if (auto why = options.validate(); !why.empty()) return Error{why};
   if (!(options.reference > 0)) return Error{"frosio needs the reference magnitude (gravity or field)"};
   if (x.cols() < 10) return Error{fmt::format("frosio: only {} samples, need at least 10", x.cols())};

@@ -10,7 +10,7 @@
 
 namespace triax {
 
-Expected<Calibration> fit_merayo(Sensor sensor, const Eigen::Matrix3Xd& x, const FitOptions& options) {
+Expected<Calibration> fit_merayo(Sensor sensor, const Samples& x, const FitOptions& options) {
   if (auto why = options.validate(); !why.empty()) return Error{why};
   QuadricScatter scatter;  // for the shared sample checks and the mean
   scatter.add(x);

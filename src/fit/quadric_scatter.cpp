@@ -35,7 +35,7 @@ void QuadricScatter::start(const Eigen::Vector3d& shift) {
   shift_ = shift;
 }
 
-void QuadricScatter::add(const Eigen::Vector3d& x) {
+void QuadricScatter::add_sample(const Eigen::Vector3d& x) {
   if (!started_) start(x);
   const Eigen::Vector3d d = x - shift_;
   double pu[5] = {1, d.x(), d.x() * d.x(), 0, 0};
@@ -56,7 +56,7 @@ void QuadricScatter::add(const Eigen::Vector3d& x) {
   ++n_;
 }
 
-void QuadricScatter::add(const Eigen::Matrix3Xd& x) {
+void QuadricScatter::add(const Samples& x) {
   if (x.cols() == 0) return;
   if (!started_) start(x.col(0));
   // Large inputs: the second half on another core, same shift, then merged.
@@ -74,7 +74,7 @@ void QuadricScatter::add(const Eigen::Matrix3Xd& x) {
   add_block_range(x, 0, x.cols());
 }
 
-void QuadricScatter::add_block_range(const Eigen::Matrix3Xd& x, Eigen::Index first_col, Eigen::Index end_col) {
+void QuadricScatter::add_block_range(const Samples& x, Eigen::Index first_col, Eigen::Index end_col) {
   // Blocks of structure-of-arrays powers; Eigen's reductions keep several partial sums,
   // so the 35 power sums vectorise without reassociating anything by hand.
   constexpr Eigen::Index kBlock = 256;

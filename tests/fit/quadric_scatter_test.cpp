@@ -21,7 +21,7 @@ TEST(QuadricScatter, MatchesTheDirectSumForAnyOriginAndScale) {
       test::ellipsoid_points(rng, 500, Eigen::Matrix3d::Identity(), {32768, 32000, 33000}, 4000, 3);
   QuadricScatter streamed, one_by_one;
   streamed.add(x);
-  for (Eigen::Index i = 0; i < x.cols(); ++i) one_by_one.add(Eigen::Vector3d(x.col(i)));
+  for (Eigen::Index i = 0; i < x.cols(); ++i) one_by_one.add_sample(x.col(i));
   const Eigen::Vector3d mean = x.rowwise().mean();
   EXPECT_LT((streamed.mean() - mean).norm(), 1e-9);
   for (const Eigen::Vector3d& origin : {mean, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(32000, 32500, 33500)}) {

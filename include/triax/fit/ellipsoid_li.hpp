@@ -15,6 +15,8 @@
 
 #include <Eigen/Core>
 
+#include "triax/core/samples.hpp"
+
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/fit/method.hpp"
@@ -27,7 +29,7 @@ namespace triax {
 Expected<model::Ellipsoid> fit_li_ellipsoid(const QuadricScatter& scatter, bool center);
 
 // The calibration of `sensor` from its samples (one per column).
-Expected<Calibration> fit_li(Sensor sensor, const Eigen::Matrix3Xd& x, const FitOptions& options);
+Expected<Calibration> fit_li(Sensor sensor, const Samples& x, const FitOptions& options);
 
 // Checks shared by the ellipsoid methods: enough samples, real motion, not planar.
 Status check_ellipsoid_samples(const QuadricScatter& scatter);

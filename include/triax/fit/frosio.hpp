@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "triax/core/samples.hpp"
+
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/fit/method.hpp"
@@ -20,6 +22,6 @@
 namespace triax {
 
 // options.reference must be > 0 (gravity, or the field from --field or li).
-Expected<Calibration> fit_frosio(Sensor sensor, const Eigen::Matrix3Xd& x, const FitOptions& options);
+Expected<Calibration> fit_frosio(Sensor sensor, const Samples& x, const FitOptions& options);
 
 }  // namespace triax

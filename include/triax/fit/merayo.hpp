@@ -14,12 +14,14 @@
 
 #include <Eigen/Core>
 
+#include "triax/core/samples.hpp"
+
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/fit/method.hpp"
 
 namespace triax {
 
-Expected<Calibration> fit_merayo(Sensor sensor, const Eigen::Matrix3Xd& x, const FitOptions& options);
+Expected<Calibration> fit_merayo(Sensor sensor, const Samples& x, const FitOptions& options);
 
 }  // namespace triax

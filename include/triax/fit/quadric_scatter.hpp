@@ -8,6 +8,8 @@
 #pragma once
 
 #include <Eigen/Core>
+
+#include "triax/core/samples.hpp"
 #include <array>
 #include <cstddef>
 
@@ -17,8 +19,8 @@ using Matrix10d = Eigen::Matrix<double, 10, 10>;
 
 class QuadricScatter {
  public:
-  void add(const Eigen::Vector3d& x);
-  void add(const Eigen::Matrix3Xd& x);
+  void add_sample(const Eigen::Vector3d& x);
+  void add(const Samples& x);
   // Combines two partial sums (e.g. from two threads); both must share the shift.
   void merge(const QuadricScatter& other);
 
@@ -32,7 +34,7 @@ class QuadricScatter {
 
  private:
   void start(const Eigen::Vector3d& shift);
-  void add_block_range(const Eigen::Matrix3Xd& x, Eigen::Index first_col, Eigen::Index end_col);
+  void add_block_range(const Samples& x, Eigen::Index first_col, Eigen::Index end_col);
   double moment(int i, int j, int k) const;
 
   bool started_ = false;

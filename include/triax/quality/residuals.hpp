@@ -4,16 +4,18 @@
 
 #include <Eigen/Core>
 
+#include "triax/core/samples.hpp"
+
 #include "triax/core/calibration.hpp"
 
 namespace triax {
 
 // RMS of 1 - |x| / reference over the columns of x (raw data: the paper's "none").
-double norm_rms(const Eigen::Matrix3Xd& x, double reference);
+double norm_rms(const Samples& x, double reference);
 // RMS of 1 - |A (x - b)| / reference.
-double norm_rms(const Eigen::Matrix3Xd& x, const Calibration& cal);
+double norm_rms(const Samples& x, const Calibration& cal);
 // Per-axis RMS of A (x - b) - expected, with expected one column per sample.
-Eigen::Vector3d axis_rms(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& expected, const Calibration& cal);
-Eigen::Matrix3Xd apply(const Calibration& cal, const Eigen::Matrix3Xd& x);
+Eigen::Vector3d axis_rms(const Samples& x, const Samples& expected, const Calibration& cal);
+Eigen::Matrix3Xd apply(const Calibration& cal, const Samples& x);
 
 }  // namespace triax
