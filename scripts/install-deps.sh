@@ -2,7 +2,8 @@
 # Installs what triax needs to build and test, from Debian's packages.
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-          libfast-float-dev libgtest-dev libbenchmark-dev)
+          libfast-float-dev libgtest-dev libbenchmark-dev
+          python3-dev pybind11-dev python3-numpy python3-pytest)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

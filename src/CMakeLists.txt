@@ -28,6 +28,8 @@ add_library(triax
   sim/simulator.cpp
 )
 add_library(triax::triax ALIAS triax)
+# Linked into the Python module too.
+set_target_properties(triax PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(triax PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -56,21 +56,10 @@ Expected<CalibrationRun> calibrate_unchecked(const io::Recording& rec, Sensor se
   Method method = options.method;
 
   if (sensor == Sensor::magnetometer) {
-    // Every sample counts: the magnetometer is fitted over the whole turn.
-    if (method == Method::automatic) {
-      method = Method::li;
-      run.method_reason = "li: the paper's choice for the magnetometer";
-    }
-    if (method == Method::frosio && !(fit.reference > 0)) {
-      // Frosio needs |h|; without --field take li's estimate, as the other methods report.
-      auto li = fit_li(sensor, x, fit);
-      if (!li) return li.error();
-      fit.reference = li->reference;
-    }
-    Expected<Calibration> cal = fit_method(method, sensor, x, {}, x, fit);
+    if (method == Method::automatic) run.method_reason = "li: the paper's choice for the magnetometer";
+    auto cal = calibrate_magnetometer(x, method, fit);
     if (!cal) return cal.error();
     run.calibration = std::move(*cal);
-    run.calibration.reference_estimated = !(options.fit.reference > 0);
     return run;
   }
 
@@ -131,6 +120,27 @@ Expected<Calibration> fit_method(Method method, Sensor sensor, const Eigen::Matr
       break;
   }
   return Error{"fit_method needs a concrete method, not auto"};
+}
+
+Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, const FitOptions& options) {
+  if (method == Method::automatic) method = Method::li;
+  if (method != Method::li && method != Method::merayo && method != Method::frosio) {
+    return Error{fmt::format("method {} does not apply to the magnetometer", to_string(method))};
+  }
+  FitOptions fit = options;
+  if (method == Method::frosio && !(fit.reference > 0)) {
+    // Frosio needs |h|; without --field take li's estimate, as the other methods report.
+    auto li = fit_li(Sensor::magnetometer, x, fit);
+    if (!li) return li.error();
+    fit.reference = li->reference;
+  }
+  Expected<Calibration> cal = method == Method::li       ? fit_li(Sensor::magnetometer, x, fit)
+                              : method == Method::merayo ? fit_merayo(Sensor::magnetometer, x, fit)
+                                                         : fit_frosio(Sensor::magnetometer, x, fit);
+  if (!cal) return cal;
+  cal->reference_estimated = !(options.reference > 0);
+  if (auto s = check_finite(*cal); !s) return s.error();
+  return cal;
 }
 
 Status check_finite(const Calibration& cal) {

@@ -26,9 +26,7 @@ double norm_rms(const Samples& x, double reference) {
 
 Eigen::Matrix3Xd apply(const Calibration& cal, const Samples& x) { return cal.A * (x.colwise() - cal.b); }
 
-double norm_rms(const Samples& x, const Calibration& cal) {
-  return norm_rms_of(x, cal.A, cal.b, cal.reference);
-}
+double norm_rms(const Samples& x, const Calibration& cal) { return norm_rms_of(x, cal.A, cal.b, cal.reference); }
 
 Eigen::Vector3d axis_rms(const Samples& x, const Samples& expected, const Calibration& cal) {
   if (x.cols() == 0) return Eigen::Vector3d::Zero();

@@ -7,6 +7,7 @@
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/samples.hpp"
 #include "triax/fit/method.hpp"
 #include "triax/io/recording.hpp"
 #include "triax/static/static_detector.hpp"
@@ -40,6 +41,10 @@ Status check_finite(const Calibration& cal);
 // The still-interval options a sensor's calibration uses: the gyroscope's own
 // calibration also requires a still gyroscope.
 StaticOptions still_options_for(Sensor sensor, StaticOptions options);
+
+// The magnetometer from its samples alone (every sample counts, no still intervals):
+// auto is li; frosio without a reference takes li's field estimate.
+Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, const FitOptions& options);
 
 // The method `auto` stands for, given the still intervals (accelerometer only).
 Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals);

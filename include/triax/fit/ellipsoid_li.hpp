@@ -15,10 +15,9 @@
 
 #include <Eigen/Core>
 
-#include "triax/core/samples.hpp"
-
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/samples.hpp"
 #include "triax/fit/method.hpp"
 #include "triax/fit/quadric_scatter.hpp"
 #include "triax/model/ellipsoid.hpp"

@@ -13,10 +13,9 @@
 
 #include <Eigen/Core>
 
-#include "triax/core/samples.hpp"
-
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/samples.hpp"
 #include "triax/fit/method.hpp"
 
 namespace triax {

@@ -8,10 +8,10 @@
 #pragma once
 
 #include <Eigen/Core>
-
-#include "triax/core/samples.hpp"
 #include <array>
 #include <cstddef>
+
+#include "triax/core/samples.hpp"
 
 namespace triax {
 

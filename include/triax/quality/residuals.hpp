@@ -4,9 +4,8 @@
 
 #include <Eigen/Core>
 
-#include "triax/core/samples.hpp"
-
 #include "triax/core/calibration.hpp"
+#include "triax/core/samples.hpp"
 
 namespace triax {
 

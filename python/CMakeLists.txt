@@ -1,0 +1,25 @@
+# NO_EXTRAS: no link-time optimisation (its late warnings drown the build log).
+pybind11_add_module(_triax MODULE NO_EXTRAS triax_module.cpp)
+target_link_libraries(_triax PRIVATE triax::triax fmt::fmt triax_warnings)
+# The package in the build tree: build/python/triax/{__init__.py, __init__.pyi, py.typed, _triax*.so}.
+set(TRIAX_PY_DIR ${PROJECT_BINARY_DIR}/python/triax)
+set_target_properties(_triax PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TRIAX_PY_DIR})
+foreach(f __init__.py __init__.pyi py.typed)
+  configure_file(triax/${f} ${TRIAX_PY_DIR}/${f} COPYONLY)
+endforeach()
+
+# Installed where Debian's /usr/bin/python3 looks: PREFIX/lib/python3.X/dist-packages, which
+# is on its path for PREFIX /usr/local (the default) and /usr; elsewhere the site-packages.
+if(NOT TRIAX_PYTHON_INSTALL_DIR)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c
+    "import sys, sysconfig; v = '%d.%d' % sys.version_info[:2]; debian = any(p.endswith('dist-packages') for p in sys.path); print('lib/python%s/dist-packages' % v if debian else sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '', 'base': ''}).lstrip('/'))"
+    OUTPUT_VARIABLE TRIAX_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+install(TARGETS _triax LIBRARY DESTINATION ${TRIAX_PYTHON_INSTALL_DIR}/triax)
+install(FILES triax/__init__.py triax/__init__.pyi triax/py.typed DESTINATION ${TRIAX_PYTHON_INSTALL_DIR}/triax)
+
+if(TRIAX_BUILD_TESTS)
+  add_test(NAME python_tests COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRIAX_BINARY=$<TARGET_FILE:triax_cli>")
+endif()

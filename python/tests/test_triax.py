@@ -1,0 +1,130 @@
+"""The Python module against the CLI and against simulated truth."""
+import json
+import os
+import subprocess
+import tempfile
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import triax
+
+TRIAX = os.environ.get("TRIAX_BINARY", "triax")
+
+
+def run(*args):
+    subprocess.run([TRIAX, *args], check=True, stdout=subprocess.DEVNULL)
+
+
+@pytest.fixture(scope="module")
+def tmp():
+    with tempfile.TemporaryDirectory() as d:
+        yield d
+
+
+def cli_calibration(path, sensor, out):
+    with open(out) as f:
+        cal = json.load(f)[sensor]
+    return np.array(cal["A"]), np.array(cal["b"])
+
+
+def test_magnetometer_matches_the_cli(tmp):
+    rec_path, cal_path = os.path.join(tmp, "tumble.csv"), os.path.join(tmp, "mag.json")
+    run("simulate", "tumble", "--seed", "3", "--worst-case", "--sensors", "mag", "-o", rec_path)
+    run("calibrate", "mag", rec_path, "-o", cal_path)
+    A, b = cli_calibration(rec_path, "magnetometer", cal_path)
+    rec = triax.read(rec_path)
+    for mag in (rec.mag, np.asfortranarray(rec.mag)):
+        cal = triax.calibrate_mag(mag)
+        assert cal.method == "li"
+        np.testing.assert_allclose(cal.A, A, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(cal.b, b, rtol=0, atol=1e-12 * np.abs(b).max())
+    assert cal.norm_rms_after < cal.norm_rms_before
+
+
+def test_accelerometer_and_gyro_match_the_cli(tmp):
+    rec_path, cal_path = os.path.join(tmp, "six.csv"), os.path.join(tmp, "acc.json")
+    run("simulate", "six-position", "--seed", "4", "-o", rec_path)
+    run("calibrate", "accel", rec_path, "-o", cal_path)
+    run("calibrate", "gyro", rec_path, "-o", cal_path, "--update")
+    rec = triax.read(rec_path)
+    acc = triax.calibrate_accel(rec.accel, rec.rate, gyro=rec.gyro)
+    A, b = cli_calibration(rec_path, "accelerometer", cal_path)
+    assert acc.method == "six-position"
+    np.testing.assert_allclose(acc.A, A, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(acc.b, b, rtol=0, atol=1e-12)
+    gyro = triax.calibrate_gyro(rec.gyro, rec.rate, acc=rec.accel)
+    _, gyro_b = cli_calibration(rec_path, "gyroscope", cal_path)
+    np.testing.assert_allclose(gyro.b, gyro_b, rtol=0, atol=1e-12)
+    assert gyro.b_std is not None and acc.A_std is not None
+    # The round trip through CAL.json.
+    back = triax.Calibration.from_json(cal_path, "accel")
+    np.testing.assert_array_equal(back.A, A)
+    one = os.path.join(tmp, "one.json")
+    with open(one, "w") as f:
+        f.write(acc.to_json())
+    np.testing.assert_array_equal(triax.Calibration.from_json(one).b, acc.b)
+
+
+def test_apply_and_float32_input(tmp):
+    rec_path = os.path.join(tmp, "t2.csv")
+    run("simulate", "tumble", "--seed", "5", "--sensors", "mag", "-o", rec_path)
+    mag = triax.read(rec_path).mag
+    cal = triax.calibrate_mag(mag.astype(np.float32))
+    h = cal.apply(mag)
+    assert h.shape == mag.shape
+    np.testing.assert_allclose(h, (cal.A @ (mag - cal.b).T).T, rtol=1e-12, atol=1e-12)
+    intervals = triax.static_intervals(triax.read(os.path.join(tmp, "six.csv")).accel, 100.0)
+    assert len(intervals) == 6 and intervals[0]["samples"] > 100
+
+
+def test_bad_shapes_and_nan_are_clear_errors():
+    with pytest.raises(ValueError, match=r"mag: expected shape \(N, 3\), got \(10, 2\)"):
+        triax.calibrate_mag(np.zeros((10, 2)))
+    with pytest.raises(ValueError, match=r"mag: expected shape \(N, 3\), got \(30\)"):
+        triax.calibrate_mag(np.zeros(30))
+    bad = np.random.default_rng(1).normal(size=(100, 3))
+    bad[17, 2] = np.nan
+    with pytest.raises(ValueError, match="mag: row 17 column 2 is nan, expected finite numbers"):
+        triax.calibrate_mag(bad)
+    with pytest.raises(ValueError, match="the samples lie close to a plane"):
+        a = np.linspace(0, 2 * np.pi, 400)
+        triax.calibrate_mag(np.column_stack([np.cos(a), np.sin(a), np.zeros_like(a)]))
+    with pytest.raises(ValueError, match="cannot open"):
+        triax.read("/nonexistent.csv")
+    with pytest.raises(ValueError, match="method bogus"):
+        triax.calibrate_mag(np.zeros((10, 3)), method="bogus")
+
+
+def test_the_gil_is_released_during_long_fits():
+    rng = np.random.default_rng(2)
+    d = rng.normal(size=(3_000_000, 3))
+    mag = 40 * d / np.linalg.norm(d, axis=1, keepdims=True) + [100, -20, 5]
+    ticks = 0
+    done = threading.Event()
+
+    def fit():
+        for _ in range(5):
+            triax.calibrate_mag(mag, method="merayo")
+        done.set()
+
+    worker = threading.Thread(target=fit)
+    start = time.perf_counter()
+    worker.start()
+    while not done.is_set():  # Python code runs meanwhile only if the fit let go of the GIL
+        ticks += 1
+        time.sleep(0.0005)
+    worker.join()
+    elapsed = time.perf_counter() - start
+    assert elapsed > 0.05
+    assert ticks > 0.3 * elapsed / 0.0005 / 4, (ticks, elapsed)
+
+
+def test_allan_white_noise():
+    y = np.random.default_rng(3).normal(scale=0.01, size=(200_000, 3))
+    out = triax.allan(y, 100.0)
+    assert len(out["adev"]) == 3
+    n = out["parameters"][0]["random_walk"]
+    assert n["present"] and n["ci95"][0] <= 0.001 <= n["ci95"][1]

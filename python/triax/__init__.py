@@ -1,0 +1,16 @@
+"""triax: calibrate accelerometers, gyroscopes and magnetometers without extra equipment.
+
+Convention: x_hat = A (x_m - b). Arrays are (N, 3), float32 or float64, C or Fortran order;
+float64 C-order arrays are used in place. Errors are ValueError with the CLI's messages.
+
+    import numpy as np, triax
+    rec = triax.read("tumble.csv")
+    cal = triax.calibrate_mag(rec.mag)
+    h = cal.apply(rec.mag)
+    print(cal.A, cal.b, cal.norm_rms_after)
+"""
+from ._triax import (CONVENTION, Calibration, Recording, __version__, allan, calibrate_accel, calibrate_gyro,
+                     calibrate_mag, read, static_intervals)
+
+__all__ = ["CONVENTION", "Calibration", "Recording", "__version__", "allan", "calibrate_accel", "calibrate_gyro",
+           "calibrate_mag", "read", "static_intervals"]

@@ -1,0 +1,344 @@
+// Python bindings: numpy arrays in, the library's results out. Every library Error
+// becomes a ValueError with the CLI's message; long fits run without the GIL.
+#include <fmt/format.h>
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+
+#include "triax/core/version.hpp"
+#include "triax/fit/calibrate.hpp"
+#include "triax/io/calibration_json.hpp"
+#include "triax/io/recording.hpp"
+#include "triax/noise/allan_curve.hpp"
+#include "triax/noise/noise_fit.hpp"
+#include "triax/quality/residuals.hpp"
+#include "triax/static/static_detector.hpp"
+
+namespace py = pybind11;
+
+namespace triax::python {
+namespace {
+
+template <class T>
+T unwrap(Expected<T> e) {
+  if (!e) throw py::value_error(e.error().message);
+  return std::move(*e);
+}
+
+// An (N, 3) array seen as samples: float64 C-order is used in place, anything else
+// (float32, Fortran order, a list) is converted once.
+class SampleArray {
+ public:
+  SampleArray(const py::handle& obj, const char* name) {
+    py::array any = py::array::ensure(obj);
+    if (!any) throw py::value_error(fmt::format("{}: expected an array of shape (N, 3)", name));
+    if (any.ndim() != 2 || any.shape(1) != 3) {
+      std::string shape;
+      for (py::ssize_t d = 0; d < any.ndim(); ++d) shape += (d ? ", " : "") + std::to_string(any.shape(d));
+      throw py::value_error(fmt::format("{}: expected shape (N, 3), got ({})", name, shape));
+    }
+    if (!(any.dtype().kind() == 'f' || any.dtype().kind() == 'i' || any.dtype().kind() == 'u')) {
+      throw py::value_error(fmt::format("{}: expected numbers, got dtype {}", name, std::string(py::str(any.dtype()))));
+    }
+    array_ = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(any);
+    if (!array_) throw py::value_error(fmt::format("{}: cannot be read as float64", name));
+    const auto n = static_cast<std::size_t>(array_.shape(0));
+    const double* data = array_.data();
+    for (std::size_t i = 0; i < 3 * n; ++i) {
+      if (!std::isfinite(data[i])) {
+        throw py::value_error(
+            fmt::format("{}: row {} column {} is {}, expected finite numbers", name, i / 3, i % 3, data[i]));
+      }
+    }
+  }
+  Eigen::Map<const Eigen::Matrix3Xd> view() const {
+    return {array_.data(), 3, static_cast<Eigen::Index>(array_.shape(0))};
+  }
+  std::size_t rows() const { return static_cast<std::size_t>(array_.shape(0)); }
+
+ private:
+  py::array_t<double, py::array::c_style | py::array::forcecast> array_;
+};
+
+py::array_t<double> to_array(const Eigen::Matrix3Xd& x) {
+  py::array_t<double> out({static_cast<py::ssize_t>(x.cols()), py::ssize_t{3}});
+  std::copy(x.data(), x.data() + x.size(), out.mutable_data());
+  return out;
+}
+
+io::Recording recording_of(std::initializer_list<std::pair<Sensor, const SampleArray*>> sensors, double rate) {
+  io::Recording rec;
+  rec.path = "array";
+  rec.rate_hz = rate;
+  std::size_t n = 0;
+  for (const auto& [sensor, array] : sensors) {
+    if (!array) continue;
+    if (n && array->rows() != n) throw py::value_error("the arrays must have the same number of rows");
+    n = array->rows();
+    rec.sensors[static_cast<int>(sensor)] = Eigen::Matrix3Xd(array->view());
+  }
+  return rec;
+}
+
+Method method_of(const std::string& name) {
+  const auto m = method_from_string(name);
+  if (!m)
+    throw py::value_error(
+        fmt::format("method {}: expected auto, bias, six-position, norm, li, merayo or frosio", name));
+  return *m;
+}
+
+StaticOptions still_of(double min_static, double window, double threshold) {
+  StaticOptions o;
+  o.min_static_s = min_static;
+  o.window_s = window;
+  o.threshold_factor = threshold;
+  return o;
+}
+
+// Runs `work` without the GIL (other Python threads go on meanwhile).
+template <class Work>
+auto without_gil(Work&& work) {
+  py::gil_scoped_release release;
+  return work();
+}
+
+Calibration run_calibration(const io::Recording& rec, Sensor sensor, const CalibrateOptions& co) {
+  return unwrap(without_gil([&] { return calibrate(rec, sensor, co); })).calibration;
+}
+
+std::optional<py::array_t<double>> optional_matrix(const std::optional<Eigen::Matrix3d>& m) {
+  if (!m) return std::nullopt;
+  return py::array_t<double>(py::cast(*m));
+}
+
+}  // namespace
+}  // namespace triax::python
+
+PYBIND11_MODULE(_triax, m) {
+  using namespace triax;
+  using namespace triax::python;
+  m.doc() = "triax: IMU calibration without extra equipment. Convention: x_hat = A (x_m - b).";
+  m.attr("__version__") = kVersion;
+  m.attr("CONVENTION") = kConvention;
+
+  py::class_<Calibration>(m, "Calibration", "One sensor's calibration: x_hat = A (x_m - b).")
+      .def_property_readonly("sensor", [](const Calibration& c) { return std::string(to_string(c.sensor)); })
+      .def_property_readonly(
+          "A", [](const Calibration& c) { return Eigen::Matrix3d(c.A); }, "3x3 matrix A")
+      .def_property_readonly(
+          "b", [](const Calibration& c) { return Eigen::Vector3d(c.b); }, "offset b, input units")
+      .def_property_readonly(
+          "A_std", [](const Calibration& c) { return optional_matrix(c.A_std); }, "standard errors of A, or None")
+      .def_property_readonly(
+          "b_std", [](const Calibration& c) -> std::optional<Eigen::Vector3d> { return c.b_std; },
+          "standard errors of b, or None")
+      .def_readonly("method", &Calibration::method)
+      .def_readonly("reference", &Calibration::reference, "expected |x_hat| (gravity or field)")
+      .def_readonly("reference_estimated", &Calibration::reference_estimated)
+      .def_readonly("unit", &Calibration::unit)
+      .def_readonly("samples", &Calibration::samples)
+      .def_readonly("intervals", &Calibration::intervals)
+      .def_readonly("centered", &Calibration::centered)
+      .def_readonly("warnings", &Calibration::warnings)
+      .def_property_readonly("norm_rms_before", [](const Calibration& c) { return c.stats.norm_rms_before; })
+      .def_property_readonly("norm_rms_after", [](const Calibration& c) { return c.stats.norm_rms_after; })
+      .def(
+          "apply",
+          [](const Calibration& c, const py::handle& x) {
+            const SampleArray a(x, "x");
+            return to_array(apply(c, a.view()));
+          },
+          py::arg("x"), "Calibrated copy of an (N, 3) array.")
+      .def(
+          "to_json",
+          [](const Calibration& c) {
+            io::CalibrationFile f;
+            f[c.sensor] = c;
+            return io::to_json(f);
+          },
+          "The CAL.json text with this sensor.")
+      .def_static(
+          "from_json",
+          [](const std::string& path, std::optional<std::string> sensor) {
+            const io::CalibrationFile f = unwrap(io::read_calibration(path));
+            if (sensor) {
+              const auto s = sensor_from_string(*sensor);
+              if (!s) throw py::value_error(fmt::format("sensor {}: expected accel, gyro or mag", *sensor));
+              if (!f[*s]) throw py::value_error(fmt::format("{}: has no {} calibration", path, to_string(*s)));
+              return *f[*s];
+            }
+            std::optional<Calibration> only;
+            int count = 0;
+            for (const auto& c : f.sensors) {
+              if (c) {
+                only = c;
+                ++count;
+              }
+            }
+            if (count != 1)
+              throw py::value_error(fmt::format("{}: holds {} sensors; name one with sensor=", path, count));
+            return *only;
+          },
+          py::arg("path"), py::arg("sensor") = py::none(), "Reads one sensor of a CAL.json file.")
+      .def("__repr__", [](const Calibration& c) {
+        return fmt::format("<triax.Calibration {} method={} b=[{:.6g}, {:.6g}, {:.6g}]>", to_string(c.sensor), c.method,
+                           c.b[0], c.b[1], c.b[2]);
+      });
+
+  py::class_<io::Recording>(m, "Recording", "Sensors read from a file, in the file's units.")
+      .def_readonly("path", &io::Recording::path)
+      .def_readonly("rate", &io::Recording::rate_hz)
+      .def_property_readonly("t",
+                             [](const io::Recording& r) -> std::optional<py::array_t<double>> {
+                               if (r.t_ns.empty()) return std::nullopt;
+                               py::array_t<double> t(static_cast<py::ssize_t>(r.t_ns.size()));
+                               for (std::size_t i = 0; i < r.t_ns.size(); ++i) {
+                                 t.mutable_data()[i] = static_cast<double>(r.t_ns[i]) * 1e-9;
+                               }
+                               return t;
+                             })
+      .def_property_readonly("accel",
+                             [](const io::Recording& r) -> std::optional<py::array_t<double>> {
+                               if (!r.has(Sensor::accelerometer)) return std::nullopt;
+                               return to_array(r[Sensor::accelerometer]);
+                             })
+      .def_property_readonly("gyro",
+                             [](const io::Recording& r) -> std::optional<py::array_t<double>> {
+                               if (!r.has(Sensor::gyroscope)) return std::nullopt;
+                               return to_array(r[Sensor::gyroscope]);
+                             })
+      .def_property_readonly("mag", [](const io::Recording& r) -> std::optional<py::array_t<double>> {
+        if (!r.has(Sensor::magnetometer)) return std::nullopt;
+        return to_array(r[Sensor::magnetometer]);
+      });
+
+  m.def(
+      "read",
+      [](const std::string& path, const std::string& columns, std::size_t skip_lines, double rate,
+         const std::string& time_unit) {
+        io::LoadOptions o;
+        o.columns = columns;
+        o.skip_lines = skip_lines;
+        o.rate_hz = rate;
+        const auto unit = io::time_unit_from_string(time_unit);
+        if (!unit) throw py::value_error(fmt::format("time_unit {}: expected s, ms, us or ns", time_unit));
+        o.time_unit = *unit;
+        return unwrap(without_gil([&] { return io::load_recording(path, o); }));
+      },
+      py::arg("path"), py::arg("columns") = "", py::arg("skip_lines") = 0, py::arg("rate") = 0.0,
+      py::arg("time_unit") = "s", "Reads a CSV/TSV/whitespace recording (as the CLI does).");
+
+  m.def(
+      "static_intervals",
+      [](const py::handle& acc, double rate, const py::handle& gyro, double min_static, double window,
+         double threshold) {
+        const SampleArray a(acc, "acc");
+        std::optional<SampleArray> g;
+        if (!gyro.is_none()) g.emplace(gyro, "gyro");
+        const io::Recording rec =
+            recording_of({{Sensor::accelerometer, &a}, {Sensor::gyroscope, g ? &*g : nullptr}}, rate);
+        const StaticDetection det = unwrap(detect_static(rec, still_of(min_static, window, threshold)));
+        py::list out;
+        for (const auto& iv : det.intervals) {
+          py::dict d;
+          d["begin"] = iv.begin;
+          d["end"] = iv.end;
+          d["samples"] = iv.size();
+          d["mean"] = Eigen::Vector3d(*iv.mean[0]);
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("acc"), py::arg("rate"), py::arg("gyro") = py::none(), py::arg("min_static") = 1.0,
+      py::arg("window") = 0.5, py::arg("threshold") = 4.0,
+      "Still intervals [begin, end) (sample indices) with their mean accelerometer reading.");
+
+  m.def(
+      "calibrate_accel",
+      [](const py::handle& acc, double rate, const std::string& method, double gravity, bool center,
+         const py::handle& gyro, double min_static) {
+        const SampleArray a(acc, "acc");
+        std::optional<SampleArray> g;
+        if (!gyro.is_none()) g.emplace(gyro, "gyro");
+        const io::Recording rec =
+            recording_of({{Sensor::accelerometer, &a}, {Sensor::gyroscope, g ? &*g : nullptr}}, rate);
+        CalibrateOptions co;
+        co.method = method_of(method);
+        co.fit.center = center;
+        co.fit.reference = gravity;
+        co.still.min_static_s = min_static;
+        return run_calibration(rec, Sensor::accelerometer, co);
+      },
+      py::arg("acc"), py::arg("rate"), py::arg("method") = "auto", py::arg("gravity") = 1.0, py::arg("center") = true,
+      py::arg("gyro") = py::none(), py::arg("min_static") = 1.0,
+      "Accelerometer: six-position, norm, li, merayo or frosio on the still intervals.");
+
+  m.def(
+      "calibrate_gyro",
+      [](const py::handle& gyro, double rate, const py::handle& acc, double min_static) {
+        const SampleArray g(gyro, "gyro");
+        std::optional<SampleArray> a;
+        if (!acc.is_none()) a.emplace(acc, "acc");
+        const io::Recording rec =
+            recording_of({{Sensor::gyroscope, &g}, {Sensor::accelerometer, a ? &*a : nullptr}}, rate);
+        CalibrateOptions co;
+        co.still.min_static_s = min_static;
+        return run_calibration(rec, Sensor::gyroscope, co);
+      },
+      py::arg("gyro"), py::arg("rate"), py::arg("acc") = py::none(), py::arg("min_static") = 1.0,
+      "Gyroscope bias: the mean of the still samples.");
+
+  m.def(
+      "calibrate_mag",
+      [](const py::handle& mag, const std::string& method, double field, bool center) {
+        const SampleArray x(mag, "mag");
+        FitOptions fit;
+        fit.center = center;
+        fit.reference = field;
+        fit.unit = field > 0 ? "units of field" : "input units";
+        const Method chosen = method_of(method);
+        return unwrap(without_gil([&] { return calibrate_magnetometer(x.view(), chosen, fit); }));
+      },
+      py::arg("mag"), py::arg("method") = "auto", py::arg("field") = 0.0, py::arg("center") = true,
+      "Magnetometer ellipsoid fit (li, merayo or frosio) over all samples; field 0 estimates it.");
+
+  m.def(
+      "allan",
+      [](const py::handle& x, double rate, int per_decade, std::size_t max_factor) {
+        const SampleArray a(x, "x");
+        const io::Recording rec = recording_of({{Sensor::gyroscope, &a}}, rate);
+        AllanOptions o;
+        o.per_decade = per_decade;
+        o.max_factor = max_factor;
+        const AllanCurve c = unwrap(without_gil([&] { return allan_of_recording(rec, Sensor::gyroscope, o); }));
+        py::dict out;
+        out["tau"] = c.tau;
+        out["m"] = c.m;
+        out["pairs"] = c.pairs;
+        py::list adev, params;
+        for (int k = 0; k < 3; ++k) {
+          adev.append(py::array_t<double>(py::cast(c.adev[static_cast<std::size_t>(k)])));
+          py::dict axis;
+          for (const NoiseParameter& p :
+               fit_noise(c.tau, c.adev[static_cast<std::size_t>(k)], c.m, c.samples).parameters) {
+            py::dict e;
+            e["present"] = p.present;
+            e["value"] = p.value;
+            e["ci95"] = py::make_tuple(p.lower, p.upper);
+            e["region_s"] = py::make_tuple(p.tau_from, p.tau_to);
+            axis[py::str(std::string(to_string(p.term)))] = e;
+          }
+          params.append(axis);
+        }
+        out["adev"] = adev;
+        out["parameters"] = params;
+        return out;
+      },
+      py::arg("x"), py::arg("rate"), py::arg("per_decade") = 10, py::arg("max_factor") = 0,
+      "Overlapping Allan deviation of each column, with the IEEE 952 noise terms.");
+}
