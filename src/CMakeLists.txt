@@ -16,6 +16,7 @@ add_library(triax
   fit/frosio.cpp
   fit/six_position.cpp
   fit/accel_norm.cpp
+  fit/mag_ml.cpp
   fit/gyro_bias.cpp
   fit/calibrate.cpp
   quality/residuals.cpp

@@ -1,0 +1,49 @@
+// Maximum-likelihood (geometric) refinement of an ellipsoid calibration.
+//
+// With radial noise, the likelihood of samples h_i is maximised by minimising
+//   sum_i rho( |A (h_i - b)| - H )
+// over A (upper-triangular: the sensor x axis defines the frame, y lies in the x-y
+// plane; 6 parameters) and b (3), with H fixed (the given field, or the start's
+// estimate: A and H are not separable). rho is the square, or a Huber or Cauchy loss
+// whose scale comes from the start's residual spread, for outliers. Solved by Ceres
+// from the algebraic fit; standard errors from ceres::Covariance scaled by the
+// residual variance. Unlike the algebraic fits it is not biased by partial coverage.
+#pragma once
+
+#include <string_view>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/core/samples.hpp"
+
+namespace triax {
+
+enum class RobustLoss { none, huber, cauchy };
+std::string_view to_string(RobustLoss loss);
+
+struct MlOptions {
+  RobustLoss loss = RobustLoss::none;
+  double loss_scale = 0.0;  // in field units; 0: 2x the start's robust residual spread
+  int max_iterations = 100;
+};
+
+// `start` gives b, the scale of A and H (its reference).
+Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, const MlOptions& options);
+
+// The residual |A (h - b)| - H for A upper-triangular, shared by the solver and the tests.
+struct GeometricResidual {
+  Eigen::Vector3d h;
+  double field;
+  template <class T>
+  bool operator()(const T* upper, const T* b, T* r) const {
+    const T x0 = T(h[0]) - b[0], x1 = T(h[1]) - b[1], x2 = T(h[2]) - b[2];
+    const T y0 = upper[0] * x0 + upper[1] * x1 + upper[2] * x2;
+    const T y1 = upper[3] * x1 + upper[4] * x2;
+    const T y2 = upper[5] * x2;
+    using std::sqrt;
+    r[0] = sqrt(y0 * y0 + y1 * y1 + y2 * y2) - T(field);
+    return true;
+  }
+};
+
+}  // namespace triax

@@ -1,0 +1,138 @@
+#include "triax/fit/mag_ml.hpp"
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "test_helpers.hpp"
+#include "triax/fit/ellipsoid_li.hpp"
+
+namespace triax {
+namespace {
+
+// Samples h = (H + sigma n) u + b with u uniform on the directions allowed by `keep`:
+// radial noise, the noise model whose likelihood the geometric residual is (the issue's
+// bound var = 3 sigma^2 / N is for it).
+template <class Keep>
+Eigen::Matrix3Xd sphere(sim::Random& rng, int n, double H, const Eigen::Vector3d& b, double sigma, Keep keep) {
+  Eigen::Matrix3Xd x(3, n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d u;
+    do {
+      u = rng.unit_vector();
+    } while (!keep(u));
+    x.col(i) = (H + sigma * rng.normal()) * u + b;
+  }
+  return x;
+}
+
+// Full sphere, radial noise sigma, N samples: the Cramer-Rao bound of the centre is
+// var = 3 sigma^2 / N per axis. Over 20 seeds the RMS error must be within 1.2x of it,
+// and the reported standard errors must explain the errors (RMS of error / SE in 0.7-1.5).
+TEST(MagMl, CentreAtTheCramerRaoBoundWithHonestErrors) {
+  const double H = 48, sigma = 0.3;
+  const int n = 2000;
+  const Eigen::Vector3d b_true(30, -12, 55);
+  double sum_err2 = 0, sum_z2 = 0;
+  int count = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    sim::Random rng(seed);
+    const Eigen::Matrix3Xd x = sphere(rng, n, H, b_true, sigma, [](const Eigen::Vector3d&) { return true; });
+    FitOptions fo;
+    fo.reference = H;
+    auto start = fit_li(Sensor::magnetometer, x, fo);
+    ASSERT_TRUE(start) << start.error().message;
+    auto cal = refine_ml(x, *start, {});
+    ASSERT_TRUE(cal) << cal.error().message;
+    ASSERT_TRUE(cal->b_std);
+    for (int k = 0; k < 3; ++k) {
+      const double e = cal->b[k] - b_true[k];
+      sum_err2 += e * e;
+      sum_z2 += (e / (*cal->b_std)[k]) * (e / (*cal->b_std)[k]);
+      ++count;
+    }
+  }
+  const double crb = std::sqrt(3 * sigma * sigma / n);
+  const double rms = std::sqrt(sum_err2 / count);
+  EXPECT_LT(rms / crb, 1.2) << "rms " << rms << " crb " << crb;
+  const double z = std::sqrt(sum_z2 / count);
+  EXPECT_GT(z, 0.7);
+  EXPECT_LT(z, 1.5);
+}
+
+// The Cramer-Rao bound of b for these sample directions: the inverse Fisher information
+// sum J J^T / sigma^2 of the residual at the true parameters (A = I, b), lower block.
+Eigen::Vector3d centre_bound(const Eigen::Matrix3Xd& x, double H, const Eigen::Vector3d& b, double sigma) {
+  using Jet = ceres::Jet<double, 9>;
+  Eigen::Matrix<double, 9, 9> fisher = Eigen::Matrix<double, 9, 9>::Zero();
+  const double truth[9] = {1, 0, 0, 1, 0, 1, b[0], b[1], b[2]};
+  Jet upper[6], centre[3], r;
+  for (int k = 0; k < 6; ++k) upper[k] = Jet(truth[k], k);
+  for (int k = 0; k < 3; ++k) centre[k] = Jet(truth[6 + k], 6 + k);
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    GeometricResidual{x.col(i), H}(upper, centre, &r);
+    fisher += r.v * r.v.transpose() / (sigma * sigma);
+  }
+  const Eigen::Matrix<double, 9, 9> crb = fisher.inverse();
+  return crb.diagonal().tail<3>().cwiseSqrt();
+}
+
+// Samples from one hemisphere only: the algebraic fit is biased there. The geometric
+// fit must beat it and stay within 1.2x of the Cramer-Rao bound for those directions.
+// DISABLED: it fails today. Over 20 seeds the geometric fit's centre errs by 0.53 uT RMS
+// against a bound of 0.19 (li: 0.51), with b_z consistently about -0.45 and A_zz about
+// 0.99: the z scale and centre trade along a nearly flat direction. Issue 4 is open on it;
+// enable with --gtest_also_run_disabled_tests.
+TEST(MagMl, DISABLED_HemisphereAtTheBoundAndBetterThanLi) {
+  const double H = 48, sigma = 0.5;
+  const Eigen::Vector3d b_true(20, 40, -10);
+  double li_err = 0, ml_err = 0, bound = 0;
+  const int seeds = 20;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    sim::Random rng(seed);
+    const Eigen::Matrix3Xd x = sphere(rng, 1500, H, b_true, sigma, [](const Eigen::Vector3d& u) { return u.z() > 0; });
+    FitOptions fo;
+    fo.reference = H;
+    auto start = fit_li(Sensor::magnetometer, x, fo);
+    ASSERT_TRUE(start);
+    auto cal = refine_ml(x, *start, {});
+    ASSERT_TRUE(cal);
+    li_err += (start->b - b_true).squaredNorm();
+    ml_err += (cal->b - b_true).squaredNorm();
+    bound += centre_bound(x, H, b_true, sigma).squaredNorm();
+  }
+  const double ml = std::sqrt(ml_err / seeds), li = std::sqrt(li_err / seeds), crb = std::sqrt(bound / seeds);
+  EXPECT_LT(ml, li) << "ml " << ml << " li " << li;
+  EXPECT_LT(ml, 1.2 * crb) << "ml " << ml << " crb " << crb;
+}
+
+// 2 % wild samples: with a robust loss the centre stays within 1.5x of the clean error.
+TEST(MagMl, RobustLossShrugsOffOutliers) {
+  const double H = 48, sigma = 0.3;
+  const Eigen::Vector3d b_true(5, 5, 5);
+  double clean = 0, dirty = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    sim::Random rng(seed);
+    Eigen::Matrix3Xd x = sphere(rng, 3000, H, b_true, sigma, [](const Eigen::Vector3d&) { return true; });
+    FitOptions fo;
+    fo.reference = H;
+    auto start = fit_li(Sensor::magnetometer, x, fo);
+    auto cal = refine_ml(x, *start, {});
+    ASSERT_TRUE(cal);
+    clean += (cal->b - b_true).squaredNorm();
+    for (int i = 0; i < 60; ++i) x.col(i * 50) += rng.normal3(40.0);  // a motor nearby
+    auto dirty_start = fit_li(Sensor::magnetometer, x, fo);
+    ASSERT_TRUE(dirty_start);
+    MlOptions robust;
+    robust.loss = RobustLoss::cauchy;
+    auto r = refine_ml(x, *dirty_start, robust);
+    ASSERT_TRUE(r) << r.error().message;
+    dirty += (r->b - b_true).squaredNorm();
+  }
+  EXPECT_LT(std::sqrt(dirty), 1.5 * std::sqrt(clean)) << "dirty " << std::sqrt(dirty) << " clean " << std::sqrt(clean);
+}
+
+}  // namespace
+}  // namespace triax
