@@ -35,7 +35,8 @@ Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, cons
 
   double scale = options.loss_scale;
   if (options.loss != RobustLoss::none && !(scale > 0)) {
-    // 1.4826 x the median absolute residual: sigma for Gaussian noise, blind to outliers.
+    // 1.4826 x the median absolute residual (raw units): sigma for Gaussian noise, blind to
+    // outliers.
     std::vector<double> r(static_cast<std::size_t>(x.cols()));
     for (Eigen::Index i = 0; i < x.cols(); ++i)
       r[static_cast<std::size_t>(i)] = std::abs((start.A * (x.col(i) - start.b)).norm() - H);
@@ -85,7 +86,8 @@ Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, cons
   if (dof > 0 && covariance.Compute(blocks, &problem)) {
     double sum = 0;
     for (Eigen::Index i = 0; i < x.cols(); ++i) {
-      const double e = (cal.A * (x.col(i) - cal.b)).norm() - H;
+      const Eigen::Vector3d d = x.col(i) - cal.b;
+      const double e = d.norm() * (1 - H / (cal.A * d).norm());
       sum += e * e;
     }
     const double sigma2 = sum / dof;

@@ -81,11 +81,9 @@ Eigen::Vector3d centre_bound(const Eigen::Matrix3Xd& x, double H, const Eigen::V
 
 // Samples from one hemisphere only: the algebraic fit is biased there. The geometric
 // fit must beat it and stay within 1.2x of the Cramer-Rao bound for those directions.
-// DISABLED: it fails today. Over 20 seeds the geometric fit's centre errs by 0.53 uT RMS
-// against a bound of 0.19 (li: 0.51), with b_z consistently about -0.45 and A_zz about
-// 0.99: the z scale and centre trade along a nearly flat direction. Issue 4 is open on it;
-// enable with --gtest_also_run_disabled_tests.
-TEST(MagMl, DISABLED_HemisphereAtTheBoundAndBetterThanLi) {
+// (With the residual in calibrated units this failed: 0.53 uT RMS against a bound of
+// 0.19, b_z off by -0.45 whatever N; hence the raw-space residual.)
+TEST(MagMl, HemisphereAtTheBoundAndBetterThanLi) {
   const double H = 48, sigma = 0.5;
   const Eigen::Vector3d b_true(20, 40, -10);
   double li_err = 0, ml_err = 0, bound = 0;

@@ -1,7 +1,11 @@
 // Maximum-likelihood (geometric) refinement of an ellipsoid calibration.
 //
-// With radial noise, the likelihood of samples h_i is maximised by minimising
-//   sum_i rho( |A (h_i - b)| - H )
+// The noise is in the raw readings, so the likelihood is maximised by the distance in raw
+// units from h_i to the ellipsoid |A (x - b)| = H along the ray from its centre:
+//   sum_i rho( |h_i - b| (1 - H / |A (h_i - b)|) ).
+// The calibrated residual |A (h - b)| - H would weigh each sample by |A u|, which pulls
+// A smaller where the samples crowd: on a hemisphere that biased the centre by 2.5
+// standard errors, not shrinking with N (a test keeps it honest).
 // over A (upper-triangular: the sensor x axis defines the frame, y lies in the x-y
 // plane; 6 parameters) and b (3), with H fixed (the given field, or the start's
 // estimate: A and H are not separable). rho is the square, or a Huber or Cauchy loss
@@ -30,7 +34,8 @@ struct MlOptions {
 // `start` gives b, the scale of A and H (its reference).
 Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, const MlOptions& options);
 
-// The residual |A (h - b)| - H for A upper-triangular, shared by the solver and the tests.
+// The raw-space residual |h - b| (1 - H / |A (h - b)|) for A upper-triangular, shared by
+// the solver and the tests (equal to |A (h - b)| - H where A is a rotation).
 struct GeometricResidual {
   Eigen::Vector3d h;
   double field;
@@ -41,7 +46,8 @@ struct GeometricResidual {
     const T y1 = upper[3] * x1 + upper[4] * x2;
     const T y2 = upper[5] * x2;
     using std::sqrt;
-    r[0] = sqrt(y0 * y0 + y1 * y1 + y2 * y2) - T(field);
+    const T calibrated = sqrt(y0 * y0 + y1 * y1 + y2 * y2);
+    r[0] = sqrt(x0 * x0 + x1 * x1 + x2 * x2) * (T(1) - T(field) / calibrated);
     return true;
   }
 };
