@@ -88,7 +88,7 @@ Method method_of(const std::string& name) {
   const auto m = method_from_string(name);
   if (!m)
     throw py::value_error(
-        fmt::format("method {}: expected auto, bias, six-position, norm, li, merayo or frosio", name));
+        fmt::format("method {}: expected auto, bias, six-position, norm, li, merayo, frosio or ml", name));
   return *m;
 }
 
@@ -305,7 +305,8 @@ PYBIND11_MODULE(_triax, m) {
         return unwrap(without_gil([&] { return calibrate_magnetometer(x.view(), chosen, fit); }));
       },
       py::arg("mag"), py::arg("method") = "auto", py::arg("field") = 0.0, py::arg("center") = true,
-      "Magnetometer ellipsoid fit (li, merayo or frosio) over all samples; field 0 estimates it.");
+      "Magnetometer ellipsoid fit (li, merayo, frosio, or ml: li refined geometrically) over all samples; field 0 "
+      "estimates it.");
 
   m.def(
       "allan",

@@ -56,7 +56,8 @@ Command add_calibrate_command(CLI::App& root) {
   auto f = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("calibrate", "Calibrate one sensor from a recording");
   app->footer(
-      "Methods: accel: auto, six-position, norm, li, merayo, frosio; gyro: auto, bias; mag: auto, li, merayo, frosio.\n"
+      "Methods: accel: auto, six-position, norm, li, merayo, frosio; gyro: auto, bias; mag: auto, li, merayo, frosio, "
+      "ml (li + geometric refinement).\n"
       "Example: triax calibrate accel six.csv -o cal.json --gravity 9.80665\n"
       "         triax calibrate mag tumble.csv -o cal.json --update");
   app->add_option("SENSOR", f->sensor, "accel, gyro or mag")->required();
@@ -81,7 +82,7 @@ Command add_calibrate_command(CLI::App& root) {
         if (!method) {
           return fail(
               Error{fmt::format("--method {}: expected one of auto, bias, six-position, norm, li, merayo, "
-                                "frosio",
+                                "frosio, ml",
                                 f->method)});
         }
         if (!(f->gravity > 0) || !std::isfinite(f->gravity)) {

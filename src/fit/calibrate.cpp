@@ -8,6 +8,7 @@
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/frosio.hpp"
 #include "triax/fit/gyro_bias.hpp"
+#include "triax/fit/mag_ml.hpp"
 #include "triax/fit/merayo.hpp"
 #include "triax/fit/six_position.hpp"
 #include "triax/quality/residuals.hpp"
@@ -116,6 +117,8 @@ Expected<Calibration> fit_method(Method method, Sensor sensor, const Eigen::Matr
       return fit_frosio(sensor, samples, options);
     case Method::bias:
       return fit_gyro_bias(x, intervals, options.unit);
+    case Method::ml:
+      return calibrate_magnetometer(samples, method, options);
     case Method::automatic:
       break;
   }
@@ -124,7 +127,7 @@ Expected<Calibration> fit_method(Method method, Sensor sensor, const Eigen::Matr
 
 Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, const FitOptions& options) {
   if (method == Method::automatic) method = Method::li;
-  if (method != Method::li && method != Method::merayo && method != Method::frosio) {
+  if (method != Method::li && method != Method::merayo && method != Method::frosio && method != Method::ml) {
     return Error{fmt::format("method {} does not apply to the magnetometer", to_string(method))};
   }
   FitOptions fit = options;
@@ -134,9 +137,13 @@ Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, co
     if (!li) return li.error();
     fit.reference = li->reference;
   }
-  Expected<Calibration> cal = method == Method::li       ? fit_li(Sensor::magnetometer, x, fit)
-                              : method == Method::merayo ? fit_merayo(Sensor::magnetometer, x, fit)
-                                                         : fit_frosio(Sensor::magnetometer, x, fit);
+  Expected<Calibration> cal = method == Method::merayo   ? fit_merayo(Sensor::magnetometer, x, fit)
+                              : method == Method::frosio ? fit_frosio(Sensor::magnetometer, x, fit)
+                                                         : fit_li(Sensor::magnetometer, x, fit);
+  if (cal && method == Method::ml) {
+    cal = refine_ml(x, *cal, {});
+    if (cal) cal->method = "ml";
+  }
   if (!cal) return cal;
   cal->reference_estimated = !(options.reference > 0);
   if (auto s = check_finite(*cal); !s) return s.error();

@@ -20,13 +20,15 @@ std::string_view to_string(Method method) {
       return "merayo";
     case Method::frosio:
       return "frosio";
+    case Method::ml:
+      return "ml";
   }
   return "?";
 }
 
 std::optional<Method> method_from_string(std::string_view name) {
   for (Method m : {Method::automatic, Method::bias, Method::six_position, Method::norm, Method::li, Method::merayo,
-                   Method::frosio}) {
+                   Method::frosio, Method::ml}) {
     if (name == to_string(m)) return m;
   }
   return std::nullopt;
@@ -39,7 +41,7 @@ std::vector<Method> methods_for(Sensor sensor) {
     case Sensor::gyroscope:
       return {Method::automatic, Method::bias};
     case Sensor::magnetometer:
-      return {Method::automatic, Method::li, Method::merayo, Method::frosio};
+      return {Method::automatic, Method::li, Method::merayo, Method::frosio, Method::ml};
   }
   return {};
 }

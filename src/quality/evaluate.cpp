@@ -124,7 +124,7 @@ Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, co
       fit.reference = est->reference;
       cmp.reference_estimated = true;
     }
-    methods = {Method::li, Method::merayo, Method::frosio};
+    methods = {Method::li, Method::merayo, Method::frosio, Method::ml};
   }
   cmp.reference = fit.reference;
   cmp.samples = static_cast<std::size_t>(samples.cols());

@@ -175,3 +175,30 @@ TEST(Cli, AllanOfASimulatedStillRecordingWithKalibrOutput) {
 
 }  // namespace
 }  // namespace triax
+
+namespace triax {
+namespace {
+
+// The geometric refinement from the CLI: same ellipsoid as li on full coverage, A
+// upper-triangular, standard errors written.
+TEST(Cli, MagnetometerMethodMl) {
+  TempDir dir;
+  const auto rec = dir.file("t.csv"), cal = dir.file("c.json"), truth = dir.file("truth.json");
+  std::string out;
+  ASSERT_EQ(run(kTriax + " simulate tumble --worst-case --seed 6 --sensors mag -o " + rec + " --truth " + truth), 0);
+  ASSERT_EQ(run(kTriax + " calibrate mag " + rec + " --method ml --field 47.95 -o " + cal, &out), 0) << out;
+  auto c = io::read_calibration(cal);
+  ASSERT_TRUE(c) << c.error().message;
+  const Calibration& m = *(*c)[Sensor::magnetometer];
+  EXPECT_EQ(m.method, "ml");
+  ASSERT_TRUE(m.b_std && m.A_std);
+  EXPECT_EQ(m.A(1, 0), 0.0);
+  const auto truth_file = io::read_calibration(truth);
+  ASSERT_TRUE(truth_file);
+  const Calibration& t = *(*truth_file)[Sensor::magnetometer];
+  // Within 6 reported standard errors of the true centre on every axis.
+  EXPECT_LT(((m.b - t.b).array() / m.b_std->array()).abs().maxCoeff(), 6.0) << (m.b - t.b).transpose();
+}
+
+}  // namespace
+}  // namespace triax

@@ -34,8 +34,8 @@ TEST(Compare, PaperTableTwoShape) {
   auto cmp = compare_methods(rec, Sensor::magnetometer, {});
   ASSERT_TRUE(cmp) << cmp.error().message;
   EXPECT_TRUE(cmp->reference_estimated);
-  // none + 3 methods x (without, with) mean removal.
-  ASSERT_EQ(cmp->outcomes.size(), 7u);
+  // none + 4 methods (li, merayo, frosio, ml) x (without, with) mean removal.
+  ASSERT_EQ(cmp->outcomes.size(), 9u);
   for (const auto& o : cmp->outcomes) {
     if (o.method == "frosio" && !o.centered) {
       EXPECT_FALSE(o.calibration) << "the paper's 'did not converge'";

@@ -19,6 +19,7 @@ enum class Method {
   li,            // Li & Griffiths 2004 ellipsoid-specific fit
   merayo,        // Merayo et al. 2000 scalar calibration
   frosio,        // Frosio et al. 2009 Gauss-Newton from the identity
+  ml,            // magnetometer: li, then the geometric (maximum-likelihood) refinement
 };
 
 std::string_view to_string(Method method);
