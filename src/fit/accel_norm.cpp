@@ -9,6 +9,7 @@
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/model/ellipsoid.hpp"
 #include "triax/quality/residuals.hpp"
+#include "upper_triangular_fit.hpp"
 
 namespace triax {
 
@@ -77,13 +78,7 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
         new ceres::AutoDiffCostFunction<NormResidual, 1, 6, 3>(new NormResidual{samples.col(i), g}), nullptr,
         upper.data(), b.data());
   }
-  ceres::Solver::Options solver;
-  solver.max_num_iterations = options.max_iterations;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.function_tolerance = 1e-14;
-  solver.parameter_tolerance = 1e-14;
-  solver.gradient_tolerance = 1e-16;
-  solver.logging_type = ceres::SILENT;
+  const ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 1);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable() || !upper.allFinite() || !b.allFinite()) {
@@ -91,13 +86,7 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
   }
 
   Calibration cal = new_calibration(Sensor::accelerometer, "norm", options, g);
-  cal.A << upper[0], upper[1], upper[2], 0, upper[3], upper[4], 0, 0, upper[5];
-  if (cal.A.diagonal().minCoeff() < 0) {
-    // Same A^T A with a positive diagonal: flip the sign of the rows that need it.
-    for (int r = 0; r < 3; ++r) {
-      if (cal.A(r, r) < 0) cal.A.row(r) *= -1;
-    }
-  }
+  cal.A = detail::upper_matrix(upper.data());
   cal.b = b;
   cal.samples = static_cast<std::size_t>(samples.cols());
   cal.intervals = intervals.size();
@@ -114,22 +103,7 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
   }
   // Standard errors from the covariance at the optimum, scaled by the residual variance.
   const double dof = static_cast<double>(samples.cols()) - 9.0;
-  ceres::Covariance::Options cov_options;
-  ceres::Covariance covariance(cov_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{upper.data(), upper.data()},
-                                                                       {b.data(), b.data()}};
-  if (dof > 0 && covariance.Compute(blocks, &problem)) {
-    const double sigma2 = 2.0 * summary.final_cost / dof;
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> cu;
-    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> cb;
-    covariance.GetCovarianceBlock(upper.data(), upper.data(), cu.data());
-    covariance.GetCovarianceBlock(b.data(), b.data(), cb.data());
-    Eigen::Matrix3d A_std = Eigen::Matrix3d::Zero();
-    const int rows[6] = {0, 0, 0, 1, 1, 2}, cols[6] = {0, 1, 2, 1, 2, 2};
-    for (int k = 0; k < 6; ++k) A_std(rows[k], cols[k]) = std::sqrt(std::max(0.0, sigma2 * cu(k, k)));
-    cal.A_std = A_std;
-    cal.b_std = (sigma2 * cb.diagonal()).cwiseMax(0.0).cwiseSqrt();
-  }
+  if (dof > 0) detail::set_standard_errors(problem, upper.data(), b.data(), 2.0 * summary.final_cost / dof, 1, cal);
   return cal;
 }
 

@@ -9,6 +9,7 @@
 
 #include "triax/model/ellipsoid.hpp"
 #include "triax/quality/residuals.hpp"
+#include "upper_triangular_fit.hpp"
 
 namespace triax {
 
@@ -53,24 +54,14 @@ Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, cons
         new ceres::AutoDiffCostFunction<GeometricResidual, 1, 6, 3>(new GeometricResidual{x.col(i), H}), loss, upper,
         b);
   }
-  ceres::Solver::Options solver;
-  solver.max_num_iterations = options.max_iterations;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.function_tolerance = 1e-14;
-  solver.parameter_tolerance = 1e-14;
-  solver.gradient_tolerance = 1e-16;
-  solver.logging_type = ceres::SILENT;
-  solver.num_threads = 2;
+  const ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 2);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable()) return Error{"ml: the solver found no usable solution: " + summary.message};
 
   Calibration cal = start;
   cal.method = start.method + "+ml";
-  cal.A << upper[0], upper[1], upper[2], 0, upper[3], upper[4], 0, 0, upper[5];
-  for (int r = 0; r < 3; ++r) {
-    if (cal.A(r, r) < 0) cal.A.row(r) *= -1;  // same A^T A, positive diagonal
-  }
+  cal.A = detail::upper_matrix(upper);
   cal.b = Eigen::Vector3d(b[0], b[1], b[2]);
   cal.stats.iterations = static_cast<int>(summary.iterations.size());
   cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -79,27 +70,14 @@ Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, cons
   if (!cal.stats.converged) cal.warnings.push_back("ml: the solver stopped before converging: " + summary.message);
   // Standard errors: the covariance at the optimum times the residual variance.
   const double dof = static_cast<double>(x.cols()) - 9.0;
-  ceres::Covariance::Options cov_options;
-  cov_options.num_threads = 2;
-  ceres::Covariance covariance(cov_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{upper, upper}, {b, b}};
-  if (dof > 0 && covariance.Compute(blocks, &problem)) {
+  if (dof > 0) {
     double sum = 0;
     for (Eigen::Index i = 0; i < x.cols(); ++i) {
       const Eigen::Vector3d d = x.col(i) - cal.b;
       const double e = d.norm() * (1 - H / (cal.A * d).norm());
       sum += e * e;
     }
-    const double sigma2 = sum / dof;
-    double cu[36], cb[9];
-    covariance.GetCovarianceBlock(upper, upper, cu);
-    covariance.GetCovarianceBlock(b, b, cb);
-    Eigen::Matrix3d A_std = Eigen::Matrix3d::Zero();
-    const int rows[6] = {0, 0, 0, 1, 1, 2}, cols[6] = {0, 1, 2, 1, 2, 2};
-    for (int k = 0; k < 6; ++k) A_std(rows[k], cols[k]) = std::sqrt(std::max(0.0, sigma2 * cu[7 * k]));
-    cal.A_std = A_std;
-    cal.b_std = Eigen::Vector3d(std::sqrt(std::max(0.0, sigma2 * cb[0])), std::sqrt(std::max(0.0, sigma2 * cb[4])),
-                                std::sqrt(std::max(0.0, sigma2 * cb[8])));
+    detail::set_standard_errors(problem, upper, b, sum / dof, 2, cal);
   }
   return cal;
 }

@@ -12,6 +12,7 @@
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/fit/method.hpp"
+#include "triax/model/upper_triangular.hpp"
 #include "triax/static/static_detector.hpp"
 
 namespace triax {
@@ -24,12 +25,10 @@ struct NormResidual {
   double g;
   template <class T>
   bool operator()(const T* upper, const T* b, T* r) const {
-    const T x0 = T(a[0]) - b[0], x1 = T(a[1]) - b[1], x2 = T(a[2]) - b[2];
-    const T y0 = upper[0] * x0 + upper[1] * x1 + upper[2] * x2;
-    const T y1 = upper[3] * x1 + upper[4] * x2;
-    const T y2 = upper[5] * x2;
+    T y[3];
+    model::upper_times(upper, T(a[0]) - b[0], T(a[1]) - b[1], T(a[2]) - b[2], y);
     using std::sqrt;
-    r[0] = sqrt(y0 * y0 + y1 * y1 + y2 * y2) - T(g);
+    r[0] = sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) - T(g);
     return true;
   }
 };

@@ -19,6 +19,7 @@
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/core/samples.hpp"
+#include "triax/model/upper_triangular.hpp"
 
 namespace triax {
 
@@ -42,11 +43,10 @@ struct GeometricResidual {
   template <class T>
   bool operator()(const T* upper, const T* b, T* r) const {
     const T x0 = T(h[0]) - b[0], x1 = T(h[1]) - b[1], x2 = T(h[2]) - b[2];
-    const T y0 = upper[0] * x0 + upper[1] * x1 + upper[2] * x2;
-    const T y1 = upper[3] * x1 + upper[4] * x2;
-    const T y2 = upper[5] * x2;
+    T y[3];
+    model::upper_times(upper, x0, x1, x2, y);
     using std::sqrt;
-    const T calibrated = sqrt(y0 * y0 + y1 * y1 + y2 * y2);
+    const T calibrated = sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
     r[0] = sqrt(x0 * x0 + x1 * x1 + x2 * x2) * (T(1) - T(field) / calibrated);
     return true;
   }
