@@ -8,6 +8,7 @@ add_library(triax
   io/calibration_json.cpp
   io/npy.cpp
   model/ellipsoid.cpp
+  model/sphere_grid.cpp
   static/static_detector.cpp
   fit/method.cpp
   fit/quadric_scatter.cpp
@@ -21,6 +22,7 @@ add_library(triax
   fit/calibrate.cpp
   quality/residuals.cpp
   quality/evaluate.cpp
+  quality/coverage.cpp
   noise/allan.cpp
   noise/allan_curve.cpp
   noise/noise_model.cpp

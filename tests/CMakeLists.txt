@@ -10,6 +10,7 @@ add_executable(triax_tests
   io/calibration_json_test.cpp
   io/apply_file_test.cpp
   model/ellipsoid_test.cpp
+  model/sphere_grid_test.cpp
   static/static_detector_test.cpp
   fit/quadric_scatter_test.cpp
   fit/ellipsoid_li_test.cpp

@@ -1,0 +1,75 @@
+#include "triax/model/sphere_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_helpers.hpp"
+#include "triax/quality/coverage.hpp"
+
+namespace triax::model {
+namespace {
+
+TEST(SphereGrid, CellsTileTheSphereNearlyEqually) {
+  const auto& grid = SphereGrid::instance();
+  double total = 0;
+  for (int c = 0; c < SphereGrid::kCells; ++c) {
+    const double a = grid.solid_angle(c);
+    total += a;
+    EXPECT_GT(a, 0.95 * 4 * M_PI / 80);
+    EXPECT_LT(a, 1.15 * 4 * M_PI / 80);
+    EXPECT_EQ(grid.cell(grid.centre(c)), c);
+    // A corner cell touches 3 + 9 others around its vertex and edges; every cell has some.
+    EXPECT_GE(grid.neighbours(c).size(), 9u);
+  }
+  EXPECT_NEAR(total, 4 * M_PI, 1e-9);
+}
+
+// A direction belongs to the cell whose spherical triangle contains it.
+TEST(SphereGrid, CellIsTheContainingTriangle) {
+  const auto& grid = SphereGrid::instance();
+  sim::Random rng(7);
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d d = rng.unit_vector();
+    const auto& [a, b, c] = grid.corners(grid.cell(d));
+    const double s = a.cross(b).dot(c) > 0 ? 1 : -1;
+    EXPECT_GE(s * a.cross(b).dot(d), -1e-12);
+    EXPECT_GE(s * b.cross(c).dot(d), -1e-12);
+    EXPECT_GE(s * c.cross(a).dot(d), -1e-12);
+  }
+}
+
+TEST(SphereGrid, DirectionNames) {
+  EXPECT_EQ(direction_name(Eigen::Vector3d(0, 0, -3)), "-z");
+  EXPECT_EQ(direction_name(Eigen::Vector3d(1, -1, 0.1)), "+x-y");
+  EXPECT_EQ(direction_name(Eigen::Vector3d(1, 1, 1)), "+x+y+z");
+}
+
+TEST(Coverage, UpperHemisphereMissesTheBottom) {
+  sim::Random rng(3);
+  Eigen::Matrix3Xd d(3, 5000);
+  for (int i = 0; i < d.cols(); ++i) {
+    Eigen::Vector3d u = rng.unit_vector();
+    if (u.z() < 0) u.z() = -u.z();
+    d.col(i) = u;
+  }
+  const Coverage c = coverage_of_directions(d);
+  // 40 cells above the equator plane or crossing it: between 40 and 60 covered.
+  EXPECT_GE(c.covered_cells, 40);
+  EXPECT_LE(c.covered_cells, 60);
+  ASSERT_EQ(c.missing.size(), 1u);
+  EXPECT_EQ(c.missing[0].direction, "-z");
+  EXPECT_NE(c.describe().find("none around -z"), std::string::npos) << c.describe();
+}
+
+TEST(Coverage, FullSphereIsComplete) {
+  sim::Random rng(4);
+  Eigen::Matrix3Xd d(3, 5000);
+  for (int i = 0; i < d.cols(); ++i) d.col(i) = rng.unit_vector();
+  const Coverage c = coverage_of_directions(d);
+  EXPECT_EQ(c.covered_cells, 80);
+  EXPECT_TRUE(c.missing.empty());
+}
+
+}  // namespace
+}  // namespace triax::model
