@@ -3,8 +3,10 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "triax/model/ellipsoid.hpp"
@@ -25,61 +27,228 @@ std::string_view to_string(RobustLoss loss) {
   return "?";
 }
 
-Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, const MlOptions& options) {
+std::optional<RobustLoss> robust_loss_from_string(std::string_view name) {
+  for (RobustLoss l : {RobustLoss::none, RobustLoss::huber, RobustLoss::cauchy}) {
+    if (name == to_string(l)) return l;
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(MagModel model) {
+  switch (model) {
+    case MagModel::hard:
+      return "hard";
+    case MagModel::diagonal:
+      return "diagonal";
+    case MagModel::full:
+      return "full";
+  }
+  return "?";
+}
+
+int matrix_parameters(MagModel model) { return model == MagModel::hard ? 1 : model == MagModel::diagonal ? 3 : 6; }
+
+namespace {
+
+// The six upper-triangular entries from the model's parameters.
+template <class T>
+void expand(MagModel model, const T* p, T* upper) {
+  if (model == MagModel::full) {
+    for (int k = 0; k < 6; ++k) upper[k] = p[k];
+    return;
+  }
+  const bool hard = model == MagModel::hard;
+  upper[0] = p[0];
+  upper[3] = hard ? p[0] : p[1];
+  upper[5] = hard ? p[0] : p[2];
+  upper[1] = upper[2] = upper[4] = T(0);
+}
+
+struct ModelResidual {
+  GeometricResidual geometric;
+  MagModel model;
+  template <class T>
+  bool operator()(const T* p, const T* b, T* r) const {
+    T upper[6];
+    expand(model, p, upper);
+    return geometric(upper, b, r);
+  }
+};
+
+template <int K>
+ceres::CostFunction* model_cost(const Eigen::Vector3d& h, double H, MagModel model) {
+  return new ceres::AutoDiffCostFunction<ModelResidual, 1, K, 3>(new ModelResidual{{h, H}, model});
+}
+
+std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale) {
+  if (loss == RobustLoss::huber) return std::make_unique<ceres::HuberLoss>(scale);
+  if (loss == RobustLoss::cauchy) return std::make_unique<ceres::CauchyLoss>(scale);
+  return nullptr;
+}
+
+double median_abs(std::vector<double> r) {
+  for (double& v : r) v = std::abs(v);
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  return r[r.size() / 2];
+}
+
+std::vector<double> residuals(const Samples& x, const Eigen::Matrix3d& A, const Eigen::Vector3d& b, double H) {
+  std::vector<double> r(static_cast<std::size_t>(x.cols()));
+  const double upper[6] = {A(0, 0), A(0, 1), A(0, 2), A(1, 1), A(1, 2), A(2, 2)};
+  const double centre[3] = {b[0], b[1], b[2]};
+  for (Eigen::Index i = 0; i < x.cols(); ++i)
+    GeometricResidual{x.col(i), H}(upper, centre, &r[static_cast<std::size_t>(i)]);
+  return r;
+}
+
+std::string parameter_name(MagModel model, int k) {
+  const int m = matrix_parameters(model);
+  if (k >= m) return fmt::format("b_{}", "xyz"[k - m]);
+  if (model == MagModel::hard) return "the scale";
+  if (model == MagModel::diagonal) return fmt::format("A({0},{0})", k);
+  static const char* full[6] = {"A(0,0)", "A(0,1)", "A(0,2)", "A(1,1)", "A(1,2)", "A(2,2)"};
+  return full[k];
+}
+
+}  // namespace
+
+Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptions& options) {
   const double H = start.reference;
   if (!(H > 0)) return Error{"ml: the start has no field strength"};
-  if (x.cols() < 10) return Error{fmt::format("ml: only {} samples, need at least 10", x.cols())};
-  // Upper-triangular with the start's metric: same ellipsoid, frame fixed.
+  const int m = matrix_parameters(options.model);
+  const int np = m + 3;
+  if (x.cols() < 2 * np) return Error{fmt::format("ml: only {} samples, need at least {}", x.cols(), 2 * np)};
+  // The start's metric as an upper-triangular matrix (same ellipsoid, frame fixed),
+  // then reduced to the model.
   const Eigen::Matrix3d U = model::upper_cholesky(start.A.transpose() * start.A);
-  double upper[6] = {U(0, 0), U(0, 1), U(0, 2), U(1, 1), U(1, 2), U(2, 2)};
+  double p[6] = {U(0, 0), U(0, 1), U(0, 2), U(1, 1), U(1, 2), U(2, 2)};
+  if (options.model == MagModel::hard) p[0] = std::cbrt(U.determinant());
+  if (options.model == MagModel::diagonal) p[0] = U(0, 0), p[1] = U(1, 1), p[2] = U(2, 2);
   double b[3] = {start.b[0], start.b[1], start.b[2]};
 
-  double scale = options.loss_scale;
-  if (options.loss != RobustLoss::none && !(scale > 0)) {
-    // 1.4826 x the median absolute residual (raw units): sigma for Gaussian noise, blind to
-    // outliers.
-    std::vector<double> r(static_cast<std::size_t>(x.cols()));
-    for (Eigen::Index i = 0; i < x.cols(); ++i)
-      r[static_cast<std::size_t>(i)] = std::abs((start.A * (x.col(i) - start.b)).norm() - H);
-    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-    scale = 2.0 * 1.4826 * r[r.size() / 2];
-    if (!(scale > 0)) scale = 1e-9 * H;
+  MlFit fit;
+  fit.model = options.model;
+  if (options.loss != RobustLoss::none) {
+    fit.loss_scale = options.loss_scale;
+    // 1.4826 x the median absolute raw residual is sigma for Gaussian noise, blind to outliers.
+    if (!(fit.loss_scale > 0)) fit.loss_scale = 2.0 * 1.4826 * median_abs(residuals(x, U, start.b, H));
+    if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * (x.colwise() - start.b).colwise().norm().mean();
   }
-  ceres::Problem problem;
+  const auto loss = make_loss(options.loss, fit.loss_scale);
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
   for (Eigen::Index i = 0; i < x.cols(); ++i) {
-    ceres::LossFunction* loss = nullptr;  // owned by the problem
-    if (options.loss == RobustLoss::huber) loss = new ceres::HuberLoss(scale);
-    if (options.loss == RobustLoss::cauchy) loss = new ceres::CauchyLoss(scale);
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<GeometricResidual, 1, 6, 3>(new GeometricResidual{x.col(i), H}), loss, upper,
-        b);
+    ceres::CostFunction* cost = m == 1   ? model_cost<1>(x.col(i), H, options.model)
+                                : m == 3 ? model_cost<3>(x.col(i), H, options.model)
+                                         : model_cost<6>(x.col(i), H, options.model);
+    problem.AddResidualBlock(cost, loss.get(), p, b);
   }
   const ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 2);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable()) return Error{"ml: the solver found no usable solution: " + summary.message};
 
-  Calibration cal = start;
+  double upper[6];
+  expand(options.model, p, upper);
+  Calibration& cal = fit.calibration;
+  cal = start;
   cal.method = start.method + "+ml";
   cal.A = detail::upper_matrix(upper);
   cal.b = Eigen::Vector3d(b[0], b[1], b[2]);
+  cal.A_std.reset();
+  cal.b_std.reset();
   cal.stats.iterations = static_cast<int>(summary.iterations.size());
   cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
   cal.stats.norm_rms_after = norm_rms(x, cal);
   cal.options["loss"] = std::string(to_string(options.loss));
+  cal.options["model"] = std::string(to_string(options.model));
   if (!cal.stats.converged) cal.warnings.push_back("ml: the solver stopped before converging: " + summary.message);
-  // Standard errors: the covariance at the optimum times the residual variance.
-  const double dof = static_cast<double>(x.cols()) - 9.0;
-  if (dof > 0) {
-    double sum = 0;
-    for (Eigen::Index i = 0; i < x.cols(); ++i) {
-      const Eigen::Vector3d d = x.col(i) - cal.b;
-      const double e = d.norm() * (1 - H / (cal.A * d).norm());
-      sum += e * e;
-    }
-    detail::set_standard_errors(problem, upper, b, sum / dof, 2, cal);
+  fit.cost = summary.final_cost;
+
+  // The sandwich covariance from each residual's value and gradient (Jets).
+  using Jet = ceres::Jet<double, 9>;
+  Jet pj[6], bj[3], r;
+  for (int k = 0; k < m; ++k) pj[k] = Jet(p[k], k);
+  for (int k = 0; k < 3; ++k) bj[k] = Jet(b[k], m + k);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(np, np), M = B, B_plain = B;
+  std::vector<double> res(static_cast<std::size_t>(x.cols()));
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    ModelResidual{{x.col(i), H}, options.model}(pj, bj, &r);
+    const Eigen::VectorXd g = r.v.head(np);
+    const double s = r.a * r.a;
+    double rho[3] = {s, 1, 0};
+    if (loss) loss->Evaluate(s, rho);
+    const double psi = rho[1] * r.a, dpsi = rho[1] + 2 * rho[2] * s;
+    B.noalias() += dpsi * g * g.transpose();
+    B_plain.noalias() += rho[1] * g * g.transpose();
+    M.noalias() += psi * psi * g * g.transpose();
+    res[static_cast<std::size_t>(i)] = r.a;
+    if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
   }
-  return cal;
+  fit.sigma = 1.4826 * median_abs(res);
+
+  // Determined: the information, scaled to unit diagonal, must be well conditioned.
+  const Eigen::VectorXd d = B_plain.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * B_plain * d.asDiagonal());
+  const Eigen::VectorXd lambda = eig.eigenvalues();
+  if (!(lambda[0] > 1e-9 * lambda[np - 1])) {
+    int worst = 0;
+    eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&worst);
+    fit.determined = false;
+    fit.undetermined = fmt::format("the samples do not determine {} of the {} model",
+                                   parameter_name(options.model, worst), to_string(options.model));
+    return fit;
+  }
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(B);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) ldlt.compute(B_plain);
+  const Eigen::MatrixXd Binv = ldlt.solve(Eigen::MatrixXd::Identity(np, np));
+  const Eigen::MatrixXd C = Binv * M * Binv;
+
+  // Map to (A row by row, b), with the row flips of upper_matrix.
+  Eigen::Matrix<double, 12, Eigen::Dynamic> T = Eigen::Matrix<double, 12, Eigen::Dynamic>::Zero(12, np);
+  const int entry[6] = {0, 1, 2, 4, 5, 8};  // row-major index of each upper entry
+  for (int k = 0; k < 6; ++k) {
+    double one[6] = {0, 0, 0, 0, 0, 0}, out[6];
+    for (int j = 0; j < m; ++j) {
+      std::fill(one, one + 6, 0.0);
+      one[j] = 1;
+      expand(options.model, one, out);
+      T(entry[k], j) = out[k];
+    }
+  }
+  for (int j = 0; j < 3; ++j) T(9 + j, m + j) = 1;
+  for (int row = 0; row < 3; ++row) {
+    if (upper[row == 0 ? 0 : row == 1 ? 3 : 5] < 0) T.middleRows(3 * row, 3) *= -1;
+  }
+  fit.covariance = T * C * T.transpose();
+  Eigen::Matrix3d A_std;
+  for (int k = 0; k < 9; ++k) A_std(k / 3, k % 3) = std::sqrt(std::max(0.0, fit.covariance(k, k)));
+  cal.A_std = A_std;
+  cal.b_std = fit.covariance.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
+
+  // Barely determined: a standard error above 5 % of the scale or of the radius.
+  const double scale = std::cbrt(std::abs(cal.A.determinant()));
+  const double radius = H / scale;
+  for (int k = 0; k < np; ++k) {
+    const double se = std::sqrt(std::max(0.0, C(k, k)));
+    const double relative = k < m ? se / scale : se / radius;
+    if (relative > 0.05) {
+      fit.determined = false;
+      fit.undetermined = fmt::format("the samples barely determine {} of the {} model (standard error {:.1f} % of {})",
+                                     parameter_name(options.model, k), to_string(options.model), 100 * relative,
+                                     k < m ? "the scale" : "the field's radius");
+      break;
+    }
+  }
+  return fit;
+}
+
+Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, const MlOptions& options) {
+  auto fit = fit_ml(x, start, options);
+  if (!fit) return fit.error();
+  if (!fit->determined) return Error{"ml: " + fit->undetermined};
+  return std::move(fit->calibration);
 }
 
 }  // namespace triax

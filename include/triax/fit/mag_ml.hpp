@@ -6,14 +6,21 @@
 // The calibrated residual |A (h - b)| - H would weigh each sample by |A u|, which pulls
 // A smaller where the samples crowd: on a hemisphere that biased the centre by 2.5
 // standard errors, not shrinking with N (a test keeps it honest).
-// over A (upper-triangular: the sensor x axis defines the frame, y lies in the x-y
-// plane; 6 parameters) and b (3), with H fixed (the given field, or the start's
-// estimate: A and H are not separable). rho is the square, or a Huber or Cauchy loss
-// whose scale comes from the start's residual spread, for outliers. Solved by Ceres
-// from the algebraic fit; standard errors from ceres::Covariance scaled by the
-// residual variance. Unlike the algebraic fits it is not biased by partial coverage.
+//
+// Over b (3) and A in one of three models, as MATLAB's magcal offers them:
+//   hard      A = s I            (1): offset only, the field's size in s
+//   diagonal  A = diag(a)        (3): offset and per-axis scale
+//   full      A upper-triangular (6): soft iron too; the sensor x axis defines the frame
+//                                     and y lies in its x-y plane (only A^T A is observable)
+// with H fixed (the given field, or the start's estimate: A and H are not separable).
+// rho is the square, or a Huber or Cauchy loss whose scale comes from the start's raw
+// residual spread. Solved by Ceres from the algebraic fit. The covariance is the
+// M-estimator's sandwich B^-1 M B^-1 (B = sum psi'(r) g g^T, M = sum psi(r)^2 g g^T with g
+// the residual's gradient): honest for the square and the robust losses alike.
 #pragma once
 
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include "triax/core/calibration.hpp"
@@ -25,14 +32,39 @@ namespace triax {
 
 enum class RobustLoss { none, huber, cauchy };
 std::string_view to_string(RobustLoss loss);
+std::optional<RobustLoss> robust_loss_from_string(std::string_view name);
+
+enum class MagModel { hard, diagonal, full };
+std::string_view to_string(MagModel model);
+// The number of parameters of A in the model (1, 3, 6).
+int matrix_parameters(MagModel model);
 
 struct MlOptions {
+  MagModel model = MagModel::full;
   RobustLoss loss = RobustLoss::none;
-  double loss_scale = 0.0;  // in field units; 0: 2x the start's robust residual spread
+  double loss_scale = 0.0;  // raw units; 0: 2x the start's robust residual spread
   int max_iterations = 100;
 };
 
-// `start` gives b, the scale of A and H (its reference).
+// The covariance of (A row by row, b): 12 x 12.
+using Covariance12 = Eigen::Matrix<double, 12, 12>;
+
+struct MlFit {
+  Calibration calibration;  // A, b, A_std, b_std, norm RMS
+  MagModel model = MagModel::full;
+  double cost = 0.0;             // sum rho(r^2) / 2 at the optimum
+  double sigma = 0.0;            // 1.4826 x the median absolute residual (raw units)
+  double loss_scale = 0.0;       // 0 without a robust loss
+  std::size_t downweighted = 0;  // samples with |r| beyond the loss scale
+  Covariance12 covariance = Covariance12::Zero();
+  // Whether the samples pin down every parameter of the model, and if not why.
+  bool determined = true;
+  std::string undetermined;
+};
+
+// `start` gives b, the shape of A and H (its reference).
+Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptions& options);
+// fit_ml's calibration alone.
 Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, const MlOptions& options);
 
 // The raw-space residual |h - b| (1 - H / |A (h - b)|) for A upper-triangular, shared by
