@@ -7,6 +7,7 @@ add_library(triax
   io/atomic_file.cpp
   io/calibration_json.cpp
   io/npy.cpp
+  io/sensor_stream.cpp
   model/ellipsoid.cpp
   model/sphere_grid.cpp
   static/static_detector.cpp
@@ -18,11 +19,14 @@ add_library(triax
   fit/six_position.cpp
   fit/accel_norm.cpp
   fit/mag_ml.cpp
+  fit/mag_bounds.cpp
+  fit/mag_calibrator.cpp
   fit/gyro_bias.cpp
   fit/calibrate.cpp
   quality/residuals.cpp
   quality/evaluate.cpp
   quality/coverage.cpp
+  quality/heading_error.cpp
   noise/allan.cpp
   noise/allan_curve.cpp
   noise/noise_model.cpp

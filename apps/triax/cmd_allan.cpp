@@ -10,6 +10,7 @@
 #include "triax/core/version.hpp"
 #include "triax/io/atomic_file.hpp"
 #include "triax/io/npy.hpp"
+#include "triax/io/sensor_stream.hpp"
 #include "triax/noise/allan_curve.hpp"
 #include "triax/noise/noise_fit.hpp"
 
@@ -65,23 +66,8 @@ Expected<AllanCurve> compute(const std::string& path, const InputFlags& in, Sens
   if (start_s > 0 || end_s > 0) return Error{"--start/--end work on text recordings; slice the .npy array instead"};
   auto header = io::inspect_npy(path);
   if (!header) return header.error();
-  // Columns as for a headerless text file: 3 = x y z, 4 = t x y z, else --columns.
-  io::TextFormat format;
-  format.path = path;
-  if (header->cols == 4) {
-    format.names = {"t", "x", "y", "z"};
-  } else if (header->cols == 3) {
-    format.names = {"x", "y", "z"};
-  } else {
-    for (std::size_t c = 0; c < header->cols; ++c) format.names.push_back(std::to_string(c + 1));
-  }
-  auto map = io::resolve_columns(format, in.columns, sensor);
+  auto map = io::npy_columns(*header, in.columns, sensor);
   if (!map) return map.error();
-  if (!(*map)[sensor]) {
-    const char p = column_prefix(sensor);
-    return Error{fmt::format("{}: an array of {} columns; name the {} columns with --columns {p}x=N,{p}y=N,{p}z=N",
-                             path, header->cols, to_string(sensor), fmt::arg("p", p))};
-  }
   double rate = in.rate;
   if (map->time && !(rate > 0)) {
     auto r = npy_rate(*header, *map->time);

@@ -38,7 +38,7 @@ def test_magnetometer_matches_the_cli(tmp):
     rec = triax.read(rec_path)
     for mag in (rec.mag, np.asfortranarray(rec.mag)):
         cal = triax.calibrate_mag(mag)
-        assert cal.method == "li"
+        assert cal.method == "ml"
         np.testing.assert_allclose(cal.A, A, rtol=0, atol=1e-12)
         np.testing.assert_allclose(cal.b, b, rtol=0, atol=1e-12 * np.abs(b).max())
     assert cal.norm_rms_after < cal.norm_rms_before

@@ -8,7 +8,6 @@
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/frosio.hpp"
 #include "triax/fit/gyro_bias.hpp"
-#include "triax/fit/mag_ml.hpp"
 #include "triax/fit/merayo.hpp"
 #include "triax/fit/six_position.hpp"
 #include "triax/quality/residuals.hpp"
@@ -36,7 +35,7 @@ Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& interv
     case Sensor::gyroscope:
       return Method::bias;
     case Sensor::magnetometer:
-      return Method::li;
+      return Method::ml;
     case Sensor::accelerometer:
       return is_six_position(assign_axes(interval_means(intervals, Sensor::accelerometer))) ? Method::six_position
                                                                                             : Method::norm;
@@ -57,8 +56,10 @@ Expected<CalibrationRun> calibrate_unchecked(const io::Recording& rec, Sensor se
   Method method = options.method;
 
   if (sensor == Sensor::magnetometer) {
-    if (method == Method::automatic) run.method_reason = "li: the paper's choice for the magnetometer";
-    auto cal = calibrate_magnetometer(x, method, fit);
+    if (method == Method::automatic) {
+      run.method_reason = "ml: li refined geometrically, with coverage, model choice and bounds";
+    }
+    auto cal = calibrate_magnetometer(x, method, fit, options.magnetometer);
     if (!cal) return cal.error();
     run.calibration = std::move(*cal);
     return run;
@@ -125,25 +126,31 @@ Expected<Calibration> fit_method(Method method, Sensor sensor, const Eigen::Matr
   return Error{"fit_method needs a concrete method, not auto"};
 }
 
-Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, const FitOptions& options) {
-  if (method == Method::automatic) method = Method::li;
-  if (method != Method::li && method != Method::merayo && method != Method::frosio && method != Method::ml) {
+Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, const FitOptions& options,
+                                             const MagCalibratorOptions& trusted) {
+  if (method != Method::automatic && method != Method::li && method != Method::merayo && method != Method::frosio &&
+      method != Method::ml) {
     return Error{fmt::format("method {} does not apply to the magnetometer", to_string(method))};
   }
-  FitOptions fit = options;
-  if (method == Method::frosio && !(fit.reference > 0)) {
-    // Frosio needs |h|; without --field take li's estimate, as the other methods report.
-    auto li = fit_li(Sensor::magnetometer, x, fit);
-    if (!li) return li.error();
-    fit.reference = li->reference;
-  }
-  Expected<Calibration> cal = method == Method::merayo   ? fit_merayo(Sensor::magnetometer, x, fit)
-                              : method == Method::frosio ? fit_frosio(Sensor::magnetometer, x, fit)
-                                                         : fit_li(Sensor::magnetometer, x, fit);
-  if (cal && method == Method::ml) {
-    cal = refine_ml(x, *cal, {});
-    if (cal) cal->method = "ml";
-  }
+  Expected<Calibration> cal = [&]() -> Expected<Calibration> {
+    if (method == Method::automatic || method == Method::ml) {
+      MagCalibratorOptions o = trusted;
+      o.fit = options;
+      MagCalibrator calibrator(o);
+      calibrator.add(x);
+      return calibrator.finish();
+    }
+    FitOptions fit = options;
+    if (method == Method::frosio && !(fit.reference > 0)) {
+      // Frosio needs |h|; without --field take li's estimate, as the other methods report.
+      auto li = fit_li(Sensor::magnetometer, x, fit);
+      if (!li) return li.error();
+      fit.reference = li->reference;
+    }
+    return method == Method::merayo   ? fit_merayo(Sensor::magnetometer, x, fit)
+           : method == Method::frosio ? fit_frosio(Sensor::magnetometer, x, fit)
+                                      : fit_li(Sensor::magnetometer, x, fit);
+  }();
   if (!cal) return cal;
   cal->reference_estimated = !(options.reference > 0);
   if (auto s = check_finite(*cal); !s) return s.error();

@@ -94,10 +94,8 @@ Expected<model::Ellipsoid> fit_li_ellipsoid(const QuadricScatter& scatter, bool 
   return e;
 }
 
-Expected<Calibration> fit_li(Sensor sensor, const Samples& x, const FitOptions& options) {
+Expected<Calibration> li_calibration(Sensor sensor, const QuadricScatter& scatter, const FitOptions& options) {
   if (auto why = options.validate(); !why.empty()) return Error{why};
-  QuadricScatter scatter;
-  scatter.add(x);
   if (auto s = check_ellipsoid_samples(scatter); !s) return s.error();
   auto e = fit_li_ellipsoid(scatter, options.center);
   if (!e) return e.error();
@@ -105,9 +103,17 @@ Expected<Calibration> fit_li(Sensor sensor, const Samples& x, const FitOptions& 
       new_calibration(sensor, "li", options, options.reference > 0 ? options.reference : e->mean_radius());
   cal.b = e->centre;
   cal.A = cal.reference * model::sqrt_spd(e->unit_metric());
-  cal.samples = static_cast<std::size_t>(x.cols());
-  cal.stats.norm_rms_before = norm_rms(x, cal.reference);
-  cal.stats.norm_rms_after = norm_rms(x, cal);
+  cal.samples = scatter.count();
+  return cal;
+}
+
+Expected<Calibration> fit_li(Sensor sensor, const Samples& x, const FitOptions& options) {
+  QuadricScatter scatter;
+  scatter.add(x);
+  auto cal = li_calibration(sensor, scatter, options);
+  if (!cal) return cal;
+  cal->stats.norm_rms_before = norm_rms(x, cal->reference);
+  cal->stats.norm_rms_after = norm_rms(x, *cal);
   return cal;
 }
 

@@ -131,7 +131,7 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   if (options.loss != RobustLoss::none) {
     fit.loss_scale = options.loss_scale;
     // 1.4826 x the median absolute raw residual is sigma for Gaussian noise, blind to outliers.
-    if (!(fit.loss_scale > 0)) fit.loss_scale = 2.0 * 1.4826 * median_abs(residuals(x, U, start.b, H));
+    if (!(fit.loss_scale > 0)) fit.loss_scale = 3.0 * 1.4826 * median_abs(residuals(x, U, start.b, H));
     if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * (x.colwise() - start.b).colwise().norm().mean();
   }
   const auto loss = make_loss(options.loss, fit.loss_scale);
@@ -144,7 +144,9 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
                                          : model_cost<6>(x.col(i), H, options.model);
     problem.AddResidualBlock(cost, loss.get(), p, b);
   }
-  const ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 2);
+  ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 1);
+  solver.function_tolerance = options.tolerance;
+  solver.parameter_tolerance = options.tolerance;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable()) return Error{"ml: the solver found no usable solution: " + summary.message};

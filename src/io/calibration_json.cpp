@@ -23,6 +23,42 @@ json matrix_json(const Eigen::Matrix3d& m) {
 
 json vector_json(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
 
+json quality_json(const MagnetometerQuality& q) {
+  return {{"model", q.model},
+          {"model_reason", q.model_reason},
+          {"loss", q.loss},
+          {"loss_scale", q.loss_scale},
+          {"downweighted", q.downweighted},
+          {"samples_seen", q.samples_seen},
+          {"samples_fitted", q.samples_fitted},
+          {"residual_sigma", q.residual_sigma},
+          {"coverage", q.coverage},
+          {"covered_cells", q.covered_cells},
+          {"missing_regions", q.missing},
+          {"heading_error_deg", q.heading_error_deg}};
+}
+
+MagnetometerQuality quality_from_json(const json& j) {
+  MagnetometerQuality q;
+  q.model = j.value("model", std::string());
+  q.model_reason = j.value("model_reason", std::string());
+  q.loss = j.value("loss", std::string());
+  q.loss_scale = j.value("loss_scale", 0.0);
+  q.downweighted = j.value("downweighted", std::size_t{0});
+  q.samples_seen = j.value("samples_seen", std::size_t{0});
+  q.samples_fitted = j.value("samples_fitted", std::size_t{0});
+  q.residual_sigma = j.value("residual_sigma", 0.0);
+  q.coverage = j.value("coverage", 0.0);
+  q.covered_cells = j.value("covered_cells", 0);
+  if (j.contains("missing_regions") && j["missing_regions"].is_array()) {
+    for (const auto& m : j["missing_regions"]) {
+      if (m.is_string()) q.missing.push_back(m.get<std::string>());
+    }
+  }
+  q.heading_error_deg = j.value("heading_error_deg", 0.0);
+  return q;
+}
+
 json calibration_json(const Calibration& c) {
   json j;
   j["A"] = matrix_json(c.A);
@@ -46,6 +82,7 @@ json calibration_json(const Calibration& c) {
   j["statistics"] = stats;
   j["options"] = c.options;
   j["warnings"] = c.warnings;
+  if (c.magnetometer) j["quality"] = quality_json(*c.magnetometer);
   return j;
 }
 
@@ -132,6 +169,7 @@ struct Reader {
         if (w.is_string()) c.warnings.push_back(w.get<std::string>());
       }
     }
+    if (j.contains("quality") && j["quality"].is_object()) c.magnetometer = quality_from_json(j["quality"]);
     return c;
   }
 };

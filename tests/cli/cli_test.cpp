@@ -63,7 +63,7 @@ TEST(Cli, MagnetometerFromAHeaderlessFile) {
   }
   const auto xyz = dir.write("mag.txt", plain);
   ASSERT_EQ(run(kTriax + " calibrate mag " + xyz + " -o " + dir.file("cal.json"), &out), 0) << out;
-  EXPECT_NE(out.find("method li"), std::string::npos) << out;
+  EXPECT_NE(out.find("method ml"), std::string::npos) << out;
   ASSERT_EQ(run(kTriax + " compare " + xyz + " --sensor mag", &out), 0) << out;
   EXPECT_NE(out.find("without mean removal"), std::string::npos) << out;
 }

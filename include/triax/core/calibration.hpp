@@ -29,6 +29,22 @@ struct FitStatistics {
   double condition = 0.0;  // condition number of the problem the method solved (0: n/a)
 };
 
+// What the magnetometer's trusted calibration (fit/mag_calibrator) reports beside A and b.
+struct MagnetometerQuality {
+  std::string model;         // hard, diagonal or full
+  std::string model_reason;  // why (the request, or the test that chose it)
+  std::string loss;          // none, huber, cauchy
+  double loss_scale = 0.0;   // raw units
+  std::size_t downweighted = 0;
+  std::size_t samples_seen = 0;    // every sample read
+  std::size_t samples_fitted = 0;  // after thinning dense regions
+  double residual_sigma = 0.0;     // robust spread of the geometric residual, raw units
+  double coverage = 0.0;           // share of the 80 direction cells with samples
+  int covered_cells = 0;
+  std::vector<std::string> missing;  // regions without samples, largest first: "-z (20 cells)"
+  double heading_error_deg = 0.0;    // worst-case one-sigma heading error it implies
+};
+
 struct Calibration {
   Sensor sensor = Sensor::accelerometer;
   std::string method;
@@ -46,6 +62,7 @@ struct Calibration {
   FitStatistics stats;
   std::map<std::string, std::string> options;  // method options, for the record
   std::vector<std::string> warnings;
+  std::optional<MagnetometerQuality> magnetometer;  // the trusted magnetometer fit only
 
   Eigen::Vector3d apply(const Eigen::Vector3d& raw) const { return A * (raw - b); }
 };

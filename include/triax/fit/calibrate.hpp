@@ -8,6 +8,7 @@
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/core/samples.hpp"
+#include "triax/fit/mag_calibrator.hpp"
 #include "triax/fit/method.hpp"
 #include "triax/io/recording.hpp"
 #include "triax/static/static_detector.hpp"
@@ -18,6 +19,7 @@ struct CalibrateOptions {
   Method method = Method::automatic;
   FitOptions fit;  // reference 0: gravity 1 for the accelerometer, estimated field
   StaticOptions still;
+  MagCalibratorOptions magnetometer;  // auto and ml (its `fit` is replaced by `fit` above)
 };
 
 struct CalibrationRun {
@@ -42,9 +44,12 @@ Status check_finite(const Calibration& cal);
 // calibration also requires a still gyroscope.
 StaticOptions still_options_for(Sensor sensor, StaticOptions options);
 
-// The magnetometer from its samples alone (every sample counts, no still intervals):
-// auto is li; frosio without a reference takes li's field estimate.
-Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, const FitOptions& options);
+// The magnetometer from its samples alone (no still intervals): auto and ml are the
+// trusted calibration of fit/mag_calibrator (with `trusted`'s model, loss and bounds);
+// li, merayo and frosio the paper's methods on every sample (frosio without a reference
+// takes li's field estimate).
+Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, const FitOptions& options,
+                                             const MagCalibratorOptions& trusted = {});
 
 // The method `auto` stands for, given the still intervals (accelerometer only).
 Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals);

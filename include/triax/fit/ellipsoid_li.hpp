@@ -27,6 +27,9 @@ namespace triax {
 // The ellipsoid alone, from the streaming accumulator.
 Expected<model::Ellipsoid> fit_li_ellipsoid(const QuadricScatter& scatter, bool center);
 
+// The calibration from the accumulated samples (its norm figures left at 0).
+Expected<Calibration> li_calibration(Sensor sensor, const QuadricScatter& scatter, const FitOptions& options);
+
 // The calibration of `sensor` from its samples (one per column).
 Expected<Calibration> fit_li(Sensor sensor, const Samples& x, const FitOptions& options);
 

@@ -42,8 +42,11 @@ int matrix_parameters(MagModel model);
 struct MlOptions {
   MagModel model = MagModel::full;
   RobustLoss loss = RobustLoss::none;
-  double loss_scale = 0.0;  // raw units; 0: 2x the start's robust residual spread
+  double loss_scale = 0.0;  // raw units; 0: 3x the start's robust residual spread
   int max_iterations = 100;
+  // Relative cost change at which the solver stops; 1e-12 is far below any standard
+  // error. Model selection compares costs with a looser one first.
+  double tolerance = 1e-12;
 };
 
 // The covariance of (A row by row, b): 12 x 12.

@@ -12,14 +12,14 @@
 namespace triax {
 
 enum class Method {
-  automatic,     // six-position or norm (accelerometer), li (magnetometer), bias (gyroscope)
+  automatic,     // six-position or norm (accelerometer), ml (magnetometer), bias (gyroscope)
   bias,          // gyroscope: mean of the still samples
   six_position,  // accelerometer: linear least squares against +-g on the axes
   norm,          // accelerometer: |A (a - b)| = g over arbitrary poses, Ceres
   li,            // Li & Griffiths 2004 ellipsoid-specific fit
   merayo,        // Merayo et al. 2000 scalar calibration
   frosio,        // Frosio et al. 2009 Gauss-Newton from the identity
-  ml,            // magnetometer: li, then the geometric (maximum-likelihood) refinement
+  ml,            // magnetometer: li refined geometrically, with coverage, model choice and bounds
 };
 
 std::string_view to_string(Method method);

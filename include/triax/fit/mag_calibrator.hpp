@@ -1,0 +1,83 @@
+// The magnetometer calibration users can trust, fed one block of samples at a time.
+//
+// Memory stays bounded whatever the length of the recording: the li fit's 35 power sums
+// over every sample, plus a thinned set of at most `per_cell` samples in each of the 80
+// direction cells of the running fit (a cell keeps the samples whose hashed index is
+// smallest: a uniform choice, the same in every run). Thinning keeps one slow pose from
+// dominating the fit. At any moment it reports the samples seen, the cells covered and
+// a running li fit; `finish` then does the whole job on the thinned set:
+//   1. the start: li (a sphere fit where li cannot: a hard-iron model on few directions),
+//      refitted without the samples beyond 5 robust sigmas (spikes, a passing motor);
+//   2. the geometric (maximum-likelihood) refinement with a robust loss, for the model
+//      asked for, or for `auto` the simplest of hard, diagonal, full that the data
+//      supports (a likelihood-ratio test of the larger model's improvement);
+//   3. refusal when the samples cannot determine the model, or the fit breaks the
+//      sanity bounds; a warning when the coverage is low;
+//   4. standard errors, coverage with its missing regions, the predicted heading error.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/core/samples.hpp"
+#include "triax/fit/mag_bounds.hpp"
+#include "triax/fit/mag_ml.hpp"
+#include "triax/fit/method.hpp"
+#include "triax/fit/quadric_scatter.hpp"
+#include "triax/model/sphere_grid.hpp"
+#include "triax/quality/coverage.hpp"
+
+namespace triax {
+
+struct MagCalibratorOptions {
+  FitOptions fit;                 // field (reference; 0: estimated), unit, centring of li
+  std::optional<MagModel> model;  // empty: auto
+  RobustLoss loss = RobustLoss::huber;
+  double loss_scale = 0.0;  // raw units; 0: from the noise (3 robust sigmas)
+  std::size_t per_cell = 250;
+  double coverage_warning = 0.5;  // warn below this share of the sphere
+  MagBounds bounds;
+  // Significance of the likelihood-ratio test that picks the model for auto.
+  double model_test_level = 1e-3;
+};
+
+class MagCalibrator {
+ public:
+  explicit MagCalibrator(MagCalibratorOptions options = {});
+
+  void add(const Samples& block);
+  std::size_t seen() const { return scatter_.count(); }
+  std::size_t kept() const { return kept_.size(); }
+  // Cells holding samples, as the running fit sees their directions (0 before it exists).
+  int covered_cells() const;
+  // li on every sample so far.
+  Expected<Calibration> running_fit() const;
+  Expected<Calibration> finish() const;
+
+ private:
+  struct Kept {
+    Eigen::Vector3d h;
+    std::uint64_t priority;
+    int cell;
+  };
+  void add_sample(const Eigen::Vector3d& h);
+  void refit();
+  void place(std::size_t index);
+  void rebuild_cells();
+  Eigen::Matrix3Xd kept_samples() const;
+
+  MagCalibratorOptions options_;
+  QuadricScatter scatter_;
+  std::vector<Kept> kept_;
+  // Per cell, the kept indices as a max-heap on priority: the top goes first.
+  std::array<std::vector<std::size_t>, model::SphereGrid::kCells> cells_;
+  std::optional<Calibration> running_;
+  std::size_t next_refit_ = 2000;
+};
+
+}  // namespace triax

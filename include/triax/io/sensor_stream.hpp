@@ -1,0 +1,28 @@
+// One sensor's x, y, z columns streamed from a text or .npy file, block by block and in
+// order, so a calibration of any length runs in bounded memory (the text reader's two
+// threads may finish blocks out of order; they are put back in order here).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <string>
+
+#include "triax/core/expected.hpp"
+#include "triax/core/sensor.hpp"
+#include "triax/io/npy.hpp"
+#include "triax/io/recording.hpp"
+
+namespace triax::io {
+
+using SampleSink = std::function<void(const Eigen::Matrix3Xd& block)>;
+
+// `options` as for load_recording (columns, skip_lines, threads, progress); the time
+// column is not read. Errors as the readers give them.
+Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& options, const SampleSink& sink);
+
+// The 0-based columns of `sensor` in an .npy array: 3 columns are x y z, 4 are t x y z,
+// else named with --columns ("mx=2,my=3,mz=4", 1-based).
+Expected<ColumnMap> npy_columns(const NpyHeader& header, const std::string& spec, Sensor sensor);
+
+}  // namespace triax::io

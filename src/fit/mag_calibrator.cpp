@@ -1,0 +1,319 @@
+#include "triax/fit/mag_calibrator.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "triax/fit/ellipsoid_li.hpp"
+#include "triax/noise/noise_fit.hpp"
+#include "triax/quality/heading_error.hpp"
+#include "triax/quality/residuals.hpp"
+
+namespace triax {
+namespace {
+
+// The sample's place in the uniform choice of each cell: a hash of its index.
+std::uint64_t priority_of(std::uint64_t index) {
+  std::uint64_t z = index + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::size_t capacity(const MagCalibratorOptions& o) { return o.per_cell * model::SphereGrid::kCells; }
+
+// |h - b| (1 - H / |A (h - b)|) for each sample.
+Eigen::VectorXd geometric_residuals(const Eigen::Matrix3Xd& x, const Calibration& cal) {
+  Eigen::VectorXd r(x.cols());
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    const Eigen::Vector3d d = x.col(i) - cal.b;
+    r[i] = d.norm() * (1 - cal.reference / (cal.A * d).norm());
+  }
+  return r;
+}
+
+double robust_sigma(const Eigen::VectorXd& r) {
+  std::vector<double> a(static_cast<std::size_t>(r.size()));
+  for (Eigen::Index i = 0; i < r.size(); ++i) a[static_cast<std::size_t>(i)] = std::abs(r[i]);
+  std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2), a.end());
+  return 1.4826 * a[a.size() / 2];
+}
+
+// The samples within 5 robust sigmas of the calibration's ellipsoid.
+Eigen::Matrix3Xd inliers(const Eigen::Matrix3Xd& x, const Calibration& cal) {
+  const Eigen::VectorXd r = geometric_residuals(x, cal);
+  const double limit = 5 * robust_sigma(r);
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    if (std::abs(r[i]) <= limit) keep.push_back(i);
+  }
+  Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = x.col(keep[k]);
+  return out;
+}
+
+// |h|^2 = 2 c.h + k by least squares: an offset-only start where li has too few
+// directions.
+Expected<Calibration> sphere_start(const Eigen::Matrix3Xd& x, const FitOptions& options) {
+  const Eigen::Vector3d mean = x.rowwise().mean();
+  Eigen::MatrixXd D(x.cols(), 4);
+  Eigen::VectorXd y(x.cols());
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    const Eigen::Vector3d u = x.col(i) - mean;
+    D.row(i) << 2 * u.transpose(), 1.0;
+    y[i] = u.squaredNorm();
+  }
+  const Eigen::Vector4d s = D.colPivHouseholderQr().solve(y);
+  const Eigen::Vector3d c = s.head<3>();
+  const double R2 = s[3] + c.squaredNorm();
+  if (!s.allFinite() || !(R2 > 0)) return Error{"no sphere fits the samples"};
+  const double R = std::sqrt(R2);
+  Calibration cal =
+      new_calibration(Sensor::magnetometer, "sphere", options, options.reference > 0 ? options.reference : R);
+  cal.b = mean + c;
+  cal.A = (cal.reference / R) * Eigen::Matrix3d::Identity();
+  return cal;
+}
+
+}  // namespace
+
+MagCalibrator::MagCalibrator(MagCalibratorOptions options) : options_(std::move(options)) {
+  if (options_.per_cell == 0) options_.per_cell = 1;
+}
+
+void MagCalibrator::add(const Samples& block) {
+  Eigen::Index i = 0;
+  while (i < block.cols()) {
+    // Up to the next refit, so the running fit sees exactly the samples before it.
+    const auto room = static_cast<Eigen::Index>(next_refit_ > seen() ? next_refit_ - seen() : 1);
+    const Eigen::Index n = std::min(room, block.cols() - i);
+    scatter_.add(block.middleCols(i, n));
+    const std::size_t first = seen() - static_cast<std::size_t>(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      kept_.push_back({block.col(i + k), priority_of(first + static_cast<std::size_t>(k)), -1});
+      if (running_) {
+        place(kept_.size() - 1);
+      } else if (kept_.size() >= 2 * capacity(options_)) {
+        // No fit yet to sort by direction: keep a uniform half.
+        std::nth_element(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(capacity(options_)), kept_.end(),
+                         [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
+        kept_.resize(capacity(options_));
+      }
+    }
+    i += n;
+    if (seen() >= next_refit_) refit();
+  }
+}
+
+void MagCalibrator::refit() {
+  next_refit_ *= 2;
+  auto cal = li_calibration(Sensor::magnetometer, scatter_, options_.fit);
+  if (!cal) return;  // not enough directions yet
+  running_ = std::move(*cal);
+  rebuild_cells();
+}
+
+// Puts kept_[index] (just appended) into its cell, or takes the place of the cell's
+// largest priority, or drops it.
+void MagCalibrator::place(std::size_t index) {
+  const auto& grid = model::SphereGrid::instance();
+  Kept& s = kept_[index];
+  s.cell = grid.cell(running_->A * (s.h - running_->b));
+  auto& heap = cells_[static_cast<std::size_t>(s.cell)];
+  const auto by_priority = [this](std::size_t a, std::size_t b) { return kept_[a].priority < kept_[b].priority; };
+  if (heap.size() < options_.per_cell) {
+    heap.push_back(index);
+    std::push_heap(heap.begin(), heap.end(), by_priority);
+    return;
+  }
+  const std::size_t top = heap.front();
+  if (s.priority < kept_[top].priority) {
+    std::pop_heap(heap.begin(), heap.end(), by_priority);
+    kept_[top] = s;
+    std::push_heap(heap.begin(), heap.end(), by_priority);
+  }
+  kept_.pop_back();
+}
+
+void MagCalibrator::rebuild_cells() {
+  std::vector<Kept> old;
+  old.swap(kept_);
+  for (auto& c : cells_) c.clear();
+  std::sort(old.begin(), old.end(), [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
+  for (const Kept& s : old) {
+    kept_.push_back(s);
+    place(kept_.size() - 1);
+  }
+}
+
+int MagCalibrator::covered_cells() const {
+  int n = 0;
+  for (const auto& c : cells_) n += c.empty() ? 0 : 1;
+  return n;
+}
+
+Expected<Calibration> MagCalibrator::running_fit() const {
+  return li_calibration(Sensor::magnetometer, scatter_, options_.fit);
+}
+
+Eigen::Matrix3Xd MagCalibrator::kept_samples() const {
+  Eigen::Matrix3Xd x(3, static_cast<Eigen::Index>(kept_.size()));
+  for (std::size_t i = 0; i < kept_.size(); ++i) x.col(static_cast<Eigen::Index>(i)) = kept_[i].h;
+  return x;
+}
+
+Expected<Calibration> MagCalibrator::finish() const {
+  if (auto why = options_.fit.validate(); !why.empty()) return Error{why};
+  const Eigen::Matrix3Xd all = kept_samples();
+  if (all.cols() < 10) {
+    return Error{
+        fmt::format("only {} magnetometer samples; a calibration needs thousands over all orientations", all.cols())};
+  }
+  const Status spread = check_ellipsoid_samples(scatter_);
+  if (!spread && options_.model != MagModel::hard) {
+    // Say what is missing, and whether the offset alone could be had.
+    std::string text = spread.error().message;
+    if (auto sphere = sphere_start(all, options_.fit)) {
+      text += "; the samples cover " + coverage(all, *sphere).describe();
+      MlOptions hard;
+      hard.model = MagModel::hard;
+      hard.loss = options_.loss;
+      auto fit = fit_ml(all, *sphere, hard);
+      if (fit && fit->determined) text += "; --model hard (an offset only) is determined by these samples";
+    }
+    return Error{text};
+  }
+
+  // 1. The start, and the samples near it.
+  auto start = fit_li(Sensor::magnetometer, all, options_.fit);
+  if (!start) start = running_fit();
+  if (!start) start = sphere_start(all, options_.fit);
+  if (!start) return start.error();
+  Eigen::Matrix3Xd x = all;
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::Matrix3Xd in = inliers(all, *start);
+    const bool same = in.cols() == x.cols();
+    x = std::move(in);
+    if (same) break;
+    if (auto li = fit_li(Sensor::magnetometer, x, options_.fit)) start = std::move(*li);
+  }
+
+  // 2. The geometric fit for each candidate model.
+  MlOptions ml;
+  ml.loss = options_.loss;
+  ml.loss_scale = options_.loss_scale;
+  ml.max_iterations = options_.fit.max_iterations;
+  std::vector<MagModel> models = options_.model
+                                     ? std::vector<MagModel>{*options_.model}
+                                     : std::vector<MagModel>{MagModel::hard, MagModel::diagonal, MagModel::full};
+  // Largest first: the simpler models then start from its centre, which is close to
+  // theirs. A misfit model (hard on soft iron) converges slowly, so the candidates stop
+  // at a relative cost change of 1e-8 (1e-4 sigma^2 in the test's statistic for 10^4
+  // samples) and the chosen one is polished.
+  if (models.size() > 1) ml.tolerance = 1e-8;
+  std::vector<MlFit> fits(models.size());
+  for (std::size_t k = models.size(); k-- > 0;) {
+    ml.model = models[k];
+    const bool from_larger = k + 1 < models.size() && fits[k + 1].determined;
+    auto fit = fit_ml(x, from_larger ? fits[k + 1].calibration : *start, ml);
+    if (!fit) return fit.error();
+    fits[k] = std::move(*fit);
+  }
+  const Coverage start_coverage = coverage(x, *start);
+  std::size_t chosen = fits.size() - 1;
+  std::string reason = options_.model ? "asked for" : "";
+  if (!options_.model) {
+    // The simplest determined model that no larger determined model beats significantly.
+    std::size_t largest = fits.size();
+    for (std::size_t k = fits.size(); k-- > 0;) {
+      if (fits[k].determined) {
+        largest = k;
+        break;
+      }
+    }
+    if (largest == fits.size()) {
+      return Error{fmt::format("{}; the samples cover {}: turn the sensor through all orientations",
+                               fits.front().undetermined, start_coverage.describe())};
+    }
+    const double sigma2 = std::pow(fits[largest].sigma, 2);
+    chosen = largest;
+    for (std::size_t k = 0; k < largest; ++k) {
+      if (!fits[k].determined) continue;
+      bool beaten = false;
+      std::string test;
+      for (std::size_t j = k + 1; j <= largest && !beaten; ++j) {
+        if (!fits[j].determined) continue;
+        const double T = 2 * (fits[k].cost - fits[j].cost) / sigma2;
+        const double dk = matrix_parameters(fits[j].model) - matrix_parameters(fits[k].model);
+        const double critical = chi_square_quantile(1 - options_.model_test_level, dk);
+        beaten = T > critical;
+        test = fmt::format(
+            "{} would lower the cost by {:.3g} sigma^2, within the {:.3g} that chance gives {} more "
+            "parameters at the {:g} level",
+            to_string(fits[j].model), T, critical, dk, options_.model_test_level);
+        if (beaten) {
+          reason = fmt::format("{} lowers the cost by {:.3g} sigma^2 over {}, more than the {:.3g} of chance",
+                               to_string(fits[j].model), T, to_string(fits[k].model), critical);
+        }
+      }
+      if (!beaten) {
+        chosen = k;
+        reason = test;
+        break;
+      }
+    }
+    if (chosen == largest && reason.empty()) reason = "the only model the samples determine";
+  }
+  if (models.size() > 1 && fits[chosen].determined) {
+    ml.model = fits[chosen].model;
+    ml.tolerance = MlOptions{}.tolerance;
+    auto polished = fit_ml(x, fits[chosen].calibration, ml);
+    if (!polished) return polished.error();
+    fits[chosen] = std::move(*polished);
+  }
+  MlFit& fit = fits[chosen];
+  if (!fit.determined) {
+    std::string hint = "turn the sensor through all orientations";
+    if (fit.model != MagModel::hard) {
+      ml.model = MagModel::hard;
+      auto hard = fit_ml(x, *start, ml);
+      if (hard && hard->determined) hint += ", or use --model hard (an offset only), which these samples do determine";
+    }
+    return Error{fmt::format("{}; the samples cover {}: {}", fit.undetermined, start_coverage.describe(), hint)};
+  }
+
+  // 3. The calibration, its checks and what it reports.
+  Calibration cal = std::move(fit.calibration);
+  cal.method = "ml";
+  cal.samples = seen();
+  cal.reference_estimated = !(options_.fit.reference > 0);
+  cal.stats.norm_rms_before = norm_rms(all, cal.reference);
+  cal.stats.norm_rms_after = norm_rms(all, cal);
+  if (auto s = check_mag_bounds(cal, options_.bounds); !s) return s.error();
+  const Coverage cov = coverage(all, cal);
+  MagnetometerQuality q;
+  q.model = std::string(to_string(fit.model));
+  q.model_reason = reason;
+  q.loss = std::string(to_string(options_.loss));
+  q.loss_scale = fit.loss_scale;
+  q.downweighted = fit.downweighted + static_cast<std::size_t>(all.cols() - x.cols());
+  q.samples_seen = seen();
+  q.samples_fitted = static_cast<std::size_t>(x.cols());
+  q.residual_sigma = fit.sigma;
+  q.coverage = cov.share;
+  q.covered_cells = cov.covered_cells;
+  for (const auto& m : cov.missing) {
+    q.missing.push_back(fmt::format("{} ({} cell{})", m.direction, m.cells, m.cells == 1 ? "" : "s"));
+  }
+  q.heading_error_deg = predicted_heading_error_deg(cal, fit.covariance);
+  if (cov.share < options_.coverage_warning) {
+    cal.warnings.push_back(
+        fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));
+  }
+  cal.magnetometer = std::move(q);
+  return cal;
+}
+
+}  // namespace triax
