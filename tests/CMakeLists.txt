@@ -20,6 +20,7 @@ add_executable(triax_tests
   fit/accel_norm_test.cpp
   fit/gyro_bias_test.cpp
   fit/mag_ml_test.cpp
+  fit/mag_calibrator_test.cpp
   quality/evaluate_test.cpp
   sim/simulator_test.cpp
   noise/allan_test.cpp

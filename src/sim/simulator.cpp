@@ -53,7 +53,9 @@ std::vector<Segment> plan_motion(const SimulationOptions& o, Random& rng) {
                                       -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitY()};
       std::vector<Eigen::Quaterniond> poses;
       const int n = o.poses > 0 ? o.poses : 6;
-      for (int k = 0; k < n; ++k) poses.push_back(pose_with_up(ups[k % 6], rng.uniform(-kPi, kPi)));
+      const double yaw = o.random_yaw ? 0.0 : rng.uniform(-kPi, kPi);
+      for (int k = 0; k < n; ++k)
+        poses.push_back(pose_with_up(ups[k % 6], o.random_yaw ? rng.uniform(-kPi, kPi) : yaw));
       add_poses(poses);
       break;
     }

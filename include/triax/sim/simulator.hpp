@@ -36,6 +36,9 @@ struct SimulationOptions {
   double pose_s = 3.0;         // still time per pose
   double move_s = 2.0;         // time of each rotation between poses
   double init_static_s = 0.0;  // still time before the first move (imu: 30 s)
+  // six-position: a new random yaw at each pose (the turns between poses sweep wide
+  // arcs), or one yaw for all (the shortest turns: six clusters joined by quarter turns).
+  bool random_yaw = true;
   double duration_s = 120.0;   // tumble only
   double gravity = 1.0;        // output unit of the accelerometer truth
   double field = 47.95;        // field strength, uT

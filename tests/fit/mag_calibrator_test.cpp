@@ -1,0 +1,200 @@
+#include "triax/fit/mag_calibrator.hpp"
+
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "test_helpers.hpp"
+#include "triax/fit/ellipsoid_li.hpp"
+#include "triax/model/ellipsoid.hpp"
+#include "triax/sim/simulator.hpp"
+
+namespace triax {
+namespace {
+
+struct MagData {
+  Eigen::Matrix3Xd x;
+  Calibration truth;
+};
+
+MagData simulate_mag(sim::SimulationOptions o) {
+  o.sensors[0] = o.sensors[1] = false;
+  auto s = sim::simulate(o);
+  EXPECT_TRUE(s) << s.error().message;
+  return {*s->readings[2], *s->truth[2]};
+}
+
+// The six still poses of the paper joined by the shortest turns (one yaw for all).
+sim::SimulationOptions six_pose(std::uint64_t seed) {
+  sim::SimulationOptions o;
+  o.scenario = sim::Scenario::six_position;
+  o.random_yaw = false;
+  o.seed = seed;
+  return o;
+}
+
+sim::SimulationOptions hemisphere_tumble(std::uint64_t seed) {
+  sim::SimulationOptions o;
+  o.scenario = sim::Scenario::tumble;
+  o.duration_s = 60;
+  o.seed = seed;
+  return o;
+}
+
+// The samples whose true field direction has z > 0.
+MagData upper_half(const MagData& d) {
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < d.x.cols(); ++i) {
+    if (d.truth.apply(d.x.col(i)).z() > 0) keep.push_back(i);
+  }
+  MagData out{Eigen::Matrix3Xd(3, static_cast<Eigen::Index>(keep.size())), d.truth};
+  for (std::size_t k = 0; k < keep.size(); ++k) out.x.col(static_cast<Eigen::Index>(k)) = d.x.col(keep[k]);
+  return out;
+}
+
+Calibration calibrate(const Eigen::Matrix3Xd& x, MagCalibratorOptions o, std::size_t block = 0) {
+  MagCalibrator c(o);
+  if (block == 0) {
+    c.add(x);
+  } else {
+    for (Eigen::Index i = 0; i < x.cols(); i += static_cast<Eigen::Index>(block)) {
+      c.add(x.middleCols(i, std::min<Eigen::Index>(static_cast<Eigen::Index>(block), x.cols() - i)));
+    }
+  }
+  auto cal = c.finish();
+  EXPECT_TRUE(cal) << cal.error().message;
+  return cal ? *cal : Calibration{};
+}
+
+MagCalibratorOptions with_field(double H) {
+  MagCalibratorOptions o;
+  o.fit.reference = H;
+  o.per_cell = 100000;  // no thinning: the bound below is for every sample
+  return o;
+}
+
+// Cramer-Rao bound of b for these samples: the inverse Fisher information of the
+// geometric residual at the truth (full model), per-axis raw noise sigma. The residual's
+// sensitivity to the raw noise, |dr/dh|, scales each sample's variance.
+Eigen::Vector3d centre_bound(const Eigen::Matrix3Xd& x, const Calibration& truth, double sigma) {
+  using Jet = ceres::Jet<double, 12>;
+  const Eigen::Matrix3d U = model::upper_cholesky(truth.A.transpose() * truth.A);
+  const double p[9] = {U(0, 0), U(0, 1), U(0, 2), U(1, 1), U(1, 2), U(2, 2), truth.b[0], truth.b[1], truth.b[2]};
+  Eigen::Matrix<double, 9, 9> fisher = Eigen::Matrix<double, 9, 9>::Zero();
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    Jet upper[6], centre[3], r;
+    for (int k = 0; k < 6; ++k) upper[k] = Jet(p[k], k);
+    for (int k = 0; k < 3; ++k) centre[k] = Jet(p[6 + k], 6 + k);
+    // The residual at h + n: its derivative in n (slots 9-11) is shifting h against b.
+    Eigen::Vector3d h = x.col(i);
+    GeometricResidual{h, truth.reference}(upper, centre, &r);
+    const Eigen::Matrix<double, 9, 1> g = r.v.head<9>();
+    const double sensitivity2 = r.v.segment<3>(6).squaredNorm();  // |dr/dh| = |dr/db|
+    fisher += g * g.transpose() / (sigma * sigma * sensitivity2);
+  }
+  return fisher.inverse().diagonal().tail<3>().cwiseSqrt();
+}
+
+// Streaming in blocks of any size gives the same fit as one call: the thinning is a
+// pure function of the samples and their order.
+TEST(MagCalibrator, BlocksDoNotChangeTheResult) {
+  auto o = hemisphere_tumble(5);
+  o.duration_s = 300;
+  const MagData d = simulate_mag(o);
+  MagCalibratorOptions mo;
+  mo.per_cell = 40;
+  const Calibration whole = calibrate(d.x, mo);
+  for (std::size_t block : {1u, 777u, 65536u}) {
+    const Calibration parts = calibrate(d.x, mo, block);
+    EXPECT_EQ((parts.A - whole.A).cwiseAbs().maxCoeff(), 0.0) << block;
+    EXPECT_EQ((parts.b - whole.b).cwiseAbs().maxCoeff(), 0.0) << block;
+  }
+  ASSERT_TRUE(whole.magnetometer);
+  EXPECT_LE(whole.magnetometer->samples_fitted, 80u * 40u);
+  EXPECT_EQ(whole.magnetometer->samples_seen, static_cast<std::size_t>(d.x.cols()));
+}
+
+TEST(MagCalibrator, MemoryIsBoundedByTheCells) {
+  sim::Random rng(9);
+  MagCalibratorOptions mo;
+  mo.per_cell = 50;
+  MagCalibrator c(mo);
+  const Eigen::Matrix3d A_inv = Eigen::Vector3d(1.1, 0.9, 1.0).asDiagonal();
+  for (int block = 0; block < 20; ++block) {
+    c.add(test::ellipsoid_points(rng, 50000, A_inv, Eigen::Vector3d(10, -20, 5), 48, 0.3));
+    EXPECT_LE(c.kept(), 80u * 50u);
+  }
+  EXPECT_EQ(c.seen(), 1000000u);
+  EXPECT_EQ(c.covered_cells(), 80);
+}
+
+// Partial coverage, where li is biased: over 20 seeds the geometric fit's centre error
+// must be within 1.2x of the Cramer-Rao bound for the same samples, well under li's
+// (0.6x or better), and explained by its standard errors (RMS of error / SE in 0.7-1.5).
+struct PartialCoverageFigures {
+  double ml = 0, li = 0, bound = 0, z = 0;
+};
+
+template <class MakeData>
+PartialCoverageFigures partial_coverage(MakeData make, double noise = sim::SimulationOptions{}.mag_noise) {
+  double ml = 0, li = 0, bound = 0, z2 = 0;
+  const int seeds = 20;
+  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+    const MagData d = make(seed);
+    MagCalibratorOptions mo = with_field(d.truth.reference);
+    mo.model = MagModel::full;
+    const Calibration cal = calibrate(d.x, mo);
+    EXPECT_TRUE(cal.b_std);
+    if (!cal.b_std) return {};
+    FitOptions fo;
+    fo.reference = d.truth.reference;
+    auto algebraic = fit_li(Sensor::magnetometer, d.x, fo);
+    EXPECT_TRUE(algebraic);
+    if (!algebraic) return {};
+    ml += (cal.b - d.truth.b).squaredNorm();
+    li += (algebraic->b - d.truth.b).squaredNorm();
+    bound += centre_bound(d.x, d.truth, noise).squaredNorm();
+    z2 += (cal.b - d.truth.b).cwiseQuotient(*cal.b_std).squaredNorm() / 3;
+  }
+  return {std::sqrt(ml / seeds), std::sqrt(li / seeds), std::sqrt(bound / seeds), std::sqrt(z2 / seeds)};
+}
+
+void expect_trustworthy(const PartialCoverageFigures& f) {
+  std::printf("ml %.4f li %.4f bound %.4f z %.3f\n", f.ml, f.li, f.bound, f.z);
+  EXPECT_LT(f.ml, 1.2 * f.bound) << "ml " << f.ml << " bound " << f.bound;
+  EXPECT_LT(f.ml, 0.6 * f.li) << "ml " << f.ml << " li " << f.li;
+  EXPECT_GT(f.z, 0.7);
+  EXPECT_LT(f.z, 1.5);
+}
+
+// li's bias grows as sigma^2 while the noise-limited error shrinks as sigma / sqrt(N):
+// measured over these 20 seeds, ml / li is 0.97 at 0.2 uT, 0.67 at 0.5, 0.43 at 1 uT (a
+// hand-held consumer magnetometer near electronics) and 0.32 at 2 uT.
+TEST(MagCalibrator, SixPosesWithShortTurns) {
+  const double noise = 1.0;
+  const auto f = partial_coverage(
+      [&](std::uint64_t seed) {
+        auto o = six_pose(seed);
+        o.mag_noise = noise;
+        return simulate_mag(o);
+      },
+      noise);
+  expect_trustworthy(f);
+}
+
+// At low noise li is hardly biased; the geometric fit must then be no worse.
+TEST(MagCalibrator, SixPosesAtLowNoiseNoWorseThanLi) {
+  const auto f = partial_coverage([](std::uint64_t seed) { return simulate_mag(six_pose(seed)); });
+  EXPECT_LT(f.ml, 1.2 * f.bound) << "ml " << f.ml << " bound " << f.bound;
+  EXPECT_LE(f.ml, f.li) << "ml " << f.ml << " li " << f.li;
+}
+
+TEST(MagCalibrator, Hemisphere) {
+  const auto f = partial_coverage([](std::uint64_t seed) { return upper_half(simulate_mag(hemisphere_tumble(seed))); });
+  expect_trustworthy(f);
+}
+
+}  // namespace
+}  // namespace triax
