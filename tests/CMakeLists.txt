@@ -22,6 +22,7 @@ add_executable(triax_tests
   fit/mag_ml_test.cpp
   fit/mag_calibrator_test.cpp
   quality/evaluate_test.cpp
+  quality/heading_error_test.cpp
   sim/simulator_test.cpp
   noise/allan_test.cpp
   noise/noise_fit_test.cpp

@@ -307,7 +307,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   for (const auto& m : cov.missing) {
     q.missing.push_back(fmt::format("{} ({} cell{})", m.direction, m.cells, m.cells == 1 ? "" : "s"));
   }
-  q.heading_error_deg = predicted_heading_error_deg(cal, fit.covariance);
+  q.heading_error_deg = predict_heading_error(cal, fit.covariance).deg;
   if (cov.share < options_.coverage_warning) {
     cal.warnings.push_back(
         fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));

@@ -229,13 +229,14 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   cal.A_std = A_std;
   cal.b_std = fit.covariance.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
 
-  // Barely determined: a standard error above 5 % of the scale or of the radius.
+  // Barely determined: a standard error above 2 % of the scale or of the radius (a
+  // heading error of a degree from that parameter alone).
   const double scale = std::cbrt(std::abs(cal.A.determinant()));
   const double radius = H / scale;
   for (int k = 0; k < np; ++k) {
     const double se = std::sqrt(std::max(0.0, C(k, k)));
     const double relative = k < m ? se / scale : se / radius;
-    if (relative > 0.05) {
+    if (relative > 0.02) {
       fit.determined = false;
       fit.undetermined = fmt::format("the samples barely determine {} of the {} model (standard error {:.1f} % of {})",
                                      parameter_name(options.model, k), to_string(options.model), 100 * relative,

@@ -7,10 +7,11 @@
 
 namespace triax {
 
-double predicted_heading_error_deg(const Calibration& cal, const Eigen::Matrix<double, 12, 12>& covariance) {
+HeadingErrorPrediction predict_heading_error(const Calibration& cal, const Eigen::Matrix<double, 12, 12>& covariance) {
   const double H = cal.reference;
   const Eigen::Matrix3d A_inv = cal.A.inverse();
   double worst = 0;
+  HeadingErrorPrediction p;
   // A Fibonacci spiral of directions: spacing ~ 4.5 degrees, ample for a smooth quadratic form.
   constexpr int kDirections = 2000;
   const double golden = M_PI * (3 - std::sqrt(5.0));
@@ -24,9 +25,15 @@ double predicted_heading_error_deg(const Calibration& cal, const Eigen::Matrix<d
     J.rightCols<3>() = -cal.A;
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - u * u.transpose();
     const Eigen::Matrix3d S = P * J * covariance * J.transpose() * P;
-    worst = std::max(worst, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues()[2]);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
+    if (eig.eigenvalues()[2] > worst) {
+      worst = eig.eigenvalues()[2];
+      p.field = u;
+      p.vertical = eig.eigenvectors().col(2);
+    }
   }
-  return std::sqrt(worst) / H * 180 / M_PI;
+  p.deg = std::sqrt(worst) / H * 180 / M_PI;
+  return p;
 }
 
 }  // namespace triax

@@ -196,5 +196,145 @@ TEST(MagCalibrator, Hemisphere) {
   expect_trustworthy(f);
 }
 
+// 2 % wild samples, as spikes in random directions and as a motor's steady pull over a
+// stretch of the recording: with the defaults (screening, Huber loss) the centre stays
+// within 1.5x of the clean error (RMS over 10 seeds), and the bad samples are counted.
+TEST(MagCalibrator, TwoPercentOutliersKeepTheCleanAccuracy) {
+  for (const bool motor : {false, true}) {
+    double clean = 0, dirty = 0;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      sim::Random rng(seed);
+      const Eigen::Matrix3d A_inv = Eigen::Vector3d(1.08, 0.95, 1.0).asDiagonal();
+      const Eigen::Vector3d b(20, -35, 12);
+      Eigen::Matrix3Xd x = test::ellipsoid_points(rng, 3000, A_inv, b, 48, 0.3);
+      MagCalibratorOptions mo;
+      mo.fit.reference = 48;
+      clean += (calibrate(x, mo).b - b).squaredNorm();
+      if (motor) {
+        x.middleCols(1000, 60).colwise() += Eigen::Vector3d(15, -10, 5);
+      } else {
+        for (int i = 0; i < 60; ++i) x.col(i * 50) += rng.normal3(40.0);
+      }
+      const Calibration cal = calibrate(x, mo);
+      dirty += (cal.b - b).squaredNorm();
+      ASSERT_TRUE(cal.magnetometer);
+      EXPECT_GE(cal.magnetometer->downweighted, 50u);
+    }
+    EXPECT_LT(std::sqrt(dirty), 1.5 * std::sqrt(clean))
+        << (motor ? "motor" : "spikes") << ": dirty " << std::sqrt(dirty) << " clean " << std::sqrt(clean);
+  }
+}
+
+// Raw counts (400 per uT): the loss scale and the screening work in the data's own units.
+TEST(MagCalibrator, RawCountsWithOutliers) {
+  sim::Random rng(21);
+  const double counts = 400;
+  const Eigen::Matrix3d A_inv = counts * Eigen::Vector3d(1.05, 0.97, 1.0).asDiagonal();
+  const Eigen::Vector3d b(1200, -3400, 550);
+  Eigen::Matrix3Xd x = test::ellipsoid_points(rng, 4000, A_inv, b, 48, 0.3 * counts);
+  for (int i = 0; i < 80; ++i) x.col(i * 50) += rng.normal3(40.0 * counts);
+  MagCalibratorOptions mo;
+  mo.fit.reference = 48;
+  const Calibration cal = calibrate(x, mo);
+  ASSERT_TRUE(cal.magnetometer);
+  // Centre within 6 standard errors of the clean bound sqrt(3 sigma^2 / N) per axis.
+  EXPECT_LT((cal.b - b).cwiseAbs().maxCoeff(), 6 * std::sqrt(3.0 / 4000) * 0.3 * counts);
+  EXPECT_NEAR(cal.magnetometer->residual_sigma, 0.3 * counts, 0.05 * 0.3 * counts);
+  EXPECT_NEAR(cal.magnetometer->loss_scale, 3 * 0.3 * counts, 0.5 * 0.3 * counts);
+}
+
+// auto picks the simplest model that the data supports.
+TEST(MagCalibrator, AutoPicksTheTrueModel) {
+  Eigen::Matrix3d full;
+  full << 1.05, 0.06, -0.03, 0.02, 0.95, 0.05, -0.04, 0.03, 1.0;
+  const std::pair<const char*, Eigen::Matrix3d> cases[] = {
+      {"hard", Eigen::Matrix3d::Identity()},
+      {"diagonal", Eigen::Vector3d(1.06, 0.96, 1.0).asDiagonal()},
+      {"full", full},
+  };
+  for (const auto& [name, A_inv] : cases) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      sim::Random rng(seed);
+      const Eigen::Matrix3Xd x = test::ellipsoid_points(rng, 3000, A_inv, Eigen::Vector3d(5, 10, -15), 48, 0.3);
+      MagCalibratorOptions mo;
+      mo.fit.reference = 48;
+      const Calibration cal = calibrate(x, mo);
+      ASSERT_TRUE(cal.magnetometer);
+      EXPECT_EQ(cal.magnetometer->model, name) << "seed " << seed << ": " << cal.magnetometer->model_reason;
+    }
+  }
+}
+
+// A turn about the vertical only (a table): the samples lie on a circle, which does
+// not determine a full model. Refused, saying why and what is missing.
+TEST(MagCalibrator, YawOnlyIsRefused) {
+  sim::Random rng(2);
+  const double H = 48, dip = 62 * M_PI / 180;
+  Eigen::Matrix3Xd x(3, 3000);
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    const double yaw = 2 * M_PI * static_cast<double>(i) / 500;
+    x.col(i) = H * Eigen::Vector3d(std::cos(dip) * std::cos(yaw), std::cos(dip) * std::sin(yaw), -std::sin(dip)) +
+               Eigen::Vector3d(10, 20, 30) + rng.normal3(0.3);
+  }
+  for (auto model :
+       {std::optional<MagModel>(), std::optional<MagModel>(MagModel::full), std::optional<MagModel>(MagModel::hard)}) {
+    MagCalibratorOptions mo;
+    mo.model = model;
+    MagCalibrator c(mo);
+    c.add(x);
+    auto cal = c.finish();
+    ASSERT_FALSE(cal) << "model " << (model ? to_string(*model) : "auto");
+    EXPECT_NE(cal.error().message.find("cover"), std::string::npos) << cal.error().message;
+  }
+}
+
+// Beyond the sanity bounds: refused with the reason, accepted with the bounds off.
+TEST(MagCalibrator, SanityBounds) {
+  sim::Random rng(5);
+  struct Case {
+    Eigen::Matrix3d A_inv;
+    Eigen::Vector3d b;
+    double field;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 2, 3), 300, "outside 15..95"},
+      {Eigen::Matrix3d::Identity(), Eigen::Vector3d(200, 0, 0), 48, "offset"},
+      {Eigen::Vector3d(3.0, 1.0, 1.0).asDiagonal(), Eigen::Vector3d(1, 2, 3), 30, "scales differ"},
+  };
+  for (const Case& c : cases) {
+    const Eigen::Matrix3Xd x = test::ellipsoid_points(rng, 3000, c.A_inv, c.b, c.field, 0.3);
+    MagCalibratorOptions mo;
+    mo.fit.unit = "uT";
+    mo.bounds = default_mag_bounds("uT");
+    auto refused = MagCalibrator(mo);
+    refused.add(x);
+    auto cal = refused.finish();
+    ASSERT_FALSE(cal) << c.reason;
+    EXPECT_NE(cal.error().message.find(c.reason), std::string::npos) << cal.error().message;
+    mo.bounds.enabled = false;
+    auto accepted = MagCalibrator(mo);
+    accepted.add(x);
+    EXPECT_TRUE(accepted.finish()) << c.reason;
+  }
+}
+
+// The coverage is reported, and low coverage is warned about.
+TEST(MagCalibrator, CoverageReportedAndWarned) {
+  const MagData d = upper_half(simulate_mag(hemisphere_tumble(3)));
+  const Calibration cal = calibrate(d.x, {});
+  ASSERT_TRUE(cal.magnetometer);
+  EXPECT_LT(cal.magnetometer->coverage, 0.8);
+  EXPECT_GT(cal.magnetometer->coverage, 0.45);
+  ASSERT_FALSE(cal.magnetometer->missing.empty());
+  EXPECT_EQ(cal.magnetometer->missing[0].substr(0, 3), "-z ");
+  const MagData six = simulate_mag(six_pose(3));
+  const Calibration sparse = calibrate(six.x, {});
+  ASSERT_TRUE(sparse.magnetometer);
+  EXPECT_LT(sparse.magnetometer->coverage, 0.5);
+  ASSERT_FALSE(sparse.warnings.empty());
+  EXPECT_NE(sparse.warnings.back().find("cover only"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace triax

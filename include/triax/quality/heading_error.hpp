@@ -14,9 +14,14 @@
 
 namespace triax {
 
-// Worst-case one-sigma heading error in degrees; `covariance` is that of (A row by
-// row, b). The rotation of the whole frame is not in it (a magnetometer alone cannot
-// see it).
-double predicted_heading_error_deg(const Calibration& cal, const Eigen::Matrix<double, 12, 12>& covariance);
+struct HeadingErrorPrediction {
+  double deg = 0.0;                                     // worst-case one-sigma heading error
+  Eigen::Vector3d field = Eigen::Vector3d::UnitX();     // where: the field's direction (sensor frame)
+  Eigen::Vector3d vertical = Eigen::Vector3d::UnitZ();  // and the vertical, perpendicular to it
+};
+
+// `covariance` is that of (A row by row, b). The rotation of the whole frame is not in
+// it (a magnetometer alone cannot see it).
+HeadingErrorPrediction predict_heading_error(const Calibration& cal, const Eigen::Matrix<double, 12, 12>& covariance);
 
 }  // namespace triax
