@@ -64,6 +64,7 @@ Command add_simulate_command(CLI::App& root) {
     std::string output, truth;
     std::string sensors = "accel,gyro,mag";
     bool worst_case = false;
+    bool fixed_yaw = false;
     sim::SimulationOptions o;
     NoiseCoefficients noise;
   };
@@ -80,6 +81,8 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--seed", defaults.seed, "Random seed")->capture_default_str();
   app->add_option("--sensors", f->sensors, "Sensors to write")->capture_default_str();
   app->add_flag("--worst-case", f->worst_case, "The paper's worst case: 150 uT hard iron, +-25 % soft iron");
+  app->add_flag("--fixed-yaw", f->fixed_yaw,
+                "six-position: one yaw for all poses, so the turns between them are the shortest");
   app->add_option("--rate", defaults.rate_hz, "Sample rate, Hz")->capture_default_str();
   app->add_option("--poses", defaults.poses, "Number of still poses (0: the scenario's default)")
       ->capture_default_str();
@@ -117,6 +120,7 @@ Command add_simulate_command(CLI::App& root) {
             }
             sim::SimulationOptions o = f->o;
             o.scenario = *scenario;
+            o.random_yaw = !f->fixed_yaw;
             if (f->worst_case) {
               if (app->count("--hard-iron") == 0) o.hard_iron = 150.0;
               if (app->count("--soft-iron") == 0) o.soft_iron = 0.25;

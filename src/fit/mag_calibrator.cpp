@@ -84,19 +84,30 @@ MagCalibrator::MagCalibrator(MagCalibratorOptions options) : options_(std::move(
 }
 
 void MagCalibrator::add(const Samples& block) {
+  const auto& grid = model::SphereGrid::instance();
   Eigen::Index i = 0;
   while (i < block.cols()) {
     // Up to the next refit, so the running fit sees exactly the samples before it.
-    const auto room = static_cast<Eigen::Index>(next_refit_ > seen() ? next_refit_ - seen() : 1);
+    const auto room = static_cast<Eigen::Index>(next_refit_ - seen());
     const Eigen::Index n = std::min(room, block.cols() - i);
     scatter_.add(block.middleCols(i, n));
     const std::size_t first = seen() - static_cast<std::size_t>(n);
     for (Eigen::Index k = 0; k < n; ++k) {
-      kept_.push_back({block.col(i + k), priority_of(first + static_cast<std::size_t>(k)), -1});
+      const Eigen::Vector3d h = block.col(i + k);
+      int cell = -1;
       if (running_) {
+        cell = grid.cell(running_->A * (h - running_->b));
+        seen_cells_[static_cast<std::size_t>(cell)] = true;
+      }
+      kept_.push_back({h, priority_of(first + static_cast<std::size_t>(k)), cell});
+      if (thinning_) {
         place(kept_.size() - 1);
+      } else if (kept_.size() >= capacity(options_) && running_) {
+        // Memory is full: from now on each cell keeps its share.
+        thinning_ = true;
+        rebuild_cells(*running_);
       } else if (kept_.size() >= 2 * capacity(options_)) {
-        // No fit yet to sort by direction: keep a uniform half.
+        // Still no fit to sort by direction: keep a uniform half.
         std::nth_element(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(capacity(options_)), kept_.end(),
                          [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
         kept_.resize(capacity(options_));
@@ -112,15 +123,19 @@ void MagCalibrator::refit() {
   auto cal = li_calibration(Sensor::magnetometer, scatter_, options_.fit);
   if (!cal) return;  // not enough directions yet
   running_ = std::move(*cal);
-  rebuild_cells();
+  const auto& grid = model::SphereGrid::instance();
+  seen_cells_ = {};
+  for (Kept& s : kept_) {
+    s.cell = grid.cell(running_->A * (s.h - running_->b));
+    seen_cells_[static_cast<std::size_t>(s.cell)] = true;
+  }
+  if (thinning_) rebuild_cells(*running_);
 }
 
-// Puts kept_[index] (just appended) into its cell, or takes the place of the cell's
-// largest priority, or drops it.
+// Puts kept_[index] (just appended, its cell known) into its cell, or in the place of
+// the cell's largest priority, or drops it.
 void MagCalibrator::place(std::size_t index) {
-  const auto& grid = model::SphereGrid::instance();
   Kept& s = kept_[index];
-  s.cell = grid.cell(running_->A * (s.h - running_->b));
   auto& heap = cells_[static_cast<std::size_t>(s.cell)];
   const auto by_priority = [this](std::size_t a, std::size_t b) { return kept_[a].priority < kept_[b].priority; };
   if (heap.size() < options_.per_cell) {
@@ -137,12 +152,16 @@ void MagCalibrator::place(std::size_t index) {
   kept_.pop_back();
 }
 
-void MagCalibrator::rebuild_cells() {
+// Sorts the kept samples into the cells of `cal`, each keeping its per_cell smallest
+// priorities.
+void MagCalibrator::rebuild_cells(const Calibration& cal) {
+  const auto& grid = model::SphereGrid::instance();
   std::vector<Kept> old;
   old.swap(kept_);
   for (auto& c : cells_) c.clear();
   std::sort(old.begin(), old.end(), [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
-  for (const Kept& s : old) {
+  for (Kept& s : old) {
+    s.cell = grid.cell(cal.A * (s.h - cal.b));
     kept_.push_back(s);
     place(kept_.size() - 1);
   }
@@ -150,7 +169,7 @@ void MagCalibrator::rebuild_cells() {
 
 int MagCalibrator::covered_cells() const {
   int n = 0;
-  for (const auto& c : cells_) n += c.empty() ? 0 : 1;
+  for (bool c : seen_cells_) n += c ? 1 : 0;
   return n;
 }
 
@@ -171,29 +190,27 @@ Expected<Calibration> MagCalibrator::finish() const {
     return Error{
         fmt::format("only {} magnetometer samples; a calibration needs thousands over all orientations", all.cols())};
   }
-  const Status spread = check_ellipsoid_samples(scatter_);
-  if (!spread && options_.model != MagModel::hard) {
-    // Say what is missing, and whether the offset alone could be had.
+  // A turn about one axis cannot separate the offset along it from the field's size,
+  // whatever the model.
+  if (const Status spread = check_ellipsoid_samples(scatter_); !spread) {
     std::string text = spread.error().message;
-    if (auto sphere = sphere_start(all, options_.fit)) {
+    if (auto sphere = sphere_start(all, options_.fit))
       text += "; the samples cover " + coverage(all, *sphere).describe();
-      MlOptions hard;
-      hard.model = MagModel::hard;
-      hard.loss = options_.loss;
-      auto fit = fit_ml(all, *sphere, hard);
-      if (fit && fit->determined) text += "; --model hard (an offset only) is determined by these samples";
-    }
     return Error{text};
   }
 
-  // 1. The start, and the samples near it.
+  // 1. The start; the kept samples thinned in its cells (so a long still pose weighs
+  // as much as a quick sweep), and those near it.
   auto start = fit_li(Sensor::magnetometer, all, options_.fit);
   if (!start) start = running_fit();
   if (!start) start = sphere_start(all, options_.fit);
   if (!start) return start.error();
-  Eigen::Matrix3Xd x = all;
+  MagCalibrator thinned = *this;
+  thinned.rebuild_cells(*start);
+  const Eigen::Matrix3Xd balanced = thinned.kept_samples();
+  Eigen::Matrix3Xd x = balanced;
   for (int pass = 0; pass < 3; ++pass) {
-    Eigen::Matrix3Xd in = inliers(all, *start);
+    Eigen::Matrix3Xd in = inliers(balanced, *start);
     const bool same = in.cols() == x.cols();
     x = std::move(in);
     if (same) break;
@@ -298,7 +315,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   q.model_reason = reason;
   q.loss = std::string(to_string(options_.loss));
   q.loss_scale = fit.loss_scale;
-  q.downweighted = fit.downweighted + static_cast<std::size_t>(all.cols() - x.cols());
+  q.downweighted = fit.downweighted + static_cast<std::size_t>(balanced.cols() - x.cols());
   q.samples_seen = seen();
   q.samples_fitted = static_cast<std::size_t>(x.cols());
   q.residual_sigma = fit.sigma;

@@ -60,8 +60,9 @@ std::string Coverage::describe() const {
   std::string text = fmt::format("{:.0f} % of the sphere ({}/{} cells)", 100 * share, covered_cells,
                                  static_cast<int>(model::SphereGrid::kCells));
   for (std::size_t i = 0; i < missing.size() && i < 4; ++i) {
-    text += fmt::format("{} none around {} ({} cell{})", i == 0 ? ";" : ",", missing[i].direction, missing[i].cells,
-                        missing[i].cells == 1 ? "" : "s");
+    const bool around = missing[i].direction == "all around";
+    text += fmt::format("{} none {}{} ({} cell{})", i == 0 ? ";" : ",", around ? "" : "around ", missing[i].direction,
+                        missing[i].cells, missing[i].cells == 1 ? "" : "s");
   }
   if (missing.size() > 4) text += fmt::format(" and {} smaller gaps", missing.size() - 4);
   return text;

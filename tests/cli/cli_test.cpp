@@ -1,4 +1,5 @@
 // End to end through the built binary: simulate -> calibrate -> evaluate -> apply.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -6,6 +7,8 @@
 
 #include "test_helpers.hpp"
 #include "triax/io/calibration_json.hpp"
+#include "triax/io/npy.hpp"
+#include "triax/io/recording.hpp"
 
 namespace triax {
 namespace {
@@ -198,6 +201,94 @@ TEST(Cli, MagnetometerMethodMl) {
   const Calibration& t = *(*truth_file)[Sensor::magnetometer];
   // Within 6 reported standard errors of the true centre on every axis.
   EXPECT_LT(((m.b - t.b).array() / m.b_std->array()).abs().maxCoeff(), 6.0) << (m.b - t.b).transpose();
+}
+
+// The trusted default on a recording with 2 % wild samples: the centre as accurate as
+// on the clean file (within 1.5x of its error, or of 3 of its standard errors when the
+// clean fit is lucky), the bad samples counted, the quality written to CAL.json.
+TEST(Cli, MagnetometerDefaultShrugsOffOutliers) {
+  TempDir dir;
+  const auto rec = dir.file("t.csv"), truth = dir.file("truth.json");
+  ASSERT_EQ(run(kTriax + " simulate tumble --seed 8 --sensors mag -o " + rec + " --truth " + truth), 0);
+  const std::string text = test::read_text(rec);
+  // Every 50th data row gets a 40 uT kick in x.
+  std::istringstream in(text);
+  std::string line, dirty;
+  std::getline(in, line);
+  dirty += line + "\n";
+  for (int row = 0; std::getline(in, line); ++row) {
+    if (row % 50 == 0) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string v; std::getline(ss, v, ',');) f.push_back(v);
+      f[f.size() - 3] = std::to_string(std::stod(f[f.size() - 3]) + 40.0);
+      line.clear();
+      for (std::size_t k = 0; k < f.size(); ++k) line += (k ? "," : "") + f[k];
+    }
+    dirty += line + "\n";
+  }
+  const auto bad = dir.write("dirty.csv", dirty);
+  std::string out;
+  ASSERT_EQ(run(kTriax + " calibrate mag " + rec + " --field 47.95 -o " + dir.file("clean.json"), &out), 0) << out;
+  ASSERT_EQ(run(kTriax + " calibrate mag " + bad + " --field 47.95 -o " + dir.file("dirty.json"), &out), 0) << out;
+  EXPECT_NE(out.find("down-weighted"), std::string::npos) << out;
+  const Calibration t = *(*io::read_calibration(truth))[Sensor::magnetometer];
+  const Calibration clean = *(*io::read_calibration(dir.file("clean.json")))[Sensor::magnetometer];
+  const Calibration d = *(*io::read_calibration(dir.file("dirty.json")))[Sensor::magnetometer];
+  ASSERT_TRUE(d.magnetometer && clean.b_std);
+  EXPECT_GE(d.magnetometer->downweighted, 200u);
+  EXPECT_EQ(d.method, "ml");
+  const double clean_err = (clean.b - t.b).norm(), dirty_err = (d.b - t.b).norm();
+  EXPECT_LT(dirty_err, std::max(1.5 * clean_err, 3 * clean.b_std->norm())) << dirty_err << " vs " << clean_err;
+}
+
+// .npy input, --model hard, --progress, and the refusals.
+TEST(Cli, MagnetometerOptionsAndRefusals) {
+  TempDir dir;
+  const auto rec = dir.file("t.csv");
+  ASSERT_EQ(run(kTriax + " simulate tumble --seed 2 --sensors mag --soft-iron 0 -o " + rec), 0);
+  io::LoadOptions lo;
+  lo.required = {Sensor::magnetometer};
+  auto r = io::load_recording(rec, lo);
+  ASSERT_TRUE(r) << r.error().message;
+  const Eigen::Matrix3Xd& m = (*r)[Sensor::magnetometer];
+  const auto npy = dir.file("mag.npy");
+  ASSERT_TRUE(io::write_npy(npy, static_cast<std::size_t>(m.cols()), 3, [&](std::size_t i, double* out) {
+    for (int k = 0; k < 3; ++k) out[k] = m(k, static_cast<Eigen::Index>(i));
+  }));
+  std::string out;
+  ASSERT_EQ(run(kTriax + " calibrate mag " + npy + " --model hard --progress -o " + dir.file("h.json"), &out), 0)
+      << out;
+  EXPECT_NE(out.find("coverage"), std::string::npos) << out;
+  EXPECT_NE(out.find("model hard"), std::string::npos) << out;
+  const Calibration h = *(*io::read_calibration(dir.file("h.json")))[Sensor::magnetometer];
+  ASSERT_TRUE(h.magnetometer);
+  EXPECT_EQ(h.magnetometer->model, "hard");
+  EXPECT_EQ(h.A(0, 1), 0.0);
+  EXPECT_EQ(h.A(0, 0), h.A(1, 1));
+  EXPECT_GT(h.magnetometer->heading_error_deg, 0.0);
+
+  // The same from text and from .npy.
+  ASSERT_EQ(run(kTriax + " calibrate mag " + rec + " --model hard -o " + dir.file("t.json"), &out), 0) << out;
+  const Calibration ht = *(*io::read_calibration(dir.file("t.json")))[Sensor::magnetometer];
+  EXPECT_LT((ht.b - h.b).norm(), 1e-9);
+
+  // A turn on a table (the six-position poses' first, held for long, is no cover).
+  std::string flat = "mx,my,mz\n";
+  for (int i = 0; i < 3000; ++i) {
+    const double yaw = 2 * M_PI * i / 500.0;
+    flat += fmt::format("{},{},{}\n", 22.5 * std::cos(yaw) + 10, 22.5 * std::sin(yaw) + 20, -42.3 + 0.01 * (i % 7));
+  }
+  const auto table = dir.write("flat.csv", flat);
+  EXPECT_EQ(run(kTriax + " calibrate mag " + table + " -o " + dir.file("f.json"), &out), 2);
+  EXPECT_NE(out.find("plane"), std::string::npos) << out;
+  EXPECT_NE(out.find("cover"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("f.json")));
+
+  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --model round", &out), 2);
+  EXPECT_NE(out.find("--model round"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-unit uT --field-range 60,90", &out), 2);
+  EXPECT_NE(out.find("outside 60..90"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -1,11 +1,12 @@
 // The magnetometer calibration users can trust, fed one block of samples at a time.
 //
 // Memory stays bounded whatever the length of the recording: the li fit's 35 power sums
-// over every sample, plus a thinned set of at most `per_cell` samples in each of the 80
-// direction cells of the running fit (a cell keeps the samples whose hashed index is
-// smallest: a uniform choice, the same in every run). Thinning keeps one slow pose from
-// dominating the fit. At any moment it reports the samples seen, the cells covered and
-// a running li fit; `finish` then does the whole job on the thinned set:
+// over every sample, plus the samples themselves until they reach 80 x `per_cell`; from
+// then on each of the 80 direction cells of the running li fit keeps at most `per_cell`
+// (those whose hashed index is smallest: a uniform choice, the same in every run). At
+// any moment it reports the samples seen, the cells covered and a running li fit;
+// `finish` then does the whole job, on the kept samples thinned again to `per_cell` in
+// the cells of the final start, so that one slow pose does not dominate the fit:
 //   1. the start: li (a sphere fit where li cannot: a hard-iron model on few directions),
 //      refitted without the samples beyond 5 robust sigmas (spikes, a passing motor);
 //   2. the geometric (maximum-likelihood) refinement with a robust loss, for the model
@@ -65,10 +66,9 @@ class MagCalibrator {
     std::uint64_t priority;
     int cell;
   };
-  void add_sample(const Eigen::Vector3d& h);
   void refit();
   void place(std::size_t index);
-  void rebuild_cells();
+  void rebuild_cells(const Calibration& cal);
   Eigen::Matrix3Xd kept_samples() const;
 
   MagCalibratorOptions options_;
@@ -76,8 +76,10 @@ class MagCalibrator {
   std::vector<Kept> kept_;
   // Per cell, the kept indices as a max-heap on priority: the top goes first.
   std::array<std::vector<std::size_t>, model::SphereGrid::kCells> cells_;
+  std::array<bool, model::SphereGrid::kCells> seen_cells_{};  // by the running fit
   std::optional<Calibration> running_;
   std::size_t next_refit_ = 2000;
+  bool thinning_ = false;  // the kept samples reached the capacity once
 };
 
 }  // namespace triax
