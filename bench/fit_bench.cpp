@@ -3,6 +3,7 @@
 
 #include "bench_data.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
+#include "triax/fit/mag_calibrator.hpp"
 #include "triax/fit/merayo.hpp"
 
 namespace triax::bench {
@@ -38,5 +39,30 @@ static void BM_Merayo(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Merayo)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The trusted magnetometer calibration over 10^7 samples fed in 65536-sample blocks (a
+// 10^6-sample tumble ten times over), then finished: model choice, screening, ML fit,
+// coverage, heading error. Memory: the kept samples, reported as a counter.
+static void BM_MagCalibratorStream(benchmark::State& state) {
+  const Eigen::Matrix3Xd& x = tumble_mag(1000000);
+  const auto total = static_cast<Eigen::Index>(state.range(0));
+  constexpr Eigen::Index kBlock = 65536;
+  std::size_t kept = 0;
+  for (auto _ : state) {
+    MagCalibrator calibrator;
+    for (Eigen::Index done = 0; done < total;) {
+      const Eigen::Index start = done % x.cols(), n = std::min({kBlock, x.cols() - start, total - done});
+      calibrator.add(x.middleCols(start, n));
+      done += n;
+    }
+    kept = calibrator.kept();
+    auto cal = calibrator.finish();
+    if (!cal) state.SkipWithError(cal.error().message.c_str());
+    benchmark::DoNotOptimize(cal);
+  }
+  state.counters["kept"] = static_cast<double>(kept);
+  state.SetItemsProcessed(state.iterations() * total);
+}
+BENCHMARK(BM_MagCalibratorStream)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace triax::bench
