@@ -33,6 +33,8 @@ add_library(triax
   noise/noise_sim.cpp
   noise/noise_fit.cpp
   sim/simulator.cpp
+  geo/wmm.cpp
+  geo/wmm2025_coefficients.cpp
 )
 add_library(triax::triax ALIAS triax)
 # Linked into the Python module too.

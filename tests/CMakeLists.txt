@@ -24,6 +24,7 @@ add_executable(triax_tests
   quality/evaluate_test.cpp
   quality/heading_error_test.cpp
   sim/simulator_test.cpp
+  geo/wmm_test.cpp
   noise/allan_test.cpp
   noise/noise_fit_test.cpp
   cli/cli_test.cpp

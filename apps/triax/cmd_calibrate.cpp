@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "triax/fit/calibrate.hpp"
+#include "triax/geo/wmm.hpp"
 #include "triax/io/calibration_json.hpp"
 #include "triax/io/sensor_stream.hpp"
 
@@ -46,6 +47,36 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
     fmt::print("  predicted heading error (worst case, 1 sigma): {:.3g} deg\n", q.heading_error_deg);
   }
   for (const auto& w : c.warnings) warn(w);
+}
+
+// The WMM field strength in `unit`, and a line saying where it came from.
+Expected<std::pair<double, std::string>> field_from_wmm(const std::vector<std::string>& args, const std::string& unit) {
+  double number[3];
+  const char* names[3] = {"LAT", "LON", "ALT"};
+  for (int k = 0; k < 3; ++k) {
+    char* end = nullptr;
+    number[k] = std::strtod(args[static_cast<std::size_t>(k)].c_str(), &end);
+    if (end == args[static_cast<std::size_t>(k)].c_str() || *end != '\0' || !std::isfinite(number[k])) {
+      return Error{
+          fmt::format("--field-from-wmm {}: \"{}\" is not a number", names[k], args[static_cast<std::size_t>(k)])};
+    }
+  }
+  auto year = geo::decimal_year(args[3]);
+  if (!year) return Error{"--field-from-wmm DATE: " + year.error().message};
+  auto field = geo::wmm_field(number[0], number[1], number[2] / 1000, *year);
+  if (!field) return Error{"--field-from-wmm: " + field.error().message};
+  const MagBounds probe = default_mag_bounds(unit);
+  if (!(probe.field_max > 0)) {
+    return Error{
+        fmt::format("--field-from-wmm: the unit \"{}\" is not one triax can convert to (uT, nT, mT, T, G, mG)", unit)};
+  }
+  // The bounds are 15..95 uT in that unit: their ratio gives the unit's size.
+  const double per_uT = probe.field_max / 95.0;
+  const double value = field->total_nT / 1000 * per_uT;
+  return std::make_pair(value, fmt::format("WMM-2025 at {} deg, {} deg, {} m on {}: F = {:.5g} {}, inclination "
+                                           "{:.2f} deg, declination {:.2f} deg",
+                                           number[0], number[1], number[2], args[3], value, unit,
+                                           field->inclination_deg, field->declination_deg));
 }
 
 struct MagFlags {
@@ -188,6 +219,7 @@ Command add_calibrate_command(CLI::App& root) {
     std::string gyro_unit = "input units";
     bool no_center = false;
     bool update = false;
+    std::vector<std::string> wmm;
     int max_iterations = 100;
     InputFlags in;
     StaticOptions still;
@@ -207,7 +239,12 @@ Command add_calibrate_command(CLI::App& root) {
   app->add_option("--gravity", f->gravity, "Gravity in the output unit: 1 for g, 9.80665 for m/s^2")
       ->capture_default_str();
   app->add_option("--field", f->field, "Field strength in the output unit (default: estimated from the fit)");
-  app->add_option("--field-unit", f->field_unit, "Name of the unit of --field, for the record (e.g. uT)");
+  app->add_option("--field-unit", f->field_unit,
+                  "Unit of --field (uT, nT, mT, T, G, mG for the sanity bounds; any name for the record)");
+  app->add_option("--field-from-wmm", f->wmm,
+                  "LAT LON ALT DATE: the field strength from the World Magnetic Model 2025 (degrees, metres above "
+                  "the WGS84 ellipsoid, YYYY-MM-DD); in --field-unit, uT by default")
+      ->expected(4);
   app->add_option("--gyro-unit", f->gyro_unit, "Name of the gyroscope's unit, for the record")->capture_default_str();
   app->add_flag("--no-center", f->no_center, "Do not remove the sample mean before fitting (the paper's 'without')");
   app->add_flag("--update", f->update, "Merge into an existing output file instead of replacing it");
@@ -233,6 +270,15 @@ Command add_calibrate_command(CLI::App& root) {
           return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
         }
         if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
+        std::string field_source;
+        if (!f->wmm.empty()) {
+          if (f->field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
+          auto field = field_from_wmm(f->wmm, f->field_unit.empty() ? "uT" : f->field_unit);
+          if (!field) return fail(field.error());
+          f->field = field->first;
+          if (f->field_unit.empty()) f->field_unit = "uT";
+          field_source = field->second;
+        }
         CalibrateOptions co;
         co.method = *method;
         co.still = f->still;
@@ -263,6 +309,7 @@ Command add_calibrate_command(CLI::App& root) {
         Calibration& cal = run->calibration;
         cal.options["input"] = f->input;
         cal.options["method_requested"] = f->method;
+        if (!field_source.empty()) cal.options["field_source"] = field_source;
         if (run->detection) {
           cal.options["min_static_s"] = fmt::format("{}", f->still.min_static_s);
           cal.options["static_threshold"] = fmt::format("{}", f->still.threshold_factor);
@@ -282,6 +329,7 @@ Command add_calibrate_command(CLI::App& root) {
         }
         if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
         print_summary(*run, f->input);
+        if (!field_source.empty()) fmt::print("  field from {}\n", field_source);
         fmt::print("  written to {}\n", f->output);
         return kExitOk;
       }};

@@ -291,5 +291,30 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_NE(out.find("outside 60..90"), std::string::npos) << out;
 }
 
+// --field-from-wmm: the reference from the shipped World Magnetic Model, recorded in
+// CAL.json; bad places and dates are errors.
+TEST(Cli, FieldFromTheWorldMagneticModel) {
+  TempDir dir;
+  const auto rec = dir.file("t.csv");
+  ASSERT_EQ(run(kTriax + " simulate tumble --seed 4 --sensors mag -o " + rec), 0);
+  std::string out;
+  ASSERT_EQ(run(kTriax + " calibrate mag " + rec + " --field-from-wmm 46.05 14.51 300 2026-12-13 -o " +
+                    dir.file("c.json"),
+                &out),
+            0)
+      << out;
+  const Calibration c = *(*io::read_calibration(dir.file("c.json")))[Sensor::magnetometer];
+  // WMM2025 at Ljubljana: F = 48.44 uT (the test of the model itself is geo/wmm_test).
+  EXPECT_NEAR(c.reference, 48.44, 0.01);
+  EXPECT_EQ(c.unit, "uT");
+  EXPECT_FALSE(c.reference_estimated);
+  EXPECT_NE(c.options.at("field_source").find("inclination 62.7"), std::string::npos);
+  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-from-wmm 46 14.5 300 2031-01-01", &out), 2);
+  EXPECT_NE(out.find("valid from"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-from-wmm north 14.5 300 2026-01-01", &out), 2);
+  EXPECT_NE(out.find("LAT"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field 48 --field-from-wmm 46 14.5 300 2026-01-01", &out), 2);
+}
+
 }  // namespace
 }  // namespace triax
