@@ -42,8 +42,10 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
     fmt::print("  model {} ({})\n", q.model, q.model_reason);
     fmt::print("  coverage {:.0f} % of the sphere ({}/80 cells){}{}\n", 100 * q.coverage, q.covered_cells,
                q.missing.empty() ? "" : "; none around ", fmt::join(q.missing, ", "));
-    fmt::print("  fitted {} of {} samples (dense regions thinned); {} down-weighted by the {} loss\n", q.samples_fitted,
-               q.samples_seen, q.downweighted, q.loss);
+    fmt::print(
+        "  fitted {} of {} samples ({} thinned in dense regions, {} screened out as outliers); {} "
+        "down-weighted by the {} loss\n",
+        q.samples_fitted, q.samples_seen, q.thinned, q.screened, q.downweighted, q.loss);
     fmt::print("  predicted heading error (worst case, 1 sigma): {:.3g} deg\n", q.heading_error_deg);
   }
   for (const auto& w : c.warnings) warn(w);

@@ -315,7 +315,9 @@ Expected<Calibration> MagCalibrator::finish() const {
   q.model_reason = reason;
   q.loss = std::string(to_string(options_.loss));
   q.loss_scale = fit.loss_scale;
-  q.downweighted = fit.downweighted + static_cast<std::size_t>(balanced.cols() - x.cols());
+  q.downweighted = fit.downweighted;
+  q.thinned = seen() - static_cast<std::size_t>(balanced.cols());
+  q.screened = static_cast<std::size_t>(balanced.cols() - x.cols());
   q.samples_seen = seen();
   q.samples_fitted = static_cast<std::size_t>(x.cols());
   q.residual_sigma = fit.sigma;

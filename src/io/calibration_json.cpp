@@ -30,6 +30,8 @@ json quality_json(const MagnetometerQuality& q) {
           {"loss_scale", q.loss_scale},
           {"downweighted", q.downweighted},
           {"samples_seen", q.samples_seen},
+          {"thinned", q.thinned},
+          {"screened", q.screened},
           {"samples_fitted", q.samples_fitted},
           {"residual_sigma", q.residual_sigma},
           {"coverage", q.coverage},
@@ -46,6 +48,8 @@ MagnetometerQuality quality_from_json(const json& j) {
   q.loss_scale = j.value("loss_scale", 0.0);
   q.downweighted = j.value("downweighted", std::size_t{0});
   q.samples_seen = j.value("samples_seen", std::size_t{0});
+  q.thinned = j.value("thinned", std::size_t{0});
+  q.screened = j.value("screened", std::size_t{0});
   q.samples_fitted = j.value("samples_fitted", std::size_t{0});
   q.residual_sigma = j.value("residual_sigma", 0.0);
   q.coverage = j.value("coverage", 0.0);

@@ -236,7 +236,7 @@ TEST(Cli, MagnetometerDefaultShrugsOffOutliers) {
   const Calibration clean = *(*io::read_calibration(dir.file("clean.json")))[Sensor::magnetometer];
   const Calibration d = *(*io::read_calibration(dir.file("dirty.json")))[Sensor::magnetometer];
   ASSERT_TRUE(d.magnetometer && clean.b_std);
-  EXPECT_GE(d.magnetometer->downweighted, 200u);
+  EXPECT_GE(d.magnetometer->downweighted + d.magnetometer->screened, 200u);
   EXPECT_EQ(d.method, "ml");
   const double clean_err = (clean.b - t.b).norm(), dirty_err = (d.b - t.b).norm();
   EXPECT_LT(dirty_err, std::max(1.5 * clean_err, 3 * clean.b_std->norm())) << dirty_err << " vs " << clean_err;

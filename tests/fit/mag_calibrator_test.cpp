@@ -218,7 +218,7 @@ TEST(MagCalibrator, TwoPercentOutliersKeepTheCleanAccuracy) {
       const Calibration cal = calibrate(x, mo);
       dirty += (cal.b - b).squaredNorm();
       ASSERT_TRUE(cal.magnetometer);
-      EXPECT_GE(cal.magnetometer->downweighted, 50u);
+      EXPECT_GE(cal.magnetometer->downweighted + cal.magnetometer->screened, 50u);
     }
     EXPECT_LT(std::sqrt(dirty), 1.5 * std::sqrt(clean))
         << (motor ? "motor" : "spikes") << ": dirty " << std::sqrt(dirty) << " clean " << std::sqrt(clean);
