@@ -145,6 +145,29 @@ PYBIND11_MODULE(_triax, m) {
       .def_readonly("intervals", &Calibration::intervals)
       .def_readonly("centered", &Calibration::centered)
       .def_readonly("warnings", &Calibration::warnings)
+      .def_property_readonly(
+          "quality",
+          [](const Calibration& c) -> py::object {
+            if (!c.magnetometer) return py::none();
+            const MagnetometerQuality& q = *c.magnetometer;
+            py::dict d;
+            d["model"] = q.model;
+            d["model_reason"] = q.model_reason;
+            d["loss"] = q.loss;
+            d["loss_scale"] = q.loss_scale;
+            d["samples_seen"] = q.samples_seen;
+            d["thinned"] = q.thinned;
+            d["screened"] = q.screened;
+            d["samples_fitted"] = q.samples_fitted;
+            d["downweighted"] = q.downweighted;
+            d["residual_sigma"] = q.residual_sigma;
+            d["coverage"] = q.coverage;
+            d["covered_cells"] = q.covered_cells;
+            d["missing_regions"] = q.missing;
+            d["heading_error_deg"] = q.heading_error_deg;
+            return d;
+          },
+          "magnetometer ml: model, coverage, thinning, outliers, heading error (a dict), else None")
       .def_property_readonly("norm_rms_before", [](const Calibration& c) { return c.stats.norm_rms_before; })
       .def_property_readonly("norm_rms_after", [](const Calibration& c) { return c.stats.norm_rms_after; })
       .def(
@@ -295,18 +318,31 @@ PYBIND11_MODULE(_triax, m) {
 
   m.def(
       "calibrate_mag",
-      [](const py::handle& mag, const std::string& method, double field, bool center) {
+      [](const py::handle& mag, const std::string& method, double field, bool center, const std::string& model,
+         const std::string& loss) {
         const SampleArray x(mag, "mag");
         FitOptions fit;
         fit.center = center;
         fit.reference = field;
         fit.unit = field > 0 ? "units of field" : "input units";
         const Method chosen = method_of(method);
-        return unwrap(without_gil([&] { return calibrate_magnetometer(x.view(), chosen, fit); }));
+        MagCalibratorOptions trusted;
+        if (model != "auto") {
+          for (MagModel k : {MagModel::hard, MagModel::diagonal, MagModel::full}) {
+            if (model == to_string(k)) trusted.model = k;
+          }
+          if (!trusted.model) throw py::value_error("model \"" + model + "\": expected auto, hard, diagonal or full");
+        }
+        const auto l = robust_loss_from_string(loss);
+        if (!l) throw py::value_error("loss \"" + loss + "\": expected none, huber or cauchy");
+        trusted.loss = *l;
+        return unwrap(without_gil([&] { return calibrate_magnetometer(x.view(), chosen, fit, trusted); }));
       },
       py::arg("mag"), py::arg("method") = "auto", py::arg("field") = 0.0, py::arg("center") = true,
-      "Magnetometer ellipsoid fit (li, merayo, frosio, or ml: li refined geometrically) over all samples; field 0 "
-      "estimates it.");
+      py::arg("model") = "auto", py::arg("loss") = "huber",
+      "Magnetometer calibration. auto/ml: li refined by maximum likelihood with model choice (model: auto, hard, "
+      "diagonal, full), robust loss (huber, cauchy, none), thinning, coverage, bounds and standard errors (see "
+      "Calibration.quality); li, merayo, frosio: the paper's fits over all samples. field 0 estimates it.");
 
   m.def(
       "allan",

@@ -42,6 +42,13 @@ def test_magnetometer_matches_the_cli(tmp):
         np.testing.assert_allclose(cal.A, A, rtol=0, atol=1e-12)
         np.testing.assert_allclose(cal.b, b, rtol=0, atol=1e-12 * np.abs(b).max())
     assert cal.norm_rms_after < cal.norm_rms_before
+    assert cal.quality["model"] == "full" and cal.quality["coverage"] > 0.9
+    assert cal.quality["samples_seen"] == mag.shape[0]
+    hard = triax.calibrate_mag(rec.mag, model="hard", loss="cauchy")
+    assert hard.quality["model"] == "hard" and hard.quality["loss"] == "cauchy"
+    assert triax.calibrate_mag(rec.mag, method="li").quality is None
+    with pytest.raises(ValueError, match="model"):
+        triax.calibrate_mag(rec.mag, model="round")
 
 
 def test_accelerometer_and_gyro_match_the_cli(tmp):
