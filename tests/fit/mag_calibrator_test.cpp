@@ -113,6 +113,17 @@ TEST(MagCalibrator, BlocksDoNotChangeTheResult) {
   }
   ASSERT_TRUE(whole.magnetometer);
   EXPECT_LE(whole.magnetometer->samples_fitted, 80u * 40u);
+  // A fit at any moment, with its uncertainty, leaves the stream as it was.
+  MagCalibrator c(mo);
+  c.add(d.x.leftCols(d.x.cols() / 2));
+  auto midway = c.finish();
+  ASSERT_TRUE(midway) << midway.error().message;
+  ASSERT_TRUE(midway->b_std && midway->magnetometer);
+  EXPECT_EQ(midway->magnetometer->samples_seen, static_cast<std::size_t>(d.x.cols() / 2));
+  c.add(d.x.rightCols(d.x.cols() - d.x.cols() / 2));
+  auto end = c.finish();
+  ASSERT_TRUE(end);
+  EXPECT_EQ((end->b - whole.b).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(whole.magnetometer->samples_seen, static_cast<std::size_t>(d.x.cols()));
 }
 
@@ -138,10 +149,10 @@ struct PartialCoverageFigures {
 };
 
 template <class MakeData>
-PartialCoverageFigures partial_coverage(MakeData make, double noise = sim::SimulationOptions{}.mag_noise) {
+PartialCoverageFigures partial_coverage(MakeData make, double noise = sim::SimulationOptions{}.mag_noise,
+                                        int seeds = 20) {
   double ml = 0, li = 0, bound = 0, z2 = 0;
-  const int seeds = 20;
-  for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
     const MagData d = make(seed);
     MagCalibratorOptions mo = with_field(d.truth.reference);
     mo.model = MagModel::full;
@@ -162,7 +173,6 @@ PartialCoverageFigures partial_coverage(MakeData make, double noise = sim::Simul
 }
 
 void expect_trustworthy(const PartialCoverageFigures& f) {
-  std::printf("ml %.4f li %.4f bound %.4f z %.3f\n", f.ml, f.li, f.bound, f.z);
   EXPECT_LT(f.ml, 1.2 * f.bound) << "ml " << f.ml << " bound " << f.bound;
   EXPECT_LT(f.ml, 0.6 * f.li) << "ml " << f.ml << " li " << f.li;
   EXPECT_GT(f.z, 0.7);
@@ -189,6 +199,18 @@ TEST(MagCalibrator, SixPosesAtLowNoiseNoWorseThanLi) {
   const auto f = partial_coverage([](std::uint64_t seed) { return simulate_mag(six_pose(seed)); });
   EXPECT_LT(f.ml, 1.2 * f.bound) << "ml " << f.ml << " bound " << f.bound;
   EXPECT_LE(f.ml, f.li) << "ml " << f.ml << " li " << f.li;
+}
+
+// Full coverage: at the bound and no worse than li, which is nearly efficient there. The
+// two errors differ by a few percent either way over 20 seeds (li was 4 % better on seeds
+// 1-20), so 100 seeds: measured ml / li = 0.999.
+TEST(MagCalibrator, FullSphereNoWorseThanLi) {
+  const auto f = partial_coverage([](std::uint64_t seed) { return simulate_mag(hemisphere_tumble(seed)); },
+                                  sim::SimulationOptions{}.mag_noise, 100);
+  EXPECT_LT(f.ml, 1.2 * f.bound) << "ml " << f.ml << " bound " << f.bound;
+  EXPECT_LE(f.ml, 1.01 * f.li) << "ml " << f.ml << " li " << f.li;
+  EXPECT_GT(f.z, 0.7);
+  EXPECT_LT(f.z, 1.5);
 }
 
 TEST(MagCalibrator, Hemisphere) {

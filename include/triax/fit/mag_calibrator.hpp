@@ -58,6 +58,8 @@ class MagCalibrator {
   int covered_cells() const;
   // li on every sample so far.
   Expected<Calibration> running_fit() const;
+  // The whole fit on what has been added so far; may be called at any moment (the
+  // stream goes on unchanged).
   Expected<Calibration> finish() const;
 
  private:
