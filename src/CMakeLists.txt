@@ -18,6 +18,10 @@ add_library(triax
   fit/frosio.cpp
   fit/six_position.cpp
   fit/accel_norm.cpp
+  fit/accel_poses.cpp
+  fit/gyro_rotation.cpp
+  fit/mag_alignment.cpp
+  fit/imu_calibration.cpp
   fit/mag_ml.cpp
   fit/mag_bounds.cpp
   fit/mag_calibrator.cpp

@@ -1,0 +1,43 @@
+// The gyroscope's scale and non-orthogonality (full A, in the accelerometer's frame)
+// from the turns between still poses (Tedaldi, Pretto and Menegatti, ICRA 2014, as imu_tk
+// does it): between two consecutive poses, integrate the calibrated rate
+//   omega = A (w - b)
+// into the rotation Delta from the first pose's body frame to the second (quaternion
+// kinematics dq/dt = q (0, omega) / 2, classic fourth-order Runge-Kutta on the real
+// timestamps, the rate taken linear between samples), and require that it turns the
+// calibrated gravity direction of the first pose into that of the second:
+//   r = g_to - Delta^T g_from   (3 components, 2 independent: both are unit vectors).
+// b is the mean of the initial still period (known to far better than the turns tell).
+// Ceres minimises sum |r|^2 over A from the best of a grid of scales s I; the standard
+// errors are the covariance scaled by |r|^2 / (2 K - 9).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+
+namespace triax {
+
+struct PoseTurn {
+  std::size_t first = 0, last = 0;  // samples integrated: the end of one pose to the start of the next
+  Eigen::Vector3d g_from, g_to;     // calibrated gravity directions (unit) of the two poses
+};
+
+struct GyroRotationOptions {
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> bias_std;
+  int max_iterations = 100;
+};
+
+Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,
+                                         const std::vector<PoseTurn>& turns, const GyroRotationOptions& options);
+
+// The rotation Delta (body frame at `first` to body frame at `last`) that the calibrated
+// rate A (w - b) integrates to; shared with the tests.
+Eigen::Matrix3d integrate_rotation(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s, std::size_t first,
+                                   std::size_t last, const Eigen::Matrix3d& A, const Eigen::Vector3d& b);
+
+}  // namespace triax

@@ -1,0 +1,162 @@
+#include "triax/fit/gyro_rotation.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "upper_triangular_fit.hpp"
+
+namespace triax {
+namespace {
+
+// q (0, w) / 2 for q = (w, x, y, z).
+template <class T>
+void quaternion_rate(const T* q, const T* w, T* dq) {
+  dq[0] = T(-0.5) * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2]);
+  dq[1] = T(0.5) * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
+  dq[2] = T(0.5) * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]);
+  dq[3] = T(0.5) * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
+}
+
+// Integrates A (w - b) over samples [first, last]; q is the rotation from the body frame at
+// `first` to the body frame now.
+template <class T>
+void integrate(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t, std::size_t first, std::size_t last,
+               const T* A, const Eigen::Vector3d& b, T* q) {
+  q[0] = T(1), q[1] = T(0), q[2] = T(0), q[3] = T(0);
+  auto rate = [&](std::size_t i, T* w) {
+    const Eigen::Vector3d u = gyro.col(static_cast<Eigen::Index>(i)) - b;
+    for (int r = 0; r < 3; ++r) w[r] = A[3 * r] * u[0] + A[3 * r + 1] * u[1] + A[3 * r + 2] * u[2];
+  };
+  T w0[3], w1[3], wm[3];
+  rate(first, w0);
+  for (std::size_t i = first; i < last; ++i) {
+    const T dt(t[i + 1] - t[i]);
+    rate(i + 1, w1);
+    for (int k = 0; k < 3; ++k) wm[k] = T(0.5) * (w0[k] + w1[k]);
+    T k1[4], k2[4], k3[4], k4[4], tmp[4];
+    quaternion_rate(q, w0, k1);
+    for (int k = 0; k < 4; ++k) tmp[k] = q[k] + T(0.5) * dt * k1[k];
+    quaternion_rate(tmp, wm, k2);
+    for (int k = 0; k < 4; ++k) tmp[k] = q[k] + T(0.5) * dt * k2[k];
+    quaternion_rate(tmp, wm, k3);
+    for (int k = 0; k < 4; ++k) tmp[k] = q[k] + dt * k3[k];
+    quaternion_rate(tmp, w1, k4);
+    for (int k = 0; k < 4; ++k) q[k] += dt / T(6) * (k1[k] + T(2) * k2[k] + T(2) * k3[k] + k4[k]);
+    using std::sqrt;
+    const T norm = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int k = 0; k < 4; ++k) q[k] /= norm;
+    for (int k = 0; k < 3; ++k) w0[k] = w1[k];
+  }
+}
+
+// Delta^T v for the unit quaternion Delta = q: the conjugate rotation.
+template <class T>
+void rotate_back(const T* q, const Eigen::Vector3d& v, T* out) {
+  const T conj[4] = {q[0], -q[1], -q[2], -q[3]};
+  const T p[3] = {T(v[0]), T(v[1]), T(v[2])};
+  ceres::UnitQuaternionRotatePoint(conj, p, out);
+}
+
+struct TurnResidual {
+  const Eigen::Matrix3Xd* gyro;
+  const std::vector<double>* t;
+  PoseTurn turn;
+  Eigen::Vector3d bias;
+  template <class T>
+  bool operator()(const T* A, T* r) const {
+    T q[4], g[3];
+    integrate(*gyro, *t, turn.first, turn.last, A, bias, q);
+    rotate_back(q, turn.g_from, g);
+    for (int k = 0; k < 3; ++k) r[k] = T(turn.g_to[k]) - g[k];
+    return true;
+  }
+};
+
+double cost_of(const std::vector<TurnResidual>& residuals, const double* A) {
+  double sum = 0;
+  for (const auto& f : residuals) {
+    double r[3];
+    f(A, r);
+    sum += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+  }
+  return sum;
+}
+
+}  // namespace
+
+Eigen::Matrix3d integrate_rotation(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s, std::size_t first,
+                                   std::size_t last, const Eigen::Matrix3d& A, const Eigen::Vector3d& b) {
+  double a[9], q[4];
+  for (int k = 0; k < 9; ++k) a[k] = A(k / 3, k % 3);
+  integrate(gyro, t_s, first, last, a, b, q);
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
+}
+
+Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,
+                                         const std::vector<PoseTurn>& turns, const GyroRotationOptions& options) {
+  if (turns.size() < 6) {
+    return Error{
+        fmt::format("{} turns between still poses; the gyroscope's 9 parameters need at least 6 (better 12 "
+                    "or more about different axes)",
+                    turns.size())};
+  }
+  std::vector<TurnResidual> residuals;
+  for (const auto& turn : turns) residuals.push_back({&gyro, &t_s, turn, options.bias});
+  // The start: the best of a grid of scales s I over 12 decades (raw counts or rad/s).
+  double A[9] = {0};
+  double best = INFINITY, best_scale = 1;
+  for (double s = 1e-8; s < 1e4; s *= 1.25) {
+    const double trial[9] = {s, 0, 0, 0, s, 0, 0, 0, s};
+    const double c = cost_of(residuals, trial);
+    if (c < best) best = c, best_scale = s;
+  }
+  A[0] = A[4] = A[8] = best_scale;
+  ceres::Problem problem;
+  for (const auto& f : residuals)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TurnResidual, 3, 9>(new TurnResidual(f)), nullptr, A);
+  ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 1);
+  solver.function_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return Error{"gyroscope turn fit: no usable solution: " + summary.message};
+
+  Calibration cal;
+  cal.sensor = Sensor::gyroscope;
+  cal.method = "turns";
+  cal.unit = "rad/s";
+  cal.reference = 0;
+  cal.centered = false;
+  for (int k = 0; k < 9; ++k) cal.A(k / 3, k % 3) = A[k];
+  cal.b = options.bias;
+  cal.b_std = options.bias_std;
+  cal.intervals = turns.size();
+  cal.stats.iterations = static_cast<int>(summary.iterations.size());
+  cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
+  const double rss = 2 * summary.final_cost;
+  // RMS angle (rad) between the predicted and the measured gravity direction.
+  cal.stats.norm_rms_after = std::sqrt(rss / static_cast<double>(turns.size()));
+  const double start[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  cal.stats.norm_rms_before = std::sqrt(cost_of(residuals, start) / static_cast<double>(turns.size()));
+  const double dof = 2.0 * static_cast<double>(turns.size()) - 9;
+  if (dof > 0) {
+    ceres::Covariance::Options co;
+    ceres::Covariance covariance(co);
+    const std::vector<std::pair<const double*, const double*>> blocks = {{A, A}};
+    if (covariance.Compute(blocks, &problem)) {
+      double c[81];
+      covariance.GetCovarianceBlock(A, A, c);
+      Eigen::Matrix3d A_std;
+      for (int k = 0; k < 9; ++k) A_std(k / 3, k % 3) = std::sqrt(std::max(0.0, rss / dof * c[10 * k]));
+      cal.A_std = A_std;
+    }
+  }
+  if (!cal.stats.converged) cal.warnings.push_back("gyroscope turn fit: stopped before converging: " + summary.message);
+  return cal;
+}
+
+}  // namespace triax

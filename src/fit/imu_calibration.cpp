@@ -1,0 +1,226 @@
+#include "triax/fit/imu_calibration.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+#include "triax/fit/accel_norm.hpp"
+#include "triax/fit/gyro_rotation.hpp"
+
+namespace triax {
+namespace {
+
+// The axis and value where `x` sits at its extreme for 3 or more samples in a row: what
+// a clipped sensor does in a fast turn (noise never repeats a value at the extreme).
+std::optional<std::pair<int, double>> saturation(const Eigen::Matrix3Xd& x) {
+  for (int k = 0; k < 3; ++k) {
+    const double hi = x.row(k).maxCoeff(), lo = x.row(k).minCoeff();
+    for (double extreme : {hi, lo}) {
+      int run = 0;
+      for (Eigen::Index i = 0; i < x.cols(); ++i) {
+        run = x(k, i) == extreme ? run + 1 : 0;
+        if (run >= 3) return std::make_pair(k, extreme);
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+std::vector<double> seconds(const io::Recording& rec) {
+  std::vector<double> t(rec.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = rec.time_s(i);
+  return t;
+}
+
+Eigen::Vector3d mean_of(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_t end) {
+  return x.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)).rowwise().mean();
+}
+
+}  // namespace
+
+Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOptions& o) {
+  if (!rec.has(Sensor::accelerometer) || !rec.has(Sensor::gyroscope)) {
+    return Error{fmt::format("{}: an IMU calibration needs accelerometer and gyroscope columns", rec.path)};
+  }
+  if (rec.t_ns.empty() && !(rec.rate_hz > 0)) {
+    return Error{fmt::format("{}: no time column and no --rate: the turns must be integrated in time", rec.path)};
+  }
+  const Eigen::Matrix3Xd& acc = rec[Sensor::accelerometer];
+  const Eigen::Matrix3Xd& gyr = rec[Sensor::gyroscope];
+  if (auto s = saturation(gyr)) {
+    return Error{
+        fmt::format("{}: the gyroscope saturates (axis {} held at {:g} for 3 samples or more): the turns were "
+                    "too fast for its range; turn slower or choose a larger range",
+                    rec.path, "xyz"[s->first], s -> second)};
+  }
+  ImuCalibration out;
+  if (auto s = saturation(acc)) {
+    out.warnings.push_back(
+        fmt::format("the accelerometer reaches its limit on axis {} ({:g}): poses at the limit are "
+                    "biased; jerky handling?",
+                    "xyz"[s->first], s -> second));
+  }
+
+  // 1. The initial still period.
+  // Found with the gyroscope too (its bias wants it still), and trimmed by a window and
+  // the interval trim at the end: the last still windows reach into the first turn.
+  StaticOptions init_options = o.still;
+  init_options.use_gyro = true;
+  auto first = detect_static(rec, init_options);
+  if (!first) return first.error();
+  if (o.init_static_s > 0) {
+    std::size_t end = 0;
+    while (end < rec.size() && rec.time_s(end) < o.init_static_s) ++end;
+    out.initial = {0, end};
+    out.initial_source = "--init-static";
+  } else if (first->initial) {
+    const auto trim = first->window + static_cast<std::size_t>(std::lround(o.still.trim_s * rec.rate_hz));
+    out.initial = {first->initial->first, first->initial->second > trim ? first->initial->second - trim : 0};
+    out.initial_source = "detected";
+  } else {
+    return Error{fmt::format(
+        "{}: no initial still period: the recording must start with the sensor at rest (imu_tk asks for 30-50 s), "
+        "or give --init-static SECONDS",
+        rec.path)};
+  }
+  const std::size_t n_init = out.initial.second - out.initial.first;
+  const double init_s = rec.time_s(out.initial.second - 1) - rec.time_s(out.initial.first);
+  if (n_init < 10 || init_s < 2) {
+    return Error{fmt::format("{}: the initial still period lasts {:.2f} s; at least 2 s are needed (30 s is better)",
+                             rec.path, init_s)};
+  }
+  if (init_s < 10) {
+    out.warnings.push_back(
+        fmt::format("the initial still period lasts only {:.1f} s: the gyroscope bias is as good "
+                    "as its length (imu_tk asks for 30-50 s)",
+                    init_s));
+  }
+
+  // 2. The threshold sweep: still poses and the accelerometer fit at each multiple.
+  PoseFitOptions pf;
+  pf.gravity = o.gravity;
+  pf.unit = o.accel_unit;
+  pf.loss = o.accel_loss;
+  std::optional<Calibration> best;
+  std::size_t most_poses = 0;
+  for (double factor : o.threshold_factors) {
+    StaticOptions so = o.still;
+    so.threshold_factor = factor;
+    auto det = detect_static(rec, so);
+    if (!det) return det.error();
+    ThresholdTrial trial{factor, det->intervals.size(), 0.0};
+    most_poses = std::max(most_poses, trial.poses);
+    if (trial.poses >= o.min_poses) {
+      auto cal = fit_accel_poses(interval_means(det->intervals, Sensor::accelerometer), pf);
+      if (cal) {
+        trial.residual = cal->stats.norm_rms_after;
+        if (!best || trial.residual < best->stats.norm_rms_after) {
+          best = std::move(*cal);
+          out.threshold_factor = factor;
+          out.poses = det->intervals;
+        }
+      }
+    }
+    out.sweep.push_back(trial);
+  }
+  if (!best) {
+    return Error{
+        fmt::format("{}: found at most {} still poses over the threshold sweep; the calibration needs at "
+                    "least {} (hold each pose 1-5 s, then turn to the next)",
+                    rec.path, most_poses, o.min_poses)};
+  }
+  const std::vector<Eigen::Vector3d> acc_means = interval_means(out.poses, Sensor::accelerometer);
+  const double spread = pose_spread(acc_means, best->b);
+  if (spread < 0.02) {
+    return Error{
+        fmt::format("{}: the still poses do not span 3-D (spread {:.3f} of 1/3): turn the sensor onto "
+                    "every side, not about one axis",
+                    rec.path, spread)};
+  }
+  if (spread < 0.1) {
+    out.warnings.push_back(
+        fmt::format("the still poses are poorly spread over the sphere (spread {:.3f} of an "
+                    "ideal 1/3): some axes are weakly determined",
+                    spread));
+  }
+  out.accelerometer = std::move(*best);
+  out.accelerometer.method = "imu";
+  out.accelerometer.options["static_threshold"] = fmt::format("{}", out.threshold_factor);
+
+  // 3. The gyroscope from the turns between consecutive poses.
+  const std::vector<double> t = seconds(rec);
+  GyroRotationOptions go;
+  go.bias = mean_of(gyr, out.initial.first, out.initial.second);
+  Eigen::Vector3d var = Eigen::Vector3d::Zero();
+  for (std::size_t i = out.initial.first; i < out.initial.second; ++i) {
+    var += (gyr.col(static_cast<Eigen::Index>(i)) - go.bias).cwiseAbs2();
+  }
+  go.bias_std = (var / static_cast<double>(n_init - 1) / static_cast<double>(n_init)).cwiseSqrt();
+  std::vector<PoseTurn> turns;
+  for (std::size_t k = 0; k + 1 < out.poses.size(); ++k) {
+    turns.push_back({out.poses[k].end - 1, out.poses[k + 1].begin, out.accelerometer.apply(acc_means[k]).normalized(),
+                     out.accelerometer.apply(acc_means[k + 1]).normalized()});
+  }
+  auto gyro = fit_gyro_rotations(gyr, t, turns, go);
+  if (!gyro) return gyro.error();
+  out.gyroscope = std::move(*gyro);
+  out.gyroscope.method = "imu";
+  out.gyroscope.samples = rec.size();
+  // Fast turns: the integration's error grows with the angle turned per sample.
+  double per_sample = 0;
+  for (const auto& turn : turns) {
+    for (std::size_t i = turn.first; i < turn.last; ++i) {
+      per_sample =
+          std::max(per_sample, out.gyroscope.apply(gyr.col(static_cast<Eigen::Index>(i))).norm() * (t[i + 1] - t[i]));
+    }
+  }
+  if (per_sample > 0.1) {
+    out.warnings.push_back(
+        fmt::format("the turns reach {:.1f} deg per sample: too fast for the sample rate (the "
+                    "integration needs well under 5.7); turn slower or sample faster",
+                    per_sample * 180 / M_PI));
+  }
+
+  // 4. The magnetometer, rotated into the accelerometer's frame.
+  if (rec.has(Sensor::magnetometer)) {
+    const Eigen::Matrix3Xd& mag = rec[Sensor::magnetometer];
+    MagCalibrator calibrator(o.magnetometer);
+    calibrator.add(mag);
+    auto cal = calibrator.finish();
+    if (!cal) return Error{"magnetometer: " + cal.error().message};
+    std::vector<Eigen::Vector3d> up, field;
+    for (std::size_t k = 0; k < out.poses.size(); ++k) {
+      up.push_back(out.accelerometer.apply(acc_means[k]).normalized());
+      field.push_back(cal->apply(mean_of(mag, out.poses[k].begin, out.poses[k].end)).normalized());
+    }
+    auto alignment = align_magnetometer(up, field);
+    if (!alignment) return alignment.error();
+    const Eigen::Matrix3d& R = alignment->R;
+    if (cal->A_std) {
+      // The rotated A's standard errors, the entries taken as independent and the
+      // rotation's uncertainty added (small-angle: dA = [dtheta]x R A).
+      const Eigen::Matrix3d var_A = cal->A_std->cwiseAbs2();
+      const Eigen::Matrix3d RA = R * cal->A;
+      const Eigen::Vector3d var_theta = (alignment->rotation_std_deg * M_PI / 180).cwiseAbs2();
+      Eigen::Matrix3d v = R.cwiseAbs2() * var_A;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) {
+          // ([theta]x RA)_rc = theta_{r+1} RA_{r+2,c} - theta_{r+2} RA_{r+1,c}
+          const int r1 = (r + 1) % 3, r2 = (r + 2) % 3;
+          v(r, c) += var_theta[r1] * RA(r2, c) * RA(r2, c) + var_theta[r2] * RA(r1, c) * RA(r1, c);
+        }
+      }
+      cal->A_std = v.cwiseSqrt();
+    }
+    cal->A = R * cal->A;
+    cal->method = "imu";
+    cal->options["dip_deg"] = fmt::format("{:.4f}", alignment->dip_deg);
+    out.magnetometer = std::move(*cal);
+    out.alignment = *alignment;
+  }
+  return out;
+}
+
+}  // namespace triax
