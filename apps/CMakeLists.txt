@@ -3,6 +3,8 @@ add_executable(triax_cli
   triax/cli_common.cpp
   triax/cmd_static.cpp
   triax/cmd_calibrate.cpp
+  triax/cmd_calibrate_imu.cpp
+  triax/mag_flags.cpp
   triax/cmd_apply.cpp
   triax/cmd_evaluate.cpp
   triax/cmd_compare.cpp

@@ -105,11 +105,14 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
   pf.loss = o.accel_loss;
   std::optional<Calibration> best;
   std::size_t most_poses = 0;
+  std::vector<StaticInterval> strictest;  // at the smallest multiple: the poses' quiet cores
+  double smallest = INFINITY;
   for (double factor : o.threshold_factors) {
     StaticOptions so = o.still;
     so.threshold_factor = factor;
     auto det = detect_static(rec, so);
     if (!det) return det.error();
+    if (factor < smallest) smallest = factor, strictest = det->intervals;
     ThresholdTrial trial{factor, det->intervals.size(), 0.0};
     most_poses = std::max(most_poses, trial.poses);
     if (trial.poses >= o.min_poses) {
@@ -158,10 +161,25 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
     var += (gyr.col(static_cast<Eigen::Index>(i)) - go.bias).cwiseAbs2();
   }
   go.bias_std = (var / static_cast<double>(n_init - 1) / static_cast<double>(n_init)).cwiseSqrt();
+  // The turns run between the poses' quiet cores: a looser threshold's interval reaches
+  // into the slow start of a turn, where gravity has moved a degree or two but the pose
+  // mean has not (measured: misfit 0.0092 rad at 20x against 0.00046 at 2x, the noise).
+  std::vector<std::pair<std::size_t, std::size_t>> cores;
+  for (const StaticInterval& pose : out.poses) {
+    std::pair<std::size_t, std::size_t> core{pose.begin, pose.end};
+    std::size_t overlap = 0;
+    for (const StaticInterval& q : strictest) {
+      const std::size_t b = std::max(q.begin, pose.begin), e = std::min(q.end, pose.end);
+      if (e > b && e - b > overlap) overlap = e - b, core = {b, e};
+    }
+    cores.push_back(core);
+  }
   std::vector<PoseTurn> turns;
-  for (std::size_t k = 0; k + 1 < out.poses.size(); ++k) {
-    turns.push_back({out.poses[k].end - 1, out.poses[k + 1].begin, out.accelerometer.apply(acc_means[k]).normalized(),
-                     out.accelerometer.apply(acc_means[k + 1]).normalized()});
+  for (std::size_t k = 0; k + 1 < cores.size(); ++k) {
+    const auto up = [&](std::size_t j) {
+      return out.accelerometer.apply(mean_of(acc, cores[j].first, cores[j].second)).normalized().eval();
+    };
+    turns.push_back({cores[k].second - 1, cores[k + 1].first, up(k), up(k + 1)});
   }
   auto gyro = fit_gyro_rotations(gyr, t, turns, go);
   if (!gyro) return gyro.error();

@@ -63,6 +63,61 @@ MagnetometerQuality quality_from_json(const json& j) {
   return q;
 }
 
+json imu_json(const ImuSummary& s) {
+  json j;
+  j["initial_still"] = {{"start_s", s.initial_start_s}, {"end_s", s.initial_end_s}, {"source", s.initial_source}};
+  j["threshold_factor"] = s.threshold_factor;
+  json sweep = json::array();
+  for (const auto& t : s.sweep) sweep.push_back({{"factor", t.factor}, {"poses", t.poses}, {"residual", t.residual}});
+  j["threshold_sweep"] = sweep;
+  json poses = json::array();
+  for (const auto& [a, b] : s.poses_s) poses.push_back({a, b});
+  j["poses_s"] = poses;
+  if (s.dip_deg) j["dip_deg"] = *s.dip_deg;
+  if (s.dip_std_deg) j["dip_std_deg"] = *s.dip_std_deg;
+  if (s.mag_rotation_std_deg) j["mag_rotation_std_deg"] = vector_json(*s.mag_rotation_std_deg);
+  j["warnings"] = s.warnings;
+  return j;
+}
+
+ImuSummary imu_from_json(const json& j) {
+  ImuSummary s;
+  if (j.contains("initial_still") && j["initial_still"].is_object()) {
+    s.initial_start_s = j["initial_still"].value("start_s", 0.0);
+    s.initial_end_s = j["initial_still"].value("end_s", 0.0);
+    s.initial_source = j["initial_still"].value("source", std::string());
+  }
+  s.threshold_factor = j.value("threshold_factor", 0.0);
+  if (j.contains("threshold_sweep") && j["threshold_sweep"].is_array()) {
+    for (const auto& t : j["threshold_sweep"]) {
+      if (t.is_object())
+        s.sweep.push_back({t.value("factor", 0.0), t.value("poses", std::size_t{0}), t.value("residual", 0.0)});
+    }
+  }
+  if (j.contains("poses_s") && j["poses_s"].is_array()) {
+    for (const auto& p : j["poses_s"]) {
+      if (p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number()) {
+        s.poses_s.emplace_back(p[0].get<double>(), p[1].get<double>());
+      }
+    }
+  }
+  if (j.contains("dip_deg") && j["dip_deg"].is_number()) s.dip_deg = j["dip_deg"].get<double>();
+  if (j.contains("dip_std_deg") && j["dip_std_deg"].is_number()) s.dip_std_deg = j["dip_std_deg"].get<double>();
+  if (j.contains("mag_rotation_std_deg") && j["mag_rotation_std_deg"].is_array() &&
+      j["mag_rotation_std_deg"].size() == 3) {
+    const auto& v = j["mag_rotation_std_deg"];
+    if (v[0].is_number() && v[1].is_number() && v[2].is_number()) {
+      s.mag_rotation_std_deg = Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    }
+  }
+  if (j.contains("warnings") && j["warnings"].is_array()) {
+    for (const auto& w : j["warnings"]) {
+      if (w.is_string()) s.warnings.push_back(w.get<std::string>());
+    }
+  }
+  return s;
+}
+
 json calibration_json(const Calibration& c) {
   json j;
   j["A"] = matrix_json(c.A);
@@ -187,6 +242,7 @@ std::string to_json(const CalibrationFile& file, int indent) {
   for (Sensor s : kAllSensors) {
     if (file[s]) j[std::string(to_string(s))] = calibration_json(*file[s]);
   }
+  if (file.imu) j["imu"] = imu_json(*file.imu);
   return j.dump(indent) + "\n";
 }
 
@@ -225,6 +281,7 @@ Expected<CalibrationFile> calibration_from_json(const std::string& text, const s
   if (!any) {
     return Error{fmt::format("{}: found no \"accelerometer\", \"gyroscope\" or \"magnetometer\" entry", path)};
   }
+  if (j.contains("imu") && j["imu"].is_object()) file.imu = imu_from_json(j["imu"]);
   return file;
 }
 

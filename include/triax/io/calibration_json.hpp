@@ -10,14 +10,34 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 
 namespace triax::io {
 
+// What `calibrate imu` adds beside the three sensors: how it read the recording.
+struct ImuSummary {
+  double initial_start_s = 0, initial_end_s = 0;  // the initial still period
+  std::string initial_source;                     // "detected" or "--init-static"
+  double threshold_factor = 0;                    // the chosen multiple of the noise variance
+  struct Trial {
+    double factor = 0;
+    std::size_t poses = 0;
+    double residual = 0;
+  };
+  std::vector<Trial> sweep;
+  std::vector<std::pair<double, double>> poses_s;  // start and end of each still pose used
+  std::optional<double> dip_deg, dip_std_deg;
+  std::optional<Eigen::Vector3d> mag_rotation_std_deg;
+  std::vector<std::string> warnings;
+};
+
 struct CalibrationFile {
   std::array<std::optional<Calibration>, 3> sensors;  // indexed by Sensor
+  std::optional<ImuSummary> imu;
   std::optional<Calibration>& operator[](Sensor s) { return sensors[static_cast<int>(s)]; }
   const std::optional<Calibration>& operator[](Sensor s) const { return sensors[static_cast<int>(s)]; }
 };

@@ -1,0 +1,38 @@
+// triax calibrate imu: the flags of its own and the run, called by `calibrate`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "mag_flags.hpp"
+#include "triax/fit/method.hpp"
+#include "triax/static/static_detector.hpp"
+
+namespace triax::cli {
+
+struct ImuFlags {
+  std::string accel, gyro, mag;  // separate files, aligned by time
+  double init_static = 0.0;
+  std::string accel_loss = "none";
+  std::size_t min_poses = 12;
+  std::vector<double> thresholds;
+};
+void add_imu_flags(CLI::App* app, ImuFlags& f);
+
+struct ImuRequest {
+  std::string input;  // one file with all sensors, or empty with ImuFlags' files
+  InputFlags in;
+  StaticOptions still;
+  double gravity = 1.0;
+  FitOptions mag_fit;  // field, unit
+  MagFlags mag;
+  ImuFlags imu;
+  std::string output;
+  bool update = false;
+  std::string field_source;
+};
+int calibrate_imu_command(const ImuRequest& request);
+
+}  // namespace triax::cli

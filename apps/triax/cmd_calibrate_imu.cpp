@@ -1,0 +1,172 @@
+// triax calibrate imu FILE -o CAL.json, or --accel ACC --gyro GYRO [--mag MAG]
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "calibrate_imu.hpp"
+#include "triax/fit/imu_calibration.hpp"
+#include "triax/io/calibration_json.hpp"
+#include "triax/io/recording_merge.hpp"
+
+namespace triax::cli {
+
+void add_imu_flags(CLI::App* app, ImuFlags& f) {
+  const std::string group = "IMU (calibrate imu)";
+  app->add_option("--accel", f.accel, "Accelerometer file (with timestamps), instead of FILE")->group(group);
+  app->add_option("--gyro", f.gyro, "Gyroscope file (with timestamps), aligned to the accelerometer's by time")
+      ->group(group);
+  app->add_option("--mag", f.mag, "Magnetometer file (with timestamps), optional")->group(group);
+  app->add_option("--init-static", f.init_static,
+                  "Seconds of the initial still period (default: detected from the start of the recording)")
+      ->group(group);
+  app->add_option("--accel-loss", f.accel_loss, "Robust loss of the accelerometer pose fit: none, huber, cauchy")
+      ->capture_default_str()
+      ->group(group);
+  app->add_option("--min-poses", f.min_poses, "Fewest still poses accepted")->capture_default_str()->group(group);
+  app->add_option("--thresholds", f.thresholds,
+                  "Multiples of the noise variance swept for the still threshold (default 2,3,4,5,6,8,10,12,16,20)")
+      ->delimiter(',')
+      ->group(group);
+}
+
+namespace {
+
+Expected<io::Recording> load_imu(const ImuRequest& r) {
+  const bool separate = !r.imu.accel.empty() || !r.imu.gyro.empty() || !r.imu.mag.empty();
+  if (separate && !r.input.empty()) return Error{"give FILE or --accel/--gyro files, not both"};
+  if (!separate) {
+    if (r.input.empty()) return Error{"calibrate imu needs FILE, or --accel ACC --gyro GYRO [--mag MAG]"};
+    auto o = load_options(r.in, std::nullopt, {Sensor::accelerometer, Sensor::gyroscope});
+    if (!o) return o.error();
+    return load(r.input, *o);
+  }
+  if (r.imu.accel.empty() || r.imu.gyro.empty()) return Error{"separate files need both --accel and --gyro"};
+  auto one = [&](const std::string& path, Sensor s) -> Expected<io::Recording> {
+    auto o = load_options(r.in, s, {s});
+    if (!o) return o.error();
+    o->only_required = true;
+    auto rec = load(path, *o);
+    if (!rec) return rec;
+    if (rec->t_ns.empty()) return Error{fmt::format("{}: aligning separate files needs a time column", path)};
+    return rec;
+  };
+  auto acc = one(r.imu.accel, Sensor::accelerometer);
+  if (!acc) return acc.error();
+  std::vector<io::Recording> others;
+  auto gyr = one(r.imu.gyro, Sensor::gyroscope);
+  if (!gyr) return gyr.error();
+  others.push_back(std::move(*gyr));
+  if (!r.imu.mag.empty()) {
+    auto mag = one(r.imu.mag, Sensor::magnetometer);
+    if (!mag) return mag.error();
+    others.push_back(std::move(*mag));
+  }
+  return io::merge_by_time(*acc, others);
+}
+
+void print_sensor(const Calibration& c, const std::string& what, const std::string& residual) {
+  fmt::print("{}:\n  A =\n{}", what, matrix_text(c.A, 4));
+  if (c.A_std) fmt::print("  A standard error =\n{}", matrix_text(*c.A_std, 4));
+  fmt::print("  b = {}\n", vector_text(c.b));
+  if (c.b_std) fmt::print("  b standard error = {}\n", vector_text(*c.b_std));
+  fmt::print("  {}\n", residual);
+}
+
+}  // namespace
+
+int calibrate_imu_command(const ImuRequest& r) {
+  if (r.update && r.output.empty()) return fail(Error{"--update needs -o FILE"});
+  ImuOptions o;
+  o.gravity = r.gravity;
+  o.accel_unit = accel_unit(r.gravity);
+  o.init_static_s = r.imu.init_static;
+  if (!(r.imu.init_static >= 0)) return fail(Error{"--init-static: expected seconds >= 0"});
+  if (!r.imu.thresholds.empty()) {
+    for (double t : r.imu.thresholds) {
+      if (!(t > 0) || !std::isfinite(t)) return fail(Error{fmt::format("--thresholds {}: expected values > 0", t)});
+    }
+    o.threshold_factors = r.imu.thresholds;
+  }
+  o.still = r.still;
+  if (r.imu.min_poses < 10)
+    return fail(Error{"--min-poses: expected at least 10 (the accelerometer has 9 parameters)"});
+  o.min_poses = r.imu.min_poses;
+  const auto loss = robust_loss_from_string(r.imu.accel_loss);
+  if (!loss) return fail(Error{fmt::format("--accel-loss {}: expected none, huber or cauchy", r.imu.accel_loss)});
+  o.accel_loss = *loss;
+  auto mag = mag_options(r.mag, r.mag_fit);
+  if (!mag) return fail(mag.error());
+  o.magnetometer = *mag;
+
+  auto rec = load_imu(r);
+  if (!rec) return fail(rec.error());
+  auto cal = calibrate_imu(*rec, o);
+  if (!cal) return fail(cal.error());
+
+  io::CalibrationFile file;
+  if (r.update && std::filesystem::exists(r.output)) {
+    auto existing = io::read_calibration(r.output);
+    if (!existing) return fail(existing.error());
+    file = std::move(*existing);
+  }
+  const std::string source = r.input.empty() ? r.imu.accel + " + " + r.imu.gyro : r.input;
+  cal->accelerometer.options["input"] = source;
+  cal->gyroscope.options["input"] = source;
+  file[Sensor::accelerometer] = cal->accelerometer;
+  file[Sensor::gyroscope] = cal->gyroscope;
+  if (cal->magnetometer) {
+    cal->magnetometer->options["input"] = r.input.empty() ? r.imu.mag : r.input;
+    if (!r.field_source.empty()) cal->magnetometer->options["field_source"] = r.field_source;
+    file[Sensor::magnetometer] = *cal->magnetometer;
+  }
+  io::ImuSummary summary;
+  summary.initial_start_s = rec->time_s(cal->initial.first);
+  summary.initial_end_s = rec->time_s(cal->initial.second - 1);
+  summary.initial_source = cal->initial_source;
+  summary.threshold_factor = cal->threshold_factor;
+  for (const auto& t : cal->sweep) summary.sweep.push_back({t.factor, t.poses, t.residual});
+  for (const auto& p : cal->poses) summary.poses_s.emplace_back(rec->time_s(p.begin), rec->time_s(p.end - 1));
+  if (cal->alignment) {
+    summary.dip_deg = cal->alignment->dip_deg;
+    summary.dip_std_deg = cal->alignment->dip_std_deg;
+    summary.mag_rotation_std_deg = cal->alignment->rotation_std_deg;
+  }
+  summary.warnings = cal->warnings;
+  file.imu = summary;
+
+  if (r.output.empty()) {
+    fmt::print("{}", io::to_json(file));
+  } else {
+    if (auto s = io::write_calibration(r.output, file); !s) return fail(s.error());
+    fmt::print("IMU of {}: {} samples, {:.1f} s\n", source, rec->size(), rec->time_s(rec->size() - 1));
+    fmt::print("  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s, summary.initial_end_s,
+               summary.initial_source);
+    fmt::print("  still threshold {} x the noise variance (sweep: ", cal->threshold_factor);
+    for (std::size_t k = 0; k < cal->sweep.size(); ++k) {
+      const auto& t = cal->sweep[k];
+      fmt::print("{}{}: {} poses{}", k ? ", " : "", t.factor, t.poses,
+                 t.residual > 0 ? fmt::format(" rms {:.2e}", t.residual) : "");
+    }
+    fmt::print(")\n  {} still poses used\n", cal->poses.size());
+    print_sensor(cal->accelerometer, "accelerometer",
+                 fmt::format("RMS of 1 - |a|/g over the poses: before {:.5f}, after {:.6f}",
+                             cal->accelerometer.stats.norm_rms_before, cal->accelerometer.stats.norm_rms_after));
+    print_sensor(cal->gyroscope, "gyroscope (rad/s, in the accelerometer's frame)",
+                 fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad", cal->gyroscope.intervals,
+                             cal->gyroscope.stats.norm_rms_after));
+    if (cal->magnetometer) {
+      print_sensor(
+          *cal->magnetometer, "magnetometer (rotated into the accelerometer's frame)",
+          fmt::format("RMS of 1 - |h|/H: after {:.5f}; dip {:.3f} +- {:.3f} deg",
+                      cal->magnetometer->stats.norm_rms_after, cal->alignment->dip_deg, cal->alignment->dip_std_deg));
+    }
+    fmt::print("  written to {}\n", r.output);
+  }
+  for (const auto& w : cal->warnings) warn(w);
+  if (cal->magnetometer) {
+    for (const auto& w : cal->magnetometer->warnings) warn("magnetometer: " + w);
+  }
+  return kExitOk;
+}
+
+}  // namespace triax::cli

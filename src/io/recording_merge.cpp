@@ -1,0 +1,52 @@
+#include "triax/io/recording_merge.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace triax::io {
+
+Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recording>& others) {
+  if (base.t_ns.empty()) return Error{fmt::format("{}: merging by time needs a time column", base.path)};
+  std::int64_t from = base.t_ns.front(), to = base.t_ns.back();
+  for (const Recording& r : others) {
+    if (r.t_ns.size() < 2) return Error{fmt::format("{}: merging by time needs a time column", r.path)};
+    from = std::max(from, r.t_ns.front());
+    to = std::min(to, r.t_ns.back());
+  }
+  if (to <= from) {
+    return Error{fmt::format("{} and the other files share no time: their timestamps do not overlap", base.path)};
+  }
+  const auto first = static_cast<std::size_t>(std::lower_bound(base.t_ns.begin(), base.t_ns.end(), from) -
+                                              base.t_ns.begin());
+  const auto last = static_cast<std::size_t>(std::upper_bound(base.t_ns.begin(), base.t_ns.end(), to) -
+                                             base.t_ns.begin());
+  const auto n = static_cast<Eigen::Index>(last - first);
+  Recording out;
+  out.path = base.path;
+  out.rate_hz = base.rate_hz;
+  out.t_ns.assign(base.t_ns.begin() + static_cast<std::ptrdiff_t>(first),
+                  base.t_ns.begin() + static_cast<std::ptrdiff_t>(last));
+  for (Sensor s : kAllSensors) {
+    if (base.has(s)) out.sensors[static_cast<int>(s)] = base[s].middleCols(static_cast<Eigen::Index>(first), n);
+  }
+  for (const Recording& r : others) {
+    for (Sensor s : kAllSensors) {
+      if (!r.has(s)) continue;
+      if (out.has(s)) return Error{fmt::format("{}: the {} is in more than one file", r.path, to_string(s))};
+      Eigen::Matrix3Xd x(3, n);
+      std::size_t j = 0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::int64_t t = out.t_ns[static_cast<std::size_t>(i)];
+        while (j + 2 < r.t_ns.size() && r.t_ns[j + 1] < t) ++j;
+        const double span = static_cast<double>(r.t_ns[j + 1] - r.t_ns[j]);
+        const double w = std::clamp(static_cast<double>(t - r.t_ns[j]) / span, 0.0, 1.0);
+        x.col(i) = (1 - w) * r[s].col(static_cast<Eigen::Index>(j)) + w * r[s].col(static_cast<Eigen::Index>(j + 1));
+      }
+      out.sensors[static_cast<int>(s)] = std::move(x);
+    }
+  }
+  return out;
+}
+
+}  // namespace triax::io
