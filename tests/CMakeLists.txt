@@ -21,6 +21,7 @@ add_executable(triax_tests
   fit/gyro_bias_test.cpp
   fit/mag_ml_test.cpp
   fit/mag_calibrator_test.cpp
+  fit/imu_calibration_test.cpp
   quality/evaluate_test.cpp
   quality/heading_error_test.cpp
   sim/simulator_test.cpp
@@ -33,6 +34,7 @@ target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTe
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(triax_tests PRIVATE
   TRIAX_BINARY="$<TARGET_FILE:triax_cli>"
-  TRIAX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  TRIAX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  TRIAX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(triax_tests triax_cli)
 gtest_discover_tests(triax_tests DISCOVERY_TIMEOUT 60)

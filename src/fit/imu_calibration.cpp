@@ -107,6 +107,7 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
   std::size_t most_poses = 0;
   std::vector<StaticInterval> strictest;  // at the smallest multiple: the poses' quiet cores
   double smallest = INFINITY;
+  std::string fit_error;  // why the accelerometer could not be fitted, where it could not
   for (double factor : o.threshold_factors) {
     StaticOptions so = o.still;
     so.threshold_factor = factor;
@@ -117,6 +118,7 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
     most_poses = std::max(most_poses, trial.poses);
     if (trial.poses >= o.min_poses) {
       auto cal = fit_accel_poses(interval_means(det->intervals, Sensor::accelerometer), pf);
+      if (!cal) fit_error = cal.error().message;
       if (cal) {
         trial.residual = cal->stats.norm_rms_after;
         if (!best || trial.residual < best->stats.norm_rms_after) {
@@ -128,6 +130,7 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
     }
     out.sweep.push_back(trial);
   }
+  if (!best && !fit_error.empty()) return Error{fmt::format("{}: {}", rec.path, fit_error)};
   if (!best) {
     return Error{
         fmt::format("{}: found at most {} still poses over the threshold sweep; the calibration needs at "

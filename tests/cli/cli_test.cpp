@@ -298,10 +298,10 @@ TEST(Cli, FieldFromTheWorldMagneticModel) {
   const auto rec = dir.file("t.csv");
   ASSERT_EQ(run(kTriax + " simulate tumble --seed 4 --sensors mag -o " + rec), 0);
   std::string out;
-  ASSERT_EQ(run(kTriax + " calibrate mag " + rec + " --field-from-wmm 46.05 14.51 300 2026-12-13 -o " +
-                    dir.file("c.json"),
-                &out),
-            0)
+  ASSERT_EQ(
+      run(kTriax + " calibrate mag " + rec + " --field-from-wmm 46.05 14.51 300 2026-12-13 -o " + dir.file("c.json"),
+          &out),
+      0)
       << out;
   const Calibration c = *(*io::read_calibration(dir.file("c.json")))[Sensor::magnetometer];
   // WMM2025 at Ljubljana: F = 48.44 uT (the test of the model itself is geo/wmm_test).
@@ -314,6 +314,59 @@ TEST(Cli, FieldFromTheWorldMagneticModel) {
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-from-wmm north 14.5 300 2026-01-01", &out), 2);
   EXPECT_NE(out.find("LAT"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field 48 --field-from-wmm 46 14.5 300 2026-01-01", &out), 2);
+}
+
+// calibrate imu: one file, or the sensors in separate files merged by time, give the same
+// calibration; CAL.json holds all three sensors and how the recording was read.
+TEST(Cli, CalibrateImuFromOneFileOrSeparateFiles) {
+  TempDir dir;
+  const auto rec = dir.file("imu.csv");
+  ASSERT_EQ(run(kTriax + " simulate imu --seed 5 -o " + rec), 0);
+  std::string out;
+  ASSERT_EQ(run(kTriax + " calibrate imu " + rec + " -o " + dir.file("one.json"), &out), 0) << out;
+  EXPECT_NE(out.find("still threshold"), std::string::npos) << out;
+  EXPECT_NE(out.find("dip"), std::string::npos) << out;
+  // The same columns split into three files, each with the time.
+  std::istringstream in(test::read_text(rec));
+  std::string line, acc, gyr, mag;
+  std::getline(in, line);  // header: t,ax,ay,az,gx,gy,gz,mx,my,mz
+  acc = "t,ax,ay,az\n", gyr = "t,gx,gy,gz\n", mag = "t,mx,my,mz\n";
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) f.push_back(v);
+    ASSERT_EQ(f.size(), 10u) << line;
+    acc += f[0] + "," + f[1] + "," + f[2] + "," + f[3] + "\n";
+    gyr += f[0] + "," + f[4] + "," + f[5] + "," + f[6] + "\n";
+    mag += f[0] + "," + f[7] + "," + f[8] + "," + f[9] + "\n";
+  }
+  const auto a = dir.write("acc.csv", acc), g = dir.write("gyr.csv", gyr), m = dir.write("mag.csv", mag);
+  ASSERT_EQ(
+      run(kTriax + " calibrate imu --accel " + a + " --gyro " + g + " --mag " + m + " -o " + dir.file("three.json"),
+          &out),
+      0)
+      << out;
+  const auto one = io::read_calibration(dir.file("one.json")), three = io::read_calibration(dir.file("three.json"));
+  ASSERT_TRUE(one && three);
+  for (Sensor s : kAllSensors) {
+    ASSERT_TRUE((*one)[s] && (*three)[s]) << to_string(s);
+    EXPECT_LT(((*one)[s]->A - (*three)[s]->A).cwiseAbs().maxCoeff(), 1e-12) << to_string(s);
+    EXPECT_LT(((*one)[s]->b - (*three)[s]->b).cwiseAbs().maxCoeff(), 1e-9) << to_string(s);
+    EXPECT_TRUE((*one)[s]->A_std && (*one)[s]->b_std) << to_string(s);
+  }
+  ASSERT_TRUE(one->imu);
+  EXPECT_GE(one->imu->poses_s.size(), 36u);
+  EXPECT_EQ(one->imu->sweep.size(), 10u);
+  EXPECT_GT(one->imu->threshold_factor, 0.0);
+  ASSERT_TRUE(one->imu->dip_deg);
+  EXPECT_NEAR(*one->imu->dip_deg, 62.0, 0.1);
+
+  // Too few poses: exit 2, saying how many were found and needed.
+  ASSERT_EQ(run(kTriax + " simulate imu --seed 5 --poses 6 -o " + dir.file("few.csv")), 0);
+  EXPECT_EQ(run(kTriax + " calibrate imu " + dir.file("few.csv") + " -o " + dir.file("few.json"), &out), 2);
+  EXPECT_NE(out.find("found at most 6 still poses"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate imu --accel " + a + " -o " + dir.file("x.json"), &out), 2);
+  EXPECT_NE(out.find("--gyro"), std::string::npos) << out;
 }
 
 }  // namespace

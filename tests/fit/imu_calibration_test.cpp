@@ -1,0 +1,228 @@
+#include "triax/fit/imu_calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "test_helpers.hpp"
+#include "triax/io/recording.hpp"
+#include "triax/io/recording_merge.hpp"
+#include "triax/model/ellipsoid.hpp"
+#include "triax/sim/simulator.hpp"
+
+namespace triax {
+namespace {
+
+// The scenario: 0.002 g, 0.002 rad/s, 100 Hz, 36 poses of 3 s, moves of 2 s, 30 s
+// initial rest; gyroscope scale errors of +-3 % and misalignment of +-0.01 rad.
+sim::SimulationOptions scenario(std::uint64_t seed) {
+  sim::SimulationOptions o;
+  o.scenario = sim::Scenario::imu;
+  o.seed = seed;
+  o.init_static_s = 30;
+  o.gyro_scale = 0.03;
+  o.gyro_misalignment = 0.01;
+  return o;
+}
+
+struct ImuRun {
+  sim::Simulation sim;
+  ImuCalibration cal;
+};
+
+ImuRun run(const sim::SimulationOptions& o) {
+  auto s = sim::simulate(o);
+  EXPECT_TRUE(s) << s.error().message;
+  auto cal = calibrate_imu(sim::to_recording(*s), {});
+  EXPECT_TRUE(cal) << cal.error().message;
+  return {*s, cal ? *cal : ImuCalibration{}};
+}
+
+// The rotation angle (degrees) of the orthogonal part of M.
+double rotation_angle_deg(const Eigen::Matrix3d& M) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
+  return std::acos(std::clamp((R.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+}
+
+TEST(ImuCalibration, RecoversTheTruthOfAllThreeSensors) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const ImuRun r = run(scenario(seed));
+    ASSERT_TRUE(r.cal.magnetometer && r.cal.alignment);
+    const Calibration &ta = *r.sim.truth[0], &tg = *r.sim.truth[1], &tm = *r.sim.truth[2];
+    const Calibration &a = r.cal.accelerometer, &g = r.cal.gyroscope, &m = *r.cal.magnetometer;
+    EXPECT_GE(r.cal.poses.size(), 36u);
+    EXPECT_LE(test::metric_error(a.A, ta.A), 2e-3) << seed;
+    EXPECT_LE((a.b - ta.b).cwiseAbs().maxCoeff(), 2e-3) << seed;
+    // Frame-free: the gyroscope relative to the accelerometer.
+    EXPECT_LE((a.A.inverse() * g.A - ta.A.inverse() * tg.A).cwiseAbs().maxCoeff(), 5e-3) << seed;
+    EXPECT_LE((g.b - tg.b).cwiseAbs().maxCoeff(), 5e-4) << seed;
+    // The magnetometer: its centre within 6 standard errors, its frame within 0.5 deg of
+    // the accelerometer's as the truth has it, the dip as simulated.
+    ASSERT_TRUE(m.b_std);
+    EXPECT_LT(((m.b - tm.b).array() / m.b_std->array()).abs().maxCoeff(), 6.0) << seed;
+    EXPECT_LT(rotation_angle_deg((a.A.inverse() * m.A) * (ta.A.inverse() * tm.A).inverse()), 0.5) << seed;
+    EXPECT_NEAR(r.cal.alignment->dip_deg, 62.0, 6 * r.cal.alignment->dip_std_deg) << seed;
+    EXPECT_TRUE(r.cal.warnings.empty()) << r.cal.warnings.front();
+  }
+}
+
+// Over 20 seeds the true errors divided by the reported standard errors have an RMS of
+// 0.7-1.5, for every parameter group. The accelerometer's truth in the fit's frame is the
+// upper-triangular factor of A^T A; the gyroscope's is that frame times A_a^-1 A_g.
+TEST(ImuCalibration, StandardErrorsAreHonest) {
+  double za = 0, zab = 0, zg = 0, zgb = 0, zd = 0;
+  int seeds = 20;
+  for (std::uint64_t seed = 101; seed < 101 + static_cast<std::uint64_t>(seeds); ++seed) {
+    const ImuRun r = run(scenario(seed));
+    const Calibration &ta = *r.sim.truth[0], &tg = *r.sim.truth[1];
+    const Calibration &a = r.cal.accelerometer, &g = r.cal.gyroscope;
+    ASSERT_TRUE(a.A_std && a.b_std && g.A_std && g.b_std && r.cal.alignment);
+    const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
+    const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i; j < 3; ++j) za += std::pow((a.A(i, j) - U(i, j)) / (*a.A_std)(i, j), 2) / 6;
+      for (int j = 0; j < 3; ++j) zg += std::pow((g.A(i, j) - G(i, j)) / (*g.A_std)(i, j), 2) / 9;
+      zab += std::pow((a.b[i] - ta.b[i]) / (*a.b_std)[i], 2) / 3;
+      zgb += std::pow((g.b[i] - tg.b[i]) / (*g.b_std)[i], 2) / 3;
+    }
+    zd += std::pow((r.cal.alignment->dip_deg - 62.0) / r.cal.alignment->dip_std_deg, 2);
+  }
+  for (const auto& [name, z] :
+       {std::pair{"accel A", za}, {"accel b", zab}, {"gyro A", zg}, {"gyro b", zgb}, {"dip", zd}}) {
+    const double rms = std::sqrt(z / seeds);
+    EXPECT_GT(rms, 0.7) << name;
+    EXPECT_LT(rms, 1.5) << name;
+  }
+}
+
+TEST(ImuCalibration, RefusesARecordingWithoutAnInitialRest) {
+  auto o = scenario(3);
+  auto s = sim::simulate(o);
+  ASSERT_TRUE(s);
+  io::Recording rec = sim::to_recording(*s);
+  // Start in the middle of the first turn.
+  const std::size_t cut = s->still[0].second + 100;
+  for (auto& x : rec.sensors) {
+    if (x) x = x->rightCols(x->cols() - static_cast<Eigen::Index>(cut)).eval();
+  }
+  rec.t_ns.erase(rec.t_ns.begin(), rec.t_ns.begin() + static_cast<std::ptrdiff_t>(cut));
+  auto cal = calibrate_imu(rec, {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("no initial still period"), std::string::npos) << cal.error().message;
+  // --init-static takes the first seconds as given (here a turn): not refused, but told.
+  ImuOptions given;
+  given.init_static_s = 0.5;
+  auto forced = calibrate_imu(rec, given);
+  ASSERT_FALSE(forced);
+}
+
+TEST(ImuCalibration, RefusesTooFewPoses) {
+  auto o = scenario(4);
+  o.poses = 8;
+  auto s = sim::simulate(o);
+  ASSERT_TRUE(s);
+  auto cal = calibrate_imu(sim::to_recording(*s), {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("found at most 8 still poses"), std::string::npos) << cal.error().message;
+  EXPECT_NE(cal.error().message.find("at least 12"), std::string::npos) << cal.error().message;
+}
+
+TEST(ImuCalibration, RefusesASaturatedGyroscope) {
+  auto s = sim::simulate(scenario(5));
+  ASSERT_TRUE(s);
+  io::Recording rec = sim::to_recording(*s);
+  rec[Sensor::gyroscope] = rec[Sensor::gyroscope].cwiseMin(1.0).cwiseMax(-1.0);
+  auto cal = calibrate_imu(rec, {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("saturates"), std::string::npos) << cal.error().message;
+}
+
+// Poses that all lie on one great circle of gravity (tilts about x only): refused.
+TEST(ImuCalibration, RefusesPosesThatDoNotSpan3D) {
+  sim::Random rng(6);
+  const double rate = 100;
+  std::vector<double> angle;  // tilt about x, per sample
+  auto hold = [&](double a, double s) {
+    for (int i = 0; i < static_cast<int>(s * rate); ++i) angle.push_back(a);
+  };
+  hold(0, 30);
+  double a = 0;
+  for (int k = 0; k < 15; ++k) {
+    const double next = rng.uniform(-M_PI, M_PI);
+    for (int i = 0; i < 200; ++i) {
+      const double tau = i / 200.0;
+      angle.push_back(a + (next - a) * tau * tau * (3 - 2 * tau));
+    }
+    a = next;
+    hold(a, 3);
+  }
+  io::Recording rec;
+  rec.path = "tilts";
+  rec.rate_hz = rate;
+  const auto n = static_cast<Eigen::Index>(angle.size());
+  Eigen::Matrix3Xd acc(3, n), gyr(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double t = angle[static_cast<std::size_t>(i)];
+    const double w = i > 0 ? (t - angle[static_cast<std::size_t>(i - 1)]) * rate : 0.0;
+    acc.col(i) = Eigen::Vector3d(0, std::sin(t), std::cos(t)) + rng.normal3(0.002);
+    gyr.col(i) = Eigen::Vector3d(w, 0, 0) + rng.normal3(0.002);
+    rec.t_ns.push_back(static_cast<std::int64_t>(i) * 10000000);
+  }
+  rec.sensors[0] = acc;
+  rec.sensors[1] = gyr;
+  auto cal = calibrate_imu(rec, {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("plane"), std::string::npos) << cal.error().message;
+}
+
+// Separate files on their own clocks: the merged recording calibrates as the joint one.
+TEST(ImuCalibration, SeparateRecordingsMergedByTime) {
+  auto s = sim::simulate(scenario(7));
+  ASSERT_TRUE(s);
+  const io::Recording joint = sim::to_recording(*s);
+  io::Recording acc = joint, gyr = joint;
+  acc.sensors[1].reset();
+  acc.sensors[2].reset();
+  gyr.sensors[0].reset();
+  gyr.sensors[2].reset();
+  auto merged = io::merge_by_time(acc, {gyr});
+  ASSERT_TRUE(merged) << merged.error().message;
+  EXPECT_EQ((merged->operator[](Sensor::gyroscope) - joint[Sensor::gyroscope]).cwiseAbs().maxCoeff(), 0.0);
+  // A clock late by half a sample: the overlap starts at the accelerometer's second
+  // sample, and each gyroscope value is halfway between two readings.
+  io::Recording late = gyr;
+  for (auto& t : late.t_ns) t += 5000000;
+  auto shifted = io::merge_by_time(acc, {late});
+  ASSERT_TRUE(shifted);
+  const Eigen::Matrix3Xd& g = joint[Sensor::gyroscope];
+  EXPECT_NEAR(shifted->operator[](Sensor::gyroscope)(0, 1000), 0.5 * (g(0, 1000) + g(0, 1001)), 1e-12);
+  EXPECT_EQ(shifted->size(), joint.size() - 1);
+}
+
+// A real recording: the imu_tk Xsens data (an excerpt kept in tests/data with its
+// licence). The scales must land within 1 % of the datasheet figures imu_tk's MATLAB
+// script quotes (accelerometer 415, 413, 415 counts per m/s^2; gyroscope 4778, 4758, 4766
+// counts per rad/s); on the whole file triax finds 414.4, 412.0, 414.6 and 4779, 4764, 4772.
+TEST(ImuCalibration, RealXsensExcerpt) {
+  io::LoadOptions lo;
+  lo.required = {Sensor::accelerometer, Sensor::gyroscope};
+  auto rec = io::load_recording(TRIAX_TEST_DATA "/xsens_excerpt.txt", lo);
+  ASSERT_TRUE(rec) << rec.error().message;
+  ImuOptions o;
+  o.gravity = 9.81744;
+  o.accel_unit = "m/s^2";
+  auto cal = calibrate_imu(*rec, o);
+  ASSERT_TRUE(cal) << cal.error().message;
+  EXPECT_GE(cal->poses.size(), 12u);
+  const Eigen::Vector3d acc_ds(415, 413, 415), gyro_ds(4778, 4758, 4766);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(1 / cal->accelerometer.A(k, k), acc_ds[k], 0.01 * acc_ds[k]);
+    EXPECT_NEAR(1 / cal->gyroscope.A(k, k), gyro_ds[k], 0.01 * gyro_ds[k]);
+  }
+  EXPECT_LT(cal->accelerometer.stats.norm_rms_after, 1e-3);
+}
+
+}  // namespace
+}  // namespace triax
