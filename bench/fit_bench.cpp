@@ -3,7 +3,9 @@
 
 #include "bench_data.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
+#include "triax/fit/imu_calibration.hpp"
 #include "triax/fit/mag_calibrator.hpp"
+#include "triax/sim/simulator.hpp"
 #include "triax/fit/merayo.hpp"
 
 namespace triax::bench {
@@ -64,5 +66,25 @@ static void BM_MagCalibratorStream(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * total);
 }
 BENCHMARK(BM_MagCalibratorStream)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// calibrate imu on a 10-minute 100 Hz recording (30 s at rest, then 114 poses of 3 s
+// joined by 2 s turns; accelerometer, gyroscope and magnetometer): the sweep of ten
+// thresholds, the three fits and the alignment.
+static void BM_ImuCalibration(benchmark::State& state) {
+  sim::SimulationOptions o;
+  o.scenario = sim::Scenario::imu;
+  o.init_static_s = 30;
+  o.poses = 114;
+  o.gyro_scale = 0.03;
+  o.gyro_misalignment = 0.01;
+  static const io::Recording rec = sim::to_recording(*sim::simulate(o));
+  for (auto _ : state) {
+    auto cal = calibrate_imu(rec, {});
+    if (!cal) state.SkipWithError(cal.error().message.c_str());
+    benchmark::DoNotOptimize(cal);
+  }
+  state.counters["seconds"] = rec.time_s(rec.size() - 1);
+}
+BENCHMARK(BM_ImuCalibration)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace triax::bench
