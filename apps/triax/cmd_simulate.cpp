@@ -102,6 +102,9 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--accel-misalignment", defaults.accel_misalignment, "Accelerometer misalignment bound, rad")
       ->capture_default_str();
   app->add_option("--gyro-bias", defaults.gyro_bias, "Gyroscope bias bound per axis, rad/s")->capture_default_str();
+  app->add_option("--gyro-scale", defaults.gyro_scale, "Gyroscope relative scale error bound (imu: 0.03, else 0)");
+  app->add_option("--gyro-misalignment", defaults.gyro_misalignment,
+                  "Gyroscope misalignment bound, rad (imu: 0.01, else 0)");
   app->add_option("--hard-iron", defaults.hard_iron, "Magnetometer offset length, uT")->capture_default_str();
   app->add_option("--soft-iron", defaults.soft_iron, "Magnetometer relative semi-axis deviation bound")
       ->capture_default_str();
@@ -125,7 +128,12 @@ Command add_simulate_command(CLI::App& root) {
               if (app->count("--hard-iron") == 0) o.hard_iron = 150.0;
               if (app->count("--soft-iron") == 0) o.soft_iron = 0.25;
             }
-            if (*scenario == sim::Scenario::imu && app->count("--init-static") == 0) o.init_static_s = 30.0;
+            if (*scenario == sim::Scenario::imu) {
+              // The full IMU calibration recovers the gyroscope's scale and misalignment too.
+              if (app->count("--init-static") == 0) o.init_static_s = 30.0;
+              if (app->count("--gyro-scale") == 0) o.gyro_scale = 0.03;
+              if (app->count("--gyro-misalignment") == 0) o.gyro_misalignment = 0.01;
+            }
             for (bool& s : o.sensors) s = false;
             std::string list = f->sensors + ",";
             for (std::size_t pos = 0, comma; (comma = list.find(',', pos)) != std::string::npos; pos = comma + 1) {

@@ -151,6 +151,12 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
                     "ideal 1/3): some axes are weakly determined",
                     spread));
   }
+  if (out.poses.size() < 2 * o.min_poses) {
+    out.warnings.push_back(
+        fmt::format("only {} still poses: the gyroscope rests on {} turns; 30-40 poses about "
+                    "varied axes determine it better",
+                    out.poses.size(), out.poses.size() - 1));
+  }
   out.accelerometer = std::move(*best);
   out.accelerometer.method = "imu";
   out.accelerometer.options["static_threshold"] = fmt::format("{}", out.threshold_factor);
