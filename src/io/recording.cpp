@@ -269,6 +269,14 @@ Status finish_timing(Recording& rec, const LoadOptions& options) {
 
 }  // namespace
 
+Error missing_columns(const TextFormat& format, Sensor sensor) {
+  const char p = column_prefix(sensor);
+  return Error{fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
+                           "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
+                           format.path, to_string(sensor), fmt::arg("p", p),
+                           fmt::arg("cols", fmt::join(format.names, ", ")))};
+}
+
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
   auto format = inspect_text(path, options.skip_lines);
   if (!format) return format.error();
@@ -276,11 +284,7 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
   if (!map) return map.error();
   for (Sensor s : options.required) {
     if (!(*map)[s]) {
-      const char p = column_prefix(s);
-      return Error{
-          fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
-                      "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
-                      path, to_string(s), fmt::arg("p", p), fmt::arg("cols", fmt::join(format->names, ", ")))};
+      return missing_columns(*format, s);
     }
   }
   if (options.only_required) {

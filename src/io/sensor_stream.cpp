@@ -58,13 +58,7 @@ Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& 
   if (!format) return format.error();
   auto map = resolve_columns(*format, options.columns, sensor);
   if (!map) return map.error();
-  if (!(*map)[sensor]) {
-    const char p = column_prefix(sensor);
-    return Error{
-        fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
-                    "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
-                    path, to_string(sensor), fmt::arg("p", p), fmt::arg("cols", fmt::join(format->names, ", ")))};
-  }
+  if (!(*map)[sensor]) return missing_columns(*format, sensor);
   const auto cols = *(*map)[sensor];
   ReadOptions read;
   read.threads = options.threads;

@@ -62,6 +62,9 @@ struct LoadOptions {
   ProgressCallback progress;
 };
 
+// "FILE: found no magnetometer columns, expected mx,my,mz ...; the file's columns are: ...".
+Error missing_columns(const TextFormat& format, Sensor sensor);
+
 // Reads the sensors found in the file (all of them, or at least `required`).
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options);
 
