@@ -1,3 +1,34 @@
+# The report's plotting library, vendored from the npm registry at build time (npm checks
+# the tarball against the registry's integrity hash) and compiled into the binary.
+set(TRIAX_UPLOT_VERSION 1.6.32)
+find_program(TRIAX_NPM npm)
+if(NOT TRIAX_NPM)
+  message(FATAL_ERROR "triax: npm is needed to vendor uPlot ${TRIAX_UPLOT_VERSION} for `triax report` "
+                      "(scripts/install-deps.sh installs it)")
+endif()
+set(TRIAX_VENDOR_DIR ${CMAKE_CURRENT_BINARY_DIR}/vendor)
+set(TRIAX_UPLOT_DIST ${TRIAX_VENDOR_DIR}/package/dist)
+file(MAKE_DIRECTORY ${TRIAX_VENDOR_DIR})
+add_custom_command(
+  OUTPUT ${TRIAX_UPLOT_DIST}/uPlot.iife.min.js ${TRIAX_UPLOT_DIST}/uPlot.min.css
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${TRIAX_VENDOR_DIR}
+  COMMAND ${TRIAX_NPM} pack uplot@${TRIAX_UPLOT_VERSION} --silent --pack-destination ${TRIAX_VENDOR_DIR}
+  COMMAND ${CMAKE_COMMAND} -E tar xzf ${TRIAX_VENDOR_DIR}/uplot-${TRIAX_UPLOT_VERSION}.tgz
+  WORKING_DIRECTORY ${TRIAX_VENDOR_DIR}
+  COMMENT "Vendoring uPlot ${TRIAX_UPLOT_VERSION} from the npm registry"
+  VERBATIM)
+set(TRIAX_REPORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/triax/report)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp ${CMAKE_CURRENT_BINARY_DIR}/report_assets.hpp
+  COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR} -DUPLOT_VERSION=${TRIAX_UPLOT_VERSION}
+          -DUPLOT_JS=${TRIAX_UPLOT_DIST}/uPlot.iife.min.js -DUPLOT_CSS=${TRIAX_UPLOT_DIST}/uPlot.min.css
+          -DREPORT_JS=${TRIAX_REPORT_SOURCES}/report.js -DREPORT_CSS=${TRIAX_REPORT_SOURCES}/report.css
+          -P ${TRIAX_REPORT_SOURCES}/embed_assets.cmake
+  DEPENDS ${TRIAX_UPLOT_DIST}/uPlot.iife.min.js ${TRIAX_UPLOT_DIST}/uPlot.min.css ${TRIAX_REPORT_SOURCES}/report.js
+          ${TRIAX_REPORT_SOURCES}/report.css ${TRIAX_REPORT_SOURCES}/embed_assets.cmake
+  COMMENT "Embedding the report's assets"
+  VERBATIM)
+
 add_executable(triax_cli
   triax/main.cpp
   triax/cli_common.cpp
@@ -11,7 +42,12 @@ add_executable(triax_cli
   triax/cmd_simulate.cpp
   triax/cmd_demo.cpp
   triax/cmd_allan.cpp
+  triax/cmd_report.cpp
+  triax/report/report_data.cpp
+  triax/report/html_page.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
 )
 set_target_properties(triax_cli PROPERTIES OUTPUT_NAME triax RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_include_directories(triax_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/triax)
 target_link_libraries(triax_cli PRIVATE triax::triax CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json triax_warnings)
 install(TARGETS triax_cli)

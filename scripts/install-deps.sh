@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# Installs what triax needs to build and test, from Debian's packages.
+# Installs what triax needs to build and test, from Debian's packages (the npm packages of
+# the browser test are installed by scripts/test.sh).
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           libfast-float-dev libgtest-dev libbenchmark-dev
-          python3-dev pybind11-dev python3-numpy python3-pytest)
+          python3-dev pybind11-dev python3-numpy python3-pytest chromium)
+# Node.js and npm vendor the report's plotting library and run the browser test; the
+# machine's own are used when there (a Debian nodejs/npm otherwise).
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

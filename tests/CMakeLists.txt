@@ -38,3 +38,11 @@ target_compile_definitions(triax_tests PRIVATE
   TRIAX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(triax_tests triax_cli)
 gtest_discover_tests(triax_tests DISCOVERY_TIMEOUT 60)
+
+# The report in a real browser: Debian's Chromium driven by playwright-core (installed by
+# scripts/test.sh into tests/browser/node_modules). Screenshot and PNGs in build/test-artifacts.
+find_program(TRIAX_NODE node REQUIRED)
+add_test(NAME browser_report
+  COMMAND ${TRIAX_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report.test.mjs $<TARGET_FILE:triax_cli>
+          ${PROJECT_BINARY_DIR}/test-artifacts)
+set_tests_properties(browser_report PROPERTIES TIMEOUT 300)

@@ -11,6 +11,16 @@ namespace triax::cli {
 
 bool stderr_is_terminal() { return ::isatty(2) == 1; }
 
+namespace {
+std::string& stored_command_line() {
+  static std::string line;
+  return line;
+}
+}  // namespace
+
+void set_command_line(std::string line) { stored_command_line() = std::move(line); }
+const std::string& command_line() { return stored_command_line(); }
+
 void add_input_flags(CLI::App* app, InputFlags& flags) {
   app->add_option("--columns", flags.columns,
                   "Columns by 1-based number or header name, e.g. t=1,ax=2,ay=3,az=4 (default: from the header)");

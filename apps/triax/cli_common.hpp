@@ -60,6 +60,11 @@ Command add_compare_command(CLI::App& root);
 Command add_simulate_command(CLI::App& root);
 Command add_demo_command(CLI::App& root);
 Command add_allan_command(CLI::App& root);
+Command add_report_command(CLI::App& root);
+
+// The command line as typed, for the record (reports).
+void set_command_line(std::string line);
+const std::string& command_line();
 
 }  // namespace triax::cli
 

@@ -14,9 +14,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(triax::kVersion));
   app.require_subcommand(1);
   app.footer("Example: triax demo    |    triax calibrate mag rec.csv -o cal.json    |    triax COMMAND --help");
+  std::string line = "triax";
+  for (int k = 1; k < argc; ++k) line += std::string(" ") + argv[k];
+  set_command_line(line);
   std::vector<Command> commands = {add_calibrate_command(app), add_static_command(app),  add_apply_command(app),
                                    add_evaluate_command(app),  add_compare_command(app), add_simulate_command(app),
-                                   add_demo_command(app),      add_allan_command(app)};
+                                   add_demo_command(app),      add_allan_command(app),   add_report_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,264 @@
+// The calibration report's figures, drawn from the JSON that `triax report` embeds.
+// 2-D plots with uPlot (canvas, fast for 10^5 points); the 3-D clouds and the coverage map
+// on plain canvases. Every figure registers itself in window.triaxFigures with its axis
+// titles, so the browser test can check what was drawn. With "#only=ID" in the address
+// only that figure is shown (how `--png` photographs each one).
+(function () {
+  "use strict";
+  const data = JSON.parse(document.getElementById("triax-data").textContent);
+  const figures = (window.triaxFigures = {});
+  const only = (location.hash.match(/only=([\w-]+)/) || [])[1];
+  const colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f",
+                   "#bcbd22", "#17becf"];
+
+  function el(tag, attrs, parent, text) {
+    const e = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs || {})) e.setAttribute(k, v);
+    if (text !== undefined) e.textContent = text;
+    if (parent) parent.appendChild(e);
+    return e;
+  }
+
+  // A <figure> for one plot, skipped when another is asked for alone.
+  function figure(id, title, axes) {
+    if (only && only !== id) return null;
+    const f = el("figure", { class: "fig", id: id, "data-fig": id }, document.getElementById("figures"));
+    el("figcaption", {}, f, title);
+    figures[id] = { title: title, axes: axes, element: f };
+    return f;
+  }
+
+  function width() {
+    return only ? 1100 : Math.min(1100, document.body.clientWidth - 40);
+  }
+
+  function linePlot(id, title, xLabel, yLabel, x, series, opts) {
+    const f = figure(id, title, [xLabel, yLabel]);
+    if (!f) return;
+    opts = opts || {};
+    const u = new uPlot(
+      {
+        width: width(),
+        height: 360,
+        scales: { x: { time: false, distr: opts.log ? 3 : 1 }, y: { distr: opts.log ? 3 : 1 } },
+        axes: [{ label: xLabel }, { label: yLabel, size: 70 }],
+        series: [{ label: xLabel }].concat(
+          series.map((s, k) => {
+            const colour = s.colour || colours[k % colours.length];
+            const line = { label: s.label, stroke: colour, width: 1, dash: s.dash, points: { show: false } };
+            // Scatter: points only, no joining line.
+            return s.points ? Object.assign(line, { paths: () => null, points: { show: true, size: 3, fill: colour } }) : line;
+          })
+        ),
+        hooks: opts.hooks || {},
+      },
+      [x].concat(series.map((s) => s.values)),
+      f
+    );
+    figures[id].plot = u;
+  }
+
+  // Orthographic 3-D scatter, turned by dragging; a wireframe sphere of `radius` if given.
+  function cloud(id, title, points, unit, radius, centre) {
+    const axes = ["x (" + unit + ")", "y (" + unit + ")", "z (" + unit + ")"];
+    const f = figure(id, title, axes);
+    if (!f) return;
+    const size = only ? 700 : 460;
+    const canvas = el("canvas", { width: size, height: size, class: "cloud" }, f);
+    el("div", { class: "axis-titles" }, f, "axes: " + axes.join(", ") + " · drag to turn");
+    const [xs, ys, zs] = points;
+    const c = centre || [0, 0, 0];
+    let extent = radius || 0;
+    for (let i = 0; i < xs.length; i++) {
+      extent = Math.max(extent, Math.hypot(xs[i] - c[0], ys[i] - c[1], zs[i] - c[2]));
+    }
+    let yaw = 0.6, pitch = 0.4;
+    const ctx = canvas.getContext("2d");
+    function project(x, y, z) {
+      const cy = Math.cos(yaw), sy = Math.sin(yaw), cp = Math.cos(pitch), sp = Math.sin(pitch);
+      const x1 = cy * x - sy * y, y1 = sy * x + cy * y;
+      const z2 = cp * z - sp * y1;
+      const s = (0.45 * size) / extent;
+      return [size / 2 + s * x1, size / 2 - s * z2];
+    }
+    function draw() {
+      ctx.fillStyle = "#fff";
+      ctx.fillRect(0, 0, size, size);
+      if (radius) {
+        ctx.strokeStyle = "rgba(0,0,0,0.18)";
+        for (let k = -2; k <= 2; k++) {
+          const lat = (k * Math.PI) / 6;
+          ctx.beginPath();
+          for (let a = 0; a <= 64; a++) {
+            const lon = (a / 64) * 2 * Math.PI;
+            const p = project(radius * Math.cos(lat) * Math.cos(lon), radius * Math.cos(lat) * Math.sin(lon), radius * Math.sin(lat));
+            a ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1]);
+          }
+          ctx.stroke();
+        }
+        for (let k = 0; k < 6; k++) {
+          const lon = (k * Math.PI) / 6;
+          ctx.beginPath();
+          for (let a = 0; a <= 64; a++) {
+            const lat = (a / 64) * 2 * Math.PI;
+            const p = project(radius * Math.cos(lat) * Math.cos(lon), radius * Math.cos(lat) * Math.sin(lon), radius * Math.sin(lat));
+            a ? ctx.lineTo(p[0], p[1]) : ctx.moveTo(p[0], p[1]);
+          }
+          ctx.stroke();
+        }
+      }
+      ctx.fillStyle = "rgba(31,119,180,0.55)";
+      for (let i = 0; i < xs.length; i++) {
+        const p = project(xs[i] - c[0], ys[i] - c[1], zs[i] - c[2]);
+        ctx.fillRect(p[0] - 1, p[1] - 1, 2, 2);
+      }
+      ["x", "y", "z"].forEach((name, k) => {
+        const v = [0, 0, 0];
+        v[k] = extent * 1.05;
+        const o = project(0, 0, 0), p = project(v[0], v[1], v[2]);
+        ctx.strokeStyle = colours[k + 1];
+        ctx.beginPath();
+        ctx.moveTo(o[0], o[1]);
+        ctx.lineTo(p[0], p[1]);
+        ctx.stroke();
+        ctx.fillStyle = colours[k + 1];
+        ctx.fillText(axes[k], p[0] + 3, p[1] - 3);
+      });
+    }
+    let drag = null;
+    canvas.addEventListener("mousedown", (e) => (drag = [e.clientX, e.clientY]));
+    window.addEventListener("mouseup", () => (drag = null));
+    canvas.addEventListener("mousemove", (e) => {
+      if (!drag) return;
+      yaw += (e.clientX - drag[0]) * 0.01;
+      pitch += (e.clientY - drag[1]) * 0.01;
+      drag = [e.clientX, e.clientY];
+      draw();
+    });
+    draw();
+  }
+
+  // The 80 direction cells on an azimuth-elevation map, shaded by their sample count.
+  function coverageMap(id, title, cov) {
+    const axes = ["azimuth (deg)", "elevation (deg)"];
+    const f = figure(id, title, axes);
+    if (!f) return;
+    const w = only ? 1000 : 720, h = w / 2;
+    const canvas = el("canvas", { width: w + 60, height: h + 50, class: "coverage" }, f);
+    el("div", { class: "axis-titles" }, f, "axes: " + axes.join(", ") + " · " + cov.describe);
+    const ctx = canvas.getContext("2d");
+    ctx.fillStyle = "#fff";
+    ctx.fillRect(0, 0, w + 60, h + 50);
+    const max = Math.max(1, ...cov.cells.map((c) => c.count));
+    const px = (az) => 50 + ((az + 180) / 360) * w, py = (el) => 10 + ((90 - el) / 180) * h;
+    // Each cell as a disc at its centre (area-true in spirit: the cells are near-equal);
+    // polygons would tear at the +-180 deg seam and smear at the poles.
+    for (const cell of cov.cells) {
+      const share = cell.count / max;
+      ctx.beginPath();
+      ctx.arc(px(cell.az), py(cell.el), w / 36, 0, 2 * Math.PI);
+      ctx.fillStyle = cell.count ? "rgba(44,160,44," + (0.3 + 0.7 * share) + ")" : "rgba(214,39,40,0.45)";
+      ctx.fill();
+      ctx.strokeStyle = "#666";
+      ctx.stroke();
+    }
+    ctx.strokeStyle = "#ccc";
+    ctx.strokeRect(50, 10, w, h);
+    ctx.fillStyle = "#000";
+    ctx.fillText(axes[0], 50 + w / 2 - 30, h + 42);
+    ctx.save();
+    ctx.translate(12, 10 + h / 2 + 40);
+    ctx.rotate(-Math.PI / 2);
+    ctx.fillText(axes[1], 0, 0);
+    ctx.restore();
+    for (const az of [-180, -90, 0, 90, 180]) ctx.fillText(String(az), px(az) - 10, h + 25);
+    for (const elv of [-90, 0, 90]) ctx.fillText(String(elv), 25, py(elv) + 4);
+  }
+
+  function table(parent, header, rows) {
+    const t = el("table", {}, parent);
+    const tr = el("tr", {}, t);
+    header.forEach((h) => el("th", {}, tr, h));
+    rows.forEach((r) => {
+      const row = el("tr", {}, t);
+      r.forEach((v) => el("td", {}, row, typeof v === "number" ? v.toPrecision(6) : v));
+    });
+    return t;
+  }
+
+  function number(v) {
+    return Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(4) : v.toPrecision(6);
+  }
+
+  // ---- the page ----
+  if (!only) {
+    const s = document.getElementById("summary");
+    for (const item of data.summary) {
+      const d = el("div", { class: "status " + item.status }, s);
+      el("strong", {}, d, item.sensor + ": " + item.status);
+      if (item.reasons.length) {
+        const ul = el("ul", {}, d);
+        item.reasons.forEach((r) => el("li", {}, ul, r));
+      }
+    }
+    const p = document.getElementById("parameters");
+    for (const [name, sensor] of Object.entries(data.sensors)) {
+      const c = sensor.calibration;
+      el("h3", {}, p, name + " (" + c.method + ", reference " + number(c.reference) + " " + c.unit + ")");
+      const rows = [];
+      for (let r = 0; r < 3; r++) {
+        for (let k = 0; k < 3; k++) {
+          rows.push(["A[" + r + "][" + k + "]", number(c.A[r][k]), c.A_std ? number(c.A_std[r][k]) : "-"]);
+        }
+      }
+      for (let k = 0; k < 3; k++) rows.push(["b[" + k + "]", number(c.b[k]), c.b_std ? number(c.b_std[k]) : "-"]);
+      table(p, ["parameter", "value", "standard error"], rows);
+    }
+    const cmp = document.getElementById("comparison");
+    for (const [name, sensor] of Object.entries(data.sensors)) {
+      if (!sensor.rms_table) continue;
+      el("h3", {}, cmp, name);
+      table(cmp, sensor.rms_table.columns, sensor.rms_table.rows);
+    }
+  }
+
+  if (data.timeseries) {
+    const ts = data.timeseries;
+    const shade = (u) => {
+      const ctx = u.ctx;
+      ctx.save();
+      ctx.fillStyle = "rgba(44,160,44,0.15)";
+      for (const [a, b] of ts.still) {
+        const x0 = u.valToPos(a, "x", true), x1 = u.valToPos(b, "x", true);
+        ctx.fillRect(x0, u.bbox.top, x1 - x0, u.bbox.height);
+      }
+      ctx.restore();
+    };
+    const series = Object.entries(ts.series).map(([label, values]) => ({ label: label, values: values }));
+    linePlot("timeseries", "Recording, still intervals shaded", ts.x_label, ts.unit, ts.t, series, { hooks: { drawClear: [shade] } });
+  }
+  for (const [name, sensor] of Object.entries(data.sensors)) {
+    if (sensor.cloud) {
+      const cl = sensor.cloud;
+      cloud(name + "-before", name + ": samples before calibration (raw)", cl.raw, cl.raw_unit, 0, cl.raw_centre);
+      cloud(name + "-after", name + ": after calibration, with the reference sphere", cl.calibrated, cl.unit, cl.reference);
+    }
+    if (sensor.norm_error) {
+      const ne = sensor.norm_error;
+      const series = Object.entries(ne.methods).map(([label, values]) => ({ label: label, values: values, points: true }));
+      linePlot(name + "-norm-error", name + ": 1 - |x_hat| / reference per sample, each method", "sample", "1 - |x_hat| / ref", ne.index, series);
+    }
+    if (sensor.coverage) coverageMap(name + "-coverage", name + ": coverage of the sphere of directions", sensor.coverage);
+  }
+  if (data.allan) {
+    const a = data.allan;
+    const series = [];
+    ["x", "y", "z"].forEach((k, i) => {
+      series.push({ label: "ADEV " + k, values: a.adev[k], colour: colours[i] });
+      series.push({ label: "fit " + k, values: a.model[k], colour: colours[i], dash: [5, 4] });
+    });
+    linePlot("allan", "Allan deviation of the " + a.sensor + " (" + a.source + ") with the fitted noise terms", "tau (s)", "ADEV (" + a.unit + ")", a.tau, series, { log: true });
+  }
+  if (only) document.body.classList.add("only");
+  window.triaxReady = true;
+})();

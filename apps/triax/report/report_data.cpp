@@ -1,0 +1,263 @@
+#include "report_data.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+
+#include "triax/core/version.hpp"
+#include "triax/fit/accel_norm.hpp"
+#include "triax/noise/allan_curve.hpp"
+#include "triax/noise/noise_fit.hpp"
+#include "triax/quality/coverage.hpp"
+#include "triax/quality/evaluate.hpp"
+
+namespace triax::cli {
+namespace {
+
+using nlohmann::json;
+
+json matrix(const Eigen::Matrix3d& m) {
+  return json::array({{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}});
+}
+
+// A number for display only: 5 significant digits keep the file small (the tables use
+// the full values).
+double shown(double v) {
+  if (!std::isfinite(v) || v == 0) return v;
+  const double scale = std::pow(10.0, 4 - std::floor(std::log10(std::abs(v))));
+  return std::round(v * scale) / scale;
+}
+
+// Every `step`-th column, at most `max` of them.
+std::vector<Eigen::Index> display_columns(Eigen::Index n, std::size_t max) {
+  const Eigen::Index step =
+      std::max<Eigen::Index>(1, (n + static_cast<Eigen::Index>(max) - 1) / static_cast<Eigen::Index>(max));
+  std::vector<Eigen::Index> cols;
+  for (Eigen::Index i = 0; i < n; i += step) cols.push_back(i);
+  return cols;
+}
+
+json rows_of(const Eigen::Matrix3Xd& x, const std::vector<Eigen::Index>& cols) {
+  json out = json::array();
+  for (int k = 0; k < 3; ++k) {
+    json row = json::array();
+    for (Eigen::Index i : cols) row.push_back(shown(x(k, i)));
+    out.push_back(row);
+  }
+  return out;
+}
+
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return text;
+}
+
+// pass / warn / fail and why, from the fit and its figures.
+json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
+  json j{{"sensor", std::string(to_string(s))}};
+  json reasons = json::array();
+  if (!cal) {
+    j["status"] = "fail";
+    reasons.push_back(failure.empty() ? "not calibrated" : failure);
+    j["reasons"] = reasons;
+    return j;
+  }
+  std::string status = "pass";
+  reasons.push_back(fmt::format("method {}", cal->method));
+  if (s != Sensor::gyroscope) {
+    reasons.push_back(fmt::format("RMS of 1 - |x_hat|/ref: {:.5f} before, {:.5f} after", cal->stats.norm_rms_before,
+                                  cal->stats.norm_rms_after));
+    // A residual above 1 % of the reference is more than any of the methods leave on a
+    // sound recording: something the model does not hold.
+    if (cal->stats.norm_rms_after > 0.01) {
+      status = "warn";
+      reasons.push_back("the residual is above 1 % of the reference");
+    }
+  }
+  if (cal->magnetometer) {
+    const auto& q = *cal->magnetometer;
+    reasons.push_back(fmt::format("model {}, coverage {:.0f} %, predicted heading error {:.3g} deg", q.model,
+                                  100 * q.coverage, q.heading_error_deg));
+  }
+  for (const auto& w : cal->warnings) {
+    status = "warn";
+    reasons.push_back(w);
+  }
+  j["status"] = status;
+  j["reasons"] = reasons;
+  return j;
+}
+
+json coverage_json(const Eigen::Matrix3Xd& x, const Calibration& cal) {
+  const Coverage c = coverage(x, cal);
+  const auto& grid = model::SphereGrid::instance();
+  const auto az_el = [](const Eigen::Vector3d& d) {
+    return json::array({std::atan2(d.y(), d.x()) * 180 / M_PI, std::asin(std::clamp(d.z(), -1.0, 1.0)) * 180 / M_PI});
+  };
+  json cells = json::array();
+  for (int k = 0; k < model::SphereGrid::kCells; ++k) {
+    const json centre = az_el(grid.centre(k));
+    json corners = json::array();
+    for (const auto& v : grid.corners(k)) corners.push_back(az_el(v));
+    cells.push_back(
+        {{"az", centre[0]}, {"el", centre[1]}, {"corners", corners}, {"count", c.counts[static_cast<std::size_t>(k)]}});
+  }
+  return {{"cells", cells}, {"share", c.share}, {"describe", c.describe()}};
+}
+
+// The paper's comparison: each method's per-sample norm error and its RMS row.
+void add_comparison(json& sensor, const io::Recording& rec, Sensor s, const Eigen::Matrix3Xd& samples,
+                    const std::vector<Eigen::Index>& cols, const StaticOptions& still) {
+  CalibrateOptions co;
+  co.still = still;
+  auto cmp = compare_methods(rec, s, co);
+  if (!cmp) {
+    sensor["comparison_failure"] = cmp.error().message;
+    return;
+  }
+  json index = json::array();
+  for (Eigen::Index i : cols) index.push_back(i);
+  json methods = json::object();
+  json rows = json::array();
+  for (const MethodOutcome& o : cmp->outcomes) {
+    const std::string label = o.method + (o.centered ? "" : " (no mean removal)");
+    json row = {label, o.calibration ? fmt::format("{:.6f}", o.figures.norm_rms) : "failed: " + o.failure};
+    if (cmp->six_position) row.push_back(o.figures.overall_rms ? fmt::format("{:.6f}", *o.figures.overall_rms) : "-");
+    rows.push_back(row);
+    if (!o.calibration || o.method == "none") continue;
+    json r = json::array();
+    for (Eigen::Index i : cols) r.push_back(shown(1 - o.calibration->apply(samples.col(i)).norm() / cmp->reference));
+    methods[label] = r;
+  }
+  json columns = {"method", "RMS of 1 - |x_hat|/ref"};
+  if (cmp->six_position) columns.push_back("RMS of x_hat - expected (overall)");
+  sensor["rms_table"] = {{"columns", columns}, {"rows", rows}};
+  sensor["norm_error"] = {{"index", index}, {"methods", methods}};
+}
+
+// The Allan deviation of the gyroscope over the longest still interval, when it lasts
+// 20 s or more, with the fitted noise terms.
+std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& det) {
+  if (!rec.has(Sensor::gyroscope) || det.intervals.empty()) return std::nullopt;
+  const auto longest =
+      *std::max_element(det.intervals.begin(), det.intervals.end(),
+                        [](const StaticInterval& a, const StaticInterval& b) { return a.size() < b.size(); });
+  const double seconds = rec.time_s(longest.end - 1) - rec.time_s(longest.begin);
+  if (seconds < 20) return std::nullopt;
+  io::Recording part;
+  part.path = rec.path;
+  part.rate_hz = rec.rate_hz;
+  const auto n = static_cast<Eigen::Index>(longest.size());
+  part.sensors[static_cast<int>(Sensor::gyroscope)] =
+      rec[Sensor::gyroscope].middleCols(static_cast<Eigen::Index>(longest.begin), n);
+  auto curve = allan_of_recording(part, Sensor::gyroscope, {});
+  if (!curve || curve->tau.size() < 3) return std::nullopt;
+  json adev, model;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const NoiseFit fit = fit_noise(curve->tau, curve->adev[k], curve->m, curve->samples);
+    json values = json::array();
+    for (double tau : curve->tau) values.push_back(std::sqrt(fit.model.variance(tau)));
+    adev[std::string(1, "xyz"[k])] = curve->adev[k];
+    model[std::string(1, "xyz"[k])] = values;
+  }
+  return json{{"sensor", "gyroscope"},
+              {"unit", "raw units"},
+              {"source", fmt::format("still {:.1f}-{:.1f} s", rec.time_s(longest.begin), rec.time_s(longest.end - 1))},
+              {"tau", curve->tau},
+              {"adev", adev},
+              {"model", model}};
+}
+
+}  // namespace
+
+json report_data(const ReportInput& in) {
+  const io::Recording& rec = *in.recording;
+  json j;
+  j["version"] = kVersion;
+  j["command"] = in.command;
+  j["created"] = utc_now();
+  j["input"] = rec.path;
+  j["samples"] = rec.size();
+  j["rate_hz"] = rec.rate_hz;
+
+  std::optional<StaticDetection> detection;
+  if (rec.has(Sensor::accelerometer) || rec.has(Sensor::gyroscope)) {
+    if (auto d = detect_static(rec, in.still)) detection = std::move(*d);
+  }
+  json summary = json::array();
+  json sensors = json::object();
+  for (Sensor s : kAllSensors) {
+    if (!rec.has(s)) continue;
+    const auto& cal = in.calibrations[s];
+    summary.push_back(summary_of(s, cal ? &*cal : nullptr, in.failures[static_cast<std::size_t>(s)]));
+    if (!cal) continue;
+    json sensor;
+    sensor["calibration"] = {{"A", matrix(cal->A)},
+                             {"b", {cal->b[0], cal->b[1], cal->b[2]}},
+                             {"method", cal->method},
+                             {"reference", cal->reference},
+                             {"unit", cal->unit}};
+    if (cal->A_std) sensor["calibration"]["A_std"] = matrix(*cal->A_std);
+    if (cal->b_std) sensor["calibration"]["b_std"] = {(*cal->b_std)[0], (*cal->b_std)[1], (*cal->b_std)[2]};
+    if (s != Sensor::gyroscope) {
+      // The accelerometer's fit sees its still samples, the magnetometer's every sample.
+      const Eigen::Matrix3Xd samples = s == Sensor::accelerometer && detection
+                                           ? still_samples(rec[s], detection->intervals)
+                                           : Eigen::Matrix3Xd(rec[s]);
+      const auto cols = display_columns(samples.cols(), in.max_points);
+      const Eigen::Matrix3Xd calibrated = cal->A * (samples.colwise() - cal->b);
+      const Eigen::Vector3d mean = samples.rowwise().mean();
+      sensor["cloud"] = {{"raw", rows_of(samples, cols)},
+                         {"raw_centre", {mean[0], mean[1], mean[2]}},
+                         {"raw_unit", "raw"},
+                         {"calibrated", rows_of(calibrated, cols)},
+                         {"unit", cal->unit},
+                         {"reference", cal->reference}};
+      // Each method's errors are one series: fewer points each.
+      add_comparison(sensor, rec, s, samples, display_columns(samples.cols(), in.max_points / 4), in.still);
+      if (s == Sensor::magnetometer) sensor["coverage"] = coverage_json(samples, *cal);
+    }
+    sensors[std::string(to_string(s))] = sensor;
+  }
+  j["summary"] = summary;
+  j["sensors"] = sensors;
+
+  // The time series of the first sensor there is, with the still intervals.
+  for (Sensor s : kAllSensors) {
+    if (!rec.has(s)) continue;
+    const auto cols = display_columns(static_cast<Eigen::Index>(rec.size()), in.max_points);
+    // Without timestamps or a rate the samples are simply counted.
+    const bool timed = !rec.t_ns.empty() || rec.rate_hz > 0;
+    json t = json::array();
+    for (Eigen::Index i : cols) {
+      t.push_back(timed ? std::round(rec.time_s(static_cast<std::size_t>(i)) * 1000) / 1000 : static_cast<double>(i));
+    }
+    const json rows = rows_of(rec[s], cols);
+    const char p = column_prefix(s);
+    json still = json::array();
+    if (detection && timed) {
+      for (const auto& iv : detection->intervals) still.push_back({rec.time_s(iv.begin), rec.time_s(iv.end - 1)});
+    }
+    j["timeseries"] = {
+        {"t", t},
+        {"x_label", timed ? "time (s)" : "sample"},
+        {"unit", fmt::format("{} (raw)", to_string(s))},
+        {"series",
+         {{fmt::format("{}x", p), rows[0]}, {fmt::format("{}y", p), rows[1]}, {fmt::format("{}z", p), rows[2]}}},
+        {"still", still}};
+    break;
+  }
+  if (detection) {
+    if (auto a = allan_json(rec, *detection)) j["allan"] = *a;
+  }
+  return j;
+}
+
+}  // namespace triax::cli

@@ -1,0 +1,99 @@
+// The browser test of `triax report`: a simulated recording of about 10^5 samples with all
+// three sensors is reported (with --png), then opened in Debian's Chromium, headless,
+// through playwright-core. It fails on any console error, on a figure whose canvas stays
+// blank or whose axis titles are missing, on a file over 5 MB, or on a missing PNG. It
+// saves a full-page screenshot as a test artefact and prints the time to a drawn page.
+//
+//   node report.test.mjs TRIAX_BINARY ARTEFACT_DIR
+import { execFileSync } from "node:child_process";
+import fs from "node:fs";
+import path from "node:path";
+
+let chromium;
+try {
+  ({ chromium } = await import("playwright-core"));
+} catch {
+  console.error("playwright-core is not installed: run `npm ci --prefix tests/browser` (scripts/test.sh does)");
+  process.exit(1);
+}
+
+const [triax, artefacts] = process.argv.slice(2);
+if (!triax || !artefacts) {
+  console.error("usage: node report.test.mjs TRIAX_BINARY ARTEFACT_DIR");
+  process.exit(2);
+}
+fs.mkdirSync(artefacts, { recursive: true });
+const rec = path.join(artefacts, "report-input.csv");
+const html = path.join(artefacts, "report.html");
+const pngDir = path.join(artefacts, "report-png");
+fs.rmSync(pngDir, { recursive: true, force: true });
+const failures = [];
+const check = (ok, what) => {
+  if (!ok) failures.push(what);
+};
+
+// 30 s at rest and 194 poses: 998 s at 100 Hz, 99 800 samples.
+execFileSync(triax, ["simulate", "imu", "--seed", "1", "--poses", "194", "-o", rec], { stdio: "inherit" });
+execFileSync(triax, ["report", rec, "-o", html, "--png", pngDir], { stdio: "inherit" });
+const bytes = fs.statSync(html).size;
+check(bytes < 5e6, `the report is ${bytes} bytes, over 5 MB`);
+
+const executablePath = process.env.TRIAX_CHROMIUM || "/usr/bin/chromium";
+const browser = await chromium.launch({
+  executablePath,
+  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+         "--disable-component-update", "--disable-sync"],
+});
+const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+const errors = [];
+page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
+page.on("pageerror", (e) => errors.push(e.message));
+page.on("requestfailed", (r) => errors.push("request failed: " + r.url()));
+const start = Date.now();
+await page.goto("file://" + path.resolve(html));
+await page.waitForFunction(() => window.triaxReady === true, null, { timeout: 30000 });
+const drawnMs = Date.now() - start;
+
+const figures = await page.evaluate(() =>
+  Object.entries(window.triaxFigures).map(([id, f]) => {
+    let inked = 0, canvases = 0;
+    for (const c of f.element.querySelectorAll("canvas")) {
+      canvases++;
+      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      for (let i = 0; i < d.length; i += 4) {
+        if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) inked++;
+      }
+    }
+    return { id, title: f.title, axes: f.axes, canvases, inked };
+  })
+);
+const expected = ["timeseries", "accelerometer-before", "accelerometer-after", "accelerometer-norm-error",
+                  "magnetometer-before", "magnetometer-after", "magnetometer-norm-error", "magnetometer-coverage", "allan"];
+for (const id of expected) check(figures.some((f) => f.id === id), `figure ${id} is missing`);
+for (const f of figures) {
+  check(f.canvases > 0, `${f.id}: no canvas`);
+  check(f.inked > 500, `${f.id}: the canvas is blank (${f.inked} inked pixels)`);
+  check(f.title && f.title.length > 0, `${f.id}: no title`);
+  check(f.axes.length >= 2 && f.axes.every((a) => typeof a === "string" && a.length > 0), `${f.id}: axis titles missing`);
+}
+const summary = await page.$$eval(".status", (els) => els.map((e) => e.querySelector("strong").textContent));
+check(summary.length === 3, `the summary lists ${summary.length} sensors, not 3`);
+const tables = await page.$$eval("#parameters table", (t) => t.length);
+check(tables === 3, `${tables} parameter tables, not 3`);
+check(errors.length === 0, "console errors: " + errors.join(" | "));
+await page.screenshot({ path: path.join(artefacts, "report.png"), fullPage: true });
+await browser.close();
+
+for (const f of figures) {
+  const png = path.join(pngDir, f.id + ".png");
+  const ok = fs.existsSync(png) && fs.statSync(png).size > 5000 &&
+             fs.readFileSync(png).subarray(1, 4).toString() === "PNG";
+  check(ok, `--png did not write ${png}`);
+}
+
+console.log(JSON.stringify({ bytes, drawn_ms: drawnMs, figures: figures.map((f) => [f.id, f.inked]) }));
+if (failures.length) {
+  console.error("FAILED:\n  " + failures.join("\n  "));
+  process.exit(1);
+}
+console.log(`report ok: ${figures.length} figures drawn in ${drawnMs} ms, ${(bytes / 1e6).toFixed(2)} MB`);
