@@ -369,5 +369,27 @@ TEST(Cli, CalibrateImuFromOneFileOrSeparateFiles) {
   EXPECT_NE(out.find("--gyro"), std::string::npos) << out;
 }
 
+// triax report shows a given CAL.json's calibrations (the browser test checks the page
+// itself), explains a sensor it cannot calibrate, and fails cleanly on bad input.
+TEST(Cli, ReportUsesTheGivenCalibrationAndExplainsFailures) {
+  TempDir dir;
+  const auto rec = dir.file("multi.csv"), cal = dir.file("cal.json"), html = dir.file("r.html");
+  ASSERT_EQ(run(kTriax + " simulate multi-position --seed 3 -o " + rec), 0);
+  ASSERT_EQ(run(kTriax + " calibrate accel " + rec + " --method li -o " + cal), 0);
+  std::string out;
+  ASSERT_EQ(run(kTriax + " report " + rec + " " + cal + " -o " + html, &out), 0) << out;
+  const std::string page = test::read_text(html);
+  EXPECT_NE(page.find("\"method\":\"li\""), std::string::npos);
+  EXPECT_NE(page.find("uPlot"), std::string::npos);
+  EXPECT_EQ(page.find("<script src="), std::string::npos);    // nothing fetched at view time
+  EXPECT_NE(page.find(" report " + rec), std::string::npos);  // the exact command
+  // A tumble never holds still: the gyroscope's bias cannot be had, and the report says so.
+  ASSERT_EQ(run(kTriax + " simulate tumble --seed 3 --duration 30 -o " + dir.file("t.csv")), 0);
+  ASSERT_EQ(run(kTriax + " report " + dir.file("t.csv") + " -o " + html, &out), 0) << out;
+  EXPECT_NE(out.find("gyroscope: fail"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " report " + dir.file("missing.csv") + " -o " + html, &out), 2);
+  EXPECT_NE(out.find("missing.csv"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace triax
