@@ -81,7 +81,8 @@ std::vector<std::string> figure_ids(const nlohmann::json& data) {
   std::vector<std::string> ids;
   if (data.contains("timeseries")) ids.push_back("timeseries");
   for (const auto& [name, sensor] : data["sensors"].items()) {
-    if (sensor.contains("cloud")) ids.push_back(name + "-before"), ids.push_back(name + "-after");
+    if (sensor.contains("cloud")) ids.push_back(name + "-before");
+    if (sensor.contains("cloud") && sensor["cloud"].contains("calibrated")) ids.push_back(name + "-after");
     if (sensor.contains("norm_error")) ids.push_back(name + "-norm-error");
     if (sensor.contains("coverage")) ids.push_back(name + "-coverage");
   }

@@ -204,6 +204,7 @@
     const p = document.getElementById("parameters");
     for (const [name, sensor] of Object.entries(data.sensors)) {
       const c = sensor.calibration;
+      if (!c) continue;
       el("h3", {}, p, name + " (" + c.method + ", reference " + number(c.reference) + " " + c.unit + ")");
       const rows = [];
       for (let r = 0; r < 3; r++) {
@@ -235,13 +236,13 @@
       ctx.restore();
     };
     const series = Object.entries(ts.series).map(([label, values]) => ({ label: label, values: values }));
-    linePlot("timeseries", "Recording, still intervals shaded", ts.x_label, ts.unit, ts.t, series, { hooks: { drawClear: [shade] } });
+    linePlot("timeseries", ts.still.length ? "Recording, still intervals shaded" : "Recording", ts.x_label, ts.unit, ts.t, series, { hooks: { drawClear: [shade] } });
   }
   for (const [name, sensor] of Object.entries(data.sensors)) {
     if (sensor.cloud) {
       const cl = sensor.cloud;
       cloud(name + "-before", name + ": samples before calibration (raw)", cl.raw, cl.raw_unit, 0, cl.raw_centre);
-      cloud(name + "-after", name + ": after calibration, with the reference sphere", cl.calibrated, cl.unit, cl.reference);
+      if (cl.calibrated) cloud(name + "-after", name + ": after calibration, with the reference sphere", cl.calibrated, cl.unit, cl.reference);
     }
     if (sensor.norm_error) {
       const ne = sensor.norm_error;

@@ -197,7 +197,17 @@ json report_data(const ReportInput& in) {
     if (!rec.has(s)) continue;
     const auto& cal = in.calibrations[s];
     summary.push_back(summary_of(s, cal ? &*cal : nullptr, in.failures[static_cast<std::size_t>(s)]));
-    if (!cal) continue;
+    if (!cal) {
+      // No calibration: the raw cloud still shows what went wrong.
+      if (s != Sensor::gyroscope) {
+        const auto cols = display_columns(rec[s].cols(), in.max_points);
+        const Eigen::Vector3d mean = rec[s].rowwise().mean();
+        sensors[std::string(to_string(s))] = {
+            {"cloud",
+             {{"raw", rows_of(rec[s], cols)}, {"raw_centre", {mean[0], mean[1], mean[2]}}, {"raw_unit", "raw"}}}};
+      }
+      continue;
+    }
     json sensor;
     sensor["calibration"] = {{"A", matrix(cal->A)},
                              {"b", {cal->b[0], cal->b[1], cal->b[2]}},
