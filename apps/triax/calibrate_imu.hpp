@@ -7,7 +7,9 @@
 
 #include "cli_common.hpp"
 #include "mag_flags.hpp"
+#include "triax/fit/imu_calibration.hpp"
 #include "triax/fit/method.hpp"
+#include "triax/io/calibration_json.hpp"
 #include "triax/static/static_detector.hpp"
 
 namespace triax::cli {
@@ -34,5 +36,8 @@ struct ImuRequest {
   std::string field_source;
 };
 int calibrate_imu_command(const ImuRequest& request);
+
+// What CAL.json's "imu" section records of a calibration.
+io::ImuSummary imu_summary(const io::Recording& rec, const ImuCalibration& cal);
 
 }  // namespace triax::cli

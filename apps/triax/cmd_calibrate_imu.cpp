@@ -74,6 +74,23 @@ void print_sensor(const Calibration& c, const std::string& what, const std::stri
 
 }  // namespace
 
+io::ImuSummary imu_summary(const io::Recording& rec, const ImuCalibration& cal) {
+  io::ImuSummary summary;
+  summary.initial_start_s = rec.time_s(cal.initial.first);
+  summary.initial_end_s = rec.time_s(cal.initial.second - 1);
+  summary.initial_source = cal.initial_source;
+  summary.threshold_factor = cal.threshold_factor;
+  for (const auto& t : cal.sweep) summary.sweep.push_back({t.factor, t.poses, t.residual});
+  for (const auto& p : cal.poses) summary.poses_s.emplace_back(rec.time_s(p.begin), rec.time_s(p.end - 1));
+  if (cal.alignment) {
+    summary.dip_deg = cal.alignment->dip_deg;
+    summary.dip_std_deg = cal.alignment->dip_std_deg;
+    summary.mag_rotation_std_deg = cal.alignment->rotation_std_deg;
+  }
+  summary.warnings = cal.warnings;
+  return summary;
+}
+
 int calibrate_imu_command(const ImuRequest& r) {
   if (r.update && r.output.empty()) return fail(Error{"--update needs -o FILE"});
   ImuOptions o;
@@ -119,19 +136,7 @@ int calibrate_imu_command(const ImuRequest& r) {
     if (!r.field_source.empty()) cal->magnetometer->options["field_source"] = r.field_source;
     file[Sensor::magnetometer] = *cal->magnetometer;
   }
-  io::ImuSummary summary;
-  summary.initial_start_s = rec->time_s(cal->initial.first);
-  summary.initial_end_s = rec->time_s(cal->initial.second - 1);
-  summary.initial_source = cal->initial_source;
-  summary.threshold_factor = cal->threshold_factor;
-  for (const auto& t : cal->sweep) summary.sweep.push_back({t.factor, t.poses, t.residual});
-  for (const auto& p : cal->poses) summary.poses_s.emplace_back(rec->time_s(p.begin), rec->time_s(p.end - 1));
-  if (cal->alignment) {
-    summary.dip_deg = cal->alignment->dip_deg;
-    summary.dip_std_deg = cal->alignment->dip_std_deg;
-    summary.mag_rotation_std_deg = cal->alignment->rotation_std_deg;
-  }
-  summary.warnings = cal->warnings;
+  io::ImuSummary summary = imu_summary(*rec, *cal);
   file.imu = summary;
 
   if (r.output.empty()) {

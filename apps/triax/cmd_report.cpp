@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <memory>
 
+#include "calibrate_imu.hpp"
 #include "cli_common.hpp"
 #include "report/html_page.hpp"
 #include "report/report_data.hpp"
 #include "triax/fit/calibrate.hpp"
+#include "triax/fit/imu_calibration.hpp"
 #include "triax/io/atomic_file.hpp"
 #include "triax/io/calibration_json.hpp"
 
@@ -98,6 +100,7 @@ Command add_report_command(CLI::App& root) {
     double gravity = 1.0;
     double field = 0.0;
     std::size_t max_points = 10000;
+    bool imu = false;
     InputFlags in;
     StaticOptions still;
   };
@@ -114,6 +117,8 @@ Command add_report_command(CLI::App& root) {
   app->add_option("--gravity", f->gravity, "Gravity in the accelerometer's output unit")->capture_default_str();
   app->add_option("--field", f->field, "Field strength in the magnetometer's output unit (default: estimated)");
   app->add_option("--max-points", f->max_points, "Points per figure at most (display only)")->capture_default_str();
+  app->add_flag("--imu", f->imu,
+                "Calibrate all sensors together as `calibrate imu` does (initial rest, 12 or more poses)");
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
   return {app, [f]() -> int {
@@ -139,6 +144,20 @@ Command add_report_command(CLI::App& root) {
               auto file = io::read_calibration(f->calibration);
               if (!file) return fail(file.error());
               in.calibrations = std::move(*file);
+            }
+            if (f->imu && f->calibration.empty()) {
+              ImuOptions io;
+              io.gravity = f->gravity;
+              io.accel_unit = accel_unit(f->gravity);
+              io.still = f->still;
+              io.magnetometer.fit.reference = f->field;
+              io.magnetometer.fit.unit = f->field > 0 ? "units of --field" : "input units";
+              auto cal = calibrate_imu(*rec, io);
+              if (!cal) return fail(cal.error());
+              in.calibrations[Sensor::accelerometer] = cal->accelerometer;
+              in.calibrations[Sensor::gyroscope] = cal->gyroscope;
+              if (cal->magnetometer) in.calibrations[Sensor::magnetometer] = *cal->magnetometer;
+              in.calibrations.imu = imu_summary(*rec, *cal);
             }
             for (Sensor s : kAllSensors) {
               if (!rec->has(s) || in.calibrations[s]) continue;

@@ -1,5 +1,6 @@
 // The browser test of `triax report`: a simulated recording of about 10^5 samples with all
-// three sensors is reported (with --png), then opened in Debian's Chromium, headless,
+// three sensors is reported (calibrated together, --imu; with --png), then opened in
+// Debian's Chromium, headless,
 // through playwright-core. It fails on any console error, on a figure whose canvas stays
 // blank or whose axis titles are missing, on a file over 5 MB, or on a missing PNG. It
 // saves a full-page screenshot as a test artefact and prints the time to a drawn page.
@@ -34,7 +35,7 @@ const check = (ok, what) => {
 
 // 30 s at rest and 194 poses: 998 s at 100 Hz, 99 800 samples.
 execFileSync(triax, ["simulate", "imu", "--seed", "1", "--poses", "194", "-o", rec], { stdio: "inherit" });
-execFileSync(triax, ["report", rec, "-o", html, "--png", pngDir], { stdio: "inherit" });
+execFileSync(triax, ["report", rec, "--imu", "-o", html, "--png", pngDir], { stdio: "inherit" });
 const bytes = fs.statSync(html).size;
 check(bytes < 5e6, `the report is ${bytes} bytes, over 5 MB`);
 
@@ -80,6 +81,8 @@ const summary = await page.$$eval(".status", (els) => els.map((e) => e.querySele
 check(summary.length === 3, `the summary lists ${summary.length} sensors, not 3`);
 const tables = await page.$$eval("#parameters table", (t) => t.length);
 check(tables === 3, `${tables} parameter tables, not 3`);
+const sweep = await page.$$eval("#imu table tr", (rows) => rows.length);
+check(sweep === 11, `the threshold sweep table has ${sweep} rows, not 1 + 10`);
 check(errors.length === 0, "console errors: " + errors.join(" | "));
 await page.screenshot({ path: path.join(artefacts, "report.png"), fullPage: true });
 await browser.close();

@@ -58,6 +58,7 @@ std::string html_page(const nlohmann::json& data) {
       escape_html(data.value("command", std::string())), escape_html(plotting_library()));
   page += "<section><h2>Summary</h2><div id=\"summary\"></div></section>\n";
   page += "<section><h2>Parameters and standard errors</h2><div id=\"parameters\"></div></section>\n";
+  page += "<section hidden><h2>IMU calibration: still poses and threshold sweep</h2><div id=\"imu\"></div></section>\n";
   page += "<section><h2>Methods compared (the paper's tables)</h2><div id=\"comparison\"></div></section>\n";
   page += "<h2 class=\"figures-title\">Figures</h2>\n<div id=\"figures\"></div>\n";
   page += "<script id=\"triax-data\" type=\"application/json\">" + script_safe(data.dump()) + "</script>\n";

@@ -205,15 +205,30 @@
     for (const [name, sensor] of Object.entries(data.sensors)) {
       const c = sensor.calibration;
       if (!c) continue;
-      el("h3", {}, p, name + " (" + c.method + ", reference " + number(c.reference) + " " + c.unit + ")");
+      const reference = name === "gyroscope" ? "" : ", reference " + number(c.reference) + " " + c.unit;
+      el("h3", {}, p, name + " (" + c.method + reference + "): x_hat = A (x_m - b), value ± standard error");
+      const pm = (v, se) => number(v) + (se !== undefined ? " ± " + number(se) : "");
       const rows = [];
       for (let r = 0; r < 3; r++) {
-        for (let k = 0; k < 3; k++) {
-          rows.push(["A[" + r + "][" + k + "]", number(c.A[r][k]), c.A_std ? number(c.A_std[r][k]) : "-"]);
-        }
+        const row = ["row " + r];
+        for (let k = 0; k < 3; k++) row.push(pm(c.A[r][k], c.A_std ? c.A_std[r][k] : undefined));
+        row.push(pm(c.b[r], c.b_std ? c.b_std[r] : undefined));
+        rows.push(row);
       }
-      for (let k = 0; k < 3; k++) rows.push(["b[" + k + "]", number(c.b[k]), c.b_std ? number(c.b_std[k]) : "-"]);
-      table(p, ["parameter", "value", "standard error"], rows);
+      table(p, ["", "A[·][0]", "A[·][1]", "A[·][2]", "b"], rows);
+    }
+    if (data.imu) {
+      const m = data.imu, box = document.getElementById("imu");
+      box.parentElement.hidden = false;
+      el("p", {}, box, "Initial still period " + m.initial[0].toFixed(1) + "-" + m.initial[1].toFixed(1) + " s (" +
+        m.initial_source + "); " + m.poses + " still poses at " + m.threshold_factor + " x the noise variance" +
+        (m.dip_deg !== undefined ? "; dip " + m.dip_deg.toFixed(3) + " +- " + m.dip_std_deg.toFixed(3) + " deg" : "") + ".");
+      table(box, ["threshold (x noise variance)", "poses", "accelerometer RMS of 1 - |a|/g"],
+        m.sweep.map(([f, n, r]) => [String(f), String(n), r > 0 ? r.toExponential(3) : "not fitted"]));
+      if (m.warnings.length) {
+        const ul = el("ul", {}, box);
+        m.warnings.forEach((w) => el("li", {}, ul, w));
+      }
     }
     const cmp = document.getElementById("comparison");
     for (const [name, sensor] of Object.entries(data.sensors)) {

@@ -81,6 +81,10 @@ json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
       reasons.push_back("the residual is above 1 % of the reference");
     }
   }
+  if (s == Sensor::gyroscope && cal->method == "imu") {
+    reasons.push_back(fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad", cal->intervals,
+                                  cal->stats.norm_rms_after));
+  }
   if (cal->magnetometer) {
     const auto& q = *cal->magnetometer;
     reasons.push_back(fmt::format("model {}, coverage {:.0f} %, predicted heading error {:.3g} deg", q.model,
@@ -238,6 +242,18 @@ json report_data(const ReportInput& in) {
   }
   j["summary"] = summary;
   j["sensors"] = sensors;
+  if (const auto& imu = in.calibrations.imu) {
+    json sweep = json::array();
+    for (const auto& t : imu->sweep) sweep.push_back({t.factor, t.poses, t.residual});
+    j["imu"] = {{"initial", {imu->initial_start_s, imu->initial_end_s}},
+                {"initial_source", imu->initial_source},
+                {"threshold_factor", imu->threshold_factor},
+                {"sweep", sweep},
+                {"poses", imu->poses_s.size()},
+                {"warnings", imu->warnings}};
+    if (imu->dip_deg) j["imu"]["dip_deg"] = *imu->dip_deg;
+    if (imu->dip_std_deg) j["imu"]["dip_std_deg"] = *imu->dip_std_deg;
+  }
 
   // The time series of the first sensor there is, with the still intervals.
   for (Sensor s : kAllSensors) {
