@@ -11,6 +11,7 @@
 
 #include "triax/core/version.hpp"
 #include "triax/fit/calibrate.hpp"
+#include "triax/fit/imu_calibration.hpp"
 #include "triax/io/calibration_json.hpp"
 #include "triax/io/recording.hpp"
 #include "triax/noise/allan_curve.hpp"
@@ -343,6 +344,38 @@ PYBIND11_MODULE(_triax, m) {
       "Magnetometer calibration. auto/ml: li refined by maximum likelihood with model choice (model: auto, hard, "
       "diagonal, full), robust loss (huber, cauchy, none), thinning, coverage, bounds and standard errors (see "
       "Calibration.quality); li, merayo, frosio: the paper's fits over all samples. field 0 estimates it.");
+
+  m.def(
+      "calibrate_imu",
+      [](const py::handle& acc, const py::handle& gyro, double rate, const py::handle& mag, double gravity,
+         double field, double init_static) {
+        const SampleArray a(acc, "acc"), g(gyro, "gyro");
+        std::optional<SampleArray> h;
+        if (!mag.is_none()) h.emplace(mag, "mag");
+        if (!(rate > 0)) throw py::value_error("rate must be > 0 Hz");
+        const io::Recording rec = recording_of(
+            {{Sensor::accelerometer, &a}, {Sensor::gyroscope, &g}, {Sensor::magnetometer, h ? &*h : nullptr}}, rate);
+        ImuOptions o;
+        o.gravity = gravity;
+        o.accel_unit = gravity == 1.0 ? "g" : "gravity units";
+        o.init_static_s = init_static;
+        o.magnetometer.fit.reference = field;
+        o.magnetometer.fit.unit = field > 0 ? "units of field" : "input units";
+        const ImuCalibration cal = unwrap(without_gil([&] { return calibrate_imu(rec, o); }));
+        py::dict out;
+        out["accel"] = cal.accelerometer;
+        out["gyro"] = cal.gyroscope;
+        out["mag"] = cal.magnetometer ? py::cast(*cal.magnetometer) : py::none();
+        out["threshold_factor"] = cal.threshold_factor;
+        out["poses"] = cal.poses.size();
+        out["dip_deg"] = cal.alignment ? py::cast(cal.alignment->dip_deg) : py::none();
+        out["warnings"] = cal.warnings;
+        return out;
+      },
+      py::arg("acc"), py::arg("gyro"), py::arg("rate"), py::arg("mag") = py::none(), py::arg("gravity") = 1.0,
+      py::arg("field") = 0.0, py::arg("init_static") = 0.0,
+      "All sensors from one multi-pose recording (initial rest, 12 or more still poses), as `triax calibrate imu`: "
+      "a dict with accel, gyro, mag (Calibration or None), threshold_factor, poses, dip_deg, warnings.");
 
   m.def(
       "allan",

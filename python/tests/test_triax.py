@@ -135,3 +135,18 @@ def test_allan_white_noise():
     assert len(out["adev"]) == 3
     n = out["parameters"][0]["random_walk"]
     assert n["present"] and n["ci95"][0] <= 0.001 <= n["ci95"][1]
+
+
+def test_imu_matches_the_cli(tmp):
+    rec_path, cal_path = os.path.join(tmp, "imu.csv"), os.path.join(tmp, "imu.json")
+    run("simulate", "imu", "--seed", "2", "-o", rec_path)
+    run("calibrate", "imu", rec_path, "-o", cal_path)
+    rec = triax.read(rec_path)
+    out = triax.calibrate_imu(rec.accel, rec.gyro, rec.rate, mag=rec.mag)
+    for sensor, key in (("accelerometer", "accel"), ("gyroscope", "gyro"), ("magnetometer", "mag")):
+        A, b = cli_calibration(rec_path, sensor, cal_path)
+        np.testing.assert_allclose(out[key].A, A, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(out[key].b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
+    assert out["poses"] >= 36 and abs(out["dip_deg"] - 62.0) < 0.1
+    with pytest.raises(ValueError, match="still poses"):
+        triax.calibrate_imu(rec.accel[:4000], rec.gyro[:4000], rec.rate)

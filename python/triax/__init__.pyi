@@ -60,4 +60,13 @@ def calibrate_gyro(gyro: ArrayN3, rate: float, acc: Optional[ArrayN3] = None, mi
 def calibrate_mag(
     mag: ArrayN3, method: str = "auto", field: float = 0.0, center: bool = True, model: str = "auto", loss: str = "huber"
 ) -> Calibration: ...
+def calibrate_imu(
+    acc: ArrayN3,
+    gyro: ArrayN3,
+    rate: float,
+    mag: ArrayN3 | None = None,
+    gravity: float = 1.0,
+    field: float = 0.0,
+    init_static: float = 0.0,
+) -> dict[str, Any]: ...
 def allan(x: ArrayN3, rate: float, per_decade: int = 10, max_factor: int = 0) -> dict[str, Any]: ...
