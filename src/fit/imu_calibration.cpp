@@ -49,18 +49,20 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
   }
   const Eigen::Matrix3Xd& acc = rec[Sensor::accelerometer];
   const Eigen::Matrix3Xd& gyr = rec[Sensor::gyroscope];
-  if (auto s = saturation(gyr)) {
+  if (const auto s = saturation(gyr)) {
+    const auto [axis, value] = *s;
     return Error{
         fmt::format("{}: the gyroscope saturates (axis {} held at {:g} for 3 samples or more): the turns were "
                     "too fast for its range; turn slower or choose a larger range",
-                    rec.path, "xyz"[s->first], s -> second)};
+                    rec.path, "xyz"[axis], value)};
   }
   ImuCalibration out;
-  if (auto s = saturation(acc)) {
+  if (const auto s = saturation(acc)) {
+    const auto [axis, value] = *s;
     out.warnings.push_back(
         fmt::format("the accelerometer reaches its limit on axis {} ({:g}): poses at the limit are "
                     "biased; jerky handling?",
-                    "xyz"[s->first], s -> second));
+                    "xyz"[axis], value));
   }
 
   // 1. The initial still period.
