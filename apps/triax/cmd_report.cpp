@@ -81,7 +81,9 @@ Status write_pngs(const std::string& html, const std::vector<std::string>& ids, 
 // The figure ids the page will draw, in its order (report.js names them the same way).
 std::vector<std::string> figure_ids(const nlohmann::json& data) {
   std::vector<std::string> ids;
-  if (data.contains("timeseries")) ids.push_back("timeseries");
+  if (data.contains("timeseries")) {
+    for (const auto& [name, series] : data["timeseries"]["sensors"].items()) ids.push_back("timeseries-" + name);
+  }
   for (const auto& [name, sensor] : data["sensors"].items()) {
     if (sensor.contains("cloud")) ids.push_back(name + "-before");
     if (sensor.contains("cloud") && sensor["cloud"].contains("calibrated")) ids.push_back(name + "-after");

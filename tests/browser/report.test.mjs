@@ -68,7 +68,7 @@ const figures = await page.evaluate(() =>
     return { id, title: f.title, axes: f.axes, canvases, inked };
   })
 );
-const expected = ["timeseries", "accelerometer-before", "accelerometer-after", "accelerometer-norm-error",
+const expected = ["timeseries-accelerometer", "timeseries-gyroscope", "timeseries-magnetometer", "accelerometer-before", "accelerometer-after", "accelerometer-norm-error",
                   "magnetometer-before", "magnetometer-after", "magnetometer-norm-error", "magnetometer-coverage", "allan"];
 for (const id of expected) check(figures.some((f) => f.id === id), `figure ${id} is missing`);
 for (const f of figures) {

@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -389,6 +391,44 @@ TEST(Cli, ReportUsesTheGivenCalibrationAndExplainsFailures) {
   EXPECT_NE(out.find("gyroscope: fail"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " report " + dir.file("missing.csv") + " -o " + html, &out), 2);
   EXPECT_NE(out.find("missing.csv"), std::string::npos) << out;
+}
+
+// The data a report page carries, as the page's script reads it.
+nlohmann::json report_data(const std::string& html) {
+  const std::string page = test::read_text(html), open = "<script id=\"triax-data\" type=\"application/json\">";
+  const std::size_t begin = page.find(open) + open.size();
+  std::string text = page.substr(begin, page.find("</script>", begin) - begin);
+  for (std::size_t pos = 0; (pos = text.find("<\\/", pos)) != std::string::npos;) text.replace(pos, 3, "</");
+  return nlohmann::json::parse(text);
+}
+
+TEST(Cli, ReportShowsEverySensorsTimeSeriesWithItsExtremes) {
+  TempDir dir;
+  const auto rec = dir.file("still.csv"), html = dir.file("r.html");
+  // 20000 quiet samples and one spike on ax at a sample that a stride of 10 or 20 skips.
+  const int n = 20000, spike = 12345;
+  std::string text = "t,ax,ay,az,gx,gy,gz,mx,my,mz\n";
+  for (int i = 0; i < n; ++i) {
+    const double wobble = 1e-3 * (i % 7);
+    text += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", i * 0.01, i == spike ? 777.77 : wobble, 0, 1, wobble, 0, 0,
+                        20 + wobble, 0, -40);
+  }
+  { std::ofstream(rec) << text; }
+  std::string out;
+  ASSERT_EQ(run(kTriax + " report " + rec + " -o " + html + " --max-points 1000", &out), 0) << out;
+  const auto ts = report_data(html)["timeseries"];
+  ASSERT_TRUE(ts.contains("sensors")) << ts.dump().substr(0, 300);
+  for (const char* name : {"accelerometer", "gyroscope", "magnetometer"}) {
+    ASSERT_TRUE(ts["sensors"].contains(name)) << name;
+    const auto& s = ts["sensors"][name];
+    EXPECT_LE(s["t"].size(), 1000u) << name;
+    EXPECT_GE(s["t"].size(), 1000u / 6) << name;  // a sample at least in each bucket of the envelope
+    for (const auto& [axis, values] : s["series"].items()) EXPECT_EQ(values.size(), s["t"].size()) << name << axis;
+  }
+  const auto& ax = ts["sensors"]["accelerometer"]["series"]["ax"];
+  EXPECT_EQ(*std::max_element(ax.begin(), ax.end()), 777.77) << "the spike was decimated away";
+  const auto& t = ts["sensors"]["accelerometer"]["t"];
+  EXPECT_TRUE(std::is_sorted(t.begin(), t.end()));
 }
 
 }  // namespace

@@ -51,6 +51,7 @@
           })
         ),
         hooks: opts.hooks || {},
+        cursor: opts.cursor || {},
       },
       [x].concat(series.map((s) => s.values)),
       f
@@ -250,8 +251,13 @@
       }
       ctx.restore();
     };
-    const series = Object.entries(ts.series).map(([label, values]) => ({ label: label, values: values }));
-    linePlot("timeseries", ts.still.length ? "Recording, still intervals shaded" : "Recording", ts.x_label, ts.unit, ts.t, series, { hooks: { drawClear: [shade] } });
+    const title = ts.still.length ? ": recording, still intervals shaded" : ": recording";
+    // One plot per sensor; their cursors move together, so a still pose reads across all.
+    for (const [name, s] of Object.entries(ts.sensors)) {
+      const series = Object.entries(s.series).map(([label, values]) => ({ label: label, values: values }));
+      linePlot("timeseries-" + name, name + title, ts.x_label, s.unit, s.t, series,
+        { hooks: { drawClear: [shade] }, cursor: { sync: { key: "timeseries" } } });
+    }
   }
   for (const [name, sensor] of Object.entries(data.sensors)) {
     if (sensor.cloud) {

@@ -40,6 +40,34 @@ std::vector<Eigen::Index> display_columns(Eigen::Index n, std::size_t max) {
   return cols;
 }
 
+// Decimation for time series that keeps the extremes: the samples are cut into equal
+// buckets and each keeps, per axis, its smallest and largest sample (in time order), so a
+// spike or a saturated sample never disappears from the plot. At most `max` columns.
+std::vector<Eigen::Index> envelope_columns(const Eigen::Matrix3Xd& x, std::size_t max) {
+  const Eigen::Index n = x.cols();
+  std::vector<Eigen::Index> cols;
+  if (n <= static_cast<Eigen::Index>(max)) {
+    for (Eigen::Index i = 0; i < n; ++i) cols.push_back(i);
+    return cols;
+  }
+  const Eigen::Index buckets = static_cast<Eigen::Index>(max) / 6;
+  for (Eigen::Index k = 0; k < buckets; ++k) {
+    const Eigen::Index begin = k * n / buckets, size = (k + 1) * n / buckets - begin;
+    std::vector<Eigen::Index> picks;
+    for (int axis = 0; axis < 3; ++axis) {
+      Eigen::Index lowest = 0, highest = 0;
+      x.row(axis).segment(begin, size).minCoeff(&lowest);
+      x.row(axis).segment(begin, size).maxCoeff(&highest);
+      picks.push_back(begin + lowest);
+      picks.push_back(begin + highest);
+    }
+    std::sort(picks.begin(), picks.end());
+    picks.erase(std::unique(picks.begin(), picks.end()), picks.end());
+    cols.insert(cols.end(), picks.begin(), picks.end());
+  }
+  return cols;
+}
+
 json rows_of(const Eigen::Matrix3Xd& x, const std::vector<Eigen::Index>& cols) {
   json out = json::array();
   for (int k = 0; k < 3; ++k) {
@@ -255,30 +283,31 @@ json report_data(const ReportInput& in) {
     if (imu->dip_std_deg) j["imu"]["dip_std_deg"] = *imu->dip_std_deg;
   }
 
-  // The time series of the first sensor there is, with the still intervals.
+  // Every sensor's time series, with the still intervals.
+  // Without timestamps or a rate the samples are simply counted.
+  const bool timed = !rec.t_ns.empty() || rec.rate_hz > 0;
+  json still = json::array();
+  if (detection && timed) {
+    for (const auto& iv : detection->intervals) still.push_back({rec.time_s(iv.begin), rec.time_s(iv.end - 1)});
+  }
+  json series_of_sensors = json::object();
   for (Sensor s : kAllSensors) {
     if (!rec.has(s)) continue;
-    const auto cols = display_columns(static_cast<Eigen::Index>(rec.size()), in.max_points);
-    // Without timestamps or a rate the samples are simply counted.
-    const bool timed = !rec.t_ns.empty() || rec.rate_hz > 0;
     json t = json::array();
+    const auto cols = envelope_columns(rec[s], in.max_points);
     for (Eigen::Index i : cols) {
       t.push_back(timed ? std::round(rec.time_s(static_cast<std::size_t>(i)) * 1000) / 1000 : static_cast<double>(i));
     }
     const json rows = rows_of(rec[s], cols);
     const char p = column_prefix(s);
-    json still = json::array();
-    if (detection && timed) {
-      for (const auto& iv : detection->intervals) still.push_back({rec.time_s(iv.begin), rec.time_s(iv.end - 1)});
-    }
-    j["timeseries"] = {
+    series_of_sensors[std::string(to_string(s))] = {
         {"t", t},
-        {"x_label", timed ? "time (s)" : "sample"},
         {"unit", fmt::format("{} (raw)", to_string(s))},
         {"series",
-         {{fmt::format("{}x", p), rows[0]}, {fmt::format("{}y", p), rows[1]}, {fmt::format("{}z", p), rows[2]}}},
-        {"still", still}};
-    break;
+         {{fmt::format("{}x", p), rows[0]}, {fmt::format("{}y", p), rows[1]}, {fmt::format("{}z", p), rows[2]}}}};
+  }
+  if (!series_of_sensors.empty()) {
+    j["timeseries"] = {{"x_label", timed ? "time (s)" : "sample"}, {"still", still}, {"sensors", series_of_sensors}};
   }
   if (detection) {
     if (auto a = allan_json(rec, *detection)) j["allan"] = *a;
