@@ -192,11 +192,12 @@ Expected<Calibration> MagCalibrator::finish() const {
   }
   // A turn about one axis cannot separate the offset along it from the field's size,
   // whatever the model.
+  // Seen from the samples' centre (no sphere fits them) they are a ring, and the
+  // coverage names the two caps the turn never reached.
   if (const Status spread = check_ellipsoid_samples(scatter_); !spread) {
-    std::string text = spread.error().message;
-    if (auto sphere = sphere_start(all, options_.fit))
-      text += "; the samples cover " + coverage(all, *sphere).describe();
-    return Error{text};
+    const Eigen::Vector3d centre = all.rowwise().mean();
+    return Error{spread.error().message + "; the samples cover " +
+                 coverage_of_directions(all.colwise() - centre).describe()};
   }
 
   // 1. The start; the kept samples thinned in its cells (so a long still pose weighs

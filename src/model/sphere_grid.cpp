@@ -66,11 +66,11 @@ SphereGrid::SphereGrid() {
   for (int a = 0; a < kCells; ++a) {
     for (int b = 0; b < kCells; ++b) {
       if (a == b) continue;
-      bool shares = false;
+      int shared = 0;
       for (const auto& p : corners(a)) {
-        for (const auto& q : corners(b)) shares = shares || same_point(p, q);
+        for (const auto& q : corners(b)) shared += same_point(p, q) ? 1 : 0;
       }
-      if (shares) neighbours_[static_cast<std::size_t>(a)].push_back(b);
+      if (shared == 2) neighbours_[static_cast<std::size_t>(a)].push_back(b);
     }
   }
 }

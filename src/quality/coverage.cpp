@@ -6,6 +6,9 @@
 #include <cmath>
 
 namespace triax {
+namespace {
+constexpr const char* kBand = "a band around the sphere";
+}  // namespace
 
 Coverage coverage_from_counts(const std::array<std::size_t, model::SphereGrid::kCells>& counts) {
   const auto& grid = model::SphereGrid::instance();
@@ -13,7 +16,7 @@ Coverage coverage_from_counts(const std::array<std::size_t, model::SphereGrid::k
   c.counts = counts;
   for (std::size_t n : counts) c.covered_cells += n > 0 ? 1 : 0;
   c.share = c.covered_cells / static_cast<double>(model::SphereGrid::kCells);
-  // Connected groups of empty cells (sharing a corner), by flood fill.
+  // Connected groups of empty cells (sharing an edge), by flood fill.
   std::array<bool, model::SphereGrid::kCells> seen{};
   for (int start = 0; start < model::SphereGrid::kCells; ++start) {
     if (counts[static_cast<std::size_t>(start)] > 0 || seen[static_cast<std::size_t>(start)]) continue;
@@ -33,8 +36,8 @@ Coverage coverage_from_counts(const std::array<std::size_t, model::SphereGrid::k
         stack.push_back(n);
       }
     }
-    // A region wrapping the sphere has no meaningful mean direction.
-    c.missing.push_back({cells, sum.norm() > 0.2 * cells ? model::direction_name(sum) : "all around"});
+    // A region wrapping the sphere (a band) has no meaningful mean direction.
+    c.missing.push_back({cells, sum.norm() > 0.2 * cells ? model::direction_name(sum) : std::string(kBand)});
   }
   std::stable_sort(c.missing.begin(), c.missing.end(),
                    [](const MissingRegion& a, const MissingRegion& b) { return a.cells > b.cells; });
@@ -60,8 +63,8 @@ std::string Coverage::describe() const {
   std::string text = fmt::format("{:.0f} % of the sphere ({}/{} cells)", 100 * share, covered_cells,
                                  static_cast<int>(model::SphereGrid::kCells));
   for (std::size_t i = 0; i < missing.size() && i < 4; ++i) {
-    const bool around = missing[i].direction == "all around";
-    text += fmt::format("{} none {}{} ({} cell{})", i == 0 ? ";" : ",", around ? "" : "around ", missing[i].direction,
+    const bool band = missing[i].direction == kBand;
+    text += fmt::format("{} none {}{} ({} cell{})", i == 0 ? ";" : ",", band ? "in " : "around ", missing[i].direction,
                         missing[i].cells, missing[i].cells == 1 ? "" : "s");
   }
   if (missing.size() > 4) text += fmt::format(" and {} smaller gaps", missing.size() - 4);

@@ -284,7 +284,8 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   const auto table = dir.write("flat.csv", flat);
   EXPECT_EQ(run(kTriax + " calibrate mag " + table + " -o " + dir.file("f.json"), &out), 2);
   EXPECT_NE(out.find("plane"), std::string::npos) << out;
-  EXPECT_NE(out.find("cover"), std::string::npos) << out;
+  EXPECT_NE(out.find("none around +z"), std::string::npos) << out;  // the caps the turn never reached
+  EXPECT_NE(out.find("around -z"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir.file("f.json")));
 
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --model round", &out), 2);

@@ -307,6 +307,9 @@ TEST(MagCalibrator, YawOnlyIsRefused) {
     auto cal = c.finish();
     ASSERT_FALSE(cal) << "model " << (model ? to_string(*model) : "auto");
     EXPECT_NE(cal.error().message.find("cover"), std::string::npos) << cal.error().message;
+    // The turn was about z: the directions never reached were around +z and -z.
+    EXPECT_NE(cal.error().message.find("none around +z"), std::string::npos) << cal.error().message;
+    EXPECT_NE(cal.error().message.find("around -z"), std::string::npos) << cal.error().message;
   }
 }
 

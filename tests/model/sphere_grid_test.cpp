@@ -19,8 +19,8 @@ TEST(SphereGrid, CellsTileTheSphereNearlyEqually) {
     EXPECT_GT(a, 0.95 * 4 * M_PI / 80);
     EXPECT_LT(a, 1.15 * 4 * M_PI / 80);
     EXPECT_EQ(grid.cell(grid.centre(c)), c);
-    // A corner cell touches 3 + 9 others around its vertex and edges; every cell has some.
-    EXPECT_GE(grid.neighbours(c).size(), 9u);
+    // A triangle has three edges, each shared with one other cell.
+    EXPECT_EQ(grid.neighbours(c).size(), 3u);
   }
   EXPECT_NEAR(total, 4 * M_PI, 1e-9);
 }
@@ -60,6 +60,21 @@ TEST(Coverage, UpperHemisphereMissesTheBottom) {
   ASSERT_EQ(c.missing.size(), 1u);
   EXPECT_EQ(c.missing[0].direction, "-z");
   EXPECT_NE(c.describe().find("none around -z"), std::string::npos) << c.describe();
+}
+
+// Only the two poles: the gap is the band between them, which has no one direction.
+TEST(Coverage, TwoPolesMissTheBandBetween) {
+  sim::Random rng(5);
+  Eigen::Matrix3Xd d(3, 4000);
+  for (int i = 0; i < d.cols(); ++i) {
+    Eigen::Vector3d u = rng.unit_vector();
+    while (std::abs(u.z()) < 0.9) u = rng.unit_vector();
+    d.col(i) = u;
+  }
+  const Coverage c = coverage_of_directions(d);
+  ASSERT_EQ(c.missing.size(), 1u);
+  EXPECT_EQ(c.missing[0].direction, "a band around the sphere");
+  EXPECT_NE(c.describe().find("none in a band around the sphere ("), std::string::npos) << c.describe();
 }
 
 TEST(Coverage, FullSphereIsComplete) {

@@ -24,7 +24,8 @@ class SphereGrid {
   const Eigen::Vector3d& centre(int cell) const { return centres_[static_cast<std::size_t>(cell)]; }
   const std::array<Eigen::Vector3d, 3>& corners(int cell) const { return corners_[static_cast<std::size_t>(cell)]; }
   double solid_angle(int cell) const;
-  // Cells sharing a corner with `cell`.
+  // The 3 cells sharing an edge with `cell` (a corner is not enough: a thin ring of
+  // directions through a vertex must still part the regions on its two sides).
   const std::vector<int>& neighbours(int cell) const { return neighbours_[static_cast<std::size_t>(cell)]; }
 
   static const SphereGrid& instance();

@@ -16,7 +16,7 @@ namespace triax {
 
 struct MissingRegion {
   int cells = 0;
-  std::string direction;  // model::direction_name of the region's mean direction
+  std::string direction;  // model::direction_name of the region's mean direction, or "a band around the sphere"
 };
 
 struct Coverage {
