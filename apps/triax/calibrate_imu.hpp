@@ -37,6 +37,12 @@ struct ImuRequest {
 };
 int calibrate_imu_command(const ImuRequest& request);
 
+// The IMU recording: FILE, or the --accel/--gyro [--mag] files merged by time.
+Expected<io::Recording> load_imu_recording(const std::string& input, const InputFlags& in, const ImuFlags& imu);
+// calibrate_imu's options from the flags.
+Expected<ImuOptions> imu_options(const ImuFlags& imu, double gravity, const StaticOptions& still, const MagFlags& mag,
+                                 const FitOptions& mag_fit);
+
 // What CAL.json's "imu" section records of a calibration.
 io::ImuSummary imu_summary(const io::Recording& rec, const ImuCalibration& cal);
 

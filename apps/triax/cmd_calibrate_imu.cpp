@@ -31,39 +31,6 @@ void add_imu_flags(CLI::App* app, ImuFlags& f) {
 
 namespace {
 
-Expected<io::Recording> load_imu(const ImuRequest& r) {
-  const bool separate = !r.imu.accel.empty() || !r.imu.gyro.empty() || !r.imu.mag.empty();
-  if (separate && !r.input.empty()) return Error{"give FILE or --accel/--gyro files, not both"};
-  if (!separate) {
-    if (r.input.empty()) return Error{"calibrate imu needs FILE, or --accel ACC --gyro GYRO [--mag MAG]"};
-    auto o = load_options(r.in, std::nullopt, {Sensor::accelerometer, Sensor::gyroscope});
-    if (!o) return o.error();
-    return load(r.input, *o);
-  }
-  if (r.imu.accel.empty() || r.imu.gyro.empty()) return Error{"separate files need both --accel and --gyro"};
-  auto one = [&](const std::string& path, Sensor s) -> Expected<io::Recording> {
-    auto o = load_options(r.in, s, {s});
-    if (!o) return o.error();
-    o->only_required = true;
-    auto rec = load(path, *o);
-    if (!rec) return rec;
-    if (rec->t_ns.empty()) return Error{fmt::format("{}: aligning separate files needs a time column", path)};
-    return rec;
-  };
-  auto acc = one(r.imu.accel, Sensor::accelerometer);
-  if (!acc) return acc.error();
-  std::vector<io::Recording> others;
-  auto gyr = one(r.imu.gyro, Sensor::gyroscope);
-  if (!gyr) return gyr.error();
-  others.push_back(std::move(*gyr));
-  if (!r.imu.mag.empty()) {
-    auto mag = one(r.imu.mag, Sensor::magnetometer);
-    if (!mag) return mag.error();
-    others.push_back(std::move(*mag));
-  }
-  return io::merge_by_time(*acc, others);
-}
-
 void print_sensor(const Calibration& c, const std::string& what, const std::string& residual) {
   fmt::print("{}:\n  A =\n{}", what, matrix_text(c.A, 4));
   if (c.A_std) fmt::print("  A standard error =\n{}", matrix_text(*c.A_std, 4));
@@ -73,6 +40,64 @@ void print_sensor(const Calibration& c, const std::string& what, const std::stri
 }
 
 }  // namespace
+
+Expected<io::Recording> load_imu_recording(const std::string& input, const InputFlags& in, const ImuFlags& imu) {
+  const bool separate = !imu.accel.empty() || !imu.gyro.empty() || !imu.mag.empty();
+  if (separate && !input.empty()) return Error{"give FILE or --accel/--gyro files, not both"};
+  if (!separate) {
+    if (input.empty()) return Error{"an IMU calibration needs FILE, or --accel ACC --gyro GYRO [--mag MAG]"};
+    auto o = load_options(in, std::nullopt, {Sensor::accelerometer, Sensor::gyroscope});
+    if (!o) return o.error();
+    return load(input, *o);
+  }
+  if (imu.accel.empty() || imu.gyro.empty()) return Error{"separate files need both --accel and --gyro"};
+  auto one = [&](const std::string& path, Sensor s) -> Expected<io::Recording> {
+    auto o = load_options(in, s, {s});
+    if (!o) return o.error();
+    o->only_required = true;
+    auto rec = load(path, *o);
+    if (!rec) return rec;
+    if (rec->t_ns.empty()) return Error{fmt::format("{}: aligning separate files needs a time column", path)};
+    return rec;
+  };
+  auto acc = one(imu.accel, Sensor::accelerometer);
+  if (!acc) return acc.error();
+  std::vector<io::Recording> others;
+  auto gyr = one(imu.gyro, Sensor::gyroscope);
+  if (!gyr) return gyr.error();
+  others.push_back(std::move(*gyr));
+  if (!imu.mag.empty()) {
+    auto mag = one(imu.mag, Sensor::magnetometer);
+    if (!mag) return mag.error();
+    others.push_back(std::move(*mag));
+  }
+  return io::merge_by_time(*acc, others);
+}
+
+Expected<ImuOptions> imu_options(const ImuFlags& imu, double gravity, const StaticOptions& still, const MagFlags& mag,
+                                 const FitOptions& mag_fit) {
+  ImuOptions o;
+  o.gravity = gravity;
+  o.accel_unit = accel_unit(gravity);
+  if (!(imu.init_static >= 0)) return Error{"--init-static: expected seconds >= 0"};
+  o.init_static_s = imu.init_static;
+  if (!imu.thresholds.empty()) {
+    for (double t : imu.thresholds) {
+      if (!(t > 0) || !std::isfinite(t)) return Error{fmt::format("--thresholds {}: expected values > 0", t)};
+    }
+    o.threshold_factors = imu.thresholds;
+  }
+  o.still = still;
+  if (imu.min_poses < 10) return Error{"--min-poses: expected at least 10 (the accelerometer has 9 parameters)"};
+  o.min_poses = imu.min_poses;
+  const auto loss = robust_loss_from_string(imu.accel_loss);
+  if (!loss) return Error{fmt::format("--accel-loss {}: expected none, huber or cauchy", imu.accel_loss)};
+  o.accel_loss = *loss;
+  auto m = mag_options(mag, mag_fit);
+  if (!m) return m.error();
+  o.magnetometer = *m;
+  return o;
+}
 
 io::ImuSummary imu_summary(const io::Recording& rec, const ImuCalibration& cal) {
   io::ImuSummary summary;
@@ -93,31 +118,11 @@ io::ImuSummary imu_summary(const io::Recording& rec, const ImuCalibration& cal) 
 
 int calibrate_imu_command(const ImuRequest& r) {
   if (r.update && r.output.empty()) return fail(Error{"--update needs -o FILE"});
-  ImuOptions o;
-  o.gravity = r.gravity;
-  o.accel_unit = accel_unit(r.gravity);
-  o.init_static_s = r.imu.init_static;
-  if (!(r.imu.init_static >= 0)) return fail(Error{"--init-static: expected seconds >= 0"});
-  if (!r.imu.thresholds.empty()) {
-    for (double t : r.imu.thresholds) {
-      if (!(t > 0) || !std::isfinite(t)) return fail(Error{fmt::format("--thresholds {}: expected values > 0", t)});
-    }
-    o.threshold_factors = r.imu.thresholds;
-  }
-  o.still = r.still;
-  if (r.imu.min_poses < 10)
-    return fail(Error{"--min-poses: expected at least 10 (the accelerometer has 9 parameters)"});
-  o.min_poses = r.imu.min_poses;
-  const auto loss = robust_loss_from_string(r.imu.accel_loss);
-  if (!loss) return fail(Error{fmt::format("--accel-loss {}: expected none, huber or cauchy", r.imu.accel_loss)});
-  o.accel_loss = *loss;
-  auto mag = mag_options(r.mag, r.mag_fit);
-  if (!mag) return fail(mag.error());
-  o.magnetometer = *mag;
-
-  auto rec = load_imu(r);
+  const auto o = imu_options(r.imu, r.gravity, r.still, r.mag, r.mag_fit);
+  if (!o) return fail(o.error());
+  auto rec = load_imu_recording(r.input, r.in, r.imu);
   if (!rec) return fail(rec.error());
-  auto cal = calibrate_imu(*rec, o);
+  auto cal = calibrate_imu(*rec, *o);
   if (!cal) return fail(cal.error());
 
   io::CalibrationFile file;

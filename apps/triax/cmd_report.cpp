@@ -103,6 +103,7 @@ Command add_report_command(CLI::App& root) {
     double field = 0.0;
     std::size_t max_points = 10000;
     bool imu = false;
+    ImuFlags imu_files;
     InputFlags in;
     StaticOptions still;
   };
@@ -110,8 +111,9 @@ Command add_report_command(CLI::App& root) {
   CLI::App* app = root.add_subcommand("report", "A self-contained HTML report with the calibration's plots");
   app->footer(
       "Runs the calibration of every sensor in IN (or shows CAL.json's) and writes one HTML file that works offline.\n"
-      "Example: triax report tumble.csv -o report.html --png figures/");
-  app->add_option("IN", f->input, "Recording")->required();
+      "Example: triax report tumble.csv -o report.html --png figures/\n"
+      "         triax report --accel acc.txt --gyro gyro.txt --gravity 9.81744 -o report.html");
+  app->add_option("IN", f->input, "Recording (or, with --accel/--gyro files, CAL.json)");
   app->add_option("CAL", f->calibration, "Calibration file to show (default: calibrate here)");
   app->add_option("-o,--output", f->output, "The HTML file to write")->required();
   app->add_option("--png", f->png, "Also write each figure as DIR/ID.png (needs Chromium)");
@@ -123,6 +125,7 @@ Command add_report_command(CLI::App& root) {
                 "Calibrate all sensors together as `calibrate imu` does (initial rest, 12 or more poses)");
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
+  add_imu_flags(app, f->imu_files);
   return {app, [f]() -> int {
             std::optional<Sensor> primary;
             if (!f->sensor.empty()) {
@@ -132,9 +135,23 @@ Command add_report_command(CLI::App& root) {
             if (!(f->gravity > 0) || !(f->field >= 0) || f->max_points < 100) {
               return fail(Error{"--gravity must be > 0, --field >= 0 and --max-points at least 100"});
             }
-            auto options = load_options(f->in, primary, {});
-            if (!options) return fail(options.error());
-            auto rec = load(f->input, *options);
+            // Sensors in separate files are an IMU calibration; the one positional is then CAL.json.
+            const ImuFlags& files = f->imu_files;
+            const bool separate = !files.accel.empty() || !files.gyro.empty() || !files.mag.empty();
+            if (separate) {
+              if (!f->calibration.empty()) return fail(Error{"with --accel/--gyro files, IN is not given"});
+              std::swap(f->input, f->calibration);
+              f->imu = true;
+            } else if (f->input.empty()) {
+              return fail(Error{"report needs IN, or --accel ACC --gyro GYRO [--mag MAG]"});
+            }
+            const std::string source = separate ? files.accel + " + " + files.gyro : f->input;
+            auto rec = [&]() -> Expected<io::Recording> {
+              if (f->imu) return load_imu_recording(f->input, f->in, files);
+              auto options = load_options(f->in, primary, {});
+              if (!options) return options.error();
+              return load(f->input, *options);
+            }();
             if (!rec) return fail(rec.error());
 
             ReportInput in;
@@ -148,13 +165,12 @@ Command add_report_command(CLI::App& root) {
               in.calibrations = std::move(*file);
             }
             if (f->imu && f->calibration.empty()) {
-              ImuOptions io;
-              io.gravity = f->gravity;
-              io.accel_unit = accel_unit(f->gravity);
-              io.still = f->still;
-              io.magnetometer.fit.reference = f->field;
-              io.magnetometer.fit.unit = f->field > 0 ? "units of --field" : "input units";
-              auto cal = calibrate_imu(*rec, io);
+              FitOptions mag_fit;
+              mag_fit.reference = f->field;
+              mag_fit.unit = f->field > 0 ? "units of --field" : "input units";
+              const auto io = imu_options(files, f->gravity, f->still, MagFlags{}, mag_fit);
+              if (!io) return fail(io.error());
+              auto cal = calibrate_imu(*rec, *io);
               if (!cal) return fail(cal.error());
               in.calibrations[Sensor::accelerometer] = cal->accelerometer;
               in.calibrations[Sensor::gyroscope] = cal->gyroscope;
@@ -177,7 +193,7 @@ Command add_report_command(CLI::App& root) {
             const nlohmann::json data = report_data(in);
             if (auto s = io::write_file_atomically(f->output, html_page(data)); !s) return fail(s.error());
             const auto ids = figure_ids(data);
-            fmt::print("report of {} written to {} ({} figures, {:.2f} MB)\n", f->input, f->output, ids.size(),
+            fmt::print("report of {} written to {} ({} figures, {:.2f} MB)\n", source, f->output, ids.size(),
                        static_cast<double>(std::filesystem::file_size(f->output)) / 1e6);
             for (const auto& item : data["summary"]) {
               fmt::print("  {}: {}\n", item["sensor"].get<std::string>(), item["status"].get<std::string>());

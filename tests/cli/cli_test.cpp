@@ -20,6 +20,15 @@ using test::TempDir;
 
 const std::string kTriax = TRIAX_BINARY;
 
+// The data a report page carries, as the page's script reads it.
+nlohmann::json report_data(const std::string& html) {
+  const std::string page = test::read_text(html), open = "<script id=\"triax-data\" type=\"application/json\">";
+  const std::size_t begin = page.find(open) + open.size();
+  std::string text = page.substr(begin, page.find("</script>", begin) - begin);
+  for (std::size_t pos = 0; (pos = text.find("<\\/", pos)) != std::string::npos;) text.replace(pos, 3, "</");
+  return nlohmann::json::parse(text);
+}
+
 TEST(Cli, SimulateCalibrateEvaluateApply) {
   TempDir dir;
   const auto rec = dir.file("six.csv"), truth = dir.file("truth.json"), cal = dir.file("cal.json");
@@ -357,6 +366,36 @@ TEST(Cli, CalibrateImuFromOneFileOrSeparateFiles) {
     EXPECT_LT(((*one)[s]->b - (*three)[s]->b).cwiseAbs().maxCoeff(), 1e-9) << to_string(s);
     EXPECT_TRUE((*one)[s]->A_std && (*one)[s]->b_std) << to_string(s);
   }
+  // The report of the separate files calibrates them as `calibrate imu` does, its flags included.
+  const auto html = dir.file("r.html");
+  const std::string files = " --accel " + a + " --gyro " + g + " --mag " + m;
+  ASSERT_EQ(run(kTriax + " report" + files + " --init-static 25 -o " + html, &out), 0) << out;
+  EXPECT_NE(out.find("report of " + a + " + " + g), std::string::npos) << out;
+  const auto page = report_data(html);
+  ASSERT_TRUE(page.contains("imu")) << out;
+  EXPECT_EQ(page["imu"]["initial_source"], "--init-static");
+  EXPECT_NEAR(page["imu"]["initial"][1].get<double>(), 25.0, 0.02);
+  ASSERT_EQ(run(kTriax + " calibrate imu" + files + " --init-static 25 -o " + dir.file("i25.json"), &out), 0) << out;
+  const auto i25 = io::read_calibration(dir.file("i25.json"));
+  ASSERT_TRUE(i25);
+  for (Sensor s : kAllSensors) {
+    const auto& A = page["sensors"][std::string(to_string(s))]["calibration"]["A"];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(A[r][c].get<double>(), (*i25)[s]->A(r, c)) << to_string(s);
+    }
+  }
+  // ... or shows a given CAL.json of them.
+  ASSERT_EQ(run(kTriax + " report --accel " + a + " --gyro " + g + " " + dir.file("one.json") + " -o " + html, &out), 0)
+      << out;
+  EXPECT_EQ(report_data(html)["sensors"]["gyroscope"]["calibration"]["A"][1][1].get<double>(),
+            (*one)[Sensor::gyroscope]->A(1, 1));
+  EXPECT_EQ(
+      run(kTriax + " report --accel " + a + " --gyro " + g + " " + rec + " " + dir.file("one.json") + " -o " + html,
+          &out),
+      2);
+  EXPECT_EQ(run(kTriax + " report -o " + html, &out), 2);
+  EXPECT_NE(out.find("--accel ACC --gyro GYRO"), std::string::npos) << out;
+
   ASSERT_TRUE(one->imu);
   EXPECT_GE(one->imu->poses_s.size(), 36u);
   EXPECT_EQ(one->imu->sweep.size(), 10u);
@@ -392,15 +431,6 @@ TEST(Cli, ReportUsesTheGivenCalibrationAndExplainsFailures) {
   EXPECT_NE(out.find("gyroscope: fail"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " report " + dir.file("missing.csv") + " -o " + html, &out), 2);
   EXPECT_NE(out.find("missing.csv"), std::string::npos) << out;
-}
-
-// The data a report page carries, as the page's script reads it.
-nlohmann::json report_data(const std::string& html) {
-  const std::string page = test::read_text(html), open = "<script id=\"triax-data\" type=\"application/json\">";
-  const std::size_t begin = page.find(open) + open.size();
-  std::string text = page.substr(begin, page.find("</script>", begin) - begin);
-  for (std::size_t pos = 0; (pos = text.find("<\\/", pos)) != std::string::npos;) text.replace(pos, 3, "</");
-  return nlohmann::json::parse(text);
 }
 
 TEST(Cli, ReportShowsEverySensorsTimeSeriesWithItsExtremes) {
