@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,8 +38,13 @@ struct ImuRequest {
 };
 int calibrate_imu_command(const ImuRequest& request);
 
-// The IMU recording: FILE, or the --accel/--gyro [--mag] files merged by time.
-Expected<io::Recording> load_imu_recording(const std::string& input, const InputFlags& in, const ImuFlags& imu);
+// The IMU recording: FILE, or the --accel/--gyro files merged by time; a --mag file stays
+// apart, at its own rate.
+struct ImuRecording {
+  io::Recording imu;
+  std::optional<io::Recording> magnetometer;
+};
+Expected<ImuRecording> load_imu_recording(const std::string& input, const InputFlags& in, const ImuFlags& imu);
 // calibrate_imu's options from the flags.
 Expected<ImuOptions> imu_options(const ImuFlags& imu, double gravity, const StaticOptions& still, const MagFlags& mag,
                                  const FitOptions& mag_fit);

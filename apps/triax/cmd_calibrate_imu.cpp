@@ -41,16 +41,15 @@ void print_sensor(const Calibration& c, const std::string& what, const std::stri
 
 }  // namespace
 
-Expected<io::Recording> load_imu_recording(const std::string& input, const InputFlags& in, const ImuFlags& imu) {
-  const bool separate = !imu.accel.empty() || !imu.gyro.empty() || !imu.mag.empty();
+Expected<ImuRecording> load_imu_recording(const std::string& input, const InputFlags& in, const ImuFlags& imu) {
+  const bool separate = !imu.accel.empty() || !imu.gyro.empty();
   if (separate && !input.empty()) return Error{"give FILE or --accel/--gyro files, not both"};
-  if (!separate) {
-    if (input.empty()) return Error{"an IMU calibration needs FILE, or --accel ACC --gyro GYRO [--mag MAG]"};
-    auto o = load_options(in, std::nullopt, {Sensor::accelerometer, Sensor::gyroscope});
-    if (!o) return o.error();
-    return load(input, *o);
+  if (!separate && input.empty()) {
+    return Error{"an IMU calibration needs FILE, or --accel ACC --gyro GYRO [--mag MAG]"};
   }
-  if (imu.accel.empty() || imu.gyro.empty()) return Error{"separate files need both --accel and --gyro"};
+  if (separate && (imu.accel.empty() || imu.gyro.empty())) {
+    return Error{"separate files need both --accel and --gyro"};
+  }
   auto one = [&](const std::string& path, Sensor s) -> Expected<io::Recording> {
     auto o = load_options(in, s, {s});
     if (!o) return o.error();
@@ -60,18 +59,29 @@ Expected<io::Recording> load_imu_recording(const std::string& input, const Input
     if (rec->t_ns.empty()) return Error{fmt::format("{}: aligning separate files needs a time column", path)};
     return rec;
   };
-  auto acc = one(imu.accel, Sensor::accelerometer);
-  if (!acc) return acc.error();
-  std::vector<io::Recording> others;
-  auto gyr = one(imu.gyro, Sensor::gyroscope);
-  if (!gyr) return gyr.error();
-  others.push_back(std::move(*gyr));
+  ImuRecording out;
+  if (separate) {
+    auto acc = one(imu.accel, Sensor::accelerometer);
+    if (!acc) return acc.error();
+    auto gyr = one(imu.gyro, Sensor::gyroscope);
+    if (!gyr) return gyr.error();
+    auto merged = io::merge_imu(*acc, *gyr);
+    if (!merged) return merged.error();
+    out.imu = std::move(*merged);
+  } else {
+    auto o = load_options(in, std::nullopt, {Sensor::accelerometer, Sensor::gyroscope});
+    if (!o) return o.error();
+    if (!imu.mag.empty()) o->only_required = true;  // the magnetometer comes from --mag
+    auto rec = load(input, *o);
+    if (!rec) return rec.error();
+    out.imu = std::move(*rec);
+  }
   if (!imu.mag.empty()) {
     auto mag = one(imu.mag, Sensor::magnetometer);
     if (!mag) return mag.error();
-    others.push_back(std::move(*mag));
+    out.magnetometer = std::move(*mag);
   }
-  return io::merge_by_time(*acc, others);
+  return out;
 }
 
 Expected<ImuOptions> imu_options(const ImuFlags& imu, double gravity, const StaticOptions& still, const MagFlags& mag,
@@ -120,9 +130,10 @@ int calibrate_imu_command(const ImuRequest& r) {
   if (r.update && r.output.empty()) return fail(Error{"--update needs -o FILE"});
   const auto o = imu_options(r.imu, r.gravity, r.still, r.mag, r.mag_fit);
   if (!o) return fail(o.error());
-  auto rec = load_imu_recording(r.input, r.in, r.imu);
-  if (!rec) return fail(rec.error());
-  auto cal = calibrate_imu(*rec, *o);
+  auto loaded = load_imu_recording(r.input, r.in, r.imu);
+  if (!loaded) return fail(loaded.error());
+  const io::Recording* rec = &loaded->imu;
+  auto cal = calibrate_imu(*rec, *o, loaded->magnetometer ? &*loaded->magnetometer : nullptr);
   if (!cal) return fail(cal.error());
 
   io::CalibrationFile file;
@@ -137,7 +148,7 @@ int calibrate_imu_command(const ImuRequest& r) {
   file[Sensor::accelerometer] = cal->accelerometer;
   file[Sensor::gyroscope] = cal->gyroscope;
   if (cal->magnetometer) {
-    cal->magnetometer->options["input"] = r.input.empty() ? r.imu.mag : r.input;
+    cal->magnetometer->options["input"] = r.imu.mag.empty() ? r.input : r.imu.mag;
     if (!r.field_source.empty()) cal->magnetometer->options["field_source"] = r.field_source;
     file[Sensor::magnetometer] = *cal->magnetometer;
   }

@@ -137,25 +137,30 @@ Command add_report_command(CLI::App& root) {
             }
             // Sensors in separate files are an IMU calibration; the one positional is then CAL.json.
             const ImuFlags& files = f->imu_files;
-            const bool separate = !files.accel.empty() || !files.gyro.empty() || !files.mag.empty();
+            const bool separate = !files.accel.empty() || !files.gyro.empty();
             if (separate) {
               if (!f->calibration.empty()) return fail(Error{"with --accel/--gyro files, IN is not given"});
               std::swap(f->input, f->calibration);
-              f->imu = true;
             } else if (f->input.empty()) {
               return fail(Error{"report needs IN, or --accel ACC --gyro GYRO [--mag MAG]"});
             }
+            f->imu = f->imu || separate || !files.mag.empty();
             const std::string source = separate ? files.accel + " + " + files.gyro : f->input;
-            auto rec = [&]() -> Expected<io::Recording> {
+            auto loaded = [&]() -> Expected<ImuRecording> {
               if (f->imu) return load_imu_recording(f->input, f->in, files);
               auto options = load_options(f->in, primary, {});
               if (!options) return options.error();
-              return load(f->input, *options);
+              auto one = load(f->input, *options);
+              if (!one) return one.error();
+              return ImuRecording{std::move(*one), std::nullopt};
             }();
-            if (!rec) return fail(rec.error());
+            if (!loaded) return fail(loaded.error());
+            const io::Recording& rec = loaded->imu;
+            const io::Recording* mag = loaded->magnetometer ? &*loaded->magnetometer : nullptr;
 
             ReportInput in;
-            in.recording = &*rec;
+            in.recording = &rec;
+            in.magnetometer = mag;
             in.still = f->still;
             in.max_points = f->max_points;
             in.command = command_line();
@@ -170,20 +175,21 @@ Command add_report_command(CLI::App& root) {
               mag_fit.unit = f->field > 0 ? "units of --field" : "input units";
               const auto io = imu_options(files, f->gravity, f->still, MagFlags{}, mag_fit);
               if (!io) return fail(io.error());
-              auto cal = calibrate_imu(*rec, *io);
+              auto cal = calibrate_imu(rec, *io, mag);
               if (!cal) return fail(cal.error());
               in.calibrations[Sensor::accelerometer] = cal->accelerometer;
               in.calibrations[Sensor::gyroscope] = cal->gyroscope;
               if (cal->magnetometer) in.calibrations[Sensor::magnetometer] = *cal->magnetometer;
-              in.calibrations.imu = imu_summary(*rec, *cal);
+              in.calibrations.imu = imu_summary(rec, *cal);
             }
             for (Sensor s : kAllSensors) {
-              if (!rec->has(s) || in.calibrations[s]) continue;
+              const io::Recording& r = s == Sensor::magnetometer && mag ? *mag : rec;
+              if (!r.has(s) || in.calibrations[s]) continue;
               CalibrateOptions co;
               co.still = f->still;
               co.fit.reference = s == Sensor::accelerometer ? f->gravity : s == Sensor::magnetometer ? f->field : 0.0;
               co.fit.unit = s == Sensor::accelerometer ? accel_unit(f->gravity) : "input units";
-              auto run = calibrate(*rec, s, co);
+              auto run = calibrate(r, s, co);
               if (run) {
                 in.calibrations[s] = run->calibration;
               } else {

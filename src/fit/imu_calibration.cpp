@@ -40,9 +40,22 @@ Eigen::Vector3d mean_of(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_
 
 }  // namespace
 
-Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOptions& o) {
+Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOptions& o,
+                                       const io::Recording* magnetometer) {
   if (!rec.has(Sensor::accelerometer) || !rec.has(Sensor::gyroscope)) {
     return Error{fmt::format("{}: an IMU calibration needs accelerometer and gyroscope columns", rec.path)};
+  }
+  if (magnetometer) {
+    if (!magnetometer->has(Sensor::magnetometer)) {
+      return Error{fmt::format("{}: no magnetometer columns", magnetometer->path)};
+    }
+    if (rec.has(Sensor::magnetometer)) {
+      return Error{fmt::format("{}: the magnetometer is in {} as well", magnetometer->path, rec.path)};
+    }
+    if (magnetometer->t_ns.empty() || rec.t_ns.empty()) {
+      return Error{fmt::format("{}: a magnetometer recorded apart needs timestamps, and so does {}", magnetometer->path,
+                               rec.path)};
+    }
   }
   if (rec.t_ns.empty() && !(rec.rate_hz > 0)) {
     return Error{fmt::format("{}: no time column and no --rate: the turns must be integrated in time", rec.path)};
@@ -212,17 +225,29 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
                     per_sample * 180 / M_PI));
   }
 
-  // 4. The magnetometer, rotated into the accelerometer's frame.
-  if (rec.has(Sensor::magnetometer)) {
-    const Eigen::Matrix3Xd& mag = rec[Sensor::magnetometer];
+  // 4. The magnetometer, rotated into the accelerometer's frame. Recorded apart, it is
+  // fitted on its own samples (interpolated ones would overstate their number and
+  // understate their noise) and averaged over each pose's time.
+  const io::Recording* mag_rec = magnetometer ? magnetometer : rec.has(Sensor::magnetometer) ? &rec : nullptr;
+  if (mag_rec) {
+    const Eigen::Matrix3Xd& mag = (*mag_rec)[Sensor::magnetometer];
     MagCalibrator calibrator(o.magnetometer);
     calibrator.add(mag);
     auto cal = calibrator.finish();
     if (!cal) return Error{"magnetometer: " + cal.error().message};
+    const auto pose_samples = [&](const StaticInterval& p) -> std::pair<std::size_t, std::size_t> {
+      if (mag_rec == &rec) return {p.begin, p.end};
+      const auto& stamps = mag_rec->t_ns;
+      const auto from = std::lower_bound(stamps.begin(), stamps.end(), rec.t_ns[p.begin]);
+      const auto to = std::upper_bound(from, stamps.end(), rec.t_ns[p.end - 1]);
+      return {static_cast<std::size_t>(from - stamps.begin()), static_cast<std::size_t>(to - stamps.begin())};
+    };
     std::vector<Eigen::Vector3d> up, field;
     for (std::size_t k = 0; k < out.poses.size(); ++k) {
+      const auto [begin, end] = pose_samples(out.poses[k]);
+      if (end <= begin) continue;  // the magnetometer did not record this pose
       up.push_back(out.accelerometer.apply(acc_means[k]).normalized());
-      field.push_back(cal->apply(mean_of(mag, out.poses[k].begin, out.poses[k].end)).normalized());
+      field.push_back(cal->apply(mean_of(mag, begin, end)).normalized());
     }
     auto alignment = align_magnetometer(up, field);
     if (!alignment) return alignment.error();

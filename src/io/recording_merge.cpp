@@ -17,10 +17,10 @@ Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recor
   if (to <= from) {
     return Error{fmt::format("{} and the other files share no time: their timestamps do not overlap", base.path)};
   }
-  const auto first = static_cast<std::size_t>(std::lower_bound(base.t_ns.begin(), base.t_ns.end(), from) -
-                                              base.t_ns.begin());
-  const auto last = static_cast<std::size_t>(std::upper_bound(base.t_ns.begin(), base.t_ns.end(), to) -
-                                             base.t_ns.begin());
+  const auto first =
+      static_cast<std::size_t>(std::lower_bound(base.t_ns.begin(), base.t_ns.end(), from) - base.t_ns.begin());
+  const auto last =
+      static_cast<std::size_t>(std::upper_bound(base.t_ns.begin(), base.t_ns.end(), to) - base.t_ns.begin());
   const auto n = static_cast<Eigen::Index>(last - first);
   Recording out;
   out.path = base.path;
@@ -47,6 +47,15 @@ Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recor
     }
   }
   return out;
+}
+
+Expected<Recording> merge_imu(const Recording& accelerometer, const Recording& gyroscope) {
+  const auto rate = [](const Recording& r) {
+    if (r.t_ns.size() < 2 || r.t_ns.back() <= r.t_ns.front()) return 0.0;
+    return static_cast<double>(r.t_ns.size() - 1) / static_cast<double>(r.t_ns.back() - r.t_ns.front());
+  };
+  if (rate(gyroscope) > rate(accelerometer)) return merge_by_time(gyroscope, {accelerometer});
+  return merge_by_time(accelerometer, {gyroscope});
 }
 
 }  // namespace triax::io

@@ -384,6 +384,36 @@ TEST(Cli, CalibrateImuFromOneFileOrSeparateFiles) {
       for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(A[r][c].get<double>(), (*i25)[s]->A(r, c)) << to_string(s);
     }
   }
+  // A magnetometer at a fifth of the rate, beside one file of the other two: it keeps its
+  // own samples, and the report draws it on the same clock.
+  std::istringstream mag_lines(mag);
+  std::string slow, one_file = "t,ax,ay,az,gx,gy,gz\n";
+  for (int k = 0; std::getline(mag_lines, line); ++k) {
+    if (k == 0 || k % 5 == 1) slow += line + "\n";
+  }
+  std::istringstream all_lines(test::read_text(rec));
+  std::getline(all_lines, line);
+  while (std::getline(all_lines, line)) {
+    for (int cut = 0, commas = 0; cut < static_cast<int>(line.size()); ++cut) {
+      if (line[static_cast<std::size_t>(cut)] == ',' && ++commas == 7) {
+        one_file += line.substr(0, static_cast<std::size_t>(cut)) + "\n";
+        break;
+      }
+    }
+  }
+  const auto m5 = dir.write("mag5.csv", slow), ag = dir.write("accgyr.csv", one_file);
+  ASSERT_EQ(run(kTriax + " calibrate imu " + ag + " --mag " + m5 + " -o " + dir.file("m5.json"), &out), 0) << out;
+  ASSERT_EQ(run(kTriax + " report " + ag + " --mag " + m5 + " -o " + html, &out), 0) << out;
+  const auto slow_page = report_data(html);
+  const auto& series = slow_page["timeseries"]["sensors"];
+  EXPECT_NEAR(series["magnetometer"]["t"].back().get<double>(), series["accelerometer"]["t"].back().get<double>(), 0.1);
+  const auto m5cal = io::read_calibration(dir.file("m5.json"));
+  ASSERT_TRUE(m5cal && (*m5cal)[Sensor::magnetometer]);
+  EXPECT_DOUBLE_EQ(slow_page["sensors"]["magnetometer"]["calibration"]["b"][0].get<double>(),
+                   (*m5cal)[Sensor::magnetometer]->b[0]);
+  EXPECT_NEAR((*m5cal)[Sensor::magnetometer]->b[0], (*one)[Sensor::magnetometer]->b[0],
+              6 * (*one)[Sensor::magnetometer]->b_std->operator[](0) * std::sqrt(5.0));
+
   // ... or shows a given CAL.json of them.
   ASSERT_EQ(run(kTriax + " report --accel " + a + " --gyro " + g + " " + dir.file("one.json") + " -o " + html, &out), 0)
       << out;

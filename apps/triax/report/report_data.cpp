@@ -219,6 +219,10 @@ json report_data(const ReportInput& in) {
   j["samples"] = rec.size();
   j["rate_hz"] = rec.rate_hz;
 
+  // The recording holding a sensor: the magnetometer may have been recorded apart.
+  const auto source = [&](Sensor s) -> const io::Recording& {
+    return s == Sensor::magnetometer && in.magnetometer ? *in.magnetometer : rec;
+  };
   std::optional<StaticDetection> detection;
   if (rec.has(Sensor::accelerometer) || rec.has(Sensor::gyroscope)) {
     if (auto d = detect_static(rec, in.still)) detection = std::move(*d);
@@ -226,17 +230,17 @@ json report_data(const ReportInput& in) {
   json summary = json::array();
   json sensors = json::object();
   for (Sensor s : kAllSensors) {
-    if (!rec.has(s)) continue;
+    if (!source(s).has(s)) continue;
+    const Eigen::Matrix3Xd& x = source(s)[s];
     const auto& cal = in.calibrations[s];
     summary.push_back(summary_of(s, cal ? &*cal : nullptr, in.failures[static_cast<std::size_t>(s)]));
     if (!cal) {
       // No calibration: the raw cloud still shows what went wrong.
       if (s != Sensor::gyroscope) {
-        const auto cols = display_columns(rec[s].cols(), in.max_points);
-        const Eigen::Vector3d mean = rec[s].rowwise().mean();
+        const auto cols = display_columns(x.cols(), in.max_points);
+        const Eigen::Vector3d mean = x.rowwise().mean();
         sensors[std::string(to_string(s))] = {
-            {"cloud",
-             {{"raw", rows_of(rec[s], cols)}, {"raw_centre", {mean[0], mean[1], mean[2]}}, {"raw_unit", "raw"}}}};
+            {"cloud", {{"raw", rows_of(x, cols)}, {"raw_centre", {mean[0], mean[1], mean[2]}}, {"raw_unit", "raw"}}}};
       }
       continue;
     }
@@ -250,9 +254,8 @@ json report_data(const ReportInput& in) {
     if (cal->b_std) sensor["calibration"]["b_std"] = {(*cal->b_std)[0], (*cal->b_std)[1], (*cal->b_std)[2]};
     if (s != Sensor::gyroscope) {
       // The accelerometer's fit sees its still samples, the magnetometer's every sample.
-      const Eigen::Matrix3Xd samples = s == Sensor::accelerometer && detection
-                                           ? still_samples(rec[s], detection->intervals)
-                                           : Eigen::Matrix3Xd(rec[s]);
+      const Eigen::Matrix3Xd samples =
+          s == Sensor::accelerometer && detection ? still_samples(x, detection->intervals) : Eigen::Matrix3Xd(x);
       const auto cols = display_columns(samples.cols(), in.max_points);
       const Eigen::Matrix3Xd calibrated = cal->A * (samples.colwise() - cal->b);
       const Eigen::Vector3d mean = samples.rowwise().mean();
@@ -263,7 +266,7 @@ json report_data(const ReportInput& in) {
                          {"unit", cal->unit},
                          {"reference", cal->reference}};
       // Each method's errors are one series: fewer points each.
-      add_comparison(sensor, rec, s, samples, display_columns(samples.cols(), in.max_points / 4), in.still);
+      add_comparison(sensor, source(s), s, samples, display_columns(samples.cols(), in.max_points / 4), in.still);
       if (s == Sensor::magnetometer) sensor["coverage"] = coverage_json(samples, *cal);
     }
     sensors[std::string(to_string(s))] = sensor;
@@ -292,13 +295,19 @@ json report_data(const ReportInput& in) {
   }
   json series_of_sensors = json::object();
   for (Sensor s : kAllSensors) {
-    if (!rec.has(s)) continue;
+    const io::Recording& r = source(s);
+    if (!r.has(s)) continue;
+    // On the main recording's clock (a magnetometer recorded apart starts at its own time).
+    const double shift = &r != &rec && !r.t_ns.empty() && !rec.t_ns.empty()
+                             ? static_cast<double>(r.t_ns.front() - rec.t_ns.front()) * 1e-9
+                             : 0.0;
     json t = json::array();
-    const auto cols = envelope_columns(rec[s], in.max_points);
+    const auto cols = envelope_columns(r[s], in.max_points);
     for (Eigen::Index i : cols) {
-      t.push_back(timed ? std::round(rec.time_s(static_cast<std::size_t>(i)) * 1000) / 1000 : static_cast<double>(i));
+      t.push_back(timed ? std::round((r.time_s(static_cast<std::size_t>(i)) + shift) * 1000) / 1000
+                        : static_cast<double>(i));
     }
-    const json rows = rows_of(rec[s], cols);
+    const json rows = rows_of(r[s], cols);
     const char p = column_prefix(s);
     series_of_sensors[std::string(to_string(s))] = {
         {"t", t},

@@ -59,6 +59,10 @@ struct ImuCalibration {
   std::vector<std::string> warnings;
 };
 
-Expected<ImuCalibration> calibrate_imu(const io::Recording& recording, const ImuOptions& options);
+// `magnetometer`: the magnetometer's own recording when it was made apart (at its own rate,
+// timestamps on the same clock as `recording`, which then has no magnetometer); its samples
+// are fitted as they are.
+Expected<ImuCalibration> calibrate_imu(const io::Recording& recording, const ImuOptions& options,
+                                       const io::Recording* magnetometer = nullptr);
 
 }  // namespace triax

@@ -15,4 +15,8 @@ namespace triax::io {
 // `base` already.
 Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recording>& others);
 
+// The accelerometer's and the gyroscope's files on the time base of the denser one: the
+// gyroscope's readings are integrated, so a slower accelerometer's stamps must not thin them.
+Expected<Recording> merge_imu(const Recording& accelerometer, const Recording& gyroscope);
+
 }  // namespace triax::io
