@@ -126,90 +126,92 @@ Command add_report_command(CLI::App& root) {
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
   add_imu_flags(app, f->imu_files);
-  return {app, [f]() -> int {
-            std::optional<Sensor> primary;
-            if (!f->sensor.empty()) {
-              primary = sensor_from_string(f->sensor);
-              if (!primary) return fail(Error{fmt::format("--sensor {}: expected accel, gyro or mag", f->sensor)});
-            }
-            if (!(f->gravity > 0) || !(f->field >= 0) || f->max_points < 100) {
-              return fail(Error{"--gravity must be > 0, --field >= 0 and --max-points at least 100"});
-            }
-            // Sensors in separate files are an IMU calibration; the one positional is then CAL.json.
-            const ImuFlags& files = f->imu_files;
-            const bool separate = !files.accel.empty() || !files.gyro.empty();
-            if (separate) {
-              if (!f->calibration.empty()) return fail(Error{"with --accel/--gyro files, IN is not given"});
-              std::swap(f->input, f->calibration);
-            } else if (f->input.empty()) {
-              return fail(Error{"report needs IN, or --accel ACC --gyro GYRO [--mag MAG]"});
-            }
-            f->imu = f->imu || separate || !files.mag.empty();
-            const std::string source = separate ? files.accel + " + " + files.gyro : f->input;
-            auto loaded = [&]() -> Expected<ImuRecording> {
-              if (f->imu) return load_imu_recording(f->input, f->in, files);
-              auto options = load_options(f->in, primary, {});
-              if (!options) return options.error();
-              auto one = load(f->input, *options);
-              if (!one) return one.error();
-              return ImuRecording{std::move(*one), std::nullopt};
-            }();
-            if (!loaded) return fail(loaded.error());
-            const io::Recording& rec = loaded->imu;
-            const io::Recording* mag = loaded->magnetometer ? &*loaded->magnetometer : nullptr;
+  return {
+      app, [f]() -> int {
+        std::optional<Sensor> primary;
+        if (!f->sensor.empty()) {
+          primary = sensor_from_string(f->sensor);
+          if (!primary) return fail(Error{fmt::format("--sensor {}: expected accel, gyro or mag", f->sensor)});
+        }
+        if (!(f->gravity > 0) || !(f->field >= 0) || f->max_points < 100) {
+          return fail(Error{"--gravity must be > 0, --field >= 0 and --max-points at least 100"});
+        }
+        // Sensors in separate files are an IMU calibration; the one positional is then CAL.json.
+        const ImuFlags& files = f->imu_files;
+        const bool separate = !files.accel.empty() || !files.gyro.empty();
+        if (separate) {
+          if (!f->calibration.empty())
+            return fail(Error{"with --accel/--gyro files the recording is those files: give at most CAL.json besides"});
+          std::swap(f->input, f->calibration);
+        } else if (f->input.empty()) {
+          return fail(Error{"report needs IN, or --accel ACC --gyro GYRO [--mag MAG]"});
+        }
+        f->imu = f->imu || separate || !files.mag.empty();
+        const std::string source = separate ? files.accel + " + " + files.gyro : f->input;
+        auto loaded = [&]() -> Expected<ImuRecording> {
+          if (f->imu) return load_imu_recording(f->input, f->in, files);
+          auto options = load_options(f->in, primary, {});
+          if (!options) return options.error();
+          auto one = load(f->input, *options);
+          if (!one) return one.error();
+          return ImuRecording{std::move(*one), std::nullopt};
+        }();
+        if (!loaded) return fail(loaded.error());
+        const io::Recording& rec = loaded->imu;
+        const io::Recording* mag = loaded->magnetometer ? &*loaded->magnetometer : nullptr;
 
-            ReportInput in;
-            in.recording = &rec;
-            in.magnetometer = mag;
-            in.still = f->still;
-            in.max_points = f->max_points;
-            in.command = command_line();
-            if (!f->calibration.empty()) {
-              auto file = io::read_calibration(f->calibration);
-              if (!file) return fail(file.error());
-              in.calibrations = std::move(*file);
-            }
-            if (f->imu && f->calibration.empty()) {
-              FitOptions mag_fit;
-              mag_fit.reference = f->field;
-              mag_fit.unit = f->field > 0 ? "units of --field" : "input units";
-              const auto io = imu_options(files, f->gravity, f->still, MagFlags{}, mag_fit);
-              if (!io) return fail(io.error());
-              auto cal = calibrate_imu(rec, *io, mag);
-              if (!cal) return fail(cal.error());
-              in.calibrations[Sensor::accelerometer] = cal->accelerometer;
-              in.calibrations[Sensor::gyroscope] = cal->gyroscope;
-              if (cal->magnetometer) in.calibrations[Sensor::magnetometer] = *cal->magnetometer;
-              in.calibrations.imu = imu_summary(rec, *cal);
-            }
-            for (Sensor s : kAllSensors) {
-              const io::Recording& r = s == Sensor::magnetometer && mag ? *mag : rec;
-              if (!r.has(s) || in.calibrations[s]) continue;
-              CalibrateOptions co;
-              co.still = f->still;
-              co.fit.reference = s == Sensor::accelerometer ? f->gravity : s == Sensor::magnetometer ? f->field : 0.0;
-              co.fit.unit = s == Sensor::accelerometer ? accel_unit(f->gravity) : "input units";
-              auto run = calibrate(r, s, co);
-              if (run) {
-                in.calibrations[s] = run->calibration;
-              } else {
-                in.failures[static_cast<std::size_t>(s)] = run.error().message;
-              }
-            }
-            const nlohmann::json data = report_data(in);
-            if (auto s = io::write_file_atomically(f->output, html_page(data)); !s) return fail(s.error());
-            const auto ids = figure_ids(data);
-            fmt::print("report of {} written to {} ({} figures, {:.2f} MB)\n", source, f->output, ids.size(),
-                       static_cast<double>(std::filesystem::file_size(f->output)) / 1e6);
-            for (const auto& item : data["summary"]) {
-              fmt::print("  {}: {}\n", item["sensor"].get<std::string>(), item["status"].get<std::string>());
-            }
-            if (!f->png.empty()) {
-              if (auto s = write_pngs(f->output, ids, f->png); !s) return fail(s.error());
-              fmt::print("  {} figures written to {}/\n", ids.size(), f->png);
-            }
-            return kExitOk;
-          }};
+        ReportInput in;
+        in.recording = &rec;
+        in.magnetometer = mag;
+        in.still = f->still;
+        in.max_points = f->max_points;
+        in.command = command_line();
+        if (!f->calibration.empty()) {
+          auto file = io::read_calibration(f->calibration);
+          if (!file) return fail(file.error());
+          in.calibrations = std::move(*file);
+        }
+        if (f->imu && f->calibration.empty()) {
+          FitOptions mag_fit;
+          mag_fit.reference = f->field;
+          mag_fit.unit = f->field > 0 ? "units of --field" : "input units";
+          const auto io = imu_options(files, f->gravity, f->still, MagFlags{}, mag_fit);
+          if (!io) return fail(io.error());
+          auto cal = calibrate_imu(rec, *io, mag);
+          if (!cal) return fail(cal.error());
+          in.calibrations[Sensor::accelerometer] = cal->accelerometer;
+          in.calibrations[Sensor::gyroscope] = cal->gyroscope;
+          if (cal->magnetometer) in.calibrations[Sensor::magnetometer] = *cal->magnetometer;
+          in.calibrations.imu = imu_summary(rec, *cal);
+        }
+        for (Sensor s : kAllSensors) {
+          const io::Recording& r = s == Sensor::magnetometer && mag ? *mag : rec;
+          if (!r.has(s) || in.calibrations[s]) continue;
+          CalibrateOptions co;
+          co.still = f->still;
+          co.fit.reference = s == Sensor::accelerometer ? f->gravity : s == Sensor::magnetometer ? f->field : 0.0;
+          co.fit.unit = s == Sensor::accelerometer ? accel_unit(f->gravity) : "input units";
+          auto run = calibrate(r, s, co);
+          if (run) {
+            in.calibrations[s] = run->calibration;
+          } else {
+            in.failures[static_cast<std::size_t>(s)] = run.error().message;
+          }
+        }
+        const nlohmann::json data = report_data(in);
+        if (auto s = io::write_file_atomically(f->output, html_page(data)); !s) return fail(s.error());
+        const auto ids = figure_ids(data);
+        fmt::print("report of {} written to {} ({} figures, {:.2f} MB)\n", source, f->output, ids.size(),
+                   static_cast<double>(std::filesystem::file_size(f->output)) / 1e6);
+        for (const auto& item : data["summary"]) {
+          fmt::print("  {}: {}\n", item["sensor"].get<std::string>(), item["status"].get<std::string>());
+        }
+        if (!f->png.empty()) {
+          if (auto s = write_pngs(f->output, ids, f->png); !s) return fail(s.error());
+          fmt::print("  {} figures written to {}/\n", ids.size(), f->png);
+        }
+        return kExitOk;
+      }};
 }
 
 }  // namespace triax::cli

@@ -191,9 +191,8 @@ Expected<Calibration> MagCalibrator::finish() const {
         fmt::format("only {} magnetometer samples; a calibration needs thousands over all orientations", all.cols())};
   }
   // A turn about one axis cannot separate the offset along it from the field's size,
-  // whatever the model.
-  // Seen from the samples' centre (no sphere fits them) they are a ring, and the
-  // coverage names the two caps the turn never reached.
+  // whatever the model. Seen from the samples' centre (no sphere fits them) they are a
+  // ring, and the coverage names the two caps the turn never reached.
   if (const Status spread = check_ellipsoid_samples(scatter_); !spread) {
     const Eigen::Vector3d centre = all.rowwise().mean();
     return Error{spread.error().message + "; the samples cover " +
