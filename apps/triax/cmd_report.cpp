@@ -177,16 +177,20 @@ Command add_report_command(CLI::App& root) {
           mag_fit.unit = f->field > 0 ? "units of --field" : "input units";
           const auto io = imu_options(files, f->gravity, f->still, MagFlags{}, mag_fit);
           if (!io) return fail(io.error());
-          auto cal = calibrate_imu(rec, *io, mag);
-          if (!cal) return fail(cal.error());
-          in.calibrations[Sensor::accelerometer] = cal->accelerometer;
-          in.calibrations[Sensor::gyroscope] = cal->gyroscope;
-          if (cal->magnetometer) in.calibrations[Sensor::magnetometer] = *cal->magnetometer;
-          in.calibrations.imu = imu_summary(rec, *cal);
+          if (auto cal = calibrate_imu(rec, *io, mag)) {
+            in.calibrations[Sensor::accelerometer] = cal->accelerometer;
+            in.calibrations[Sensor::gyroscope] = cal->gyroscope;
+            if (cal->magnetometer) in.calibrations[Sensor::magnetometer] = *cal->magnetometer;
+            in.calibrations.imu = imu_summary(rec, *cal);
+          } else {
+            // The report of a failed IMU calibration shows why: the reason, and the
+            // recording with the still intervals that were found.
+            for (auto& why : in.failures) why = "the IMU calibration failed: " + cal.error().message;
+          }
         }
         for (Sensor s : kAllSensors) {
           const io::Recording& r = s == Sensor::magnetometer && mag ? *mag : rec;
-          if (!r.has(s) || in.calibrations[s]) continue;
+          if (!r.has(s) || in.calibrations[s] || !in.failures[static_cast<std::size_t>(s)].empty()) continue;
           CalibrateOptions co;
           co.still = f->still;
           co.fit.reference = s == Sensor::accelerometer ? f->gravity : s == Sensor::magnetometer ? f->field : 0.0;

@@ -437,6 +437,17 @@ TEST(Cli, CalibrateImuFromOneFileOrSeparateFiles) {
   ASSERT_EQ(run(kTriax + " simulate imu --seed 5 --poses 6 -o " + dir.file("few.csv")), 0);
   EXPECT_EQ(run(kTriax + " calibrate imu " + dir.file("few.csv") + " -o " + dir.file("few.json"), &out), 2);
   EXPECT_NE(out.find("found at most 6 still poses"), std::string::npos) << out;
+  // Its report says so for every sensor and still draws the recording with the poses found.
+  ASSERT_EQ(run(kTriax + " report --imu " + dir.file("few.csv") + " -o " + html, &out), 0) << out;
+  EXPECT_NE(out.find("accelerometer: fail"), std::string::npos) << out;
+  const auto failed = report_data(html);
+  for (const auto& item : failed["summary"]) {
+    EXPECT_EQ(item["status"], "fail") << item.dump();
+    EXPECT_NE(item["reasons"][0].get<std::string>().find("found at most 6 still poses"), std::string::npos)
+        << item.dump();
+  }
+  EXPECT_GE(failed["timeseries"]["still"].size(), 6u);
+  EXPECT_TRUE(failed["sensors"]["magnetometer"].contains("cloud"));
   EXPECT_EQ(run(kTriax + " calibrate imu --accel " + a + " -o " + dir.file("x.json"), &out), 2);
   EXPECT_NE(out.find("--gyro"), std::string::npos) << out;
 }
