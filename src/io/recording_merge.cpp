@@ -50,12 +50,7 @@ Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recor
 }
 
 Expected<Recording> merge_imu(const Recording& accelerometer, const Recording& gyroscope) {
-  const auto rate = [](const Recording& r) {
-    if (r.t_ns.size() < 2 || r.t_ns.back() <= r.t_ns.front()) return 0.0;
-    return static_cast<double>(r.t_ns.size() - 1) / static_cast<double>(r.t_ns.back() - r.t_ns.front());
-  };
-  if (rate(gyroscope) > rate(accelerometer)) return merge_by_time(gyroscope, {accelerometer});
-  return merge_by_time(accelerometer, {gyroscope});
+  return merge_by_time(gyroscope, {accelerometer});
 }
 
 }  // namespace triax::io

@@ -193,42 +193,46 @@ io::Recording every_nth(const io::Recording& joint, Sensor sensor, int step) {
   return out;
 }
 
-// Each sensor in a file of its own at its own rate (accelerometer 50 Hz, gyroscope 200 Hz,
-// magnetometer 20 Hz): the gyroscope keeps its rate and the magnetometer its own samples,
-// so the standard errors stay honest (interpolated at a 50 Hz base, the magnetometer's
-// offset errors were 2.0 of its standard errors).
+// Each sensor in a file of its own at its own rate, the gyroscope slower or faster than the
+// accelerometer (magnetometer 20 Hz): the gyroscope and the magnetometer keep their own
+// samples, so the standard errors stay honest (the magnetometer interpolated at a 50 Hz
+// accelerometer's stamps had offset errors of 2.0 standard errors; a 50 Hz gyroscope
+// interpolated at 200 Hz would understate its bias's).
 TEST(ImuCalibration, SeparateFilesAtTheirOwnRates) {
-  double zm = 0, zg = 0, zgb = 0;
-  const int seeds = 20;
-  for (std::uint64_t seed = 301; seed < 301 + static_cast<std::uint64_t>(seeds); ++seed) {
-    auto o = scenario(seed);
-    o.rate_hz = 200;
-    auto s = sim::simulate(o);
-    ASSERT_TRUE(s);
-    const io::Recording joint = sim::to_recording(*s);
-    const io::Recording acc = every_nth(joint, Sensor::accelerometer, 4), gyr = every_nth(joint, Sensor::gyroscope, 1),
-                        mag = every_nth(joint, Sensor::magnetometer, 10);
-    auto merged = io::merge_imu(acc, gyr);
-    ASSERT_TRUE(merged);
-    // On the gyroscope's time base, cut to where the accelerometer recorded too.
-    EXPECT_EQ(merged->t_ns[1] - merged->t_ns[0], gyr.t_ns[1] - gyr.t_ns[0]);
-    EXPECT_GE(merged->size(), gyr.size() - 3);
-    auto cal = calibrate_imu(*merged, {}, &mag);
-    ASSERT_TRUE(cal) << cal.error().message;
-    const Calibration &ta = *s->truth[0], &tg = *s->truth[1], &tm = *s->truth[2];
-    const Calibration &g = cal->gyroscope, &m = *cal->magnetometer;
-    const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
-    const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
-    for (int i = 0; i < 3; ++i) {
-      zm += std::pow((m.b[i] - tm.b[i]) / (*m.b_std)[i], 2) / 3;
-      zgb += std::pow((g.b[i] - tg.b[i]) / (*g.b_std)[i], 2) / 3;
-      for (int j = 0; j < 3; ++j) zg += std::pow((g.A(i, j) - G(i, j)) / (*g.A_std)(i, j), 2) / 9;
+  for (const auto& [acc_step, gyr_step] : {std::pair{4, 1}, std::pair{1, 4}}) {
+    double zm = 0, zg = 0, zgb = 0;
+    const int seeds = 20;
+    for (std::uint64_t seed = 301; seed < 301 + static_cast<std::uint64_t>(seeds); ++seed) {
+      auto o = scenario(seed);
+      o.rate_hz = 200;
+      auto s = sim::simulate(o);
+      ASSERT_TRUE(s);
+      const io::Recording joint = sim::to_recording(*s);
+      const io::Recording acc = every_nth(joint, Sensor::accelerometer, acc_step),
+                          gyr = every_nth(joint, Sensor::gyroscope, gyr_step),
+                          mag = every_nth(joint, Sensor::magnetometer, 10);
+      auto merged = io::merge_imu(acc, gyr);
+      ASSERT_TRUE(merged);
+      // On the gyroscope's time base, cut to where the accelerometer recorded too.
+      EXPECT_EQ(merged->t_ns[1] - merged->t_ns[0], gyr.t_ns[1] - gyr.t_ns[0]);
+      EXPECT_GE(merged->size(), gyr.size() - 3);
+      auto cal = calibrate_imu(*merged, {}, &mag);
+      ASSERT_TRUE(cal) << cal.error().message;
+      const Calibration &ta = *s->truth[0], &tg = *s->truth[1], &tm = *s->truth[2];
+      const Calibration &g = cal->gyroscope, &m = *cal->magnetometer;
+      const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
+      const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
+      for (int i = 0; i < 3; ++i) {
+        zm += std::pow((m.b[i] - tm.b[i]) / (*m.b_std)[i], 2) / 3;
+        zgb += std::pow((g.b[i] - tg.b[i]) / (*g.b_std)[i], 2) / 3;
+        for (int j = 0; j < 3; ++j) zg += std::pow((g.A(i, j) - G(i, j)) / (*g.A_std)(i, j), 2) / 9;
+      }
     }
-  }
-  for (const auto& [name, z] : {std::pair{"magnetometer b", zm}, {"gyro A", zg}, {"gyro b", zgb}}) {
-    const double rms = std::sqrt(z / seeds);
-    EXPECT_GT(rms, 0.7) << name;
-    EXPECT_LT(rms, 1.5) << name;
+    for (const auto& [name, z] : {std::pair{"magnetometer b", zm}, {"gyro A", zg}, {"gyro b", zgb}}) {
+      const double rms = std::sqrt(z / seeds);
+      EXPECT_GT(rms, 0.7) << name << ", accelerometer every " << acc_step << ", gyroscope every " << gyr_step;
+      EXPECT_LT(rms, 1.5) << name << ", accelerometer every " << acc_step << ", gyroscope every " << gyr_step;
+    }
   }
   // The magnetometer in the merged file as well as apart: refused, not fitted twice.
   auto s = sim::simulate(scenario(7));

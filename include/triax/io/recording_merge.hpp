@@ -15,8 +15,10 @@ namespace triax::io {
 // `base` already.
 Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recording>& others);
 
-// The accelerometer's and the gyroscope's files on the time base of the denser one: the
-// gyroscope's readings are integrated, so a slower accelerometer's stamps must not thin them.
+// The accelerometer's and the gyroscope's files on the gyroscope's time base. Its readings
+// are integrated and their scatter at rest sets the bias's standard error, so they are
+// never interpolated; the accelerometer is used through pose means, whose standard errors
+// come from the fit's residual and so do not depend on how many samples they average.
 Expected<Recording> merge_imu(const Recording& accelerometer, const Recording& gyroscope);
 
 }  // namespace triax::io
