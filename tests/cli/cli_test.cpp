@@ -377,7 +377,15 @@ TEST(Cli, CalibrateImuFromOneFileOrSeparateFiles) {
   EXPECT_NEAR(page["imu"]["initial"][1].get<double>(), 25.0, 0.02);
   ASSERT_EQ(run(kTriax + " calibrate imu" + files + " --init-static 25 -o " + dir.file("i25.json"), &out), 0) << out;
   const auto i25 = io::read_calibration(dir.file("i25.json"));
-  ASSERT_TRUE(i25);
+  ASSERT_TRUE(i25 && i25->imu);
+  // The shaded intervals are the initial rest and the poses the calibration used.
+  const auto& still = page["timeseries"]["still"];
+  ASSERT_EQ(still.size(), i25->imu->poses_s.size() + 1);
+  EXPECT_NEAR(still[0][1].get<double>(), 25.0, 0.02);
+  for (std::size_t k = 0; k < i25->imu->poses_s.size(); ++k) {
+    EXPECT_NEAR(still[k + 1][0].get<double>(), i25->imu->poses_s[k].first, 1e-6) << k;
+    EXPECT_NEAR(still[k + 1][1].get<double>(), i25->imu->poses_s[k].second, 1e-6) << k;
+  }
   for (Sensor s : kAllSensors) {
     const auto& A = page["sensors"][std::string(to_string(s))]["calibration"]["A"];
     for (int r = 0; r < 3; ++r) {

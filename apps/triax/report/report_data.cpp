@@ -207,6 +207,34 @@ std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& 
               {"model", model}};
 }
 
+// The still intervals an IMU calibration used, from its summary's times: the initial
+// rest and the poses it found at its own threshold.
+std::vector<StaticInterval> intervals_of(const io::Recording& rec, const io::ImuSummary& imu) {
+  // The first sample at or after `seconds` (the summary's times are the samples' own).
+  const auto index_at = [&](double seconds) {
+    std::size_t lo = 0, hi = rec.size();
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (rec.time_s(mid) < seconds - 1e-6) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    return lo;
+  };
+  std::vector<StaticInterval> out;
+  const auto add = [&](double from, double to) {
+    StaticInterval iv;
+    iv.begin = index_at(from);
+    iv.end = std::min(rec.size(), index_at(to) + 1);
+    if (iv.end > iv.begin) out.push_back(iv);
+  };
+  add(imu.initial_start_s, imu.initial_end_s);
+  for (const auto& [from, to] : imu.poses_s) add(from, to);
+  return out;
+}
+
 }  // namespace
 
 json report_data(const ReportInput& in) {
@@ -226,6 +254,11 @@ json report_data(const ReportInput& in) {
   std::optional<StaticDetection> detection;
   if (rec.has(Sensor::accelerometer) || rec.has(Sensor::gyroscope)) {
     if (auto d = detect_static(rec, in.still)) detection = std::move(*d);
+  }
+  // With an IMU calibration the intervals shown are those it used, not a fresh detection's.
+  if (in.calibrations.imu) {
+    if (!detection) detection.emplace();
+    detection->intervals = intervals_of(rec, *in.calibrations.imu);
   }
   json summary = json::array();
   json sensors = json::object();
