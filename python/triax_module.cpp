@@ -348,20 +348,34 @@ PYBIND11_MODULE(_triax, m) {
   m.def(
       "calibrate_imu",
       [](const py::handle& acc, const py::handle& gyro, double rate, const py::handle& mag, double gravity,
-         double field, double init_static) {
+         double field, double init_static, double mag_rate) {
         const SampleArray a(acc, "acc"), g(gyro, "gyro");
         std::optional<SampleArray> h;
         if (!mag.is_none()) h.emplace(mag, "mag");
         if (!(rate > 0)) throw py::value_error("rate must be > 0 Hz");
-        const io::Recording rec = recording_of(
-            {{Sensor::accelerometer, &a}, {Sensor::gyroscope, &g}, {Sensor::magnetometer, h ? &*h : nullptr}}, rate);
+        if (!(mag_rate >= 0)) throw py::value_error("mag_rate must be > 0 Hz (or 0: the rate of the others)");
+        // A magnetometer at a rate of its own stays apart, both on clocks starting at 0.
+        const bool apart = h && mag_rate > 0;
+        const auto stamps = [](io::Recording& r, double hz) {
+          for (std::size_t i = 0; i < r.size(); ++i) r.t_ns.push_back(std::llround(static_cast<double>(i) * 1e9 / hz));
+        };
+        io::Recording rec = recording_of(
+            {{Sensor::accelerometer, &a}, {Sensor::gyroscope, &g}, {Sensor::magnetometer, h && !apart ? &*h : nullptr}},
+            rate);
+        std::optional<io::Recording> own_mag;
+        if (apart) {
+          stamps(rec, rate);
+          own_mag = recording_of({{Sensor::magnetometer, &*h}}, mag_rate);
+          stamps(*own_mag, mag_rate);
+        }
         ImuOptions o;
         o.gravity = gravity;
         o.accel_unit = gravity == 1.0 ? "g" : "gravity units";
         o.init_static_s = init_static;
         o.magnetometer.fit.reference = field;
         o.magnetometer.fit.unit = field > 0 ? "units of field" : "input units";
-        const ImuCalibration cal = unwrap(without_gil([&] { return calibrate_imu(rec, o); }));
+        const ImuCalibration cal =
+            unwrap(without_gil([&] { return calibrate_imu(rec, o, own_mag ? &*own_mag : nullptr); }));
         py::dict out;
         out["accel"] = cal.accelerometer;
         out["gyro"] = cal.gyroscope;
@@ -373,9 +387,11 @@ PYBIND11_MODULE(_triax, m) {
         return out;
       },
       py::arg("acc"), py::arg("gyro"), py::arg("rate"), py::arg("mag") = py::none(), py::arg("gravity") = 1.0,
-      py::arg("field") = 0.0, py::arg("init_static") = 0.0,
+      py::arg("field") = 0.0, py::arg("init_static") = 0.0, py::arg("mag_rate") = 0.0,
       "All sensors from one multi-pose recording (initial rest, 12 or more still poses), as `triax calibrate imu`: "
-      "a dict with accel, gyro, mag (Calibration or None), threshold_factor, poses, dip_deg, warnings.");
+      "a dict with accel, gyro, mag (Calibration or None), threshold_factor, poses, dip_deg, warnings. mag_rate: "
+      "the magnetometer's own rate when it was sampled apart (its rows then need not match; both start at t = 0), "
+      "as `calibrate imu --mag`.");
 
   m.def(
       "allan",

@@ -148,5 +148,22 @@ def test_imu_matches_the_cli(tmp):
         np.testing.assert_allclose(out[key].A, A, rtol=0, atol=1e-9)
         np.testing.assert_allclose(out[key].b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
     assert out["poses"] >= 36 and abs(out["dip_deg"] - 62.0) < 0.1
+
+    # A magnetometer at a fifth of the rate, apart: as `calibrate imu FILE --mag MAG`.
+    n = rec.accel.shape[0]
+    t = np.arange(n) / rec.rate
+    acc_gyr_path, mag_path = os.path.join(tmp, "accgyr.csv"), os.path.join(tmp, "mag5.csv")
+    np.savetxt(acc_gyr_path, np.column_stack([t, rec.accel, rec.gyro]), delimiter=",",
+               header="t,ax,ay,az,gx,gy,gz", comments="", fmt="%.17g")
+    np.savetxt(mag_path, np.column_stack([t[::5], rec.mag[::5]]), delimiter=",", header="t,mx,my,mz",
+               comments="", fmt="%.17g")
+    run("calibrate", "imu", acc_gyr_path, "--mag", mag_path, "-o", os.path.join(tmp, "apart.json"))
+    apart = triax.calibrate_imu(rec.accel, rec.gyro, rec.rate, mag=rec.mag[::5], mag_rate=rec.rate / 5)
+    A, b = cli_calibration(acc_gyr_path, "magnetometer", os.path.join(tmp, "apart.json"))
+    np.testing.assert_allclose(apart["mag"].A, A, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(apart["mag"].b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
+    assert apart["mag"].quality["samples_seen"] == rec.mag[::5].shape[0]
+    with pytest.raises(ValueError, match="mag_rate"):
+        triax.calibrate_imu(rec.accel, rec.gyro, rec.rate, mag=rec.mag, mag_rate=-1)
     with pytest.raises(ValueError, match="still poses"):
         triax.calibrate_imu(rec.accel[:4000], rec.gyro[:4000], rec.rate)
