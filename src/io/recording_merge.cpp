@@ -50,7 +50,10 @@ Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recor
 }
 
 Expected<Recording> merge_imu(const Recording& accelerometer, const Recording& gyroscope) {
-  return merge_by_time(gyroscope, {accelerometer});
+  auto merged = merge_by_time(gyroscope, {accelerometer});
+  // Messages about the pair name both files.
+  if (merged) merged->path = accelerometer.path + " + " + gyroscope.path;
+  return merged;
 }
 
 }  // namespace triax::io

@@ -213,6 +213,7 @@ TEST(ImuCalibration, SeparateFilesAtTheirOwnRates) {
                           mag = every_nth(joint, Sensor::magnetometer, 10);
       auto merged = io::merge_imu(acc, gyr);
       ASSERT_TRUE(merged);
+      EXPECT_EQ(merged->path, "accelerometer.csv + gyroscope.csv");
       // On the gyroscope's time base, cut to where the accelerometer recorded too.
       EXPECT_EQ(merged->t_ns[1] - merged->t_ns[0], gyr.t_ns[1] - gyr.t_ns[0]);
       EXPECT_GE(merged->size(), gyr.size() - 3);
