@@ -328,11 +328,8 @@ PYBIND11_MODULE(_triax, m) {
         fit.unit = field > 0 ? "units of field" : "input units";
         const Method chosen = method_of(method);
         MagCalibratorOptions trusted;
-        if (model != "auto") {
-          for (MagModel k : {MagModel::hard, MagModel::diagonal, MagModel::full}) {
-            if (model == to_string(k)) trusted.model = k;
-          }
-          if (!trusted.model) throw py::value_error("model \"" + model + "\": expected auto, hard, diagonal or full");
+        if (!set_mag_model(trusted, model)) {
+          throw py::value_error("model \"" + model + "\": expected auto, hard, diagonal, full or planar");
         }
         const auto l = robust_loss_from_string(loss);
         if (!l) throw py::value_error("loss \"" + loss + "\": expected none, huber or cauchy");
@@ -342,7 +339,8 @@ PYBIND11_MODULE(_triax, m) {
       py::arg("mag"), py::arg("method") = "auto", py::arg("field") = 0.0, py::arg("center") = true,
       py::arg("model") = "auto", py::arg("loss") = "huber",
       "Magnetometer calibration. auto/ml: li refined by maximum likelihood with model choice (model: auto, hard, "
-      "diagonal, full), robust loss (huber, cauchy, none), thinning, coverage, bounds and standard errors (see "
+      "diagonal, full; planar for turns about the vertical only: the horizontal field), robust loss (huber, cauchy, "
+      "none), thinning, coverage, bounds and standard errors (see "
       "Calibration.quality); li, merayo, frosio: the paper's fits over all samples. field 0 estimates it.");
 
   m.def(

@@ -24,6 +24,7 @@ add_library(triax
   fit/mag_alignment.cpp
   fit/imu_calibration.cpp
   fit/mag_ml.cpp
+  fit/mag_planar.cpp
   fit/mag_bounds.cpp
   fit/mag_calibrator.cpp
   fit/gyro_bias.cpp

@@ -21,6 +21,7 @@ add_executable(triax_tests
   fit/gyro_bias_test.cpp
   fit/mag_ml_test.cpp
   fit/mag_calibrator_test.cpp
+  fit/mag_planar_test.cpp
   fit/imu_calibration_test.cpp
   quality/evaluate_test.cpp
   quality/heading_error_test.cpp

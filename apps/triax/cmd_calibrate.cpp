@@ -42,8 +42,13 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
   if (c.magnetometer) {
     const MagnetometerQuality& q = *c.magnetometer;
     fmt::print("  model {} ({})\n", q.model, q.model_reason);
-    fmt::print("  coverage {:.0f} % of the sphere ({}/80 cells){}{}\n", 100 * q.coverage, q.covered_cells,
-               q.missing.empty() ? "" : "; none around ", fmt::join(q.missing, ", "));
+    if (q.model == "planar") {
+      fmt::print("  coverage {:.0f} % of the turn ({}/36 sectors of 10 deg){}{}\n", 100 * q.coverage, q.covered_cells,
+                 q.missing.empty() ? "" : "; none at ", fmt::join(q.missing, ", "));
+    } else {
+      fmt::print("  coverage {:.0f} % of the sphere ({}/80 cells){}{}\n", 100 * q.coverage, q.covered_cells,
+                 q.missing.empty() ? "" : "; none around ", fmt::join(q.missing, ", "));
+    }
     fmt::print(
         "  fitted {} of {} samples ({} thinned in dense regions, {} screened out as outliers); {} "
         "down-weighted by the {} loss\n",
@@ -92,7 +97,9 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
   if (auto finite = check_finite(*cal); !finite) return finite.error();
   CalibrationRun run;
   run.calibration = std::move(*cal);
-  run.method_reason = "li refined geometrically, with coverage, model choice and bounds";
+  run.method_reason = run.calibration.method == "planar"
+                          ? "the ellipse of a turn about one axis, fitted geometrically: the horizontal field"
+                          : "li refined geometrically, with coverage, model choice and bounds";
   return run;
 }
 

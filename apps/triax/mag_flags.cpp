@@ -42,7 +42,9 @@ Expected<std::pair<double, std::string>> field_from_wmm(const std::vector<std::s
 
 void add_mag_flags(CLI::App* app, MagFlags& m) {
   const std::string group = "Magnetometer (auto and ml)";
-  app->add_option("--model", m.model, "hard (offset only), diagonal, full or auto (the simplest the data supports)")
+  app->add_option("--model", m.model,
+                  "hard (offset only), diagonal, full, auto (the simplest the data supports), or planar (turns about "
+                  "the vertical only: the horizontal field)")
       ->capture_default_str()
       ->group(group);
   app->add_option("--loss", m.loss, "Robust loss: none, huber or cauchy")->capture_default_str()->group(group);
@@ -72,13 +74,8 @@ void add_mag_flags(CLI::App* app, MagFlags& m) {
 Expected<MagCalibratorOptions> mag_options(const MagFlags& m, const FitOptions& fit) {
   MagCalibratorOptions o;
   o.fit = fit;
-  if (m.model != "auto") {
-    std::optional<MagModel> model;
-    for (MagModel k : {MagModel::hard, MagModel::diagonal, MagModel::full}) {
-      if (m.model == to_string(k)) model = k;
-    }
-    if (!model) return Error{fmt::format("--model {}: expected hard, diagonal, full or auto", m.model)};
-    o.model = model;
+  if (!set_mag_model(o, m.model)) {
+    return Error{fmt::format("--model {}: expected hard, diagonal, full, planar or auto", m.model)};
   }
   const auto loss = robust_loss_from_string(m.loss);
   if (!loss) return Error{fmt::format("--loss {}: expected none, huber or cauchy", m.loss)};

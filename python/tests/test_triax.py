@@ -51,6 +51,25 @@ def test_magnetometer_matches_the_cli(tmp):
         triax.calibrate_mag(rec.mag, model="round")
 
 
+def test_planar_magnetometer_matches_the_cli(tmp):
+    # A turn on a table: the horizontal field only, as `calibrate mag --model planar`.
+    yaw = np.linspace(0, 6 * np.pi, 3000)
+    rng = np.random.default_rng(7)
+    mag = np.column_stack([22.5 * np.cos(yaw) + 10, 18.0 * np.sin(yaw) + 20, np.full_like(yaw, -42.3)])
+    mag += rng.normal(scale=0.2, size=mag.shape)
+    path, cal_path = os.path.join(tmp, "flat.csv"), os.path.join(tmp, "flat.json")
+    np.savetxt(path, mag, delimiter=",", header="mx,my,mz", comments="", fmt="%.17g")
+    run("calibrate", "mag", path, "--model", "planar", "-o", cal_path)
+    A, b = cli_calibration(path, "magnetometer", cal_path)
+    cal = triax.calibrate_mag(mag, model="planar")
+    assert cal.method == "planar" and cal.quality["model"] == "planar"
+    np.testing.assert_allclose(cal.A, A, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(cal.b, b, rtol=0, atol=1e-9 * np.abs(b).max())
+    np.testing.assert_allclose(cal.b[:2], [10, 20], atol=0.05)
+    with pytest.raises(ValueError, match="planar"):
+        triax.calibrate_mag(mag)
+
+
 def test_accelerometer_and_gyro_match_the_cli(tmp):
     rec_path, cal_path = os.path.join(tmp, "six.csv"), os.path.join(tmp, "acc.json")
     run("simulate", "six-position", "--seed", "4", "-o", rec_path)

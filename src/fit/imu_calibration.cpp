@@ -45,6 +45,11 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
   if (!rec.has(Sensor::accelerometer) || !rec.has(Sensor::gyroscope)) {
     return Error{fmt::format("{}: an IMU calibration needs accelerometer and gyroscope columns", rec.path)};
   }
+  if (o.magnetometer.planar) {
+    return Error{
+        "the IMU's poses turn the sensor every way: the planar magnetometer model is for turns about one "
+        "axis (calibrate mag --model planar)"};
+  }
   if (magnetometer) {
     if (!magnetometer->has(Sensor::magnetometer)) {
       return Error{fmt::format("{}: no magnetometer columns", magnetometer->path)};

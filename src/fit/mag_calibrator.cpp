@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "triax/fit/ellipsoid_li.hpp"
+#include "triax/fit/mag_planar.hpp"
 #include "triax/noise/noise_fit.hpp"
 #include "triax/quality/heading_error.hpp"
 #include "triax/quality/residuals.hpp"
@@ -190,13 +191,16 @@ Expected<Calibration> MagCalibrator::finish() const {
     return Error{
         fmt::format("only {} magnetometer samples; a calibration needs thousands over all orientations", all.cols())};
   }
+  if (options_.planar) return finish_planar(all);
   // A turn about one axis cannot separate the offset along it from the field's size,
   // whatever the model. Seen from the samples' centre (no sphere fits them) they are a
   // ring, and the coverage names the two caps the turn never reached.
   if (const Status spread = check_ellipsoid_samples(scatter_); !spread) {
     const Eigen::Vector3d centre = all.rowwise().mean();
     return Error{spread.error().message + "; the samples cover " +
-                 coverage_of_directions(all.colwise() - centre).describe()};
+                 coverage_of_directions(all.colwise() - centre).describe() +
+                 "; or, for a turn about the vertical only (a table, a ground vehicle), --model planar calibrates "
+                 "the horizontal field"};
   }
 
   // 1. The start; the kept samples thinned in its cells (so a long still pose weighs
@@ -330,6 +334,65 @@ Expected<Calibration> MagCalibrator::finish() const {
   if (cov.share < options_.coverage_warning) {
     cal.warnings.push_back(
         fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));
+  }
+  cal.magnetometer = std::move(q);
+  return cal;
+}
+
+bool set_mag_model(MagCalibratorOptions& o, std::string_view name) {
+  o.model.reset();
+  o.planar = name == "planar";
+  for (MagModel k : {MagModel::hard, MagModel::diagonal, MagModel::full}) {
+    if (name == to_string(k)) o.model = k;
+  }
+  return o.planar || o.model || name == "auto";
+}
+
+Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) const {
+  if (options_.fit.reference > 0) {
+    return Error{
+        "--model planar calibrates the horizontal field only, whose size it estimates in the input's unit: "
+        "drop --field (and --field-from-wmm)"};
+  }
+  PlanarOptions po;
+  po.loss = options_.loss;
+  po.loss_scale = options_.loss_scale;
+  po.max_iterations = options_.fit.max_iterations;
+  po.max_axis_ratio = options_.bounds.enabled ? options_.bounds.max_axis_ratio : 1e9;
+  auto fit = fit_planar(all, po);
+  if (!fit) return fit.error();
+  Calibration cal = std::move(fit->calibration);
+  cal.samples = seen();
+  cal.stats.norm_rms_before = norm_rms(all, cal.reference);
+  cal.stats.norm_rms_after = norm_rms(all, cal);
+  const Eigen::Vector3d& n = fit->axis;
+  MagnetometerQuality q;
+  q.model = "planar";
+  q.model_reason = fmt::format(
+      "asked for: turns about the axis ({:.3f}, {:.3f}, {:.3f}); x_hat's first two components are the horizontal "
+      "field, its third the distance from the turn's plane; headings hold while the sensor stays as level as it was",
+      n[0], n[1], n[2]);
+  q.loss = std::string(to_string(options_.loss));
+  q.loss_scale = fit->loss_scale;
+  q.downweighted = fit->downweighted;
+  q.samples_seen = seen();
+  q.thinned = seen() - static_cast<std::size_t>(all.cols());
+  q.samples_fitted = static_cast<std::size_t>(all.cols());
+  q.residual_sigma = fit->sigma;
+  q.coverage = fit->covered_sectors / 36.0;
+  q.covered_cells = fit->covered_sectors;
+  q.missing = fit->missing;
+  q.heading_error_deg = fit->heading_error_deg;
+  if (q.coverage < options_.coverage_warning) {
+    cal.warnings.push_back(fmt::format("the turn covers only {} of 36 sectors of 10 deg: turn it all the way round",
+                                       fit->covered_sectors));
+  }
+  // Out of its plane the field's vertical part leaks into the horizontal one.
+  if (fit->tilt_spread > 0.05) {
+    cal.warnings.push_back(fmt::format(
+        "the samples stray from the turn's plane by {:.0f} % of the radius: the turn was not level, and the "
+        "headings err by about as much where it tilted",
+        100 * fit->tilt_spread));
   }
   cal.magnetometer = std::move(q);
   return cal;

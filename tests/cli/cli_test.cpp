@@ -295,7 +295,20 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_NE(out.find("plane"), std::string::npos) << out;
   EXPECT_NE(out.find("none around +z"), std::string::npos) << out;  // the caps the turn never reached
   EXPECT_NE(out.find("around -z"), std::string::npos) << out;
+  EXPECT_NE(out.find("--model planar"), std::string::npos) << out;
   EXPECT_FALSE(std::filesystem::exists(dir.file("f.json")));
+  // ... which the planar model calibrates: the horizontal field, its size estimated.
+  ASSERT_EQ(run(kTriax + " calibrate mag " + table + " --model planar -o " + dir.file("f.json"), &out), 0) << out;
+  EXPECT_NE(out.find("of the turn (36/36 sectors"), std::string::npos) << out;
+  const Calibration flat_cal = *(*io::read_calibration(dir.file("f.json")))[Sensor::magnetometer];
+  EXPECT_EQ(flat_cal.method, "planar");
+  ASSERT_TRUE(flat_cal.magnetometer && flat_cal.b_std);
+  EXPECT_EQ(flat_cal.magnetometer->model, "planar");
+  EXPECT_NEAR(flat_cal.reference, 22.5, 1e-3);
+  EXPECT_NEAR(flat_cal.b[0], 10, 1e-3);
+  EXPECT_NEAR(flat_cal.b[1], 20, 1e-3);
+  EXPECT_EQ(run(kTriax + " calibrate mag " + table + " --model planar --field 48 -o " + dir.file("g.json"), &out), 2);
+  EXPECT_NE(out.find("drop --field"), std::string::npos) << out;
 
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --model round", &out), 2);
   EXPECT_NE(out.find("--model round"), std::string::npos) << out;

@@ -15,12 +15,14 @@
 //   3. refusal when the samples cannot determine the model, or the fit breaks the
 //      sanity bounds; a warning when the coverage is low;
 //   4. standard errors, coverage with its missing regions, the predicted heading error.
+// With `planar` the kept samples go to fit/mag_planar instead (turns about one axis).
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "triax/core/calibration.hpp"
@@ -38,6 +40,9 @@ namespace triax {
 struct MagCalibratorOptions {
   FitOptions fit;                 // field (reference; 0: estimated), unit, centring of li
   std::optional<MagModel> model;  // empty: auto
+  // Turns about one axis only: calibrate the horizontal field (fit/mag_planar); never
+  // chosen by auto, which refuses such samples and points here.
+  bool planar = false;
   RobustLoss loss = RobustLoss::huber;
   double loss_scale = 0.0;  // raw units; 0: from the noise (3 robust sigmas)
   std::size_t per_cell = 250;
@@ -46,6 +51,9 @@ struct MagCalibratorOptions {
   // Significance of the likelihood-ratio test that picks the model for auto.
   double model_test_level = 1e-3;
 };
+
+// Sets `o`'s model from its name: auto, hard, diagonal, full or planar; false for another.
+bool set_mag_model(MagCalibratorOptions& o, std::string_view name);
 
 class MagCalibrator {
  public:
@@ -72,6 +80,7 @@ class MagCalibrator {
   void place(std::size_t index);
   void rebuild_cells(const Calibration& cal);
   Eigen::Matrix3Xd kept_samples() const;
+  Expected<Calibration> finish_planar(const Eigen::Matrix3Xd& all) const;
 
   MagCalibratorOptions options_;
   QuadricScatter scatter_;

@@ -1,0 +1,274 @@
+#include "triax/fit/mag_planar.hpp"
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "upper_triangular_fit.hpp"
+
+namespace triax {
+namespace {
+
+constexpr int kSectors = 36;
+
+// p = (S00, S01, S11, c0, c1): the raw-space distance of q from the ellipse along the ray
+// from its centre.
+struct PlanarResidual {
+  Eigen::Vector2d q;
+  double radius;
+  template <class T>
+  bool operator()(const T* p, T* r) const {
+    using std::sqrt;
+    const T d0 = T(q[0]) - p[3], d1 = T(q[1]) - p[4];
+    const T y0 = p[0] * d0 + p[1] * d1, y1 = p[2] * d1;
+    r[0] = sqrt(d0 * d0 + d1 * d1) * (T(1) - T(radius) / sqrt(y0 * y0 + y1 * y1));
+    return true;
+  }
+};
+
+// The plane of the turn: its normal n (towards the sensor axis it is closest to) and u, v.
+struct Plane {
+  Eigen::Vector3d centroid, u, v, n;
+  double spread_across = 0, spread_along = 0;  // RMS distances across and within
+};
+
+Plane plane_of(const Samples& x) {
+  Plane p;
+  p.centroid = x.rowwise().mean();
+  const Eigen::Matrix3Xd d = x.colwise() - p.centroid;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(d * d.transpose() / static_cast<double>(x.cols()));
+  p.n = eig.eigenvectors().col(0);
+  int closest = 0;
+  p.n.cwiseAbs().maxCoeff(&closest);
+  if (p.n[closest] < 0) p.n = -p.n;
+  // u along the sensor's x axis seen in the plane (its y axis for a turn about x), so
+  // that heading 0 is where the sensor's x axis points.
+  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(std::abs(p.n[0]) < 0.7 ? 0 : 1);
+  p.u = (axis - axis.dot(p.n) * p.n).normalized();
+  p.v = p.n.cross(p.u);
+  p.spread_across = std::sqrt(std::max(0.0, eig.eigenvalues()[0]));
+  p.spread_along = std::sqrt(std::max(0.0, eig.eigenvalues()[1] + eig.eigenvalues()[2]));
+  return p;
+}
+
+// The algebraic start: the conic a q0^2 + b q0 q1 + c q1^2 + d q0 + e q1 = 1 through the
+// centred samples (the centroid is inside the ellipse), as S0, c with |S0 (q - c)| = 1.
+Expected<std::pair<Eigen::Matrix2d, Eigen::Vector2d>> conic_start(const Eigen::Matrix2Xd& q) {
+  const double scale = q.colwise().norm().mean();
+  Eigen::MatrixXd D(q.cols(), 5);
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    const double a = q(0, i) / scale, b = q(1, i) / scale;
+    D.row(i) << a * a, a * b, b * b, a, b;
+  }
+  const Eigen::VectorXd t = D.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(q.cols()));
+  Eigen::Matrix2d M;
+  M << t[0], t[1] / 2, t[1] / 2, t[2];
+  const Eigen::Vector2d g(t[3], t[4]);
+  if (!(M.determinant() > 0) || !(M(0, 0) > 0)) {
+    return Error{"the samples do not lie on an ellipse in their plane"};
+  }
+  const Eigen::Vector2d c = -0.5 * M.inverse() * g;
+  const double k = 1 + c.dot(M * c);
+  if (!(k > 0)) return Error{"the samples do not lie on an ellipse in their plane"};
+  const Eigen::Matrix2d E = M / k;
+  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+  S(0, 0) = std::sqrt(E(0, 0));
+  S(0, 1) = E(0, 1) / S(0, 0);
+  S(1, 1) = std::sqrt(E(1, 1) - S(0, 1) * S(0, 1));
+  return std::pair{Eigen::Matrix2d(S / scale), Eigen::Vector2d(c * scale)};
+}
+
+double median_abs(std::vector<double> r) {
+  for (double& v : r) v = std::abs(v);
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  return r[r.size() / 2];
+}
+
+double heading_of(const double* p, const Eigen::Vector2d& q) {
+  const double d0 = q[0] - p[3], d1 = q[1] - p[4];
+  return std::atan2(p[2] * d1, p[0] * d0 + p[1] * d1);
+}
+
+int sector_of(double heading) {
+  const double turn = heading / (2 * M_PI);
+  return std::clamp(static_cast<int>(std::floor((turn - std::floor(turn)) * kSectors)), 0, kSectors - 1);
+}
+
+}  // namespace
+
+Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
+  if (x.cols() < 20) {
+    return Error{fmt::format("planar: only {} samples; a turn needs hundreds all the way round", x.cols())};
+  }
+  const Plane plane = plane_of(x);
+  if (!(plane.spread_along > 0)) return Error{"planar: the samples do not change: the sensor was not turned"};
+  Eigen::Matrix<double, 3, 2> U;
+  U << plane.u, plane.v;
+  const Eigen::Matrix2Xd q = U.transpose() * (x.colwise() - plane.centroid);
+  auto start = conic_start(q);
+  if (!start) return Error{"planar: " + start.error().message};
+  // det S = 1: R is the geometric mean of the semi-axes.
+  const double R = 1 / std::sqrt(start->first.determinant());
+  double p[5] = {start->first(0, 0) * R, start->first(0, 1) * R, start->first(1, 1) * R, start->second[0],
+                 start->second[1]};
+
+  PlanarFit fit;
+  const auto residual_of = [&](const double* params, Eigen::Index i) {
+    double r = 0;
+    PlanarResidual{q.col(i), R}(params, &r);
+    return r;
+  };
+  if (options.loss != RobustLoss::none) {
+    std::vector<double> r;
+    for (Eigen::Index i = 0; i < q.cols(); ++i) r.push_back(residual_of(p, i));
+    fit.loss_scale = options.loss_scale > 0 ? options.loss_scale : 3.0 * 1.4826 * median_abs(r);
+    if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * R;
+  }
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (options.loss == RobustLoss::huber) loss = std::make_unique<ceres::HuberLoss>(fit.loss_scale);
+  if (options.loss == RobustLoss::cauchy) loss = std::make_unique<ceres::CauchyLoss>(fit.loss_scale);
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PlanarResidual, 1, 5>(new PlanarResidual{q.col(i), R}),
+                             loss.get(), p);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(detail::precise_solver_options(options.max_iterations, 1), &problem, &summary);
+  if (!summary.IsSolutionUsable()) return Error{"planar: the solver found no usable solution: " + summary.message};
+
+  // The sandwich covariance, as in fit/mag_ml.
+  using Jet = ceres::Jet<double, 5>;
+  Jet pj[5], r;
+  for (int k = 0; k < 5; ++k) pj[k] = Jet(p[k], k);
+  Eigen::Matrix<double, 5, 5> B = Eigen::Matrix<double, 5, 5>::Zero(), M = B, B_plain = B;
+  std::vector<double> res;
+  for (Eigen::Index i = 0; i < q.cols(); ++i) {
+    PlanarResidual{q.col(i), R}(pj, &r);
+    const Eigen::Matrix<double, 5, 1> g = r.v;
+    const double s = r.a * r.a;
+    double rho[3] = {s, 1, 0};
+    if (loss) loss->Evaluate(s, rho);
+    const double psi = rho[1] * r.a, dpsi = rho[1] + 2 * rho[2] * s;
+    B.noalias() += dpsi * g * g.transpose();
+    B_plain.noalias() += rho[1] * g * g.transpose();
+    M.noalias() += psi * psi * g * g.transpose();
+    res.push_back(r.a);
+    if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
+  }
+  fit.sigma = 1.4826 * median_abs(res);
+
+  // Coverage of the turn: sectors of calibrated heading.
+  std::array<bool, kSectors> covered{};
+  for (Eigen::Index i = 0; i < q.cols(); ++i)
+    covered[static_cast<std::size_t>(sector_of(heading_of(p, q.col(i))))] = true;
+  fit.covered_sectors = static_cast<int>(std::count(covered.begin(), covered.end(), true));
+  std::vector<std::pair<int, int>> arcs;  // (first sector, length) of each empty run
+  for (int k = 0; k < kSectors; ++k) {
+    if (covered[static_cast<std::size_t>(k)] || !covered[static_cast<std::size_t>((k + kSectors - 1) % kSectors)]) {
+      continue;
+    }
+    int length = 0;
+    while (length < kSectors && !covered[static_cast<std::size_t>((k + length) % kSectors)]) ++length;
+    arcs.emplace_back(k, length);
+  }
+  std::stable_sort(arcs.begin(), arcs.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  for (const auto& [first, length] : arcs) {
+    fit.missing.push_back(fmt::format("heading {}-{} deg", first * 10, (first + length) * 10 % 360));
+  }
+  const auto coverage_text = [&] {
+    std::string text = fmt::format("the turn covers {} of 36 sectors of 10 deg", fit.covered_sectors);
+    for (std::size_t k = 0; k < fit.missing.size() && k < 3; ++k) text += (k ? ", " : "; none at ") + fit.missing[k];
+    return text;
+  };
+
+  // Determined: a well-conditioned information, and standard errors under 2 % of the
+  // scale or the radius (as fit/mag_ml asks).
+  const Eigen::Matrix<double, 5, 1> d = B_plain.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 5, 5>> eig(d.asDiagonal() * B_plain * d.asDiagonal());
+  if (!(eig.eigenvalues()[0] > 1e-9 * eig.eigenvalues()[4])) {
+    return Error{
+        fmt::format("planar: the samples do not determine the ellipse of the turn; {}: turn it all the way "
+                    "round",
+                    coverage_text())};
+  }
+  Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(B);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) ldlt.compute(B_plain);
+  const Eigen::Matrix<double, 5, 5> Binv = ldlt.solve(Eigen::Matrix<double, 5, 5>::Identity());
+  const Eigen::Matrix<double, 5, 5> C = Binv * M * Binv;
+  const double s = std::sqrt(std::abs(p[0] * p[2]));
+  static const char* names[5] = {"S(0,0)", "S(0,1)", "S(1,1)", "the centre's u", "the centre's v"};
+  for (int k = 0; k < 5; ++k) {
+    const double relative = std::sqrt(std::max(0.0, C(k, k))) / (k < 3 ? s : R);
+    if (relative > 0.02) {
+      return Error{
+          fmt::format("planar: the samples barely determine {} (standard error {:.1f} % of {}); {}: turn "
+                      "it all the way round",
+                      names[k], 100 * relative, k < 3 ? "the scale" : "the radius", coverage_text())};
+    }
+  }
+  Eigen::Matrix2d S;
+  S << p[0], p[1], 0, p[2];
+  const double axis_ratio = [&] {
+    Eigen::JacobiSVD<Eigen::Matrix2d> svd(S);
+    return svd.singularValues()[0] / svd.singularValues()[1];
+  }();
+  if (axis_ratio > options.max_axis_ratio) {
+    return Error{
+        fmt::format("planar: the ellipse's axes differ {:.2f}-fold, more than the {:.2f} of a sound "
+                    "sensor: a magnet or iron too close?",
+                    axis_ratio, options.max_axis_ratio)};
+  }
+
+  // The common form, and its standard errors (the plane's own uncertainty is second order
+  // for samples in it, and left out).
+  Calibration& cal = fit.calibration;
+  cal.sensor = Sensor::magnetometer;
+  cal.method = "planar";
+  cal.A.row(0) = p[0] * plane.u.transpose() + p[1] * plane.v.transpose();
+  cal.A.row(1) = p[2] * plane.v.transpose();
+  cal.A.row(2) = s * plane.n.transpose();
+  cal.b = plane.centroid + U * Eigen::Vector2d(p[3], p[4]);
+  cal.reference = R;
+  cal.reference_estimated = true;
+  cal.unit = "input units";
+  cal.stats.iterations = static_cast<int>(summary.iterations.size());
+  cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
+  if (!cal.stats.converged) cal.warnings.push_back("planar: the solver stopped before converging: " + summary.message);
+  const Eigen::Vector2d ds(p[2] / (2 * s), p[0] / (2 * s));  // d s / d (S00, S11)
+  const double var_s = ds[0] * ds[0] * C(0, 0) + ds[1] * ds[1] * C(2, 2) + 2 * ds[0] * ds[1] * C(0, 2);
+  Eigen::Matrix3d A_var;
+  for (int k = 0; k < 3; ++k) {
+    const double uk = plane.u[k], vk = plane.v[k];
+    A_var(0, k) = uk * uk * C(0, 0) + vk * vk * C(1, 1) + 2 * uk * vk * C(0, 1);
+    A_var(1, k) = vk * vk * C(2, 2);
+    A_var(2, k) = plane.n[k] * plane.n[k] * var_s;
+  }
+  cal.A_std = A_var.cwiseMax(0.0).cwiseSqrt();
+  const double across = (plane.n.transpose() * (x.colwise() - plane.centroid)).squaredNorm();
+  const Eigen::Matrix3d b_cov =
+      U * C.bottomRightCorner<2, 2>() * U.transpose() +
+      across / static_cast<double>(x.cols() - 1) / static_cast<double>(x.cols()) * plane.n * plane.n.transpose();
+  cal.b_std = b_cov.diagonal().cwiseMax(0.0).cwiseSqrt();
+  fit.axis = plane.n;
+  fit.tilt_spread = plane.spread_across / R;
+
+  // The worst heading error over the turn that the covariance implies.
+  const Eigen::Matrix2d S_inv = S.inverse();
+  for (int deg = 0; deg < 360; ++deg) {
+    const double t = deg * M_PI / 180;
+    const Eigen::Vector2d at = Eigen::Vector2d(p[3], p[4]) + S_inv * (R * Eigen::Vector2d(std::cos(t), std::sin(t)));
+    Jet y0 = pj[0] * (at[0] - pj[3]) + pj[1] * (at[1] - pj[4]), y1 = pj[2] * (at[1] - pj[4]);
+    const Jet heading = atan2(y1, y0);
+    const Eigen::Matrix<double, 5, 1> g = heading.v;
+    fit.heading_error_deg = std::max(fit.heading_error_deg, std::sqrt(std::max(0.0, g.dot(C * g))) * 180 / M_PI);
+  }
+  return fit;
+}
+
+}  // namespace triax
