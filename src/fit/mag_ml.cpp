@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "sandwich_covariance.hpp"
 #include "triax/model/ellipsoid.hpp"
 #include "triax/quality/residuals.hpp"
 #include "upper_triangular_fit.hpp"
@@ -173,39 +174,24 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   Jet pj[6], bj[3], r;
   for (int k = 0; k < m; ++k) pj[k] = Jet(p[k], k);
   for (int k = 0; k < 3; ++k) bj[k] = Jet(b[k], m + k);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(np, np), M = B, B_plain = B;
+  detail::SandwichCovariance sandwich(np, loss.get());
   std::vector<double> res(static_cast<std::size_t>(x.cols()));
   for (Eigen::Index i = 0; i < x.cols(); ++i) {
     ModelResidual{{x.col(i), H}, options.model}(pj, bj, &r);
-    const Eigen::VectorXd g = r.v.head(np);
-    const double s = r.a * r.a;
-    double rho[3] = {s, 1, 0};
-    if (loss) loss->Evaluate(s, rho);
-    const double psi = rho[1] * r.a, dpsi = rho[1] + 2 * rho[2] * s;
-    B.noalias() += dpsi * g * g.transpose();
-    B_plain.noalias() += rho[1] * g * g.transpose();
-    M.noalias() += psi * psi * g * g.transpose();
+    sandwich.add(r.a, r.v.head(np));
     res[static_cast<std::size_t>(i)] = r.a;
     if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
   }
   fit.sigma = 1.4826 * median_abs(res);
 
   // Determined: the information, scaled to unit diagonal, must be well conditioned.
-  const Eigen::VectorXd d = B_plain.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * B_plain * d.asDiagonal());
-  const Eigen::VectorXd lambda = eig.eigenvalues();
-  if (!(lambda[0] > 1e-9 * lambda[np - 1])) {
-    int worst = 0;
-    eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&worst);
+  if (const auto worst = sandwich.undetermined()) {
     fit.determined = false;
     fit.undetermined = fmt::format("the samples do not determine {} of the {} model",
-                                   parameter_name(options.model, worst), to_string(options.model));
+                                   parameter_name(options.model, *worst), to_string(options.model));
     return fit;
   }
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(B);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) ldlt.compute(B_plain);
-  const Eigen::MatrixXd Binv = ldlt.solve(Eigen::MatrixXd::Identity(np, np));
-  const Eigen::MatrixXd C = Binv * M * Binv;
+  const Eigen::MatrixXd C = sandwich.covariance();
 
   // Map to (A row by row, b), with the row flips of upper_matrix.
   Eigen::Matrix<double, 12, Eigen::Dynamic> T = Eigen::Matrix<double, 12, Eigen::Dynamic>::Zero(12, np);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include "sandwich_covariance.hpp"
 #include "upper_triangular_fit.hpp"
 
 namespace triax {
@@ -146,18 +147,11 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   using Jet = ceres::Jet<double, 5>;
   Jet pj[5], r;
   for (int k = 0; k < 5; ++k) pj[k] = Jet(p[k], k);
-  Eigen::Matrix<double, 5, 5> B = Eigen::Matrix<double, 5, 5>::Zero(), M = B, B_plain = B;
+  detail::SandwichCovariance sandwich(5, loss.get());
   std::vector<double> res;
   for (Eigen::Index i = 0; i < q.cols(); ++i) {
     PlanarResidual{q.col(i), R}(pj, &r);
-    const Eigen::Matrix<double, 5, 1> g = r.v;
-    const double s = r.a * r.a;
-    double rho[3] = {s, 1, 0};
-    if (loss) loss->Evaluate(s, rho);
-    const double psi = rho[1] * r.a, dpsi = rho[1] + 2 * rho[2] * s;
-    B.noalias() += dpsi * g * g.transpose();
-    B_plain.noalias() += rho[1] * g * g.transpose();
-    M.noalias() += psi * psi * g * g.transpose();
+    sandwich.add(r.a, r.v);
     res.push_back(r.a);
     if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
   }
@@ -189,18 +183,13 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
 
   // Determined: a well-conditioned information, and standard errors under 2 % of the
   // scale or the radius (as fit/mag_ml asks).
-  const Eigen::Matrix<double, 5, 1> d = B_plain.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 5, 5>> eig(d.asDiagonal() * B_plain * d.asDiagonal());
-  if (!(eig.eigenvalues()[0] > 1e-9 * eig.eigenvalues()[4])) {
+  if (sandwich.undetermined()) {
     return Error{
         fmt::format("planar: the samples do not determine the ellipse of the turn; {}: turn it all the way "
                     "round",
                     coverage_text())};
   }
-  Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(B);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) ldlt.compute(B_plain);
-  const Eigen::Matrix<double, 5, 5> Binv = ldlt.solve(Eigen::Matrix<double, 5, 5>::Identity());
-  const Eigen::Matrix<double, 5, 5> C = Binv * M * Binv;
+  const Eigen::Matrix<double, 5, 5> C = sandwich.covariance();
   const double s = std::sqrt(std::abs(p[0] * p[2]));
   static const char* names[5] = {"S(0,0)", "S(0,1)", "S(1,1)", "the centre's u", "the centre's v"};
   for (int k = 0; k < 5; ++k) {
