@@ -377,7 +377,8 @@ Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) 
   q.downweighted = fit->downweighted;
   q.samples_seen = seen();
   q.thinned = seen() - static_cast<std::size_t>(all.cols());
-  q.samples_fitted = static_cast<std::size_t>(all.cols());
+  q.screened = fit->screened;
+  q.samples_fitted = static_cast<std::size_t>(all.cols()) - fit->screened;
   q.residual_sigma = fit->sigma;
   q.coverage = fit->covered_sectors / 36.0;
   q.covered_cells = fit->covered_sectors;

@@ -89,6 +89,21 @@ double median_abs(std::vector<double> r) {
   return r[r.size() / 2];
 }
 
+// The indices of the values within 5 robust sigmas of their median (all of them when the
+// spread is zero).
+std::vector<Eigen::Index> inliers(const Eigen::VectorXd& values) {
+  std::vector<double> v(values.data(), values.data() + values.size());
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  const double median = v[v.size() / 2];
+  for (Eigen::Index i = 0; i < values.size(); ++i) v[static_cast<std::size_t>(i)] = values[i] - median;
+  const double limit = 5 * 1.4826 * median_abs(v);
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if (!(limit > 0) || std::abs(values[i] - median) <= limit) kept.push_back(i);
+  }
+  return kept;
+}
+
 double heading_of(const double* p, const Eigen::Vector2d& q) {
   const double d0 = q[0] - p[3], d1 = q[1] - p[4];
   return std::atan2(p[2] * d1, p[0] * d0 + p[1] * d1);
@@ -105,43 +120,64 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   if (x.cols() < 20) {
     return Error{fmt::format("planar: only {} samples; a turn needs hundreds all the way round", x.cols())};
   }
-  const Plane plane = plane_of(x);
+  // 1. The plane, refitted without the samples beyond 5 robust sigmas across it (spikes).
+  Eigen::Matrix3Xd in = x;
+  Plane plane = plane_of(in);
   if (!(plane.spread_along > 0)) return Error{"planar: the samples do not change: the sensor was not turned"};
+  for (int pass = 0; pass < 3; ++pass) {
+    const Eigen::VectorXd across = (in.colwise() - plane.centroid).transpose() * plane.n;
+    const auto kept = inliers(across);
+    if (kept.size() == static_cast<std::size_t>(in.cols())) break;
+    in = in(Eigen::all, kept).eval();
+    plane = plane_of(in);
+  }
   Eigen::Matrix<double, 3, 2> U;
   U << plane.u, plane.v;
-  const Eigen::Matrix2Xd q = U.transpose() * (x.colwise() - plane.centroid);
+  Eigen::Matrix2Xd q = U.transpose() * (in.colwise() - plane.centroid);
+
+  // 2. The ellipse: the algebraic start, then the geometric fit, refitted once without
+  // the samples beyond 5 robust sigmas of its residual.
   auto start = conic_start(q);
   if (!start) return Error{"planar: " + start.error().message};
   // det S = 1: R is the geometric mean of the semi-axes.
   const double R = 1 / std::sqrt(start->first.determinant());
   double p[5] = {start->first(0, 0) * R, start->first(0, 1) * R, start->first(1, 1) * R, start->second[0],
                  start->second[1]};
-
-  PlanarFit fit;
-  const auto residual_of = [&](const double* params, Eigen::Index i) {
-    double r = 0;
-    PlanarResidual{q.col(i), R}(params, &r);
+  const auto residuals = [&] {
+    Eigen::VectorXd r(q.cols());
+    for (Eigen::Index i = 0; i < q.cols(); ++i) PlanarResidual{q.col(i), R}(p, &r[i]);
     return r;
   };
-  if (options.loss != RobustLoss::none) {
-    std::vector<double> r;
-    for (Eigen::Index i = 0; i < q.cols(); ++i) r.push_back(residual_of(p, i));
-    fit.loss_scale = options.loss_scale > 0 ? options.loss_scale : 3.0 * 1.4826 * median_abs(r);
-    if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * R;
-  }
+  PlanarFit fit;
   std::unique_ptr<ceres::LossFunction> loss;
-  if (options.loss == RobustLoss::huber) loss = std::make_unique<ceres::HuberLoss>(fit.loss_scale);
-  if (options.loss == RobustLoss::cauchy) loss = std::make_unique<ceres::CauchyLoss>(fit.loss_scale);
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  for (Eigen::Index i = 0; i < q.cols(); ++i) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PlanarResidual, 1, 5>(new PlanarResidual{q.col(i), R}),
-                             loss.get(), p);
-  }
   ceres::Solver::Summary summary;
-  ceres::Solve(detail::precise_solver_options(options.max_iterations, 1), &problem, &summary);
-  if (!summary.IsSolutionUsable()) return Error{"planar: the solver found no usable solution: " + summary.message};
+  for (int pass = 0; pass < 2; ++pass) {
+    if (options.loss != RobustLoss::none) {
+      const Eigen::VectorXd r = residuals();
+      fit.loss_scale = options.loss_scale > 0
+                           ? options.loss_scale
+                           : 3.0 * 1.4826 * median_abs(std::vector<double>(r.data(), r.data() + r.size()));
+      if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * R;
+    }
+    loss.reset();
+    if (options.loss == RobustLoss::huber) loss = std::make_unique<ceres::HuberLoss>(fit.loss_scale);
+    if (options.loss == RobustLoss::cauchy) loss = std::make_unique<ceres::CauchyLoss>(fit.loss_scale);
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    for (Eigen::Index i = 0; i < q.cols(); ++i) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PlanarResidual, 1, 5>(new PlanarResidual{q.col(i), R}),
+                               loss.get(), p);
+    }
+    ceres::Solve(detail::precise_solver_options(options.max_iterations, 1), &problem, &summary);
+    if (!summary.IsSolutionUsable()) return Error{"planar: the solver found no usable solution: " + summary.message};
+    if (pass == 1) break;
+    const auto kept = inliers(residuals());
+    if (kept.size() == static_cast<std::size_t>(q.cols())) break;
+    in = in(Eigen::all, kept).eval();
+    q = q(Eigen::all, kept).eval();
+  }
+  fit.screened = static_cast<std::size_t>(x.cols() - in.cols());
 
   // The sandwich covariance, as in fit/mag_ml.
   using Jet = ceres::Jet<double, 5>;
@@ -239,10 +275,10 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
     A_var(2, k) = plane.n[k] * plane.n[k] * var_s;
   }
   cal.A_std = A_var.cwiseMax(0.0).cwiseSqrt();
-  const double across = (plane.n.transpose() * (x.colwise() - plane.centroid)).squaredNorm();
+  const double across = (plane.n.transpose() * (in.colwise() - plane.centroid)).squaredNorm();
   const Eigen::Matrix3d b_cov =
       U * C.bottomRightCorner<2, 2>() * U.transpose() +
-      across / static_cast<double>(x.cols() - 1) / static_cast<double>(x.cols()) * plane.n * plane.n.transpose();
+      across / static_cast<double>(in.cols() - 1) / static_cast<double>(in.cols()) * plane.n * plane.n.transpose();
   cal.b_std = b_cov.diagonal().cwiseMax(0.0).cwiseSqrt();
   fit.axis = plane.n;
   fit.tilt_spread = plane.spread_across / R;

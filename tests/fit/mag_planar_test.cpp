@@ -112,6 +112,25 @@ TEST(MagPlanar, StandardErrorsOfTheCentreAreHonest) {
   EXPECT_LT(rms, 1.5);
 }
 
+// 2 % wild samples (spikes of 20-60 uT): the robust loss keeps the centre within 1.5x of
+// the clean fit's error, averaged over seeds.
+TEST(MagPlanar, WildSamplesDoNotMoveTheCentre) {
+  double clean = 0, wild = 0;
+  for (std::uint64_t seed = 40; seed < 50; ++seed) {
+    Turn t = simulate_turn(seed, 0.3);
+    auto a = fit_planar(t.raw, {});
+    sim::Random rng(seed);
+    for (Eigen::Index i = 0; i < t.raw.cols(); i += 50) t.raw.col(i) += rng.uniform(20, 60) * rng.unit_vector();
+    auto b = fit_planar(t.raw, {});
+    ASSERT_TRUE(a && b);
+    clean += (a->calibration.b - t.centre).head<2>().norm();
+    wild += (b->calibration.b - t.centre).head<2>().norm();
+    // Screened or down-weighted (a small spike along the axis need be neither).
+    EXPECT_GT(b->screened + b->downweighted, a->screened + a->downweighted + 30);
+  }
+  EXPECT_LT(wild, 1.5 * clean);
+}
+
 TEST(MagPlanar, ShortArcIsRefusedWithTheMissingHeadings) {
   const Turn t = simulate_turn(3, 0.3, 0, M_PI / 3);
   auto fit = fit_planar(t.raw, {});

@@ -12,7 +12,8 @@
 // R the horizontal field's radius in raw units (S and R are not separable: R is fixed from
 // the algebraic start). The residual is the raw-space distance along the ray from c,
 // |q - c| (1 - R / |S (q - c)|), as in fit/mag_ml, with the same robust losses and
-// sandwich covariance. The result in the common form x_hat = A (h - b):
+// sandwich covariance; samples beyond 5 robust sigmas across the plane, then off the
+// ellipse, are screened out first (spikes). The result in the common form x_hat = A (h - b):
 //     A = [ S [u v]^T ; s n^T ]   (s = sqrt(det S): the mean in-plane scale)
 //     b = m + [u v] c
 // so x_hat's first two components are the horizontal field, on a circle of radius R, and
@@ -45,6 +46,7 @@ struct PlanarFit {
   double sigma = 0.0;                               // robust spread of the residual, raw units
   double loss_scale = 0.0;
   std::size_t downweighted = 0;
+  std::size_t screened = 0;  // beyond 5 robust sigmas across the plane or off the ellipse
   double tilt_spread = 0.0;  // RMS distance from the plane / R
   // The turn's coverage: which of 36 sectors of 10 degrees of calibrated heading hold samples.
   int covered_sectors = 0;
