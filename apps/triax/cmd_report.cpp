@@ -104,6 +104,7 @@ Command add_report_command(CLI::App& root) {
     std::size_t max_points = 10000;
     bool imu = false;
     ImuFlags imu_files;
+    MagFlags mag;
     InputFlags in;
     StaticOptions still;
   };
@@ -126,6 +127,7 @@ Command add_report_command(CLI::App& root) {
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
   add_imu_flags(app, f->imu_files);
+  add_mag_flags(app, f->mag);
   return {
       app, [f]() -> int {
         std::optional<Sensor> primary;
@@ -136,6 +138,11 @@ Command add_report_command(CLI::App& root) {
         if (!(f->gravity > 0) || !(f->field >= 0) || f->max_points < 100) {
           return fail(Error{"--gravity must be > 0, --field >= 0 and --max-points at least 100"});
         }
+        FitOptions mag_fit;
+        mag_fit.reference = f->field;
+        mag_fit.unit = f->field > 0 ? "units of --field" : "input units";
+        const auto mag_options = triax::cli::mag_options(f->mag, mag_fit);
+        if (!mag_options) return fail(mag_options.error());
         // Sensors in separate files are an IMU calibration; the one positional is then CAL.json.
         const ImuFlags& files = f->imu_files;
         const bool separate = !files.accel.empty() || !files.gyro.empty();
@@ -172,10 +179,7 @@ Command add_report_command(CLI::App& root) {
           in.calibrations = std::move(*file);
         }
         if (f->imu && f->calibration.empty()) {
-          FitOptions mag_fit;
-          mag_fit.reference = f->field;
-          mag_fit.unit = f->field > 0 ? "units of --field" : "input units";
-          const auto io = imu_options(files, f->gravity, f->still, MagFlags{}, mag_fit);
+          const auto io = imu_options(files, f->gravity, f->still, f->mag, mag_fit);
           if (!io) return fail(io.error());
           if (auto cal = calibrate_imu(rec, *io, mag)) {
             in.calibrations[Sensor::accelerometer] = cal->accelerometer;
@@ -194,7 +198,8 @@ Command add_report_command(CLI::App& root) {
           CalibrateOptions co;
           co.still = f->still;
           co.fit.reference = s == Sensor::accelerometer ? f->gravity : s == Sensor::magnetometer ? f->field : 0.0;
-          co.fit.unit = s == Sensor::accelerometer ? accel_unit(f->gravity) : "input units";
+          co.fit.unit = s == Sensor::accelerometer ? accel_unit(f->gravity) : mag_fit.unit;
+          co.magnetometer = *mag_options;
           auto run = calibrate(r, s, co);
           if (run) {
             in.calibrations[s] = run->calibration;

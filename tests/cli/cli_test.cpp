@@ -309,6 +309,11 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_NEAR(flat_cal.b[1], 20, 1e-3);
   EXPECT_EQ(run(kTriax + " calibrate mag " + table + " --model planar --field 48 -o " + dir.file("g.json"), &out), 2);
   EXPECT_NE(out.find("drop --field"), std::string::npos) << out;
+  // The report takes the same magnetometer flags.
+  ASSERT_EQ(run(kTriax + " report " + table + " --model planar -o " + dir.file("f.html"), &out), 0) << out;
+  EXPECT_NE(out.find("magnetometer: pass"), std::string::npos) << out;
+  EXPECT_NE(test::read_text(dir.file("f.html")).find("\"method\":\"planar\""), std::string::npos);
+  EXPECT_EQ(run(kTriax + " report " + table + " --model round -o " + dir.file("f.html"), &out), 2);
 
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --model round", &out), 2);
   EXPECT_NE(out.find("--model round"), std::string::npos) << out;
