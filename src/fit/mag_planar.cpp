@@ -250,8 +250,9 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
                     axis_ratio, options.max_axis_ratio)};
   }
 
-  // The common form, and its standard errors (the plane's own uncertainty is second order
-  // for samples in it, and left out).
+  // The common form, and its standard errors: those of S and c, and the plane's tilt,
+  // which turns the rows of A and the offset towards n (first order; the tilt's small
+  // turn of u within the plane, in proportion to u's own tilt from the sensor's x, is left out).
   Calibration& cal = fit.calibration;
   cal.sensor = Sensor::magnetometer;
   cal.method = "planar";
@@ -265,20 +266,25 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   cal.stats.iterations = static_cast<int>(summary.iterations.size());
   cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
   if (!cal.stats.converged) cal.warnings.push_back("planar: the solver stopped before converging: " + summary.message);
+  const double n_samples = static_cast<double>(in.cols());
+  const double var_across = (plane.n.transpose() * (in.colwise() - plane.centroid)).squaredNorm() / (n_samples - 1);
+  // The total-least-squares plane's tilt (t_u, t_v) of n towards u and v.
+  const Eigen::Matrix2d tilt = var_across * (q * q.transpose()).inverse();
+  const auto along_tilt = [&](double a, double b) {  // var(a t_u + b t_v)
+    return a * a * tilt(0, 0) + b * b * tilt(1, 1) + 2 * a * b * tilt(0, 1);
+  };
   const Eigen::Vector2d ds(p[2] / (2 * s), p[0] / (2 * s));  // d s / d (S00, S11)
   const double var_s = ds[0] * ds[0] * C(0, 0) + ds[1] * ds[1] * C(2, 2) + 2 * ds[0] * ds[1] * C(0, 2);
   Eigen::Matrix3d A_var;
   for (int k = 0; k < 3; ++k) {
-    const double uk = plane.u[k], vk = plane.v[k];
-    A_var(0, k) = uk * uk * C(0, 0) + vk * vk * C(1, 1) + 2 * uk * vk * C(0, 1);
-    A_var(1, k) = vk * vk * C(2, 2);
-    A_var(2, k) = plane.n[k] * plane.n[k] * var_s;
+    const double uk = plane.u[k], vk = plane.v[k], nk = plane.n[k];
+    A_var(0, k) = uk * uk * C(0, 0) + vk * vk * C(1, 1) + 2 * uk * vk * C(0, 1) + nk * nk * along_tilt(p[0], p[1]);
+    A_var(1, k) = vk * vk * C(2, 2) + nk * nk * along_tilt(0, p[2]);
+    A_var(2, k) = nk * nk * var_s + s * s * along_tilt(uk, vk);
   }
   cal.A_std = A_var.cwiseMax(0.0).cwiseSqrt();
-  const double across = (plane.n.transpose() * (in.colwise() - plane.centroid)).squaredNorm();
-  const Eigen::Matrix3d b_cov =
-      U * C.bottomRightCorner<2, 2>() * U.transpose() +
-      across / static_cast<double>(in.cols() - 1) / static_cast<double>(in.cols()) * plane.n * plane.n.transpose();
+  const Eigen::Matrix3d b_cov = U * C.bottomRightCorner<2, 2>() * U.transpose() +
+                                (var_across / n_samples + along_tilt(p[3], p[4])) * plane.n * plane.n.transpose();
   cal.b_std = b_cov.diagonal().cwiseMax(0.0).cwiseSqrt();
   fit.axis = plane.n;
   fit.tilt_spread = plane.spread_across / R;

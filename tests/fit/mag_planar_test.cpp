@@ -94,10 +94,34 @@ TEST(MagPlanar, HeadingsAsGoodAsTheTruth) {
   }
 }
 
-// b is the raw ellipse's centre (the offset along the axis includes the field's vertical
-// part, which cannot be told from it): its standard errors are honest over 20 seeds.
-TEST(MagPlanar, StandardErrorsOfTheCentreAreHonest) {
-  double z = 0;
+// The truth in the fit's own convention, for a level turn: b is the raw ellipse's centre
+// (along the axis it includes the field's vertical part, which cannot be told from it);
+// S is the upper-triangular map of the plane's coordinates (the fit's u, v) onto the circle
+// of the fit's radius, A = [S [u v]^T ; sqrt(det S) n^T] with n the raw plane's normal.
+Eigen::Matrix3d true_planar_A(const Turn& t, const PlanarFit& fit) {
+  const Calibration& c = fit.calibration;
+  // The fit's basis, read back from its A (its second row is S11 v^T).
+  const Eigen::Vector3d n = fit.axis, v = c.A.row(1).transpose().normalized(), u = v.cross(n);
+  Eigen::Matrix<double, 3, 2> U;
+  U << u, v;
+  const double horizontal = 48 * std::cos(62 * M_PI / 180);
+  const Eigen::Matrix2d T = (t.A * U).topRows<2>() * (c.reference / horizontal);
+  const Eigen::Matrix2d G = T.transpose() * T;
+  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+  S(0, 0) = std::sqrt(G(0, 0));
+  S(0, 1) = G(0, 1) / S(0, 0);
+  S(1, 1) = std::sqrt(G(1, 1) - S(0, 1) * S(0, 1));
+  const Eigen::Vector3d n_true = (t.A.transpose() * t.up).normalized();
+  Eigen::Matrix3d A;
+  A.topRows<2>() = S * U.transpose();
+  A.row(2) = std::sqrt(S.determinant()) * (n_true.dot(n) < 0 ? -n_true : n_true).transpose();
+  return A;
+}
+
+// Over 20 seeds the errors of b and A against that truth are as large as the reported
+// standard errors say.
+TEST(MagPlanar, StandardErrorsAreHonest) {
+  double zb = 0, zA = 0;
   const int seeds = 20;
   for (std::uint64_t seed = 100; seed < 100 + static_cast<std::uint64_t>(seeds); ++seed) {
     const Turn t = simulate_turn(seed, 0.3);
@@ -105,11 +129,17 @@ TEST(MagPlanar, StandardErrorsOfTheCentreAreHonest) {
     ASSERT_TRUE(fit) << fit.error().message;
     const Calibration& c = fit->calibration;
     ASSERT_TRUE(c.b_std && c.A_std);
-    for (int k = 0; k < 3; ++k) z += std::pow((c.b[k] - t.centre[k]) / (*c.b_std)[k], 2) / 3;
+    const Eigen::Matrix3d A = true_planar_A(t, *fit);
+    for (int k = 0; k < 3; ++k) {
+      zb += std::pow((c.b[k] - t.centre[k]) / (*c.b_std)[k], 2) / 3;
+      for (int j = 0; j < 3; ++j) zA += std::pow((c.A(k, j) - A(k, j)) / (*c.A_std)(k, j), 2) / 9;
+    }
   }
-  const double rms = std::sqrt(z / seeds);
-  EXPECT_GT(rms, 0.7);
-  EXPECT_LT(rms, 1.5);
+  for (const auto& [name, z] : {std::pair{"b", zb}, {"A", zA}}) {
+    const double rms = std::sqrt(z / seeds);
+    EXPECT_GT(rms, 0.7) << name;
+    EXPECT_LT(rms, 1.5) << name;
+  }
 }
 
 // 2 % wild samples (spikes of 20-60 uT): the robust loss keeps the centre within 1.5x of
