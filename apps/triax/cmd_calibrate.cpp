@@ -79,8 +79,13 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
       last = now;
       shown = true;
       const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
-      std::fprintf(stderr, "\rreading %s: %5.1f%%, %zu samples, coverage %d/80 cells", path.c_str(), pct, seen.load(),
-                   covered.load());
+      // A turn about one axis covers no sphere: its coverage comes with the fit.
+      if (options->planar) {
+        std::fprintf(stderr, "\rreading %s: %5.1f%%, %zu samples", path.c_str(), pct, seen.load());
+      } else {
+        std::fprintf(stderr, "\rreading %s: %5.1f%%, %zu samples, coverage %d/80 cells", path.c_str(), pct, seen.load(),
+                     covered.load());
+      }
       std::fflush(stderr);
     };
   }
