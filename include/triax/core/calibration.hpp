@@ -31,19 +31,19 @@ struct FitStatistics {
 
 // What the magnetometer's trusted calibration (fit/mag_calibrator) reports beside A and b.
 struct MagnetometerQuality {
-  std::string model;         // hard, diagonal or full
-  std::string model_reason;  // why (the request, or the test that chose it)
-  std::string loss;          // none, huber, cauchy
-  double loss_scale = 0.0;   // raw units
-  std::size_t downweighted = 0;    // by the loss, among those fitted
-  std::size_t samples_seen = 0;    // every sample read
-  std::size_t thinned = 0;         // dropped from dense regions
-  std::size_t screened = 0;        // dropped as outliers (beyond 5 robust sigmas of the start)
-  std::size_t samples_fitted = 0;  // what remains
-  double residual_sigma = 0.0;     // robust spread of the geometric residual, raw units
-  double coverage = 0.0;           // share of the 80 direction cells with samples
-  int covered_cells = 0;
-  std::vector<std::string> missing;  // regions without samples, largest first: "-z (20 cells)"
+  std::string model;                 // hard, diagonal, full or planar
+  std::string model_reason;          // why (the request, or the test that chose it)
+  std::string loss;                  // none, huber, cauchy
+  double loss_scale = 0.0;           // raw units
+  std::size_t downweighted = 0;      // by the loss, among those fitted
+  std::size_t samples_seen = 0;      // every sample read
+  std::size_t thinned = 0;           // dropped from dense regions
+  std::size_t screened = 0;          // dropped as outliers (beyond 5 robust sigmas of the start)
+  std::size_t samples_fitted = 0;    // what remains
+  double residual_sigma = 0.0;       // robust spread of the geometric residual, raw units
+  double coverage = 0.0;             // share of the 80 direction cells with samples (planar: of 36 heading sectors)
+  int covered_cells = 0;             // cells (planar: sectors) with samples
+  std::vector<std::string> missing;  // regions without samples, largest first: "-z (20 cells)", "heading 90-180 deg"
   double heading_error_deg = 0.0;    // worst-case one-sigma heading error it implies
 };
 
