@@ -143,6 +143,15 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   const double R = 1 / std::sqrt(start->first.determinant());
   double p[5] = {start->first(0, 0) * R, start->first(0, 1) * R, start->first(1, 1) * R, start->second[0],
                  start->second[1]};
+  // Far from a plane the samples are no turn about one axis: tilts of tens of degrees
+  // (the headings would err by as much or more), or turns every way.
+  if (plane.spread_across > options.max_tilt_spread * R) {
+    return Error{
+        fmt::format("planar: the samples stray from a plane by {:.0f} % of the turn's radius (RMS): this "
+                    "is not a turn about one axis (tilted by tens of degrees, or turned every way): use "
+                    "the full model (--model auto)",
+                    100 * plane.spread_across / R)};
+  }
   const auto residuals = [&] {
     Eigen::VectorXd r(q.cols());
     for (Eigen::Index i = 0; i < q.cols(); ++i) PlanarResidual{q.col(i), R}(p, &r[i]);

@@ -192,18 +192,35 @@ TEST(MagPlanar, ThroughTheCalibrator) {
   EXPECT_TRUE(cal->warnings.empty()) << cal->warnings.front();
   EXPECT_LT(heading_rms(t, &*cal), 1.05 * heading_rms(t, nullptr));
 
-  // Rocking through the turn (the field's vertical part swinging by up to 15 uT):
-  // calibrated, with a warning.
-  Eigen::Matrix3Xd wobbly = t.raw;
-  for (Eigen::Index i = 0; i < wobbly.cols(); ++i) {
-    wobbly.col(i) += 15 * std::sin(0.05 * static_cast<double>(i)) * t.A.inverse().col(2);
+  // Rocking through the turn by a few degrees (the field's vertical part swinging by up to
+  // 3 uT): calibrated, with a warning; by 20 degrees (15 uT), refused.
+  for (const double swing : {3.0, 15.0}) {
+    Eigen::Matrix3Xd wobbly = t.raw;
+    for (Eigen::Index i = 0; i < wobbly.cols(); ++i) {
+      wobbly.col(i) += swing * std::sin(0.05 * static_cast<double>(i)) * t.A.inverse().col(2);
+    }
+    MagCalibrator tilting(o);
+    tilting.add(wobbly);
+    auto rocked = tilting.finish();
+    if (swing < 10) {
+      ASSERT_TRUE(rocked) << rocked.error().message;
+      ASSERT_FALSE(rocked->warnings.empty());
+      EXPECT_NE(rocked->warnings.front().find("not level"), std::string::npos) << rocked->warnings.front();
+    } else {
+      ASSERT_FALSE(rocked);
+      EXPECT_NE(rocked.error().message.find("not a turn about one axis"), std::string::npos) << rocked.error().message;
+    }
   }
-  MagCalibrator tilting(o);
-  tilting.add(wobbly);
-  auto warned = tilting.finish();
-  ASSERT_TRUE(warned) << warned.error().message;
-  ASSERT_FALSE(warned->warnings.empty());
-  EXPECT_NE(warned->warnings.front().find("not level"), std::string::npos) << warned->warnings.front();
+  // Turned every way (a full sphere of directions): refused, not fitted as a plane.
+  sim::Random rng(9);
+  Eigen::Matrix3Xd sphere(3, 3000);
+  for (Eigen::Index i = 0; i < sphere.cols(); ++i) sphere.col(i) = 48 * rng.unit_vector() + Eigen::Vector3d(5, 6, 7);
+  MagCalibrator everyway(o);
+  everyway.add(sphere);
+  auto not_planar = everyway.finish();
+  ASSERT_FALSE(not_planar);
+  EXPECT_NE(not_planar.error().message.find("not a turn about one axis"), std::string::npos)
+      << not_planar.error().message;
 
   o.fit.reference = 48;
   MagCalibrator given(o);

@@ -38,6 +38,9 @@ struct PlanarOptions {
   double loss_scale = 0.0;  // raw units; 0: 3 robust sigmas of the start's residual
   int max_iterations = 100;
   double max_axis_ratio = 2.25;  // of the ellipse: beyond it the fit is refused
+  // RMS distance from the plane over the radius beyond which the samples are refused as no
+  // turn about one axis (a tilt theta spreads them by about theta / sqrt 2).
+  double max_tilt_spread = 0.2;
 };
 
 struct PlanarFit {
