@@ -88,7 +88,7 @@ std::vector<std::string> figure_ids(const nlohmann::json& data) {
     if (sensor.contains("cloud")) ids.push_back(name + "-before");
     if (sensor.contains("cloud") && sensor["cloud"].contains("calibrated")) ids.push_back(name + "-after");
     if (sensor.contains("norm_error")) ids.push_back(name + "-norm-error");
-    if (sensor.contains("coverage")) ids.push_back(name + "-coverage");
+    if (sensor.contains("coverage") || sensor.contains("turn_coverage")) ids.push_back(name + "-coverage");
   }
   if (data.contains("allan")) ids.push_back("allan");
   return ids;

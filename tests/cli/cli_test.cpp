@@ -312,7 +312,18 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   // The report takes the same magnetometer flags.
   ASSERT_EQ(run(kTriax + " report " + table + " --model planar -o " + dir.file("f.html"), &out), 0) << out;
   EXPECT_NE(out.find("magnetometer: pass"), std::string::npos) << out;
-  EXPECT_NE(test::read_text(dir.file("f.html")).find("\"method\":\"planar\""), std::string::npos);
+  const auto flat_page = report_data(dir.file("f.html"));
+  EXPECT_EQ(flat_page["sensors"]["magnetometer"]["calibration"]["method"], "planar");
+  // Its coverage is the turn's: 36 sectors of heading, every sample in one of them.
+  const auto& turn = flat_page["sensors"]["magnetometer"]["turn_coverage"]["counts"];
+  ASSERT_EQ(turn.size(), 36u);
+  std::size_t in_sectors = 0;
+  for (const auto& n : turn) {
+    EXPECT_GT(n.get<std::size_t>(), 0u);
+    in_sectors += n.get<std::size_t>();
+  }
+  EXPECT_EQ(in_sectors, 3000u);
+  EXPECT_FALSE(flat_page["sensors"]["magnetometer"].contains("coverage"));
   EXPECT_EQ(run(kTriax + " report " + table + " --model round -o " + dir.file("f.html"), &out), 2);
 
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --model round", &out), 2);

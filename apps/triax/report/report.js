@@ -40,7 +40,11 @@
       {
         width: width(),
         height: 360,
-        scales: { x: { time: false, distr: opts.log ? 3 : 1 }, y: { distr: opts.log ? 3 : 1 } },
+        scales: {
+          x: { time: false, distr: opts.log ? 3 : 1 },
+          // Counts start at zero, so that a thin sector looks thin.
+          y: opts.fromZero ? { range: (u, lo, hi) => [0, Math.max(1, hi) * 1.1] } : { distr: opts.log ? 3 : 1 },
+        },
         axes: [{ label: xLabel }, { label: yLabel, size: 70 }],
         series: [{ label: xLabel }].concat(
           series.map((s, k) => {
@@ -271,6 +275,11 @@
       linePlot(name + "-norm-error", name + ": 1 - |x_hat| / reference per sample, each method", "sample", "1 - |x_hat| / ref", ne.index, series);
     }
     if (sensor.coverage) coverageMap(name + "-coverage", name + ": coverage of the sphere of directions", sensor.coverage);
+    if (sensor.turn_coverage) {
+      const tc = sensor.turn_coverage;
+      linePlot(name + "-coverage", name + ": coverage of the turn (" + tc.describe + ")", "heading (deg)", "samples per 10 deg",
+        tc.heading, [{ label: "samples", values: tc.counts }], { fromZero: true });
+    }
   }
   if (data.allan) {
     const a = data.allan;

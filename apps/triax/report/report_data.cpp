@@ -144,6 +144,22 @@ json coverage_json(const Eigen::Matrix3Xd& x, const Calibration& cal) {
   return {{"cells", cells}, {"share", c.share}, {"describe", c.describe()}};
 }
 
+// A turn about one axis (the planar model): samples per 10 degrees of calibrated heading.
+json turn_coverage_json(const Eigen::Matrix3Xd& x, const Calibration& cal) {
+  std::vector<std::size_t> counts(36, 0);
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    const Eigen::Vector3d h = cal.apply(x.col(i));
+    const double deg = std::atan2(h.y(), h.x()) * 180 / M_PI;
+    ++counts[static_cast<std::size_t>(
+        std::clamp(static_cast<int>(std::floor((deg < 0 ? deg + 360 : deg) / 10)), 0, 35))];
+  }
+  json heading = json::array();
+  for (int k = 0; k < 36; ++k) heading.push_back(10 * k + 5);
+  const auto covered = std::count_if(counts.begin(), counts.end(), [](std::size_t n) { return n > 0; });
+  return {
+      {"heading", heading}, {"counts", counts}, {"describe", fmt::format("{} of 36 sectors hold samples", covered)}};
+}
+
 // The paper's comparison: each method's per-sample norm error and its RMS row.
 void add_comparison(json& sensor, const io::Recording& rec, Sensor s, const Eigen::Matrix3Xd& samples,
                     const std::vector<Eigen::Index>& cols, const StaticOptions& still) {
@@ -300,7 +316,13 @@ json report_data(const ReportInput& in) {
                          {"reference", cal->reference}};
       // Each method's errors are one series: fewer points each.
       add_comparison(sensor, source(s), s, samples, display_columns(samples.cols(), in.max_points / 4), in.still);
-      if (s == Sensor::magnetometer) sensor["coverage"] = coverage_json(samples, *cal);
+      if (s == Sensor::magnetometer) {
+        if (cal->method == "planar") {
+          sensor["turn_coverage"] = turn_coverage_json(samples, *cal);
+        } else {
+          sensor["coverage"] = coverage_json(samples, *cal);
+        }
+      }
     }
     sensors[std::string(to_string(s))] = sensor;
   }
