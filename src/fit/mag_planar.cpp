@@ -187,6 +187,10 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
     q = q(Eigen::all, kept).eval();
   }
   fit.screened = static_cast<std::size_t>(x.cols() - in.cols());
+  // A row of S may come out negative (the residual cannot tell): flipped back, so that the
+  // headings turn the sensor's way.
+  if (p[0] < 0) p[0] = -p[0], p[1] = -p[1];
+  if (p[2] < 0) p[2] = -p[2];
 
   // The sandwich covariance, as in fit/mag_ml.
   using Jet = ceres::Jet<double, 5>;
