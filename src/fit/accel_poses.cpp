@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "robust_sigma.hpp"
 #include "triax/fit/accel_norm.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/model/ellipsoid.hpp"
@@ -38,8 +39,7 @@ Expected<Calibration> fit_accel_poses(const std::vector<Eigen::Vector3d>& means,
     if (!(scale > 0)) {
       std::vector<double> r;
       for (const auto& a : means) r.push_back(std::abs((start->A * (a - start->b)).norm() - options.gravity));
-      std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-      scale = std::max(3 * 1.4826 * r[r.size() / 2], 1e-12 * options.gravity);
+      scale = std::max(3 * detail::robust_sigma(r), 1e-12 * options.gravity);
     }
     if (options.loss == RobustLoss::huber) loss = std::make_unique<ceres::HuberLoss>(scale);
     if (options.loss == RobustLoss::cauchy) loss = std::make_unique<ceres::CauchyLoss>(scale);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "robust_sigma.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/mag_planar.hpp"
 #include "triax/noise/noise_fit.hpp"
@@ -35,17 +36,10 @@ Eigen::VectorXd geometric_residuals(const Eigen::Matrix3Xd& x, const Calibration
   return r;
 }
 
-double robust_sigma(const Eigen::VectorXd& r) {
-  std::vector<double> a(static_cast<std::size_t>(r.size()));
-  for (Eigen::Index i = 0; i < r.size(); ++i) a[static_cast<std::size_t>(i)] = std::abs(r[i]);
-  std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2), a.end());
-  return 1.4826 * a[a.size() / 2];
-}
-
 // The samples within 5 robust sigmas of the calibration's ellipsoid.
 Eigen::Matrix3Xd inliers(const Eigen::Matrix3Xd& x, const Calibration& cal) {
   const Eigen::VectorXd r = geometric_residuals(x, cal);
-  const double limit = 5 * robust_sigma(r);
+  const double limit = 5 * detail::robust_sigma(r);
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < x.cols(); ++i) {
     if (std::abs(r[i]) <= limit) keep.push_back(i);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "robust_sigma.hpp"
 #include "sandwich_covariance.hpp"
 #include "triax/model/ellipsoid.hpp"
 #include "triax/quality/residuals.hpp"
@@ -87,12 +88,6 @@ std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale) {
   return nullptr;
 }
 
-double median_abs(std::vector<double> r) {
-  for (double& v : r) v = std::abs(v);
-  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-  return r[r.size() / 2];
-}
-
 std::vector<double> residuals(const Samples& x, const Eigen::Matrix3d& A, const Eigen::Vector3d& b, double H) {
   std::vector<double> r(static_cast<std::size_t>(x.cols()));
   const double upper[6] = {A(0, 0), A(0, 1), A(0, 2), A(1, 1), A(1, 2), A(2, 2)};
@@ -131,8 +126,8 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   fit.model = options.model;
   if (options.loss != RobustLoss::none) {
     fit.loss_scale = options.loss_scale;
-    // 1.4826 x the median absolute raw residual is sigma for Gaussian noise, blind to outliers.
-    if (!(fit.loss_scale > 0)) fit.loss_scale = 3.0 * 1.4826 * median_abs(residuals(x, U, start.b, H));
+    // 3 robust sigmas of the start's raw residual.
+    if (!(fit.loss_scale > 0)) fit.loss_scale = 3.0 * detail::robust_sigma(residuals(x, U, start.b, H));
     if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * (x.colwise() - start.b).colwise().norm().mean();
   }
   const auto loss = make_loss(options.loss, fit.loss_scale);
@@ -182,7 +177,7 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
     res[static_cast<std::size_t>(i)] = r.a;
     if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
   }
-  fit.sigma = 1.4826 * median_abs(res);
+  fit.sigma = detail::robust_sigma(res);
 
   // Determined: the information, scaled to unit diagonal, must be well conditioned.
   if (const auto worst = sandwich.undetermined()) {

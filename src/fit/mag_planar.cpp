@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include "robust_sigma.hpp"
 #include "sandwich_covariance.hpp"
 #include "upper_triangular_fit.hpp"
 
@@ -83,12 +84,6 @@ Expected<std::pair<Eigen::Matrix2d, Eigen::Vector2d>> conic_start(const Eigen::M
   return std::pair{Eigen::Matrix2d(S / scale), Eigen::Vector2d(c * scale)};
 }
 
-double median_abs(std::vector<double> r) {
-  for (double& v : r) v = std::abs(v);
-  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-  return r[r.size() / 2];
-}
-
 // The indices of the values within 5 robust sigmas of their median (all of them when the
 // spread is zero).
 std::vector<Eigen::Index> inliers(const Eigen::VectorXd& values) {
@@ -96,7 +91,7 @@ std::vector<Eigen::Index> inliers(const Eigen::VectorXd& values) {
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   const double median = v[v.size() / 2];
   for (Eigen::Index i = 0; i < values.size(); ++i) v[static_cast<std::size_t>(i)] = values[i] - median;
-  const double limit = 5 * 1.4826 * median_abs(v);
+  const double limit = 5 * detail::robust_sigma(v);
   std::vector<Eigen::Index> kept;
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     if (!(limit > 0) || std::abs(values[i] - median) <= limit) kept.push_back(i);
@@ -162,10 +157,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   ceres::Solver::Summary summary;
   for (int pass = 0; pass < 2; ++pass) {
     if (options.loss != RobustLoss::none) {
-      const Eigen::VectorXd r = residuals();
-      fit.loss_scale = options.loss_scale > 0
-                           ? options.loss_scale
-                           : 3.0 * 1.4826 * median_abs(std::vector<double>(r.data(), r.data() + r.size()));
+      fit.loss_scale = options.loss_scale > 0 ? options.loss_scale : 3.0 * detail::robust_sigma(residuals());
       if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * R;
     }
     loss.reset();
@@ -204,7 +196,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
     res.push_back(r.a);
     if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
   }
-  fit.sigma = 1.4826 * median_abs(res);
+  fit.sigma = detail::robust_sigma(res);
 
   // Coverage of the turn: sectors of calibrated heading.
   std::array<bool, kSectors> covered{};
