@@ -132,8 +132,8 @@ int calibrate_imu_command(const ImuRequest& r) {
   if (!o) return fail(o.error());
   auto loaded = load_imu_recording(r.input, r.in, r.imu);
   if (!loaded) return fail(loaded.error());
-  const io::Recording* rec = &loaded->imu;
-  auto cal = calibrate_imu(*rec, *o, loaded->magnetometer ? &*loaded->magnetometer : nullptr);
+  const io::Recording& rec = loaded->imu;
+  auto cal = calibrate_imu(rec, *o, loaded->magnetometer ? &*loaded->magnetometer : nullptr);
   if (!cal) return fail(cal.error());
 
   io::CalibrationFile file;
@@ -152,14 +152,14 @@ int calibrate_imu_command(const ImuRequest& r) {
     if (!r.field_source.empty()) cal->magnetometer->options["field_source"] = r.field_source;
     file[Sensor::magnetometer] = *cal->magnetometer;
   }
-  io::ImuSummary summary = imu_summary(*rec, *cal);
+  io::ImuSummary summary = imu_summary(rec, *cal);
   file.imu = summary;
 
   if (r.output.empty()) {
     fmt::print("{}", io::to_json(file));
   } else {
     if (auto s = io::write_calibration(r.output, file); !s) return fail(s.error());
-    fmt::print("IMU of {}: {} samples, {:.1f} s\n", source, rec->size(), rec->time_s(rec->size() - 1));
+    fmt::print("IMU of {}: {} samples, {:.1f} s\n", source, rec.size(), rec.time_s(rec.size() - 1));
     fmt::print("  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s, summary.initial_end_s,
                summary.initial_source);
     fmt::print("  still threshold {} x the noise variance (sweep: ", cal->threshold_factor);
