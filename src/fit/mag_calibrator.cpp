@@ -374,13 +374,13 @@ Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) 
   q.screened = fit->screened;
   q.samples_fitted = static_cast<std::size_t>(all.cols()) - fit->screened;
   q.residual_sigma = fit->sigma;
-  q.coverage = fit->covered_sectors / 36.0;
+  q.coverage = fit->covered_sectors / static_cast<double>(kHeadingSectors);
   q.covered_cells = fit->covered_sectors;
   q.missing = fit->missing;
   q.heading_error_deg = fit->heading_error_deg;
   if (q.coverage < options_.coverage_warning) {
-    cal.warnings.push_back(fmt::format("the turn covers only {} of 36 sectors of 10 deg: turn it all the way round",
-                                       fit->covered_sectors));
+    cal.warnings.push_back(fmt::format("the turn covers only {} of {} sectors of 10 deg: turn it all the way round",
+                                       fit->covered_sectors, kHeadingSectors));
   }
   // Out of its plane the field's vertical part leaks into the horizontal one.
   if (fit->tilt_spread > 0.05) {

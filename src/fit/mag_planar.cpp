@@ -15,8 +15,6 @@
 namespace triax {
 namespace {
 
-constexpr int kSectors = 36;
-
 // p = (S00, S01, S11, c0, c1): the raw-space distance of q from the ellipse along the ray
 // from its centre.
 struct PlanarResidual {
@@ -106,10 +104,12 @@ double heading_of(const double* p, const Eigen::Vector2d& q) {
 
 int sector_of(double heading) {
   const double turn = heading / (2 * M_PI);
-  return std::clamp(static_cast<int>(std::floor((turn - std::floor(turn)) * kSectors)), 0, kSectors - 1);
+  return std::clamp(static_cast<int>(std::floor((turn - std::floor(turn)) * kHeadingSectors)), 0, kHeadingSectors - 1);
 }
 
 }  // namespace
+
+int heading_sector(const Eigen::Vector3d& x_hat) { return sector_of(std::atan2(x_hat[1], x_hat[0])); }
 
 Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   if (x.cols() < 20) {
@@ -199,17 +199,18 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   fit.sigma = detail::robust_sigma(res);
 
   // Coverage of the turn: sectors of calibrated heading.
-  std::array<bool, kSectors> covered{};
+  std::array<bool, kHeadingSectors> covered{};
   for (Eigen::Index i = 0; i < q.cols(); ++i)
     covered[static_cast<std::size_t>(sector_of(heading_of(p, q.col(i))))] = true;
   fit.covered_sectors = static_cast<int>(std::count(covered.begin(), covered.end(), true));
   std::vector<std::pair<int, int>> arcs;  // (first sector, length) of each empty run
-  for (int k = 0; k < kSectors; ++k) {
-    if (covered[static_cast<std::size_t>(k)] || !covered[static_cast<std::size_t>((k + kSectors - 1) % kSectors)]) {
+  for (int k = 0; k < kHeadingSectors; ++k) {
+    if (covered[static_cast<std::size_t>(k)] ||
+        !covered[static_cast<std::size_t>((k + kHeadingSectors - 1) % kHeadingSectors)]) {
       continue;
     }
     int length = 0;
-    while (length < kSectors && !covered[static_cast<std::size_t>((k + length) % kSectors)]) ++length;
+    while (length < kHeadingSectors && !covered[static_cast<std::size_t>((k + length) % kHeadingSectors)]) ++length;
     arcs.emplace_back(k, length);
   }
   std::stable_sort(arcs.begin(), arcs.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
@@ -217,7 +218,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
     fit.missing.push_back(fmt::format("heading {}-{} deg", first * 10, (first + length) * 10 % 360));
   }
   const auto coverage_text = [&] {
-    std::string text = fmt::format("the turn covers {} of 36 sectors of 10 deg", fit.covered_sectors);
+    std::string text = fmt::format("the turn covers {} of {} sectors of 10 deg", fit.covered_sectors, kHeadingSectors);
     for (std::size_t k = 0; k < fit.missing.size() && k < 3; ++k) text += (k ? ", " : "; none at ") + fit.missing[k];
     return text;
   };

@@ -9,6 +9,7 @@
 
 #include "triax/core/version.hpp"
 #include "triax/fit/accel_norm.hpp"
+#include "triax/fit/mag_planar.hpp"
 #include "triax/noise/allan_curve.hpp"
 #include "triax/noise/noise_fit.hpp"
 #include "triax/quality/coverage.hpp"
@@ -144,20 +145,18 @@ json coverage_json(const Eigen::Matrix3Xd& x, const Calibration& cal) {
   return {{"cells", cells}, {"share", c.share}, {"describe", c.describe()}};
 }
 
-// A turn about one axis (the planar model): samples per 10 degrees of calibrated heading.
+// A turn about one axis (the planar model): samples per sector of calibrated heading, as
+// the fit counts them.
 json turn_coverage_json(const Eigen::Matrix3Xd& x, const Calibration& cal) {
-  std::vector<std::size_t> counts(36, 0);
-  for (Eigen::Index i = 0; i < x.cols(); ++i) {
-    const Eigen::Vector3d h = cal.apply(x.col(i));
-    const double deg = std::atan2(h.y(), h.x()) * 180 / M_PI;
-    ++counts[static_cast<std::size_t>(
-        std::clamp(static_cast<int>(std::floor((deg < 0 ? deg + 360 : deg) / 10)), 0, 35))];
-  }
+  std::vector<std::size_t> counts(kHeadingSectors, 0);
+  for (Eigen::Index i = 0; i < x.cols(); ++i) ++counts[static_cast<std::size_t>(heading_sector(cal.apply(x.col(i))))];
   json heading = json::array();
-  for (int k = 0; k < 36; ++k) heading.push_back(10 * k + 5);
+  const double width = 360.0 / kHeadingSectors;
+  for (int k = 0; k < kHeadingSectors; ++k) heading.push_back(width * (k + 0.5));
   const auto covered = std::count_if(counts.begin(), counts.end(), [](std::size_t n) { return n > 0; });
-  return {
-      {"heading", heading}, {"counts", counts}, {"describe", fmt::format("{} of 36 sectors hold samples", covered)}};
+  return {{"heading", heading},
+          {"counts", counts},
+          {"describe", fmt::format("{} of {} sectors hold samples", covered, kHeadingSectors)}};
 }
 
 // The paper's comparison: each method's per-sample norm error and its RMS row.

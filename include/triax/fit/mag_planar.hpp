@@ -33,6 +33,11 @@
 
 namespace triax {
 
+// The turn's coverage is counted in sectors of 10 degrees of calibrated heading,
+// atan2(x_hat_1, x_hat_0); heading_sector gives x_hat's, 0 .. kHeadingSectors - 1.
+inline constexpr int kHeadingSectors = 36;
+int heading_sector(const Eigen::Vector3d& x_hat);
+
 struct PlanarOptions {
   RobustLoss loss = RobustLoss::huber;
   double loss_scale = 0.0;  // raw units; 0: 3 robust sigmas of the start's residual
@@ -51,7 +56,7 @@ struct PlanarFit {
   std::size_t downweighted = 0;
   std::size_t screened = 0;  // beyond 5 robust sigmas across the plane or off the ellipse
   double tilt_spread = 0.0;  // RMS distance from the plane / R
-  // The turn's coverage: which of 36 sectors of 10 degrees of calibrated heading hold samples.
+  // The turn's coverage: how many of the heading sectors hold samples.
   int covered_sectors = 0;
   std::vector<std::string> missing;  // empty arcs, largest first: "heading 90-180 deg"
   double heading_error_deg = 0.0;    // worst-case one-sigma heading error from the uncertainty
