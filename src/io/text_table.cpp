@@ -391,12 +391,17 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
       return Error{binary_error(path, line_no, *bad, static_cast<unsigned char>(line[*bad]))};
     }
     bool all_numbers = true;
-    for (const Field& f : fields) {
+    std::vector<bool> number(fields.size());
+    for (std::size_t c = 0; c < fields.size(); ++c) {
       double value = 0.0;
-      if (detail::parse_number(line.data() + f.begin, line.data() + f.end, value) ==
-          detail::NumberStatus::not_a_number) {
-        all_numbers = false;
-      }
+      number[c] = detail::parse_number(line.data() + fields[c].begin, line.data() + fields[c].end, value) !=
+                  detail::NumberStatus::not_a_number;
+      all_numbers = all_numbers && number[c];
+    }
+    if (fields.size() == 2 && !number[0] && number[1]) {
+      format.preamble.push_back(line);
+      format.skip_lines = line_no;
+      continue;
     }
     if (!all_numbers) {
       format.has_header = true;
@@ -423,6 +428,11 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
   if (line_no <= skip_lines) {
     return Error{
         fmt::format("{}: the file has only {} lines, all skipped by --skip-lines {}", path, line_no, skip_lines)};
+  }
+  if (!format.preamble.empty()) {
+    return Error{fmt::format("{}: found only {} key,value preamble lines (\"{}\"), expected a header or rows of numbers "
+                             "below them",
+                             path, format.preamble.size(), format.preamble.front())};
   }
   return Error{fmt::format("{}: found only comments and blank lines, expected rows of numbers", path)};
 }

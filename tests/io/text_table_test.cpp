@@ -21,6 +21,39 @@ std::string read_error(const std::string& path, std::size_t skip = 0, int increa
   return table ? "" : table.error().message;
 }
 
+// A logger's key,value lines before the header (the tomisuarez recordings: "Fs,50.00",
+// "Initialization time,60") are a preamble, found without skip_lines; so before headerless rows.
+TEST(TextTable, KeyValuePreambleIsPassedOver) {
+  TempDir dir;
+  const auto p = dir.write("pre.csv", "Fs,50.00\nInitialization time,60\nmx,my,mz\n6202,682,4812\n6177,682,4827\n");
+  auto format = inspect_text(p);
+  ASSERT_TRUE(format) << format.error().message;
+  EXPECT_TRUE(format->has_header);
+  EXPECT_EQ(format->header_line, 3u);
+  ASSERT_EQ(format->names.size(), 3u);
+  EXPECT_EQ(format->names[0], "mx");
+  ASSERT_EQ(format->preamble.size(), 2u);
+  EXPECT_EQ(format->preamble[0], "Fs,50.00");
+  ReadOptions options;
+  options.columns = {0, 1, 2};
+  auto table = read_text_table(*format, options);
+  ASSERT_TRUE(table) << table.error().message;
+  ASSERT_EQ(table->rows, 2u);
+  EXPECT_DOUBLE_EQ(table->values[2][1], 4827);
+
+  const auto bare = dir.write("bare.csv", "Fs,100\n1,2,3\n4,5,6\n");
+  auto headerless = inspect_text(bare);
+  ASSERT_TRUE(headerless) << headerless.error().message;
+  EXPECT_FALSE(headerless->has_header);
+  auto rows = read_text_table(*headerless, options);
+  ASSERT_TRUE(rows) << rows.error().message;
+  ASSERT_EQ(rows->rows, 2u);
+  EXPECT_DOUBLE_EQ(rows->values[0][0], 1);
+
+  const auto only = dir.write("only.csv", "Fs,100\nGain,2\n");
+  EXPECT_NE(read_error(only).find("preamble"), std::string::npos) << read_error(only);
+}
+
 TEST(TextTable, ReadsCsvWithHeaderAndComments) {
   TempDir dir;
   const auto p =
@@ -131,8 +164,9 @@ TEST(TextTable, SkipLinesPassesOverAPreamble) {
   const auto p = dir.write("mpu.csv",
                            "Fs,100\nLogging Type,0\nInitialization time,36.5\nWaiting time,3\n"
                            "ax,ay,az,gx,gy,gz\n1,2,3,4,5,6\n7,8,9,10,11,12\n");
-  // Without the skip the preamble's ragged lines are an error naming the line.
-  EXPECT_EQ(read_error(p), p + ":2:1: found \"Logging Type\" in column 1 (Fs), expected a number");
+  // The key,value preamble is found without the skip too.
+  EXPECT_EQ(read_error(p), "");
+  EXPECT_EQ(inspect_text(p)->header_line, 5u);
   EXPECT_EQ(read_error(p, 4), "");
   EXPECT_EQ(inspect_text(p, 4)->header_line, 5u);
 }

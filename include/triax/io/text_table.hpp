@@ -24,6 +24,9 @@ struct TextFormat {
   std::vector<std::string> names;  // header names, or generated ones (see inspect_text)
   std::size_t skip_lines = 0;      // preamble lines ignored before anything else
   std::size_t header_line = 0;     // 1-based line of the header (0: none)
+  // `key,value` lines before the header or the first row (a logger's "Fs,50.00"), passed over
+  // as a preamble: 2 fields, a name and a number. skip_lines then ends after the last.
+  std::vector<std::string> preamble;
 };
 
 // Called now and then while reading; never from more than one thread at a time.
