@@ -65,7 +65,15 @@ const figures = await page.evaluate(() =>
         if (d[i + 3] > 0 && (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200)) inked++;
       }
     }
-    return { id, title: f.title, axes: f.axes, canvases, inked };
+    // The tick labels uPlot drew on each log axis (distr 3).
+    const logTicks = [];
+    if (f.plot) {
+      f.plot.axes.forEach((a) => {
+        const scale = f.plot.scales[a.scale];
+        if (scale && scale.distr === 3 && a._values) logTicks.push({ scale: a.scale, labels: a._values.map(String) });
+      });
+    }
+    return { id, title: f.title, axes: f.axes, canvases, inked, logTicks };
   })
 );
 const expected = ["timeseries-accelerometer", "timeseries-gyroscope", "timeseries-magnetometer", "accelerometer-before", "accelerometer-after", "accelerometer-norm-error",
@@ -76,6 +84,17 @@ for (const f of figures) {
   check(f.inked > 500, `${f.id}: the canvas is blank (${f.inked} inked pixels)`);
   check(f.title && f.title.length > 0, `${f.id}: no title`);
   check(f.axes.length >= 2 && f.axes.every((a) => typeof a === "string" && a.length > 0), `${f.id}: axis titles missing`);
+}
+// Every log axis labels its ticks with distinct, non-zero numbers (uPlot's own labels made
+// every tick below 10^-3 "0").
+const logAxes = figures.flatMap((f) => f.logTicks.map((t) => ({ id: f.id, ...t })));
+check(logAxes.length >= 2, `only ${logAxes.length} log axes found (the Allan figure has two)`);
+for (const a of logAxes) {
+  const shown = a.labels.filter((l) => l !== "");
+  check(shown.length >= 2, `${a.id} ${a.scale}: ${shown.length} tick labels`);
+  check(shown.every((l) => l !== "0" && Number.isFinite(Number(l.replace("\u00d71e", "e")))),
+        `${a.id} ${a.scale}: a tick label is zero or not a number: ${shown.join(", ")}`);
+  check(new Set(shown).size === shown.length, `${a.id} ${a.scale}: repeated tick labels: ${shown.join(", ")}`);
 }
 const summary = await page.$$eval(".status", (els) => els.map((e) => e.querySelector("strong").textContent));
 check(summary.length === 3, `the summary lists ${summary.length} sensors, not 3`);

@@ -32,6 +32,19 @@
     return only ? 1100 : Math.min(1100, document.body.clientWidth - 40);
   }
 
+  // A log axis's tick labels: plain numbers from 10^-3 to 10^4, powers of ten beyond.
+  function logTickLabels(u, splits) {
+    return splits.map((v) => {
+      if (v == null) return "";
+      if (v === 0) return "0";
+      const a = Math.abs(v);
+      if (a >= 1e-3 && a < 1e4) return String(+v.toPrecision(3));
+      const [m, e] = v.toExponential(2).split("e");
+      const mantissa = String(+m);
+      return (mantissa === "1" ? "" : mantissa + "\u00d7") + "1e" + String(+e);
+    });
+  }
+
   function linePlot(id, title, xLabel, yLabel, x, series, opts) {
     const f = figure(id, title, [xLabel, yLabel]);
     if (!f) return;
@@ -45,7 +58,10 @@
           // Counts start at zero, so that a thin sector looks thin.
           y: opts.fromZero ? { range: (u, lo, hi) => [0, Math.max(1, hi) * 1.1] } : { distr: opts.log ? 3 : 1 },
         },
-        axes: [{ label: xLabel }, { label: yLabel, size: 70 }],
+        // uPlot's own labels round a log axis's ticks below 10^-3 to "0".
+        axes: opts.log
+          ? [{ label: xLabel, values: logTickLabels }, { label: yLabel, size: 70, values: logTickLabels }]
+          : [{ label: xLabel }, { label: yLabel, size: 70 }],
         series: [{ label: xLabel }].concat(
           series.map((s, k) => {
             const colour = s.colour || colours[k % colours.length];
