@@ -8,6 +8,7 @@
 
 #include "calibrate_imu.hpp"
 #include "cli_common.hpp"
+#include "field_angle_check.hpp"
 #include "report/html_page.hpp"
 #include "report/report_data.hpp"
 #include "triax/fit/calibrate.hpp"
@@ -206,6 +207,12 @@ Command add_report_command(CLI::App& root) {
           } else {
             in.failures[static_cast<std::size_t>(s)] = run.error().message;
           }
+        }
+        // The angle between gravity and the field checks the magnetometer where both were
+        // recorded together.
+        if (auto& m = in.calibrations[Sensor::magnetometer]; m && !mag) {
+          const auto& accel = in.calibrations[Sensor::accelerometer];
+          add_gravity_field_angle(rec, *m, accel ? &*accel : nullptr);
         }
         const nlohmann::json data = report_data(in);
         if (auto s = io::write_file_atomically(f->output, html_page(data)); !s) return fail(s.error());

@@ -1,0 +1,29 @@
+#include "field_angle_check.hpp"
+
+#include "triax/fit/ellipsoid_li.hpp"
+#include "triax/quality/gravity_field_angle.hpp"
+
+namespace triax::cli {
+
+bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel) {
+  if (!mag.magnetometer || !rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
+  if (mag.magnetometer->model == "planar") return false;  // x_hat's third component is no field
+  const Eigen::Matrix3Xd& a = rec[Sensor::accelerometer];
+  const Eigen::Matrix3Xd& h = rec[Sensor::magnetometer];
+  FitOptions fo;
+  fo.reference = mag.reference;
+  const auto li = fit_li(Sensor::magnetometer, h, fo);
+  const auto ours = gravity_field_angle(a, h, mag, accel);
+  if (!li || !ours) return false;
+  const auto theirs = gravity_field_angle(a, h, *li, accel);
+  if (!theirs) return false;
+  MagnetometerQuality& q = *mag.magnetometer;
+  q.angle_samples = ours->samples;
+  q.angle_mean_deg = ours->mean_deg;
+  q.angle_spread_deg = ours->spread_deg;
+  q.angle_spread_li_deg = theirs->spread_deg;
+  q.angle_accelerometer = accel ? "calibrated" : "as recorded";
+  return true;
+}
+
+}  // namespace triax::cli

@@ -1,0 +1,17 @@
+// The independent check of a magnetometer calibration where the accelerometer was recorded
+// beside it: the spread of the angle between gravity and the field over the still samples
+// (quality/gravity_field_angle), for the calibration and for li on the same samples, side
+// by side. A use of the fits, so above them.
+#pragma once
+
+#include "triax/core/calibration.hpp"
+#include "triax/io/recording.hpp"
+
+namespace triax::cli {
+
+// Fills mag's quality with the check when `rec` holds both sensors (at the same instants) and
+// enough still samples; `accel` calibrates the accelerometer first when given. Returns
+// whether it was done.
+bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel);
+
+}  // namespace triax::cli

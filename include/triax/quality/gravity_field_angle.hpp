@@ -1,0 +1,37 @@
+// An independent check of a magnetometer calibration where an accelerometer was recorded
+// beside it. In a uniform field the angle between gravity and the field is the same in
+// every orientation (90 deg plus the dip), so its spread over the still samples measures
+// what is left of the calibration's error, with no reference needed.
+//
+// The magnetometer's A enters as its symmetric part sqrt(A^T A): a rotation of A (which
+// the field alone cannot see, and which each method fixes by its own convention) turns
+// every calibrated reading the same way and could only flatter or spoil the figure by
+// convention. The accelerometer is used as given (calibrated by `accel`, when there is one).
+//
+// Still samples: those whose acceleration is within `still_tolerance` of its median norm
+// (no rate is needed, so files without timestamps work); the turns' centripetal and
+// linear accelerations tilt the measured "gravity" and would spread the angle by
+// themselves.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/core/samples.hpp"
+
+namespace triax {
+
+struct GravityFieldAngle {
+  std::size_t samples = 0;  // still samples used
+  double mean_deg = 0.0;    // mean angle between gravity and the field
+  double spread_deg = 0.0;  // its standard deviation over those samples
+};
+
+// `acc` and `mag`: the same instants, one column each. Refused with fewer than 100 still
+// samples.
+Expected<GravityFieldAngle> gravity_field_angle(const Samples& acc, const Samples& mag, const Calibration& mag_cal,
+                                                const Calibration* accel = nullptr, double still_tolerance = 0.02);
+
+}  // namespace triax
