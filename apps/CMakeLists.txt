@@ -36,6 +36,7 @@ add_executable(triax_cli
   triax/cmd_calibrate.cpp
   triax/cmd_calibrate_imu.cpp
   triax/mag_flags.cpp
+  triax/field_angle_check.cpp
   triax/cmd_apply.cpp
   triax/cmd_evaluate.cpp
   triax/cmd_compare.cpp

@@ -166,9 +166,18 @@ PYBIND11_MODULE(_triax, m) {
             d["covered_cells"] = q.covered_cells;
             d["missing_regions"] = q.missing;
             d["heading_error_deg"] = q.heading_error_deg;
+            d["heading_error_white_deg"] = q.heading_error_white_deg;
+            d["A_std_white"] = optional_matrix(q.A_std_white);
+            d["b_std_white"] = q.b_std_white ? py::object(py::cast(Eigen::Vector3d(*q.b_std_white))) : py::none();
+            d["jackknife_blocks"] = q.jackknife_blocks;
+            d["uncertainty_ratio"] = q.uncertainty_ratio;
+            d["residual_correlation_samples"] = q.residual_correlation;
+            d["model_error_ratio"] = q.model_error_ratio;
+            d["uncertainty_reason"] = q.uncertainty_reason;
             return d;
           },
-          "magnetometer ml: model, coverage, thinning, outliers, heading error (a dict), else None")
+          "magnetometer ml: model, coverage, thinning, outliers, heading error, the white-noise errors beside the "
+          "honest ones (a dict), else None")
       .def_property_readonly("norm_rms_before", [](const Calibration& c) { return c.stats.norm_rms_before; })
       .def_property_readonly("norm_rms_after", [](const Calibration& c) { return c.stats.norm_rms_after; })
       .def(

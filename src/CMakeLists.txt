@@ -33,6 +33,7 @@ add_library(triax
   quality/evaluate.cpp
   quality/coverage.cpp
   quality/heading_error.cpp
+  quality/gravity_field_angle.cpp
   noise/allan.cpp
   noise/allan_curve.cpp
   noise/noise_model.cpp

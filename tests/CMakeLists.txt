@@ -18,10 +18,12 @@ add_executable(triax_tests
   fit/frosio_test.cpp
   fit/six_position_test.cpp
   fit/accel_norm_test.cpp
+  fit/accel_real_data_test.cpp
   fit/gyro_bias_test.cpp
   fit/mag_ml_test.cpp
   fit/mag_calibrator_test.cpp
   fit/mag_planar_test.cpp
+  fit/mag_real_data_test.cpp
   fit/imu_calibration_test.cpp
   quality/evaluate_test.cpp
   quality/heading_error_test.cpp

@@ -9,10 +9,12 @@
 
 #include "calibrate_imu.hpp"
 #include "cli_common.hpp"
+#include "field_angle_check.hpp"
 #include "mag_flags.hpp"
 #include "triax/fit/calibrate.hpp"
 #include "triax/geo/wmm.hpp"
 #include "triax/io/calibration_json.hpp"
+#include "triax/io/npy.hpp"
 #include "triax/io/sensor_stream.hpp"
 
 namespace triax::cli {
@@ -54,6 +56,16 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
         "down-weighted by the {} loss\n",
         q.samples_fitted, q.samples_seen, q.thinned, q.screened, q.downweighted, q.loss);
     fmt::print("  predicted heading error (worst case, 1 sigma): {:.3g} deg\n", q.heading_error_deg);
+    if (q.b_std_white) {
+      fmt::print("  standard errors: {}; white-noise figures b {}, heading error {:.3g} deg\n", q.uncertainty_reason,
+                 vector_text(*q.b_std_white), q.heading_error_white_deg);
+    }
+    if (q.angle_samples > 0) {
+      fmt::print(
+          "  angle between gravity and the field over {} still samples (accelerometer {}): mean {:.2f} deg, spread "
+          "{:.2f} deg (li: {:.2f} deg)\n",
+          q.angle_samples, q.angle_accelerometer, q.angle_mean_deg, q.angle_spread_deg, q.angle_spread_li_deg);
+    }
   }
   for (const auto& w : c.warnings) warn(w);
 }
@@ -249,6 +261,18 @@ Command add_calibrate_command(CLI::App& root) {
               auto existing = io::read_calibration(f->output);
               if (!existing) return fail(existing.error());
               file = std::move(*existing);
+            }
+            if (*sensor == Sensor::magnetometer) {
+              // The accelerometer beside it, when the file has one, checks the fit independently.
+              auto both = load_options(f->in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
+              if (both && !io::is_npy_path(f->input)) {
+                both->only_required = true;
+                both->read_time = false;
+                if (auto rec = io::load_recording(f->input, *both)) {
+                  const auto& accel = file[Sensor::accelerometer];
+                  add_gravity_field_angle(*rec, cal, accel ? &*accel : nullptr);
+                }
+              }
             }
             file[*sensor] = cal;
             if (f->output.empty()) {

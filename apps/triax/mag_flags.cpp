@@ -56,15 +56,20 @@ void add_mag_flags(CLI::App* app, MagFlags& m) {
   app->add_option("--coverage-warning", m.coverage_warning, "Warn when less of the sphere than this share is covered")
       ->capture_default_str()
       ->group(group);
-  app->add_flag("--no-bounds", m.no_bounds, "Accept a fit outside the sanity bounds")->group(group);
-  app->add_option("--field-range", m.field_range, "MIN,MAX accepted fitted field (default 15-95 uT if --field-unit)")
+  app->add_flag("--no-bounds", m.no_bounds, "Do not check the sanity bounds (by default a fit beyond them is kept with a "
+                "warning)")
+      ->group(group);
+  app->add_flag("--strict-bounds", m.strict_bounds,
+                "Refuse a fit beyond the sanity bounds, as ArduPilot's compass calibrator does")
+      ->group(group);
+  app->add_option("--field-range", m.field_range, "MIN,MAX expected fitted field (default 15-95 uT if --field-unit)")
       ->delimiter(',')
       ->expected(2)
       ->group(group);
-  app->add_option("--max-offset", m.max_offset, "Largest accepted offset, in multiples of the field")
+  app->add_option("--max-offset", m.max_offset, "Largest expected offset, in multiples of the field")
       ->capture_default_str()
       ->group(group);
-  app->add_option("--max-axis-ratio", m.max_axis_ratio, "Largest accepted ratio of the axes' scales")
+  app->add_option("--max-axis-ratio", m.max_axis_ratio, "Largest expected ratio of the axes' scales")
       ->capture_default_str()
       ->group(group);
   app->add_flag("--progress", m.progress, "Show reading and coverage progress even when stderr is not a terminal")
@@ -92,6 +97,8 @@ Expected<MagCalibratorOptions> mag_options(const MagFlags& m, const FitOptions& 
   o.coverage_warning = m.coverage_warning;
   o.bounds = default_mag_bounds(fit.unit);
   o.bounds.enabled = !m.no_bounds;
+  o.bounds.strict = m.strict_bounds;
+  if (m.no_bounds && m.strict_bounds) return Error{"--no-bounds and --strict-bounds: choose one"};
   if (!m.field_range.empty()) {
     if (!(m.field_range[0] > 0 && m.field_range[1] > m.field_range[0])) {
       return Error{fmt::format("--field-range {},{}: expected 0 < MIN < MAX", m.field_range[0], m.field_range[1])};

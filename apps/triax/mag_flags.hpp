@@ -18,6 +18,7 @@ struct MagFlags {
   std::size_t per_cell = MagCalibratorOptions{}.per_cell;
   double coverage_warning = MagCalibratorOptions{}.coverage_warning;
   bool no_bounds = false;
+  bool strict_bounds = false;
   std::vector<double> field_range;
   double max_offset = MagBounds{}.max_offset_ratio;
   double max_axis_ratio = MagBounds{}.max_axis_ratio;

@@ -44,6 +44,10 @@ def test_magnetometer_matches_the_cli(tmp):
     assert cal.norm_rms_after < cal.norm_rms_before
     assert cal.quality["model"] == "full" and cal.quality["coverage"] > 0.9
     assert cal.quality["samples_seen"] == mag.shape[0]
+    # The honest errors (jackknife over time blocks) beside the white-noise ones, never below them.
+    assert cal.quality["jackknife_blocks"] == 20
+    assert np.all(cal.b_std >= cal.quality["b_std_white"] * (1 - 1e-12))
+    assert cal.quality["uncertainty_ratio"] >= 1 - 1e-12 and cal.quality["uncertainty_reason"]
     hard = triax.calibrate_mag(rec.mag, model="hard", loss="cauchy")
     assert hard.quality["model"] == "hard" and hard.quality["loss"] == "cauchy"
     assert triax.calibrate_mag(rec.mag, method="li").quality is None

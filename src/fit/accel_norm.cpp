@@ -9,6 +9,7 @@
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/model/ellipsoid.hpp"
 #include "triax/quality/residuals.hpp"
+#include "pose_jackknife.hpp"
 #include "upper_triangular_fit.hpp"
 
 namespace triax {
@@ -101,9 +102,15 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
     cal.warnings.push_back(
         fmt::format("the poses are poorly spread over the sphere (spread {:.3f}; 0.333 is ideal)", spread));
   }
-  // Standard errors from the covariance at the optimum, scaled by the residual variance.
+  // Standard errors: the jackknife over the poses, floored at the covariance at the optimum
+  // scaled by the residual variance.
   const double dof = static_cast<double>(samples.cols()) - 9.0;
-  if (dof > 0) detail::set_standard_errors(problem, upper.data(), b.data(), 2.0 * summary.final_cost / dof, 1, cal);
+  if (dof > 0) {
+    std::vector<int> pose;
+    for (std::size_t k = 0; k < intervals.size(); ++k) pose.insert(pose.end(), intervals[k].size(), static_cast<int>(k));
+    detail::set_pose_jackknife_errors(samples, pose, static_cast<int>(intervals.size()), upper.data(), b.data(), g,
+                                      nullptr, 2.0 * summary.final_cost / dof, cal);
+  }
   return cal;
 }
 

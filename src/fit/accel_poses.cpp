@@ -11,6 +11,7 @@
 #include "triax/fit/accel_norm.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/model/ellipsoid.hpp"
+#include "pose_jackknife.hpp"
 #include "upper_triangular_fit.hpp"
 
 namespace triax {
@@ -74,7 +75,10 @@ Expected<Calibration> fit_accel_poses(const std::vector<Eigen::Vector3d>& means,
   cal.stats.norm_rms_after = std::sqrt(after / static_cast<double>(means.size()));
   const double dof = static_cast<double>(means.size()) - 9;
   const double sigma2 = after * options.gravity * options.gravity / dof;
-  detail::set_standard_errors(problem, upper, b, sigma2, 1, cal);
+  std::vector<int> pose(means.size());
+  for (std::size_t k = 0; k < pose.size(); ++k) pose[k] = static_cast<int>(k);
+  detail::set_pose_jackknife_errors(m, pose, static_cast<int>(means.size()), upper, b, options.gravity, loss.get(),
+                                    sigma2, cal);
   return cal;
 }
 

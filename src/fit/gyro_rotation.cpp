@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "sandwich_covariance.hpp"
 #include "upper_triangular_fit.hpp"
 
 namespace triax {
@@ -142,17 +143,34 @@ Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std
   cal.stats.norm_rms_after = std::sqrt(rss / static_cast<double>(turns.size()));
   const double start[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   cal.stats.norm_rms_before = std::sqrt(cost_of(residuals, start) / static_cast<double>(turns.size()));
+  // Standard errors: the delete-a-turn jackknife, floored at the covariance at the optimum
+  // scaled by the residual variance (2 degrees of freedom a turn: the direction's error).
   const double dof = 2.0 * static_cast<double>(turns.size()) - 9;
   if (dof > 0) {
-    ceres::Covariance::Options co;
-    ceres::Covariance covariance(co);
-    const std::vector<std::pair<const double*, const double*>> blocks = {{A, A}};
-    if (covariance.Compute(blocks, &problem)) {
-      double c[81];
-      covariance.GetCovarianceBlock(A, A, c);
+    using Jet = ceres::Jet<double, 9>;
+    Jet Aj[9], r[3];
+    for (int k = 0; k < 9; ++k) Aj[k] = Jet(A[k], k);
+    detail::SandwichCovariance sandwich(9, nullptr, static_cast<int>(turns.size()));
+    Eigen::Matrix<double, 9, 9> information = Eigen::Matrix<double, 9, 9>::Zero();
+    for (std::size_t k = 0; k < residuals.size(); ++k) {
+      residuals[k](Aj, r);
+      for (const Jet& component : r) {
+        const Eigen::VectorXd g = component.v;
+        sandwich.add(component.a, g, static_cast<int>(k));
+        information.noalias() += g * g.transpose();
+      }
+    }
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.vectorD().minCoeff() > 0) {
+      const Eigen::MatrixXd white = rss / dof * ldlt.solve(Eigen::MatrixXd::Identity(9, 9));
+      const auto jackknife = sandwich.block_jackknife();
+      const Eigen::MatrixXd C = jackknife ? detail::floor_covariance(white, *jackknife) : white;
       Eigen::Matrix3d A_std;
-      for (int k = 0; k < 9; ++k) A_std(k / 3, k % 3) = std::sqrt(std::max(0.0, rss / dof * c[10 * k]));
+      for (int k = 0; k < 9; ++k) A_std(k / 3, k % 3) = std::sqrt(std::max(0.0, C(k, k)));
       cal.A_std = A_std;
+      cal.options["uncertainty"] =
+          jackknife ? fmt::format("delete-a-turn jackknife over {} turns, white-noise floor", turns.size())
+                    : "white noise only (the jackknife over turns could not be formed)";
     }
   }
   if (!cal.stats.converged) cal.warnings.push_back("gyroscope turn fit: stopped before converging: " + summary.message);

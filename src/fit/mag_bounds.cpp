@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/SVD>
+#include <cmath>
 #include <string>
 
 namespace triax {
@@ -24,29 +25,39 @@ MagBounds default_mag_bounds(std::string_view unit) {
   return b;
 }
 
-Status check_mag_bounds(const Calibration& cal, const MagBounds& bounds) {
-  if (!bounds.enabled) return Ok{};
+std::vector<std::string> mag_bound_violations(const Calibration& cal, const MagBounds& bounds) {
+  std::vector<std::string> broken;
+  if (!bounds.enabled) return broken;
   const double H = cal.reference;
   if (bounds.field_max > 0 && cal.reference_estimated && (H < bounds.field_min || H > bounds.field_max)) {
-    return Error{fmt::format(
+    broken.push_back(fmt::format(
         "the fitted field {:.4g} {} is outside {:.4g}..{:.4g} {} (the Earth's field anywhere): a wrong unit, a "
-        "disturbed site or a bad recording (--field-range MIN,MAX or --no-bounds to accept it)",
-        H, cal.unit, bounds.field_min, bounds.field_max, cal.unit)};
+        "disturbed site or a bad recording",
+        H, cal.unit, bounds.field_min, bounds.field_max, cal.unit));
   }
   const double offset = (cal.A * cal.b).norm();
   if (offset > bounds.max_offset_ratio * H) {
-    return Error{fmt::format(
+    broken.push_back(fmt::format(
         "the offset is {:.3g} {} ({:.1f}x the field; the limit is {:.1f}x): a magnet or a steel part close to the "
-        "sensor, or raw unsigned counts (--max-offset RATIO or --no-bounds to accept it)",
-        offset, cal.unit, offset / H, bounds.max_offset_ratio)};
+        "sensor, or raw unsigned counts",
+        offset, cal.unit, offset / H, bounds.max_offset_ratio));
   }
   const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(cal.A).singularValues();
-  if (s[2] <= 0 || s[0] / s[2] > bounds.max_axis_ratio) {
-    return Error{fmt::format(
-        "the axes' scales differ by {:.2f}x (the limit is {:.2f}x): strong soft iron or a distorted recording "
-        "(--max-axis-ratio R or --no-bounds to accept it)",
-        s[2] > 0 ? s[0] / s[2] : INFINITY, bounds.max_axis_ratio)};
+  const double ratio = s[2] > 0 ? s[0] / s[2] : INFINITY;
+  if (ratio > bounds.max_axis_ratio) {
+    broken.push_back(
+        fmt::format("the axes' scales differ by {:.2f}x (the limit is {:.2f}x): strong soft iron or a distorted "
+                    "recording",
+                    ratio, bounds.max_axis_ratio));
   }
+  return broken;
+}
+
+Status apply_mag_bounds(Calibration& cal, const MagBounds& bounds) {
+  const auto broken = mag_bound_violations(cal, bounds);
+  if (broken.empty()) return Ok{};
+  if (bounds.strict) return Error{broken.front() + " (the strict bounds refuse it)"};
+  for (const auto& why : broken) cal.warnings.push_back(why + " (beyond the strict bounds; kept)");
   return Ok{};
 }
 

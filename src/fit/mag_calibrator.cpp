@@ -36,17 +36,53 @@ Eigen::VectorXd geometric_residuals(const Eigen::Matrix3Xd& x, const Calibration
   return r;
 }
 
-// The samples within 5 robust sigmas of the calibration's ellipsoid.
-Eigen::Matrix3Xd inliers(const Eigen::Matrix3Xd& x, const Calibration& cal) {
+// The samples within 5 robust sigmas of the calibration's ellipsoid, as their columns.
+std::vector<Eigen::Index> inliers(const Eigen::Matrix3Xd& x, const Calibration& cal) {
   const Eigen::VectorXd r = geometric_residuals(x, cal);
   const double limit = 5 * detail::robust_sigma(r);
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < x.cols(); ++i) {
     if (std::abs(r[i]) <= limit) keep.push_back(i);
   }
-  Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(keep.size()));
-  for (std::size_t k = 0; k < keep.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = x.col(keep[k]);
-  return out;
+  return keep;
+}
+
+// How the residuals behave in time, from the pairs of fitted samples `lag` apart in the
+// recording: the first lag (1, 2, 4, ...) whose correlation falls below 1/e, and the
+// residuals' spread over the sample-to-sample noise (from neighbours' differences). White
+// residuals give 1 and 1; a model error gives a slow wander, many samples long and larger
+// than the noise. Zeros where too few neighbours were kept (thinned recordings).
+std::pair<double, double> residual_texture(const Eigen::VectorXd& r, const std::vector<std::uint64_t>& index) {
+  std::vector<std::size_t> order(index.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return index[a] < index[b]; });
+  const double mean = r.mean();
+  const auto correlation = [&](std::uint64_t lag, std::vector<double>* differences) {
+    double sxy = 0, sxx = 0, syy = 0;
+    std::size_t pairs = 0;
+    for (std::size_t i = 0, j = 0; i < order.size(); ++i) {
+      while (j < order.size() && index[order[j]] < index[order[i]] + lag) ++j;
+      if (j == order.size()) break;
+      if (index[order[j]] != index[order[i]] + lag) continue;
+      const double a = r[static_cast<Eigen::Index>(order[i])] - mean, b = r[static_cast<Eigen::Index>(order[j])] - mean;
+      sxy += a * b, sxx += a * a, syy += b * b;
+      if (differences) differences->push_back(b - a);
+      ++pairs;
+    }
+    return pairs >= 50 && sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : NAN;
+  };
+  std::vector<double> differences;
+  if (std::isnan(correlation(1, &differences))) return {0.0, 0.0};
+  const double noise = detail::robust_sigma(differences) / std::sqrt(2.0);
+  const double ratio = noise > 0 ? detail::robust_sigma(r) / noise : 0.0;
+  double length = 0;
+  for (std::uint64_t lag = 1; lag <= index.size() / 4; lag *= 2) {
+    const double c = correlation(lag, nullptr);
+    if (std::isnan(c)) break;
+    length = static_cast<double>(lag);
+    if (c < std::exp(-1.0)) break;
+  }
+  return {length, ratio};
 }
 
 // |h|^2 = 2 c.h + k by least squares: an offset-only start where li has too few
@@ -72,6 +108,44 @@ Expected<Calibration> sphere_start(const Eigen::Matrix3Xd& x, const FitOptions& 
   return cal;
 }
 
+// The honest and the white-noise figures side by side, and why they differ.
+void describe_uncertainty(const MlFit& fit, const Eigen::VectorXd& residuals, const std::vector<std::uint64_t>& index,
+                          MagnetometerQuality& q) {
+  const Calibration& cal = fit.calibration;
+  Eigen::Matrix3d A_white;
+  for (int k = 0; k < 9; ++k) A_white(k / 3, k % 3) = std::sqrt(std::max(0.0, fit.covariance_white(k, k)));
+  q.A_std_white = A_white;
+  q.b_std_white = fit.covariance_white.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt();
+  q.heading_error_white_deg = predict_heading_error(cal, fit.covariance_white).deg;
+  q.jackknife_blocks = fit.jackknife_blocks;
+  q.uncertainty_ratio = cal.b_std->cwiseQuotient(q.b_std_white->cwiseMax(1e-300)).maxCoeff();
+  const auto [length, ratio] = residual_texture(residuals, index);
+  q.residual_correlation = length;
+  q.model_error_ratio = ratio;
+  if (fit.jackknife_blocks == 0) {
+    q.uncertainty_reason =
+        "white-noise errors only (too short a recording for a jackknife over time): they hold if the residuals are "
+        "independent";
+    return;
+  }
+  const std::string texture =
+      length > 0 ? fmt::format("; the residuals stay correlated over {:g} sample{} and spread {:.1f}x the "
+                               "sample-to-sample noise",
+                               length, length == 1 ? "" : "s", ratio)
+                 : "";
+  if (q.uncertainty_ratio < 1.2) {
+    q.uncertainty_reason = fmt::format(
+        "the jackknife over {} time blocks agrees with the white-noise errors within {:.0f} %{}", fit.jackknife_blocks,
+        100 * (q.uncertainty_ratio - 1), texture);
+  } else {
+    q.uncertainty_reason = fmt::format(
+        "the jackknife over {} time blocks gives offset errors up to {:.1f}x the white-noise figure: the fit moves "
+        "between stretches of the recording more than the noise explains, an error the model lacks (iron nearby, a "
+        "field not uniform over the path, non-linearity){}",
+        fit.jackknife_blocks, q.uncertainty_ratio, texture);
+  }
+}
+
 }  // namespace
 
 MagCalibrator::MagCalibrator(MagCalibratorOptions options) : options_(std::move(options)) {
@@ -94,7 +168,8 @@ void MagCalibrator::add(const Samples& block) {
         cell = grid.cell(running_->A * (h - running_->b));
         seen_cells_[static_cast<std::size_t>(cell)] = true;
       }
-      kept_.push_back({h, priority_of(first + static_cast<std::size_t>(k)), cell});
+      const std::uint64_t index = first + static_cast<std::size_t>(k);
+      kept_.push_back({h, index, priority_of(index), cell});
       if (thinning_) {
         place(kept_.size() - 1);
       } else if (kept_.size() >= capacity(options_) && running_) {
@@ -207,12 +282,25 @@ Expected<Calibration> MagCalibrator::finish() const {
   thinned.rebuild_cells(*start);
   const Eigen::Matrix3Xd balanced = thinned.kept_samples();
   Eigen::Matrix3Xd x = balanced;
+  std::vector<Eigen::Index> kept(static_cast<std::size_t>(balanced.cols()));
+  for (std::size_t i = 0; i < kept.size(); ++i) kept[i] = static_cast<Eigen::Index>(i);
   for (int pass = 0; pass < 3; ++pass) {
-    Eigen::Matrix3Xd in = inliers(balanced, *start);
-    const bool same = in.cols() == x.cols();
-    x = std::move(in);
+    std::vector<Eigen::Index> in = inliers(balanced, *start);
+    const bool same = in.size() == kept.size();
+    kept = std::move(in);
+    x = balanced(Eigen::all, kept);
     if (same) break;
     if (auto li = fit_li(Sensor::magnetometer, x, options_.fit)) start = std::move(*li);
+  }
+  // Each fitted sample's place in time, and its block: G contiguous stretches of the
+  // recording, each at least 100 samples long.
+  std::vector<std::uint64_t> index(kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) index[i] = thinned.kept_[static_cast<std::size_t>(kept[i])].index;
+  const auto G = static_cast<std::uint64_t>(
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(options_.jackknife_blocks, 0)), seen() / 100));
+  std::vector<int> block;
+  if (G >= 2) {
+    for (const std::uint64_t i : index) block.push_back(static_cast<int>(i * G / seen()));
   }
 
   // 2. The geometric fit for each candidate model.
@@ -232,7 +320,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   for (std::size_t k = models.size(); k-- > 0;) {
     ml.model = models[k];
     const bool from_larger = k + 1 < models.size() && fits[k + 1].determined;
-    auto fit = fit_ml(x, from_larger ? fits[k + 1].calibration : *start, ml);
+    auto fit = fit_ml(x, from_larger ? fits[k + 1].calibration : *start, ml, block);
     if (!fit) return fit.error();
     fits[k] = std::move(*fit);
   }
@@ -284,7 +372,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   if (models.size() > 1 && fits[chosen].determined) {
     ml.model = fits[chosen].model;
     ml.tolerance = MlOptions{}.tolerance;
-    auto polished = fit_ml(x, fits[chosen].calibration, ml);
+    auto polished = fit_ml(x, fits[chosen].calibration, ml, block);
     if (!polished) return polished.error();
     fits[chosen] = std::move(*polished);
   }
@@ -306,7 +394,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   cal.reference_estimated = !(options_.fit.reference > 0);
   cal.stats.norm_rms_before = norm_rms(all, cal.reference);
   cal.stats.norm_rms_after = norm_rms(all, cal);
-  if (auto s = check_mag_bounds(cal, options_.bounds); !s) return s.error();
+  if (auto s = apply_mag_bounds(cal, options_.bounds); !s) return s.error();
   const Coverage cov = coverage(all, cal);
   MagnetometerQuality q;
   q.model = std::string(to_string(fit.model));
@@ -325,6 +413,7 @@ Expected<Calibration> MagCalibrator::finish() const {
     q.missing.push_back(fmt::format("{} ({} cell{})", m.direction, m.cells, m.cells == 1 ? "" : "s"));
   }
   q.heading_error_deg = predict_heading_error(cal, fit.covariance).deg;
+  describe_uncertainty(fit, geometric_residuals(x, cal), index, q);
   if (cov.share < options_.coverage_warning) {
     cal.warnings.push_back(
         fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));
@@ -352,13 +441,20 @@ Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) 
   po.loss = options_.loss;
   po.loss_scale = options_.loss_scale;
   po.max_iterations = options_.fit.max_iterations;
-  po.max_axis_ratio = options_.bounds.enabled ? options_.bounds.max_axis_ratio : 1e9;
+  const MagBounds& bounds = options_.bounds;
+  po.max_axis_ratio = bounds.enabled && bounds.strict ? bounds.max_axis_ratio : INFINITY;
   auto fit = fit_planar(all, po);
   if (!fit) return fit.error();
   Calibration cal = std::move(fit->calibration);
   cal.samples = seen();
   cal.stats.norm_rms_before = norm_rms(all, cal.reference);
   cal.stats.norm_rms_after = norm_rms(all, cal);
+  if (bounds.enabled && fit->axis_ratio > bounds.max_axis_ratio) {
+    cal.warnings.push_back(fmt::format(
+        "the ellipse's axes differ {:.2f}-fold (the limit is {:.2f}x): a magnet or iron too close? (beyond the "
+        "strict bounds; kept)",
+        fit->axis_ratio, bounds.max_axis_ratio));
+  }
   const Eigen::Vector3d& n = fit->axis;
   MagnetometerQuality q;
   q.model = "planar";

@@ -108,7 +108,11 @@ std::string parameter_name(MagModel model, int k) {
 
 }  // namespace
 
-Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptions& options) {
+Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptions& options,
+                       std::span<const int> block) {
+  if (!block.empty() && block.size() != static_cast<std::size_t>(x.cols())) {
+    return Error{fmt::format("ml: {} block labels for {} samples", block.size(), x.cols())};
+  }
   const double H = start.reference;
   if (!(H > 0)) return Error{"ml: the start has no field strength"};
   const int m = matrix_parameters(options.model);
@@ -169,11 +173,12 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   Jet pj[6], bj[3], r;
   for (int k = 0; k < m; ++k) pj[k] = Jet(p[k], k);
   for (int k = 0; k < 3; ++k) bj[k] = Jet(b[k], m + k);
-  detail::SandwichCovariance sandwich(np, loss.get());
+  const int blocks = block.empty() ? 0 : *std::max_element(block.begin(), block.end()) + 1;
+  detail::SandwichCovariance sandwich(np, loss.get(), blocks);
   std::vector<double> res(static_cast<std::size_t>(x.cols()));
   for (Eigen::Index i = 0; i < x.cols(); ++i) {
     ModelResidual{{x.col(i), H}, options.model}(pj, bj, &r);
-    sandwich.add(r.a, r.v.head(np));
+    sandwich.add(r.a, r.v.head(np), blocks ? block[static_cast<std::size_t>(i)] : -1);
     res[static_cast<std::size_t>(i)] = r.a;
     if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
   }
@@ -187,6 +192,11 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
     return fit;
   }
   const Eigen::MatrixXd C = sandwich.covariance();
+  Eigen::MatrixXd honest = C;
+  if (const auto jackknife = sandwich.block_jackknife()) {
+    honest = detail::floor_covariance(C, *jackknife);
+    fit.jackknife_blocks = blocks;
+  }
 
   // Map to (A row by row, b), with the row flips of upper_matrix.
   Eigen::Matrix<double, 12, Eigen::Dynamic> T = Eigen::Matrix<double, 12, Eigen::Dynamic>::Zero(12, np);
@@ -204,7 +214,8 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   for (int row = 0; row < 3; ++row) {
     if (upper[row == 0 ? 0 : row == 1 ? 3 : 5] < 0) T.middleRows(3 * row, 3) *= -1;
   }
-  fit.covariance = T * C * T.transpose();
+  fit.covariance_white = T * C * T.transpose();
+  fit.covariance = T * honest * T.transpose();
   Eigen::Matrix3d A_std;
   for (int k = 0; k < 9; ++k) A_std(k / 3, k % 3) = std::sqrt(std::max(0.0, fit.covariance(k, k)));
   cal.A_std = A_std;

@@ -249,6 +249,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
     Eigen::JacobiSVD<Eigen::Matrix2d> svd(S);
     return svd.singularValues()[0] / svd.singularValues()[1];
   }();
+  fit.axis_ratio = axis_ratio;
   if (axis_ratio > options.max_axis_ratio) {
     return Error{
         fmt::format("planar: the ellipse's axes differ {:.2f}-fold, more than the {:.2f} of a sound "

@@ -2,23 +2,40 @@
 // value r and gradient g at the optimum:
 //     C = B^-1 M B^-1,   B = sum psi'(r) g g^T,   M = sum psi(r)^2 g g^T,
 // with psi(r) = rho'(r^2) r for the loss rho (the square when there is none). Honest for
-// the square and the robust losses alike. `information` (sum rho' g g^T) says whether the
-// fit is determined at all. Internal header, shared by fit/mag_ml and fit/mag_planar.
+// the square and the robust losses alike, as long as the residuals are independent.
+// `information` (sum rho' g g^T) says whether the fit is determined at all.
+//
+// Real residuals are not independent: a hand turns the sensor slowly, so a model error
+// (iron nearby, a field not uniform over the path, non-linearity) shows as residuals
+// correlated over seconds, which C cannot see. Given each residual's time block, the
+// delete-a-block jackknife can: leaving block k out moves the optimum by one Newton step
+//     d_k = (B - B_k)^-1 s_k,   s_k = sum over block k of psi g   (the whole score is 0),
+// exact to first order in the residuals, and with (B - B_k) it keeps the leverage of a
+// block that alone covers part of the sphere. Then
+//     C_J = (G - 1) / G  sum_k (d_k - mean d)(d_k - mean d)^T.
+// Internal header, shared by fit/mag_ml and fit/mag_planar.
 #pragma once
 
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
 #include <optional>
+#include <vector>
 
 namespace triax::detail {
 
 class SandwichCovariance {
  public:
-  SandwichCovariance(int parameters, const ceres::LossFunction* loss)
-      : loss_(loss), bread_(Eigen::MatrixXd::Zero(parameters, parameters)), meat_(bread_), information_(bread_) {}
+  SandwichCovariance(int parameters, const ceres::LossFunction* loss, int blocks = 0)
+      : loss_(loss),
+        bread_(Eigen::MatrixXd::Zero(parameters, parameters)),
+        meat_(bread_),
+        information_(bread_),
+        block_bread_(static_cast<std::size_t>(blocks), bread_),
+        block_score_(static_cast<std::size_t>(blocks), Eigen::VectorXd::Zero(parameters)) {}
 
-  void add(double r, const Eigen::VectorXd& g) {
+  // `block`: the residual's time block, 0 .. blocks - 1 (ignored without blocks).
+  void add(double r, const Eigen::VectorXd& g, int block = -1) {
     const double s = r * r;
     double rho[3] = {s, 1, 0};
     if (loss_) loss_->Evaluate(s, rho);
@@ -26,6 +43,10 @@ class SandwichCovariance {
     bread_.noalias() += dpsi * g * g.transpose();
     information_.noalias() += rho[1] * g * g.transpose();
     meat_.noalias() += psi * psi * g * g.transpose();
+    if (block >= 0 && static_cast<std::size_t>(block) < block_score_.size()) {
+      block_bread_[static_cast<std::size_t>(block)].noalias() += dpsi * g * g.transpose();
+      block_score_[static_cast<std::size_t>(block)].noalias() += psi * g;
+    }
   }
 
   // The parameter the weakest direction moves most, when the information scaled to unit
@@ -42,18 +63,62 @@ class SandwichCovariance {
 
   // B may lose definiteness where a robust loss flattens (Cauchy); the information stands in.
   Eigen::MatrixXd covariance() const {
-    const auto n = bread_.rows();
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(bread_);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) {
-      ldlt.compute(information_);
-    }
-    const Eigen::MatrixXd inverse = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+    const Eigen::MatrixXd inverse = inverse_of(bread_, information_);
     return inverse * meat_ * inverse;
   }
 
+  // The delete-a-block jackknife covariance; empty with fewer than 2 blocks holding
+  // residuals, or where leaving a block out leaves the fit undetermined.
+  std::optional<Eigen::MatrixXd> block_jackknife() const {
+    const auto n = bread_.rows();
+    std::vector<Eigen::VectorXd> moves;
+    for (std::size_t k = 0; k < block_score_.size(); ++k) {
+      if (block_bread_[k].isZero(0)) continue;  // an empty block
+      const Eigen::MatrixXd rest = bread_ - block_bread_[k];
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(rest);
+      if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) return std::nullopt;
+      moves.push_back(ldlt.solve(block_score_[k]));
+    }
+    const auto G = static_cast<double>(moves.size());
+    if (moves.size() < 2) return std::nullopt;
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
+    for (const auto& d : moves) mean += d / G;
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+    for (const auto& d : moves) C.noalias() += (d - mean) * (d - mean).transpose();
+    return Eigen::MatrixXd((G - 1) / G * C);
+  }
+
  private:
+  static Eigen::MatrixXd inverse_of(const Eigen::MatrixXd& m, const Eigen::MatrixXd& fallback) {
+    const auto n = m.rows();
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(m);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) ldlt.compute(fallback);
+    return ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  }
+
   const ceres::LossFunction* loss_;
   Eigen::MatrixXd bread_, meat_, information_;
+  std::vector<Eigen::MatrixXd> block_bread_;
+  std::vector<Eigen::VectorXd> block_score_;
 };
+
+// The honest covariance: the jackknife's where it is larger, the white-noise one as the
+// floor (the jackknife of G blocks is itself uncertain, with G - 1 degrees of freedom, and
+// must not claim less than the noise alone gives). In the white one's metric W = L L^T the
+// jackknife is L M L^T; M's eigenvalues below 1 are raised to 1:
+//     C = L V max(Lambda, 1) V^T L^T,
+// which is at least W and at least C_J in every direction.
+inline Eigen::MatrixXd floor_covariance(const Eigen::MatrixXd& white, const Eigen::MatrixXd& jackknife) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(white);
+  if (llt.info() != Eigen::Success) return white;
+  const Eigen::MatrixXd L = llt.matrixL();
+  const Eigen::MatrixXd Li = L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(L.rows(), L.cols()));
+  const Eigen::MatrixXd M = Li * jackknife * Li.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (M + M.transpose()));
+  const Eigen::MatrixXd V = eig.eigenvectors();
+  const Eigen::VectorXd lambda = eig.eigenvalues().cwiseMax(1.0);
+  const Eigen::MatrixXd LV = L * V;
+  return LV * lambda.asDiagonal() * LV.transpose();
+}
 
 }  // namespace triax::detail

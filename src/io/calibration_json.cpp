@@ -23,8 +23,33 @@ json matrix_json(const Eigen::Matrix3d& m) {
 
 json vector_json(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
 
+// j[key] as a vector of 3 finite numbers, or nothing.
+std::optional<Eigen::Vector3d> vector_from_json(const json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) return std::nullopt;
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    const json& e = j[key][static_cast<std::size_t>(k)];
+    if (!e.is_number() || !std::isfinite(e.get<double>())) return std::nullopt;
+    v[k] = e.get<double>();
+  }
+  return v;
+}
+
+// j[key] as 3 rows of 3 finite numbers, or nothing.
+std::optional<Eigen::Matrix3d> matrix_from_json(const json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) return std::nullopt;
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r) {
+    const json row = {{"row", j[key][static_cast<std::size_t>(r)]}};
+    const auto v = vector_from_json(row, "row");
+    if (!v) return std::nullopt;
+    m.row(r) = v->transpose();
+  }
+  return m;
+}
+
 json quality_json(const MagnetometerQuality& q) {
-  return {{"model", q.model},
+  json j = {{"model", q.model},
           {"model_reason", q.model_reason},
           {"loss", q.loss},
           {"loss_scale", q.loss_scale},
@@ -37,7 +62,23 @@ json quality_json(const MagnetometerQuality& q) {
           {"coverage", q.coverage},
           {"covered_cells", q.covered_cells},
           {"missing_regions", q.missing},
-          {"heading_error_deg", q.heading_error_deg}};
+          {"heading_error_deg", q.heading_error_deg},
+          {"heading_error_white_deg", q.heading_error_white_deg},
+          {"jackknife_blocks", q.jackknife_blocks},
+          {"uncertainty_ratio", q.uncertainty_ratio},
+          {"residual_correlation_samples", q.residual_correlation},
+          {"model_error_ratio", q.model_error_ratio},
+          {"uncertainty_reason", q.uncertainty_reason}};
+  if (q.angle_samples > 0) {
+    j["gravity_field_angle"] = {{"samples", q.angle_samples},
+                                {"mean_deg", q.angle_mean_deg},
+                                {"spread_deg", q.angle_spread_deg},
+                                {"spread_li_deg", q.angle_spread_li_deg},
+                                {"accelerometer", q.angle_accelerometer}};
+  }
+  if (q.A_std_white) j["A_std_white"] = matrix_json(*q.A_std_white);
+  if (q.b_std_white) j["b_std_white"] = vector_json(*q.b_std_white);
+  return j;
 }
 
 MagnetometerQuality quality_from_json(const json& j) {
@@ -60,6 +101,22 @@ MagnetometerQuality quality_from_json(const json& j) {
     }
   }
   q.heading_error_deg = j.value("heading_error_deg", 0.0);
+  q.heading_error_white_deg = j.value("heading_error_white_deg", 0.0);
+  q.jackknife_blocks = j.value("jackknife_blocks", 0);
+  q.uncertainty_ratio = j.value("uncertainty_ratio", 1.0);
+  q.residual_correlation = j.value("residual_correlation_samples", 0.0);
+  q.model_error_ratio = j.value("model_error_ratio", 0.0);
+  q.uncertainty_reason = j.value("uncertainty_reason", std::string());
+  if (j.contains("gravity_field_angle") && j["gravity_field_angle"].is_object()) {
+    const json& a = j["gravity_field_angle"];
+    q.angle_samples = a.value("samples", std::size_t{0});
+    q.angle_mean_deg = a.value("mean_deg", 0.0);
+    q.angle_spread_deg = a.value("spread_deg", 0.0);
+    q.angle_spread_li_deg = a.value("spread_li_deg", 0.0);
+    q.angle_accelerometer = a.value("accelerometer", std::string());
+  }
+  if (auto m = matrix_from_json(j, "A_std_white")) q.A_std_white = *m;
+  if (auto v = vector_from_json(j, "b_std_white")) q.b_std_white = *v;
   return q;
 }
 

@@ -328,8 +328,14 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
 
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --model round", &out), 2);
   EXPECT_NE(out.find("--model round"), std::string::npos) << out;
-  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-unit uT --field-range 60,90", &out), 2);
+  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-unit uT --field-range 60,90 --strict-bounds", &out), 2);
   EXPECT_NE(out.find("outside 60..90"), std::string::npos) << out;
+  // By default beyond the bounds is a warning, and the calibration is written.
+  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-unit uT --field-range 60,90 -o " + dir.file("w.json"), &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("outside 60..90"), std::string::npos) << out;
+  EXPECT_NE(test::read_text(dir.file("w.json")).find("outside 60..90"), std::string::npos);
 }
 
 // --field-from-wmm: the reference from the shipped World Magnetic Model, recorded in

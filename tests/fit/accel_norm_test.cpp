@@ -7,6 +7,7 @@
 
 #include "test_helpers.hpp"
 #include "triax/fit/calibrate.hpp"
+#include "triax/model/ellipsoid.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax {
@@ -102,6 +103,51 @@ TEST(AccelNorm, RefusesTooFewOrCoplanarPoses) {
   auto planar = fit_accel_norm(acc, ring, {});
   ASSERT_FALSE(planar);
   EXPECT_NE(planar.error().message.find("do not span 3-D"), std::string::npos) << planar.error().message;
+}
+
+// An error the model lacks: each still pose carries its own offset of 3 mg (a mount that
+// flexes, a pose not quite still, a little g-sensitivity), 1.5x the noise but shared by the
+// pose's ~300 samples. Treating the samples as independent claimed errors several times too
+// small; the delete-a-pose jackknife must cover the truth over 20 seeds, for b and for the
+// six entries of A (compared in the fit's frame: the upper-triangular factor of A^T A).
+TEST(AccelNorm, ErrorsCoverPoseErrorsTheModelLacks) {
+  double z2 = 0;
+  int count = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    sim::SimulationOptions o;
+    o.scenario = sim::Scenario::multi_position;
+    o.seed = seed;
+    o.poses = 24;
+    auto simulation = sim::simulate(o);
+    ASSERT_TRUE(simulation);
+    sim::Random rng(seed + 500);
+    Eigen::Matrix3Xd& acc = *simulation->readings[0];
+    for (const auto& [begin, end] : simulation->still) {
+      const Eigen::Vector3d offset = rng.normal3(0.003);
+      for (std::size_t i = begin; i < end; ++i) acc.col(static_cast<Eigen::Index>(i)) += offset;
+    }
+    const io::Recording rec = sim::to_recording(*simulation);
+    CalibrateOptions co;
+    co.method = Method::norm;
+    auto run = calibrate(rec, Sensor::accelerometer, co);
+    ASSERT_TRUE(run) << run.error().message;
+    const Calibration& cal = run->calibration;
+    ASSERT_TRUE(cal.A_std && cal.b_std);
+    const Calibration& truth = *simulation->truth[0];
+    const Eigen::Matrix3d U = model::upper_cholesky(truth.A.transpose() * truth.A);
+    for (int r = 0; r < 3; ++r) {
+      z2 += std::pow((cal.b[r] - truth.b[r]) / (*cal.b_std)[r], 2);
+      ++count;
+      for (int c = r; c < 3; ++c) {
+        z2 += std::pow((cal.A(r, c) - U(r, c)) / (*cal.A_std)(r, c), 2);
+        ++count;
+      }
+    }
+  }
+  const double z = std::sqrt(z2 / count);
+  RecordProperty("rms_z", std::to_string(z));
+  EXPECT_GT(z, 0.6);
+  EXPECT_LT(z, 1.6);
 }
 
 }  // namespace

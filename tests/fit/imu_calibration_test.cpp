@@ -97,6 +97,43 @@ TEST(ImuCalibration, StandardErrorsAreHonest) {
   }
 }
 
+// An error the model lacks: each pose's accelerometer carries its own offset of 3 mg (a
+// mount that flexes, a pose not quite still), which also tilts the gravity directions the
+// gyroscope's turns are fitted to. The reported errors (delete-a-pose and delete-a-turn
+// jackknives over a white floor) must still cover the truth over 20 seeds.
+TEST(ImuCalibration, ErrorsCoverPoseErrorsTheModelLacks) {
+  double za = 0, zab = 0, zg = 0;
+  const int seeds = 20;
+  for (std::uint64_t seed = 201; seed < 201 + static_cast<std::uint64_t>(seeds); ++seed) {
+    auto s = sim::simulate(scenario(seed));
+    ASSERT_TRUE(s) << s.error().message;
+    sim::Random rng(seed);
+    Eigen::Matrix3Xd& acc = *s->readings[0];
+    for (std::size_t k = 1; k < s->still.size(); ++k) {
+      const Eigen::Vector3d offset = rng.normal3(0.003);
+      for (std::size_t i = s->still[k].first; i < s->still[k].second; ++i) acc.col(static_cast<Eigen::Index>(i)) += offset;
+    }
+    auto cal = calibrate_imu(sim::to_recording(*s), {});
+    ASSERT_TRUE(cal) << cal.error().message;
+    const Calibration &ta = *s->truth[0], &tg = *s->truth[1];
+    const Calibration &a = cal->accelerometer, &g = cal->gyroscope;
+    ASSERT_TRUE(a.A_std && a.b_std && g.A_std);
+    const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
+    const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i; j < 3; ++j) za += std::pow((a.A(i, j) - U(i, j)) / (*a.A_std)(i, j), 2) / 6;
+      for (int j = 0; j < 3; ++j) zg += std::pow((g.A(i, j) - G(i, j)) / (*g.A_std)(i, j), 2) / 9;
+      zab += std::pow((a.b[i] - ta.b[i]) / (*a.b_std)[i], 2) / 3;
+    }
+  }
+  for (const auto& [name, z] : {std::pair{"accel A", za}, {"accel b", zab}, {"gyro A", zg}}) {
+    const double rms = std::sqrt(z / seeds);
+    RecordProperty(name, std::to_string(rms));
+    EXPECT_GT(rms, 0.6) << name;
+    EXPECT_LT(rms, 1.6) << name;
+  }
+}
+
 TEST(ImuCalibration, RefusesARecordingWithoutAnInitialRest) {
   auto o = scenario(3);
   auto s = sim::simulate(o);

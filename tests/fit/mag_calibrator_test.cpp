@@ -218,6 +218,43 @@ TEST(MagCalibrator, Hemisphere) {
   expect_trustworthy(f);
 }
 
+// An error the model lacks: a slow disturbance (iron the hand passes, a field not uniform
+// over the path) of 5x the noise, a few sines of 3-15 s per axis with random phases. The
+// white-noise errors miss it; the honest ones (the jackknife over time blocks) must cover
+// the truth over 20 seeds, as they must on white noise alone (the tests above).
+TEST(MagCalibrator, ErrorsCoverAnErrorTheModelLacks) {
+  double z2 = 0, z2_white = 0;
+  const int seeds = 20;
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
+    MagData d = simulate_mag(hemisphere_tumble(seed));
+    sim::Random rng(seed + 1000);
+    const double rate = sim::SimulationOptions{}.rate_hz;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int j = 0; j < 3; ++j) {
+        const double period = rng.uniform(3.0, 15.0), phase = rng.uniform(0.0, 2 * M_PI);
+        for (Eigen::Index i = 0; i < d.x.cols(); ++i) {
+          d.x(axis, i) += 1.0 / std::sqrt(1.5) * std::sin(2 * M_PI * static_cast<double>(i) / rate / period + phase);
+        }
+      }
+    }
+    MagCalibratorOptions mo;
+    mo.fit.reference = d.truth.reference;
+    mo.model = MagModel::full;
+    const Calibration cal = calibrate(d.x, mo);
+    ASSERT_TRUE(cal.b_std && cal.magnetometer && cal.magnetometer->b_std_white);
+    z2 += (cal.b - d.truth.b).cwiseQuotient(*cal.b_std).squaredNorm() / 3;
+    z2_white += (cal.b - d.truth.b).cwiseQuotient(*cal.magnetometer->b_std_white).squaredNorm() / 3;
+    EXPECT_GT(cal.magnetometer->uncertainty_ratio, 1.5) << cal.magnetometer->uncertainty_reason;
+    EXPECT_GT(cal.magnetometer->model_error_ratio, 2.0) << cal.magnetometer->uncertainty_reason;
+  }
+  const double z = std::sqrt(z2 / seeds), z_white = std::sqrt(z2_white / seeds);
+  RecordProperty("rms_z", std::to_string(z));
+  RecordProperty("rms_z_white", std::to_string(z_white));
+  EXPECT_GT(z, 0.6) << "white " << z_white;
+  EXPECT_LT(z, 1.6) << "white " << z_white;
+  EXPECT_GT(z_white, 2.0) << "the disturbance is too small to test anything";
+}
+
 // 2 % wild samples, as spikes in random directions and as a motor's steady pull over a
 // stretch of the recording: with the defaults (screening, Huber loss) the centre stays
 // within 1.5x of the clean error (RMS over 10 seeds), and the bad samples are counted.
@@ -313,7 +350,8 @@ TEST(MagCalibrator, YawOnlyIsRefused) {
   }
 }
 
-// Beyond the sanity bounds: refused with the reason, accepted with the bounds off.
+// Beyond the sanity bounds: kept with a warning naming the figure and the limit by default,
+// refused with the strict bounds, unchecked with the bounds off.
 TEST(MagCalibrator, SanityBounds) {
   sim::Random rng(5);
   struct Case {
@@ -324,23 +362,34 @@ TEST(MagCalibrator, SanityBounds) {
   };
   const Case cases[] = {
       {Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 2, 3), 300, "outside 15..95"},
-      {Eigen::Matrix3d::Identity(), Eigen::Vector3d(200, 0, 0), 48, "offset"},
-      {Eigen::Vector3d(3.0, 1.0, 1.0).asDiagonal(), Eigen::Vector3d(1, 2, 3), 30, "scales differ"},
+      {Eigen::Matrix3d::Identity(), Eigen::Vector3d(200, 0, 0), 48, "the limit is 3.6x"},
+      {Eigen::Vector3d(3.0, 1.0, 1.0).asDiagonal(), Eigen::Vector3d(1, 2, 3), 30, "the limit is 2.25x"},
   };
   for (const Case& c : cases) {
     const Eigen::Matrix3Xd x = test::ellipsoid_points(rng, 3000, c.A_inv, c.b, c.field, 0.3);
     MagCalibratorOptions mo;
     mo.fit.unit = "uT";
     mo.bounds = default_mag_bounds("uT");
+    auto warned = MagCalibrator(mo);
+    warned.add(x);
+    auto kept = warned.finish();
+    ASSERT_TRUE(kept) << c.reason << ": " << kept.error().message;
+    ASSERT_EQ(kept->warnings.size(), 1u) << c.reason;
+    EXPECT_NE(kept->warnings[0].find(c.reason), std::string::npos) << kept->warnings[0];
+    // Kept means fitted as well as within the bounds: the centre within 6 of its errors.
+    EXPECT_LT(((kept->b - c.b).array() / kept->b_std->array()).abs().maxCoeff(), 6.0) << c.reason;
+    mo.bounds.strict = true;
     auto refused = MagCalibrator(mo);
     refused.add(x);
     auto cal = refused.finish();
     ASSERT_FALSE(cal) << c.reason;
     EXPECT_NE(cal.error().message.find(c.reason), std::string::npos) << cal.error().message;
     mo.bounds.enabled = false;
-    auto accepted = MagCalibrator(mo);
-    accepted.add(x);
-    EXPECT_TRUE(accepted.finish()) << c.reason;
+    auto unchecked = MagCalibrator(mo);
+    unchecked.add(x);
+    auto free = unchecked.finish();
+    ASSERT_TRUE(free) << c.reason;
+    EXPECT_TRUE(free->warnings.empty()) << c.reason;
   }
 }
 

@@ -132,5 +132,56 @@ TEST(MagMl, RobustLossShrugsOffOutliers) {
   EXPECT_LT(std::sqrt(dirty), 1.5 * std::sqrt(clean)) << "dirty " << std::sqrt(dirty) << " clean " << std::sqrt(clean);
 }
 
+// The one-step delete-a-block jackknife against the real thing: each block left out and the
+// fit solved again. On samples with a slow disturbance (so the jackknife exceeds the white
+// floor) the offsets' standard errors agree within 10 %.
+TEST(MagMl, OneStepJackknifeMatchesRefits) {
+  sim::Random rng(3);
+  const double H = 48;
+  const Eigen::Vector3d b_true(30, -12, 55);
+  const int n = 6000, G = 12;
+  // A slow tumble: the direction wanders, so each block covers its own part of the sphere.
+  Eigen::Matrix3Xd x(3, n);
+  Eigen::Vector3d u = Eigen::Vector3d::UnitX();
+  for (int i = 0; i < n; ++i) {
+    u = (u + 0.05 * rng.unit_vector()).normalized();
+    const double t = i / 100.0;
+    x.col(i) = H * u + b_true + rng.normal3(0.3) + Eigen::Vector3d(std::sin(t / 1.3), std::cos(t / 2.1), std::sin(t / 0.9));
+  }
+  std::vector<int> block(n);
+  for (int i = 0; i < n; ++i) block[static_cast<std::size_t>(i)] = i * G / n;
+  FitOptions fo;
+  fo.reference = H;
+  auto start = fit_li(Sensor::magnetometer, x, fo);
+  ASSERT_TRUE(start) << start.error().message;
+  MlOptions mo;
+  mo.loss = RobustLoss::huber;
+  auto fit = fit_ml(x, *start, mo, block);
+  ASSERT_TRUE(fit) << fit.error().message;
+  ASSERT_EQ(fit->jackknife_blocks, G);
+  // The refits keep the full fit's loss scale, as the one-step jackknife does.
+  mo.loss_scale = fit->loss_scale;
+  std::vector<Eigen::Vector3d> moved;
+  for (int k = 0; k < G; ++k) {
+    std::vector<Eigen::Index> rest;
+    for (int i = 0; i < n; ++i) {
+      if (block[static_cast<std::size_t>(i)] != k) rest.push_back(i);
+    }
+    auto refit = fit_ml(x(Eigen::all, rest), fit->calibration, mo);
+    ASSERT_TRUE(refit) << refit.error().message;
+    moved.push_back(refit->calibration.b);
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& b : moved) mean += b / G;
+  Eigen::Vector3d var = Eigen::Vector3d::Zero();
+  for (const auto& b : moved) var += (b - mean).cwiseAbs2();
+  const Eigen::Vector3d refit_std = ((G - 1.0) / G * var).cwiseSqrt();
+  const Eigen::Vector3d white = fit->covariance_white.diagonal().tail<3>().cwiseSqrt();
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_GT(refit_std[k], 2 * white[k]) << "the disturbance should dominate the noise";
+    EXPECT_NEAR((*fit->calibration.b_std)[k] / refit_std[k], 1.0, 0.1) << "axis " << k;
+  }
+}
+
 }  // namespace
 }  // namespace triax

@@ -118,6 +118,17 @@ json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
     const auto& q = *cal->magnetometer;
     reasons.push_back(fmt::format("model {}, coverage {:.0f} %, predicted heading error {:.3g} deg", q.model,
                                   100 * q.coverage, q.heading_error_deg));
+    if (q.b_std_white) {
+      reasons.push_back(fmt::format("standard errors: {} (white-noise figure: heading error {:.3g} deg, offset errors "
+                                    "{:.2f}x smaller)",
+                                    q.uncertainty_reason, q.heading_error_white_deg, q.uncertainty_ratio));
+    }
+    if (q.angle_samples > 0) {
+      reasons.push_back(fmt::format(
+          "angle between gravity and the field over {} still samples: spread {:.2f} deg (li on the same samples: "
+          "{:.2f} deg), mean {:.2f} deg",
+          q.angle_samples, q.angle_spread_deg, q.angle_spread_li_deg, q.angle_mean_deg));
+    }
   }
   for (const auto& w : cal->warnings) {
     status = "warn";

@@ -45,6 +45,24 @@ struct MagnetometerQuality {
   int covered_cells = 0;             // cells (planar: sectors) with samples
   std::vector<std::string> missing;  // regions without samples, largest first: "-z (20 cells)", "heading 90-180 deg"
   double heading_error_deg = 0.0;    // worst-case one-sigma heading error it implies
+  // The uncertainty: A_std and b_std are honest (a jackknife over time blocks, floored at the
+  // white-noise figure); these are the white-noise figures, for comparison.
+  std::optional<Eigen::Matrix3d> A_std_white;
+  std::optional<Eigen::Vector3d> b_std_white;
+  double heading_error_white_deg = 0.0;
+  int jackknife_blocks = 0;           // time blocks of the jackknife (0: none, white only)
+  double uncertainty_ratio = 1.0;     // largest b_std / b_std_white over the axes
+  double residual_correlation = 0.0;  // samples over which the residual stays correlated (1/e)
+  double model_error_ratio = 0.0;     // residual spread over the sample-to-sample noise
+  std::string uncertainty_reason;     // why the honest figure is what it is, in words
+  // Where an accelerometer was recorded beside it (quality/gravity_field_angle): the angle
+  // between gravity and the calibrated field over the still samples, and its spread for
+  // this calibration and for li's on the same samples, side by side.
+  std::size_t angle_samples = 0;  // 0: not checked
+  double angle_mean_deg = 0.0;
+  double angle_spread_deg = 0.0;
+  double angle_spread_li_deg = 0.0;
+  std::string angle_accelerometer;  // "as recorded" or "calibrated"
 };
 
 struct Calibration {

@@ -1,10 +1,15 @@
 // Sanity limits on a magnetometer fit, in the spirit of ArduPilot's compass calibrator
-// (field 150-950 mGauss, offsets up to 1800 mGauss, a per-axis scale within 1/1.5..1.5):
-// a fit beyond them is more likely a bad recording than a real sensor, and is rejected
-// with the reason. The field limits need to know the unit; the others are unit-free.
+// (field 150-950 mGauss, offsets up to 1800 mGauss, a per-axis scale within 1/1.5..1.5).
+// They are a vehicle's policy, not a property of a good fit: a QMC5883L's offset in raw
+// counts is 6x its field and calibrates to 3 %, and so does the paper's worst case of 150 uT
+// of hard iron. So a fit beyond them is kept with a warning that names the figure and the
+// limit, and refused only when `strict` asks for ArduPilot's behaviour. The field limits need
+// to know the unit; the others are unit-free.
 #pragma once
 
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
@@ -13,6 +18,7 @@ namespace triax {
 
 struct MagBounds {
   bool enabled = true;
+  bool strict = false;     // refuse a fit beyond the limits instead of warning
   double field_min = 0.0;  // fitted |h| in the output unit; 0 and 0: not checked
   double field_max = 0.0;
   double max_offset_ratio = 3.6;  // |A b| (the offset in field units) over the field
@@ -23,7 +29,11 @@ struct MagBounds {
 // T, G or gauss, mG).
 MagBounds default_mag_bounds(std::string_view unit);
 
-// An Error naming the first limit the calibration breaks.
-Status check_mag_bounds(const Calibration& cal, const MagBounds& bounds);
+// Every limit the calibration breaks, each as a sentence with the figure and the limit.
+std::vector<std::string> mag_bound_violations(const Calibration& cal, const MagBounds& bounds);
+
+// An Error naming the first limit broken when the bounds are strict; else the violations
+// go into the calibration's warnings.
+Status apply_mag_bounds(Calibration& cal, const MagBounds& bounds);
 
 }  // namespace triax

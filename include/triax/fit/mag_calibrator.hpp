@@ -15,6 +15,9 @@
 //   3. refusal when the samples cannot determine the model, or the fit breaks the
 //      sanity bounds; a warning when the coverage is low;
 //   4. standard errors, coverage with its missing regions, the predicted heading error.
+//      The standard errors are honest on real sensors: a delete-a-block jackknife over
+//      contiguous stretches of the recording (fit/sandwich_covariance.hpp), floored at the
+//      white-noise figure, which is reported beside them with the reason they differ.
 // With `planar` the kept samples go to fit/mag_planar instead (turns about one axis).
 #pragma once
 
@@ -50,6 +53,9 @@ struct MagCalibratorOptions {
   MagBounds bounds;
   // Significance of the likelihood-ratio test that picks the model for auto.
   double model_test_level = 1e-3;
+  // Contiguous time blocks of the jackknife behind the standard errors (fewer when the
+  // recording is short: each keeps at least 100 samples); 0: white-noise errors only.
+  int jackknife_blocks = 20;
 };
 
 // Sets `o`'s model from its name: auto, hard, diagonal, full or planar; false for another.
@@ -73,6 +79,7 @@ class MagCalibrator {
  private:
   struct Kept {
     Eigen::Vector3d h;
+    std::uint64_t index;  // in the recording, from 0
     std::uint64_t priority;
     int cell;
   };

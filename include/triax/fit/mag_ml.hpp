@@ -16,10 +16,15 @@
 // rho is the square, or a Huber or Cauchy loss whose scale comes from the start's raw
 // residual spread. Solved by Ceres from the algebraic fit. The covariance is the
 // M-estimator's sandwich B^-1 M B^-1 (B = sum psi'(r) g g^T, M = sum psi(r)^2 g g^T with g
-// the residual's gradient): honest for the square and the robust losses alike.
+// the residual's gradient): honest for the square and the robust losses alike, while the
+// residuals are independent. Given each sample's time block, the covariance reported is the
+// delete-a-block jackknife's where that is larger (correlated residuals, model error), with
+// the sandwich as its floor (see fit/sandwich_covariance.hpp); the sandwich is kept beside it
+// and alone judges whether the samples determine the model.
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -53,20 +58,24 @@ struct MlOptions {
 using Covariance12 = Eigen::Matrix<double, 12, 12>;
 
 struct MlFit {
-  Calibration calibration;  // A, b, A_std, b_std, norm RMS
+  Calibration calibration;  // A, b, A_std, b_std (honest: the covariance's), norm RMS
   MagModel model = MagModel::full;
   double cost = 0.0;             // sum rho(r^2) / 2 at the optimum
   double sigma = 0.0;            // 1.4826 x the median absolute residual (raw units)
   double loss_scale = 0.0;       // 0 without a robust loss
   std::size_t downweighted = 0;  // samples with |r| beyond the loss scale
-  Covariance12 covariance = Covariance12::Zero();
+  Covariance12 covariance = Covariance12::Zero();        // honest: jackknife over blocks, white floor
+  Covariance12 covariance_white = Covariance12::Zero();  // the sandwich: independent residuals
+  int jackknife_blocks = 0;                              // blocks the jackknife used (0: none)
   // Whether the samples pin down every parameter of the model, and if not why.
   bool determined = true;
   std::string undetermined;
 };
 
-// `start` gives b, the shape of A and H (its reference).
-Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptions& options);
+// `start` gives b, the shape of A and H (its reference). `block`: each sample's time block
+// (0 .. G - 1, contiguous stretches of the recording) for the jackknife; empty: none.
+Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptions& options,
+                       std::span<const int> block = {});
 // fit_ml's calibration alone.
 Expected<Calibration> refine_ml(const Samples& x, const Calibration& start, const MlOptions& options);
 

@@ -42,7 +42,7 @@ struct PlanarOptions {
   RobustLoss loss = RobustLoss::huber;
   double loss_scale = 0.0;  // raw units; 0: 3 robust sigmas of the start's residual
   int max_iterations = 100;
-  double max_axis_ratio = 2.25;  // of the ellipse: beyond it the fit is refused
+  double max_axis_ratio = 2.25;  // of the ellipse: beyond it the fit is refused (infinity: never)
   // RMS distance from the plane over the radius beyond which the samples are refused as no
   // turn about one axis (a tilt theta spreads them by about theta / sqrt 2).
   double max_tilt_spread = 0.2;
@@ -56,6 +56,7 @@ struct PlanarFit {
   std::size_t downweighted = 0;
   std::size_t screened = 0;  // beyond 5 robust sigmas across the plane or off the ellipse
   double tilt_spread = 0.0;  // RMS distance from the plane / R
+  double axis_ratio = 1.0;   // the ellipse's longer axis over its shorter
   // The turn's coverage: how many of the heading sectors hold samples.
   int covered_sectors = 0;
   std::vector<std::string> missing;  // empty arcs, largest first: "heading 90-180 deg"
