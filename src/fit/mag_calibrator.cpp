@@ -133,10 +133,15 @@ void describe_uncertainty(const MlFit& fit, const Eigen::VectorXd& residuals, co
                                "sample-to-sample noise",
                                length, length == 1 ? "" : "s", ratio)
                  : "";
-  if (q.uncertainty_ratio < 1.2) {
+  // A jackknife of G blocks has G - 1 degrees of freedom: by chance alone its variance
+  // exceeds the white one's by up to chi^2_0.999(G - 1) / (G - 1).
+  const double dof = fit.jackknife_blocks - 1.0;
+  const double chance = std::sqrt(chi_square_quantile(0.999, dof) / dof);
+  if (q.uncertainty_ratio <= chance) {
     q.uncertainty_reason = fmt::format(
-        "the jackknife over {} time blocks agrees with the white-noise errors within {:.0f} %{}", fit.jackknife_blocks,
-        100 * (q.uncertainty_ratio - 1), texture);
+        "the jackknife over {} time blocks agrees with the white-noise errors (up to {:.2f}x, within the {:.2f}x that "
+        "chance gives {} blocks){}",
+        fit.jackknife_blocks, q.uncertainty_ratio, chance, fit.jackknife_blocks, texture);
   } else {
     q.uncertainty_reason = fmt::format(
         "the jackknife over {} time blocks gives offset errors up to {:.1f}x the white-noise figure: the fit moves "
