@@ -417,8 +417,22 @@ PYBIND11_MODULE(_triax, m) {
         for (int k = 0; k < 3; ++k) {
           adev.append(py::array_t<double>(py::cast(c.adev[static_cast<std::size_t>(k)])));
           py::dict axis;
-          for (const NoiseParameter& p :
-               fit_noise(c.tau, c.adev[static_cast<std::size_t>(k)], c.m, c.samples).parameters) {
+          const NoiseFit fit = fit_noise(c.tau, c.adev[static_cast<std::size_t>(k)], c.m, c.samples);
+          const auto maybe = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::none(); };
+          py::dict conventional;
+          conventional["white_noise"] = maybe(fit.conventional.white_noise);
+          conventional["bias_instability"] = maybe(fit.conventional.bias_instability);
+          conventional["bias_instability_tau_s"] = maybe(fit.conventional.bias_instability_tau_s);
+          conventional["rate_random_walk"] = maybe(fit.conventional.rate_random_walk);
+          axis["conventional"] = conventional;
+          axis["filtered_to_s"] = fit.filtered_to_s;
+          axis["fit_region_s"] = py::make_tuple(fit.fit_from_s, fit.fit_to_s);
+          py::list unexplained;
+          for (const UnexplainedRange& r : fit.goodness.unexplained) unexplained.append(py::make_tuple(r.tau_from, r.tau_to));
+          axis["goodness_of_fit"] = py::dict(py::arg("chi_square") = fit.goodness.chi_square,
+                                             py::arg("dof") = fit.goodness.dof, py::arg("p_value") = fit.goodness.p_value,
+                                             py::arg("unexplained") = unexplained);
+          for (const NoiseParameter& p : fit.parameters) {
             py::dict e;
             e["present"] = p.present;
             e["value"] = p.value;

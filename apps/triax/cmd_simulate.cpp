@@ -1,6 +1,7 @@
 // triax simulate SCENARIO --seed N -o REC.csv --truth TRUTH.json
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <memory>
 
 #include "cli_common.hpp"
@@ -22,6 +23,24 @@ int simulate_noise_file(const Flags& f, double duration_s) {
   o.seed = f.o.seed;
   o.rate_hz = f.o.rate_hz;
   o.coefficients = f.noise;
+  if (!f.filter.empty()) {
+    // KIND:VALUE, as moving-average:4 or lowpass:20.
+    const auto colon = f.filter.find(':');
+    const std::string kind = f.filter.substr(0, colon);
+    char* end = nullptr;
+    const std::string value = colon == std::string::npos ? "" : f.filter.substr(colon + 1);
+    o.filter_value = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0') {
+      return fail(Error{fmt::format("--filter {}: expected moving-average:SAMPLES or lowpass:HZ", f.filter)});
+    }
+    if (kind == "moving-average") {
+      o.filter = SensorFilter::moving_average;
+    } else if (kind == "lowpass") {
+      o.filter = SensorFilter::low_pass;
+    } else {
+      return fail(Error{fmt::format("--filter {}: expected moving-average:SAMPLES or lowpass:HZ", f.filter)});
+    }
+  }
   if (!(duration_s > 0) || !(o.rate_hz > 0)) return fail(Error{"--duration and --rate must be > 0"});
   o.samples = static_cast<std::size_t>(std::llround(duration_s * o.rate_hz));
   const auto sensor = sensor_from_string(f.sensors.substr(0, f.sensors.find(',')));
@@ -49,6 +68,7 @@ int simulate_noise_file(const Flags& f, double duration_s) {
     j["samples"] = n;
     j["seed"] = o.seed;
     for (NoiseTerm t : kNoiseTerms) j["noise"][std::string(to_string(t))] = o.coefficients[t];
+    if (!f.filter.empty()) j["filter"] = f.filter;
     if (auto status = io::write_file_atomically(f.truth, j.dump(2) + "\n"); !status) return fail(status.error());
   }
   fmt::print("{}: still {} noise, seed {}, {} samples ({:.0f} s at {:.6g} Hz)\n", f.output, to_string(s), o.seed, n,
@@ -67,6 +87,7 @@ Command add_simulate_command(CLI::App& root) {
     bool fixed_yaw = false;
     sim::SimulationOptions o;
     NoiseCoefficients noise;
+    std::string filter;
   };
   auto f = std::make_shared<Flags>();
   sim::SimulationOptions& defaults = f->o;
@@ -113,6 +134,9 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--rrw", f->noise[NoiseTerm::random_walk], "noise: rate random walk K, unit*sqrt(Hz)");
   app->add_option("--quantization", f->noise[NoiseTerm::quantization], "noise: quantisation Q, unit*s");
   app->add_option("--ramp", f->noise[NoiseTerm::ramp], "noise: rate ramp R, unit/s");
+  app->add_option("--filter", f->filter,
+                  "noise: the sensor's own filter, moving-average:SAMPLES (a decimation filter that long) or "
+                  "lowpass:HZ (first order)");
   return {app, [f, app]() -> int {
             if (f->scenario == "noise")
               return simulate_noise_file(*f, app->count("--duration") ? f->o.duration_s : 3600.0);

@@ -158,6 +158,9 @@ def test_allan_white_noise():
     assert len(out["adev"]) == 3
     n = out["parameters"][0]["random_walk"]
     assert n["present"] and n["ci95"][0] <= 0.001 <= n["ci95"][1]
+    axis = out["parameters"][0]
+    assert abs(axis["conventional"]["white_noise"] / 0.001 - 1) < 0.05
+    assert axis["filtered_to_s"] == 0 and axis["goodness_of_fit"]["unexplained"] == []
 
 
 def test_imu_matches_the_cli(tmp):

@@ -21,6 +21,27 @@ std::vector<std::size_t> averaging_factors(std::size_t n_samples, int per_decade
   return out;
 }
 
+std::vector<std::size_t> averaging_factors(std::size_t n_samples, TauSpacing spacing, int per_decade,
+                                           std::size_t max_factor) {
+  if (spacing == TauSpacing::per_decade) return averaging_factors(n_samples, per_decade, max_factor);
+  std::vector<std::size_t> out;
+  if (n_samples < 3) return out;
+  std::size_t top = (n_samples - 1) / 2;
+  if (max_factor > 0) top = std::min(top, max_factor);
+  if (spacing == TauSpacing::all) {
+    for (std::size_t m = 1; m <= top; ++m) out.push_back(m);
+  } else if (spacing == TauSpacing::octave) {
+    for (std::size_t m = 1; m <= top; m *= 2) out.push_back(m);
+  } else {
+    for (std::size_t decade = 1; decade <= top; decade *= 10) {
+      for (std::size_t f : {1u, 2u, 4u}) {
+        if (f * decade <= top) out.push_back(f * decade);
+      }
+    }
+  }
+  return out;
+}
+
 OverlappingAllan::OverlappingAllan(std::vector<std::size_t> factors, int threads)
     : factors_(std::move(factors)), sums_(factors_.size(), 0.0), next_pair_(factors_.size(), 0), threads_(threads) {
   const std::size_t m_max = factors_.empty() ? 1 : *std::max_element(factors_.begin(), factors_.end());

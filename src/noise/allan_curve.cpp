@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "triax/noise/allan.hpp"
 
 namespace triax {
@@ -13,6 +15,16 @@ Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& opt
     return Error{fmt::format("--per-decade {}: expected 1..1000", options.per_decade)};
   }
   if (samples < 5) return Error{fmt::format("only {} samples; the Allan deviation needs at least 5", samples)};
+  if (options.spacing == TauSpacing::all) {
+    // Every factor costs a pass over the samples.
+    std::size_t top = (samples - 1) / 2;
+    if (options.max_factor > 0) top = std::min(top, options.max_factor);
+    if (static_cast<double>(top) * static_cast<double>(samples) > 2e10) {
+      return Error{fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of work: cap the "
+                               "factors (--max-factor) or space them (octave, decade, or a count per decade)",
+                               top, samples, static_cast<double>(top) * static_cast<double>(samples))};
+    }
+  }
   return Ok{};
 }
 
@@ -33,7 +45,7 @@ Expected<AllanCurve> allan_of_recording(const io::Recording& rec, Sensor sensor,
   const Eigen::Matrix3Xd& x = rec[sensor];
   const auto n = static_cast<std::size_t>(x.cols());
   if (auto s = check_inputs(n, rec.rate_hz, options); !s) return s.error();
-  const auto factors = averaging_factors(n, options.per_decade, options.max_factor);
+  const auto factors = averaging_factors(n, options.spacing, options.per_decade, options.max_factor);
   AllanCurve curve = start_curve(sensor, rec.rate_hz, n, factors);
   std::vector<double> axis(n);
   for (int k = 0; k < 3; ++k) {
@@ -50,7 +62,7 @@ Expected<AllanCurve> allan_of_recording(const io::Recording& rec, Sensor sensor,
 Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, const std::array<int, 3>& columns,
                                   double rate_hz, const AllanOptions& options, const io::ProgressCallback& progress) {
   if (auto s = check_inputs(header.rows, rate_hz, options); !s) return s.error();
-  const auto factors = averaging_factors(header.rows, options.per_decade, options.max_factor);
+  const auto factors = averaging_factors(header.rows, options.spacing, options.per_decade, options.max_factor);
   AllanCurve curve = start_curve(sensor, rate_hz, header.rows, factors);
   const std::size_t ring_bytes = (2 * (factors.empty() ? 1 : factors.back()) + (1u << 16)) * sizeof(double);
   const std::size_t per_pass = std::max<std::size_t>(1, (std::size_t{1} << 30) / ring_bytes);

@@ -1,6 +1,7 @@
 #include "triax/noise/noise_fit.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -79,19 +80,28 @@ double allan_edf(NoiseTerm term, std::size_t samples, std::size_t m_factor) {
   return std::max(edf, 1.0);
 }
 
-NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& adev, const std::vector<std::size_t>& m,
-                   std::size_t samples) {
-  NoiseFit fit;
-  std::vector<std::size_t> use;
-  for (std::size_t k = 0; k < tau.size(); ++k) {
-    if (adev[k] > 0 && std::isfinite(adev[k])) use.push_back(k);
-  }
-  const auto terms = static_cast<int>(std::size(kNoiseTerms));
-  // Weighted non-negative least squares by enumerating the active sets (5 terms: 31),
-  // iteratively reweighted: each point's standard error is sigma^2 sqrt(2 / edf) of the
-  // *model* (the measured value would favour points that happen to fall low) with the
-  // edf of the noise the model says dominates there; the first round uses the data.
-  Eigen::VectorXd best = Eigen::VectorXd::Zero(terms);
+namespace {
+
+constexpr int kTerms = static_cast<int>(std::size(kNoiseTerms));
+constexpr int kQuantization = static_cast<int>(NoiseTerm::quantization);
+constexpr int kWhite = static_cast<int>(NoiseTerm::white);
+
+// sum_t c_t unit_variance(t, tau).
+double model_variance(const Eigen::VectorXd& c, double tau) {
+  double v = 0;
+  for (int t = 0; t < kTerms; ++t) v += c[t] * unit_variance(kNoiseTerms[t], tau);
+  return v;
+}
+
+// Weighted non-negative least squares over the points `use`, by enumerating the active sets
+// (5 terms: 31), iteratively reweighted: each point's standard error is sigma^2 sqrt(2 / edf)
+// of the *model* (the measured value would favour points that happen to fall low) with the
+// edf of the noise the model says dominates there; the first round uses the data. With
+// `signed_tail` the 1/tau^2 coefficient may be negative: a filter's tail.
+Eigen::VectorXd weighted_fit(const std::vector<double>& tau, const std::vector<double>& adev,
+                             const std::vector<std::size_t>& m, std::size_t samples, const std::vector<std::size_t>& use,
+                             bool signed_tail) {
+  Eigen::VectorXd best = Eigen::VectorXd::Zero(kTerms);
   std::vector<double> scale(use.size()), fit_edf(use.size());
   for (std::size_t r = 0; r < use.size(); ++r) {
     scale[r] = adev[use[r]] * adev[use[r]];
@@ -100,9 +110,9 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
   for (int round = 0; round < 4; ++round) {
     double best_cost = std::numeric_limits<double>::infinity();
     Eigen::VectorXd next = best;
-    for (int mask = 1; mask < (1 << terms); ++mask) {
+    for (int mask = 1; mask < (1 << kTerms); ++mask) {
       std::vector<int> active;
-      for (int t = 0; t < terms; ++t) {
+      for (int t = 0; t < kTerms; ++t) {
         if (mask & (1 << t)) active.push_back(t);
       }
       if (active.size() > use.size()) continue;
@@ -118,31 +128,111 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
         y[static_cast<Eigen::Index>(r)] = w * adev[k] * adev[k];
       }
       const Eigen::VectorXd c = X.colPivHouseholderQr().solve(y);
-      if (!c.allFinite() || c.minCoeff() < 0) continue;
+      if (!c.allFinite()) continue;
+      bool feasible = true;
+      for (std::size_t a = 0; a < active.size(); ++a) {
+        const bool may_be_negative = signed_tail && active[a] == kQuantization;
+        if (c[static_cast<Eigen::Index>(a)] < 0 && !may_be_negative) feasible = false;
+      }
+      if (!feasible) continue;
+      // The model must stay positive at every point (a tail larger than the white term is no tail).
+      Eigen::VectorXd trial = Eigen::VectorXd::Zero(kTerms);
+      for (std::size_t a = 0; a < active.size(); ++a) trial[active[a]] = c[static_cast<Eigen::Index>(a)];
+      bool positive = true;
+      for (std::size_t k : use) positive = positive && model_variance(trial, tau[k]) > 0;
+      if (!positive) continue;
       const double cost = (X * c - y).squaredNorm();
       if (cost < best_cost) {
         best_cost = cost;
-        next.setZero();
-        for (std::size_t a = 0; a < active.size(); ++a) next[active[a]] = c[static_cast<Eigen::Index>(a)];
+        next = trial;
       }
     }
     best = next;
     for (std::size_t r = 0; r < use.size(); ++r) {
-      double total = 0, top = 0;
-      int dominant = 1;
-      for (int t = 0; t < terms; ++t) {
+      double top = 0;
+      int dominant = kWhite;
+      for (int t = 0; t < kTerms; ++t) {
         const double v = best[t] * unit_variance(kNoiseTerms[t], tau[use[r]]);
-        total += v;
         if (v > top) {
           top = v;
           dominant = t;
         }
       }
+      const double total = model_variance(best, tau[use[r]]);
       if (total > 0) scale[r] = total;
       fit_edf[r] = allan_edf(kNoiseTerms[dominant], samples, m[use[r]]);
     }
   }
-  for (int t = 0; t < terms; ++t) fit.model[kNoiseTerms[t]] = std::sqrt(best[t]);
+  return best;
+}
+
+// The number of leading points of `use` where the curve is flatter than -1/2 beyond what
+// the EDF allows (3 standard errors of the local slope, the points' log-deviations taken
+// as independent, which overstates the error of the slope: a conservative test). None when
+// the run would leave fewer than 5 points: a curve flat throughout is flicker, not a filter.
+std::size_t filtered_prefix(const std::vector<double>& tau, const std::vector<double>& adev,
+                            const std::vector<std::size_t>& m, std::size_t samples,
+                            const std::vector<std::size_t>& use) {
+  std::size_t k = 0;
+  while (k + 1 < use.size()) {
+    const std::size_t a = use[k], b = use[k + 1];
+    const double span = std::log(tau[b] / tau[a]);
+    const double local = std::log(adev[b] / adev[a]) / span;
+    const double ea = allan_edf(NoiseTerm::white, samples, m[a]), eb = allan_edf(NoiseTerm::white, samples, m[b]);
+    const double se = std::sqrt(1 / (2 * ea) + 1 / (2 * eb)) / span;
+    if (!(local + 0.5 > 3 * se)) break;
+    ++k;
+  }
+  return k + 5 <= use.size() ? k : 0;
+}
+
+// exp of the edf-weighted mean of log(adev * tau^-slope): the line of that slope through the
+// points, as log(adev) = log(c) + slope log(tau).
+std::optional<double> line_through(const std::vector<double>& tau, const std::vector<double>& adev,
+                                   const std::vector<std::size_t>& m, std::size_t samples,
+                                   const std::vector<std::size_t>& points, NoiseTerm term, double at) {
+  double sum = 0, weight = 0;
+  for (std::size_t k : points) {
+    const double w = allan_edf(term, samples, m[k]);
+    sum += w * std::log(adev[k] * std::pow(at / tau[k], slope(term)));
+    weight += w;
+  }
+  if (!(weight > 0)) return std::nullopt;
+  return std::exp(sum / weight);
+}
+
+}  // namespace
+
+NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& adev, const std::vector<std::size_t>& m,
+                   std::size_t samples) {
+  NoiseFit fit;
+  std::vector<std::size_t> use;
+  for (std::size_t k = 0; k < tau.size(); ++k) {
+    if (adev[k] > 0 && std::isfinite(adev[k])) use.push_back(k);
+  }
+  // 0. The sensor's filter at the shortest tau, and its tail.
+  const std::size_t bent = filtered_prefix(tau, adev, m, samples, use);
+  std::vector<std::size_t> fitted(use.begin() + static_cast<std::ptrdiff_t>(bent), use.end());
+  Eigen::VectorXd best = weighted_fit(tau, adev, m, samples, fitted, bent > 0);
+  if (bent > 0 && best[kQuantization] < 0) {
+    std::size_t drop = 0;
+    while (drop + 5 < fitted.size() && -best[kQuantization] * unit_variance(NoiseTerm::quantization, tau[fitted[drop]]) >
+                                           0.25 * best[kWhite] * unit_variance(NoiseTerm::white, tau[fitted[drop]])) {
+      ++drop;
+    }
+    if (drop > 0) {
+      fitted.erase(fitted.begin(), fitted.begin() + static_cast<std::ptrdiff_t>(drop));
+      best = weighted_fit(tau, adev, m, samples, fitted, true);
+    }
+  }
+  if (fitted.size() < use.size()) {
+    fit.filtered_points = use.size() - fitted.size();
+    fit.filtered_to_s = tau[use[fit.filtered_points - 1]];
+  }
+  if (!fitted.empty()) fit.fit_from_s = tau[fitted.front()], fit.fit_to_s = tau[fitted.back()];
+  fit.filter_term = std::min(0.0, best[kQuantization]);
+  for (int t = 0; t < kTerms; ++t) fit.model[kNoiseTerms[t]] = std::sqrt(std::max(0.0, best[t]));
+  const auto model_at = [&](double t) { return model_variance(best, t); };
 
   // Each term read off its region. The other terms' model values are subtracted, and
   // their own uncertainty widens the interval: pass 1 takes them as exact, pass 2 uses
@@ -151,28 +241,28 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
   std::array<double, 5> unresolved{};  // bounds of the terms without a region
   for (int pass = 0; pass < 2; ++pass) {
     fit.parameters.clear();
-    for (int t = 0; t < terms; ++t) {
+    for (int t = 0; t < kTerms; ++t) {
       const NoiseTerm term = kNoiseTerms[t];
       NoiseParameter p;
       p.term = term;
       double best_width = std::numeric_limits<double>::infinity();
-      for (std::size_t k : use) {
+      for (std::size_t k : fitted) {
         const double u = unit_variance(term, tau[k]);
         const double own = best[t] * u;
-        const double total = fit.model.variance(tau[k]);
+        const double total = model_at(tau[k]);
         if (!(own > 0) || own < 0.5 * total) continue;
         if (!p.present) p.tau_from = tau[k];
         p.present = true;
         p.tau_to = tau[k];
         double others = 0, others_error = 0;
-        for (int j = 0; j < terms; ++j) {
+        for (int j = 0; j < kTerms; ++j) {
           if (j == t) continue;
           const double uj = unit_variance(kNoiseTerms[j], tau[k]);
           others += best[j] * uj;
           // A term the data do not resolve may still be there, up to its bound.
-          others_error +=
-              std::max(uncertainty[static_cast<std::size_t>(j)] * best[j], unresolved[static_cast<std::size_t>(j)]) *
-              uj;
+          others_error += std::max(uncertainty[static_cast<std::size_t>(j)] * std::abs(best[j]),
+                                   unresolved[static_cast<std::size_t>(j)]) *
+                          uj;
         }
         const double edf = allan_edf(term, samples, m[k]);
         const double var = adev[k] * adev[k];
@@ -196,24 +286,95 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
       p.present = p.present && p.lower > 0;
       fit.parameters.push_back(p);
     }
-    for (int t = 0; t < terms; ++t) {
+    for (int t = 0; t < kTerms; ++t) {
       const NoiseParameter& p = fit.parameters[static_cast<std::size_t>(t)];
       uncertainty[static_cast<std::size_t>(t)] =
           p.present && p.value > 0 ? (p.upper * p.upper - p.lower * p.lower) / (2 * p.value * p.value) : 1.0;
-      if (!p.present) {
+      // The filter's tail sits in the quantisation slot: its own fitted size, not a bound.
+      if (!p.present && !(t == kQuantization && best[t] < 0)) {
         // The largest coefficient that keeps the model under every point's upper 95 % bound.
         double bound = std::numeric_limits<double>::infinity();
         const NoiseTerm term = kNoiseTerms[t];
-        for (std::size_t k : use) {
+        for (std::size_t k : fitted) {
           const double edf = allan_edf(NoiseTerm::white, samples, m[k]);
           if (edf < kMinBoundingEdf) continue;
           const double hi_var = adev[k] * adev[k] * edf / chi_square_quantile(0.025, edf);
-          bound = std::min(bound, std::max(0.0, hi_var - fit.model.variance(tau[k])) / unit_variance(term, tau[k]));
+          bound = std::min(bound, std::max(0.0, hi_var - model_at(tau[k])) / unit_variance(term, tau[k]));
         }
         unresolved[static_cast<std::size_t>(t)] = std::isfinite(bound) ? bound : 0.0;
+      } else {
+        unresolved[static_cast<std::size_t>(t)] = 0.0;
       }
     }
   }
+
+  // 4. The conventional readings, from the curve outside the filtered region.
+  const NoiseParameter& white = fit.parameters[static_cast<std::size_t>(kWhite)];
+  const NoiseParameter& walk = fit.parameters[static_cast<std::size_t>(NoiseTerm::random_walk)];
+  const auto region = [&](const NoiseParameter& p) {
+    std::vector<std::size_t> points;
+    for (std::size_t k : fitted) {
+      if (p.present && tau[k] >= p.tau_from && tau[k] <= p.tau_to) points.push_back(k);
+    }
+    return points;
+  };
+  if (const auto points = region(white); !points.empty()) {
+    fit.conventional.white_noise = line_through(tau, adev, m, samples, points, NoiseTerm::white, 1.0);
+  }
+  if (const auto points = region(walk); !points.empty()) {
+    // sigma = K sqrt(tau / 3) on the +1/2 line: K is its value at 3 s.
+    fit.conventional.rate_random_walk = line_through(tau, adev, m, samples, points, NoiseTerm::random_walk, 3.0);
+  }
+  if (!fitted.empty()) {
+    const std::size_t lowest =
+        *std::min_element(fitted.begin(), fitted.end(), [&](std::size_t a, std::size_t b) { return adev[a] < adev[b]; });
+    fit.conventional.bias_instability = adev[lowest] / 0.664;
+    fit.conventional.bias_instability_tau_s = tau[lowest];
+  }
+
+  // The model against the curve: each point's variance is chi-square with its edf about
+  // the model's, for the noise dominating there. The points overlap, so their chi-square sum
+  // is no sum of independent terms (on curves simulated from the model it stays well below
+  // its degrees of freedom): a p-value under 1e-3 is a misfit, and the ranges named are the
+  // runs of points beyond 2 standard errors on one side; without it, only single points
+  // outside their 99.99 % band are named.
+  int active = 0;
+  for (int t = 0; t < kTerms; ++t) active += best[t] != 0 ? 1 : 0;
+  fit.goodness.dof = std::max(0.0, static_cast<double>(fitted.size()) - active);
+  std::vector<double> z(fitted.size());
+  std::vector<bool> outside(fitted.size());
+  for (std::size_t r = 0; r < fitted.size(); ++r) {
+    const std::size_t k = fitted[r];
+    const double model = model_at(tau[k]);
+    double top = 0;
+    NoiseTerm dominant = NoiseTerm::white;
+    for (int t = 0; t < kTerms; ++t) {
+      const double v = best[t] * unit_variance(kNoiseTerms[t], tau[k]);
+      if (v > top) top = v, dominant = kNoiseTerms[t];
+    }
+    const double edf = allan_edf(dominant, samples, m[k]);
+    const double var = adev[k] * adev[k];
+    z[r] = (var - model) / model * std::sqrt(edf / 2);
+    fit.goodness.chi_square += z[r] * z[r];
+    outside[r] = var > model * chi_square_quantile(1 - 5e-5, edf) / edf ||
+                 var < model * chi_square_quantile(5e-5, edf) / edf;
+  }
+  fit.goodness.p_value =
+      fit.goodness.dof > 0 ? 1.0 - gamma_p(fit.goodness.dof / 2, fit.goodness.chi_square / 2) : 1.0;
+  const bool misfit = fit.goodness.p_value < 1e-3;
+  std::optional<UnexplainedRange> open;
+  for (std::size_t r = 0; r < fitted.size(); ++r) {
+    const bool flagged = misfit ? std::abs(z[r]) > 2 : outside[r];
+    const bool above = z[r] > 0;
+    if (flagged && open && open->above == above) {
+      open->tau_to = tau[fitted[r]];
+    } else {
+      if (open) fit.goodness.unexplained.push_back(*open);
+      open.reset();
+      if (flagged) open = UnexplainedRange{tau[fitted[r]], tau[fitted[r]], above};
+    }
+  }
+  if (open) fit.goodness.unexplained.push_back(*open);
   return fit;
 }
 

@@ -32,6 +32,30 @@ std::vector<double> flicker(sim::Random& rng, std::size_t n) {
   return out;
 }
 
+// The sensor's own filter, in place.
+template <class Row>
+void filter_axis(const NoiseSimOptions& o, Row&& y) {
+  const Eigen::Index n = y.size();
+  if (o.filter == SensorFilter::moving_average) {
+    const auto L = static_cast<Eigen::Index>(o.filter_value);
+    const Eigen::VectorXd x = y.transpose();
+    double sum = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      sum += x[i];
+      if (i >= L) sum -= x[i - L];
+      // The first L - 1 outputs average what there is so far.
+      y[i] = sum / static_cast<double>(std::min<Eigen::Index>(i + 1, L));
+    }
+  } else if (o.filter == SensorFilter::low_pass) {
+    const double a = 1.0 - std::exp(-2 * M_PI * o.filter_value / o.rate_hz);
+    double state = y[0];
+    for (Eigen::Index i = 0; i < n; ++i) {
+      state += a * (y[i] - state);
+      y[i] = state;
+    }
+  }
+}
+
 }  // namespace
 
 Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
@@ -39,6 +63,14 @@ Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
   if (o.samples < 2 || o.samples > 500'000'000) return Error{"samples: expected 2..5e8"};
   for (double c : o.coefficients.value) {
     if (!(c >= 0) || !std::isfinite(c)) return Error{"noise coefficients must be finite and >= 0"};
+  }
+  if (o.filter == SensorFilter::moving_average &&
+      !(o.filter_value >= 1 && o.filter_value == std::floor(o.filter_value) && o.filter_value <= 1e6)) {
+    return Error{fmt::format("moving-average filter of {} samples: expected a whole number 1..1e6", o.filter_value)};
+  }
+  if (o.filter == SensorFilter::low_pass && !(o.filter_value > 0 && o.filter_value < o.rate_hz / 2)) {
+    return Error{fmt::format("low-pass filter of {} Hz: expected 0 < f < rate / 2 = {} Hz", o.filter_value,
+                             o.rate_hz / 2)};
   }
   const NoiseCoefficients& c = o.coefficients;
   const double dt = 1.0 / o.rate_hz;
@@ -62,6 +94,7 @@ Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
       const std::vector<double> f = flicker(rng, o.samples);
       for (Eigen::Index i = 0; i < n; ++i) y(axis, i) += scale * f[static_cast<std::size_t>(i)];
     }
+    filter_axis(o, y.row(axis));
   }
   return y;
 }

@@ -181,10 +181,48 @@ TEST(Cli, AllanOfASimulatedStillRecordingWithKalibrOutput) {
             0)
       << out;
   const std::string yaml = test::read_text(dir.file("imu.yaml"));
-  auto value = [&](const std::string& key) { return std::stod(yaml.substr(yaml.find(key + ": ") + key.size() + 2)); };
+  auto value = [&](const std::string& key) {
+    return std::stod(yaml.substr(yaml.find("\n" + key + ": ") + key.size() + 3));
+  };
   EXPECT_NEAR(value("gyroscope_noise_density") / 0.002, 1.0, 0.05);
   EXPECT_NEAR(value("accelerometer_noise_density") / 0.003, 1.0, 0.05);
   EXPECT_NE(yaml.find("update_rate: 100"), std::string::npos) << yaml;
+  // The choice behind each value is written beside it.
+  EXPECT_NE(yaml.find("# gyroscope_noise_density: axis "), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("IEEE 952 fit read at tau"), std::string::npos) << yaml;
+
+  // The conventional readings beside the fit, and the fit's check.
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto& p = g["parameters"][axis];
+    EXPECT_NEAR(p["conventional"]["white_noise"].get<double>() / 0.002, 1.0, 0.05) << axis;
+    EXPECT_TRUE(p["conventional"]["bias_instability"].is_number());
+    EXPECT_EQ(p["filter"]["points_left_out"].get<int>(), 0) << "no filter simulated";
+    EXPECT_TRUE(p["goodness_of_fit"]["p_value"].is_number());
+  }
+  // allantools' octave spacing.
+  ASSERT_EQ(run(kTriax + " allan " + gyro + " --taus octave -o " + dir.file("octave.json"), &out), 0) << out;
+  const auto octave = nlohmann::json::parse(test::read_text(dir.file("octave.json")));
+  EXPECT_EQ(octave["gyroscope"]["m"][0].get<int>(), 1);
+  EXPECT_EQ(octave["gyroscope"]["m"][3].get<int>(), 8);
+  EXPECT_EQ(run(kTriax + " allan " + gyro + " --taus fortnightly", &out), 2);
+  EXPECT_NE(out.find("--taus fortnightly"), std::string::npos) << out;
+
+  // A sensor that filters its output: the bend is found, named, and kept out of N.
+  const auto filtered = dir.file("filtered.npy");
+  ASSERT_EQ(run(kTriax + " simulate noise --white 0.002 --duration 3600 --seed 6 --filter lowpass:10 -o " + filtered,
+                &out),
+            0)
+      << out;
+  ASSERT_EQ(run(kTriax + " allan " + filtered + " -o " + dir.file("filtered.json"), &out), 0) << out;
+  EXPECT_NE(out.find("the sensor's own filter bends the curve"), std::string::npos) << out;
+  const auto bent = nlohmann::json::parse(test::read_text(dir.file("filtered.json")));
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto& p = bent["gyroscope"]["parameters"][axis];
+    EXPECT_GT(p["filter"]["points_left_out"].get<int>(), 0) << axis;
+    EXPECT_NEAR(p["random_walk"]["value"].get<double>() / 0.002, 1.0, 0.05) << axis;
+  }
+  EXPECT_EQ(run(kTriax + " simulate noise --white 0.002 --filter lowpass:80 -o " + dir.file("bad.npy"), &out), 2);
+  EXPECT_NE(out.find("rate / 2"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "triax/noise/allan.hpp"
 #include "triax/noise/noise_sim.hpp"
@@ -121,6 +122,102 @@ TEST(NoiseFit, QuantizationAndRampWhereTheyDominate) {
   EXPECT_GE(c.reported[r], c.cases / 2);
   EXPECT_GE(c.inside[r], 0.9 * c.reported[r]);
   EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::flicker)], 0);
+}
+
+NoiseFit fit_axis(const Eigen::Matrix3Xd& y, int axis, double rate, const std::vector<std::size_t>& factors) {
+  std::vector<double> tau;
+  for (std::size_t m : factors) tau.push_back(static_cast<double>(m) / rate);
+  Eigen::VectorXd row = y.row(axis).transpose();
+  OverlappingAllan allan(factors);
+  allan.add(row.data(), static_cast<std::size_t>(row.size()));
+  return fit_noise(tau, allan.result().deviation, factors, static_cast<std::size_t>(y.cols()));
+}
+
+// A sensor's own filter (the ADIS16405 reads 22-42 % low at 0.01 s): a first-order low-pass
+// of 5 Hz and 15 Hz and a moving average over 4 samples, at 100 Hz. The bend is found, left
+// out, and N read beyond it within 5 % of the truth on every axis of 6 seeds, its 95 %
+// interval holding the truth in at least 90 % of the cases. Read at the shortest tau, as
+// before, N was 20-60 % low.
+TEST(NoiseFit, WhiteNoiseHoldsBeyondTheSensorsFilter) {
+  const struct {
+    SensorFilter filter;
+    double value;
+  } filters[] = {{SensorFilter::low_pass, 5.0}, {SensorFilter::low_pass, 15.0}, {SensorFilter::moving_average, 4.0}};
+  for (const auto& f : filters) {
+    int cases = 0, inside = 0;
+    double worst = 0, shortest_tau_low = 1;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      NoiseSimOptions o;
+      o.seed = seed;
+      o.samples = 1 << 19;
+      o.coefficients[NoiseTerm::white] = 1e-3;
+      o.coefficients[NoiseTerm::flicker] = 1e-4;
+      o.filter = f.filter;
+      o.filter_value = f.value;
+      auto y = simulate_noise(o);
+      ASSERT_TRUE(y) << y.error().message;
+      const auto factors = averaging_factors(o.samples, 10);
+      for (int axis = 0; axis < 3; ++axis) {
+        const NoiseFit fit = fit_axis(*y, axis, o.rate_hz, factors);
+        EXPECT_GT(fit.filtered_points, 0u) << "filter " << f.value << " seed " << seed;
+        const NoiseParameter& n = fit.parameters[static_cast<std::size_t>(NoiseTerm::white)];
+        ASSERT_TRUE(n.present);
+        ++cases;
+        inside += n.lower <= 1e-3 && 1e-3 <= n.upper ? 1 : 0;
+        worst = std::max(worst, std::abs(n.value / 1e-3 - 1));
+        EXPECT_GE(n.tau_read, fit.fit_from_s);
+        ASSERT_TRUE(fit.conventional.white_noise);
+        EXPECT_NEAR(*fit.conventional.white_noise / 1e-3, 1.0, 0.1) << "the -1/2 line through the unfiltered region";
+        Eigen::VectorXd row = y->row(axis).transpose();
+        OverlappingAllan first({1});
+        first.add(row.data(), static_cast<std::size_t>(row.size()));
+        shortest_tau_low = std::min(shortest_tau_low, first.result().deviation[0] * std::sqrt(0.01) / 1e-3);
+      }
+    }
+    EXPECT_LT(worst, 0.05) << "filter " << f.value;
+    EXPECT_GE(inside, 0.9 * cases) << "filter " << f.value << ": " << inside << " of " << cases;
+    EXPECT_LT(shortest_tau_low, 0.8) << "the filter should bend the curve at 0.01 s";
+  }
+}
+
+// The model against the curve. Simulated from the model itself, it is explained (a false
+// alarm now and then: at most 1 axis in 10); with a slow oscillation the model lacks (a
+// thermostat's 300 s cycle of 5x the flicker floor) the misfit is named where it is.
+TEST(NoiseFit, GoodnessOfFitNamesWhatTheModelMisses) {
+  int alarms = 0, cases = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    NoiseSimOptions o;
+    o.seed = seed;
+    o.samples = 1 << 18;
+    o.coefficients[NoiseTerm::white] = 1e-3;
+    o.coefficients[NoiseTerm::flicker] = 1e-4;
+    o.coefficients[NoiseTerm::random_walk] = 1e-5;
+    auto y = simulate_noise(o);
+    ASSERT_TRUE(y);
+    const auto factors = averaging_factors(o.samples, 10);
+    for (int axis = 0; axis < 3; ++axis) {
+      ++cases;
+      alarms += fit_axis(*y, axis, o.rate_hz, factors).goodness.unexplained.empty() ? 0 : 1;
+    }
+    if (seed <= 3) {
+      for (Eigen::Index i = 0; i < y->cols(); ++i) (*y)(0, i) += 5e-4 * std::sin(2 * M_PI * static_cast<double>(i) / 100.0 / 300.0);
+      const NoiseFit bumped = fit_axis(*y, 0, o.rate_hz, factors);
+      ASSERT_FALSE(bumped.goodness.unexplained.empty()) << "seed " << seed;
+      bool near_half_period = false;
+      for (const auto& r : bumped.goodness.unexplained) near_half_period = near_half_period || (r.tau_from <= 300 && r.tau_to >= 60);
+      EXPECT_TRUE(near_half_period) << "seed " << seed;
+    }
+  }
+  EXPECT_LE(alarms, cases / 10) << alarms << " false alarms in " << cases;
+}
+
+// allantools' spacings.
+TEST(NoiseFit, AllantoolsTauSpacings) {
+  EXPECT_EQ(averaging_factors(100, TauSpacing::octave, 10), (std::vector<std::size_t>{1, 2, 4, 8, 16, 32}));
+  EXPECT_EQ(averaging_factors(1000, TauSpacing::decade, 10),
+            (std::vector<std::size_t>{1, 2, 4, 10, 20, 40, 100, 200, 400}));
+  EXPECT_EQ(averaging_factors(11, TauSpacing::all, 10), (std::vector<std::size_t>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(averaging_factors(1000, TauSpacing::per_decade, 2), averaging_factors(1000, 2));
 }
 
 }  // namespace

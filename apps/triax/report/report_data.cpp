@@ -221,7 +221,7 @@ std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& 
   for (std::size_t k = 0; k < 3; ++k) {
     const NoiseFit fit = fit_noise(curve->tau, curve->adev[k], curve->m, curve->samples);
     json values = json::array();
-    for (double tau : curve->tau) values.push_back(std::sqrt(fit.model.variance(tau)));
+    for (double tau : curve->tau) values.push_back(std::sqrt(std::max(0.0, fit.variance(tau))));
     adev[std::string(1, "xyz"[k])] = curve->adev[k];
     model[std::string(1, "xyz"[k])] = values;
   }

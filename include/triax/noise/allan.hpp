@@ -21,6 +21,12 @@ namespace triax {
 // `per_decade` per decade, duplicates removed; `max_factor` > 0 caps them.
 std::vector<std::size_t> averaging_factors(std::size_t n_samples, int per_decade, std::size_t max_factor = 0);
 
+// allantools' spacings, for comparing at the same tau: octave 1, 2, 4, 8, ...; decade 1, 2, 4,
+// 10, 20, 40, ...; all 1, 2, 3, ... (cost: N per factor). Capped as above.
+enum class TauSpacing { per_decade, octave, decade, all };
+std::vector<std::size_t> averaging_factors(std::size_t n_samples, TauSpacing spacing, int per_decade,
+                                           std::size_t max_factor = 0);
+
 class OverlappingAllan {
  public:
   // `threads`: 0 for both cores on long inputs, else that many.

@@ -10,10 +10,12 @@
 #include "triax/core/sensor.hpp"
 #include "triax/io/npy.hpp"
 #include "triax/io/recording.hpp"
+#include "triax/noise/allan.hpp"
 
 namespace triax {
 
 struct AllanOptions {
+  TauSpacing spacing = TauSpacing::per_decade;
   int per_decade = 10;
   std::size_t max_factor = 0;  // 0: up to (N - 1) / 2
   int threads = 0;

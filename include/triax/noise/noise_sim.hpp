@@ -8,6 +8,13 @@
 //  - rate random walk: a bias stepping by K sqrt(dt) per sample;
 //  - quantisation: white angle noise of standard deviation Q, differenced;
 //  - rate ramp: R t.
+// Then, optionally, the sensor's own digital filter on the output, as MEMS parts have one:
+//  - a moving average over `filter_value` output samples (a decimation filter longer than
+//    the output interval: neighbours share samples);
+//  - a first-order low-pass of bandwidth `filter_value` Hz, y_k = y_{k-1} + a (x_k - y_{k-1}),
+//    a = 1 - exp(-2 pi f / rate).
+// Both have unit gain at zero frequency, so every coefficient keeps its meaning at long tau
+// and the simulated N is the truth a fit must find beyond the filter's bend.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,11 +25,15 @@
 
 namespace triax {
 
+enum class SensorFilter { none, moving_average, low_pass };
+
 struct NoiseSimOptions {
   std::uint64_t seed = 1;
   double rate_hz = 100.0;
   std::size_t samples = 360000;
   NoiseCoefficients coefficients;
+  SensorFilter filter = SensorFilter::none;
+  double filter_value = 0.0;  // moving average: output samples (an integer >= 1); low-pass: Hz
 };
 
 Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& options);
