@@ -428,10 +428,11 @@ PYBIND11_MODULE(_triax, m) {
           axis["filtered_to_s"] = fit.filtered_to_s;
           axis["fit_region_s"] = py::make_tuple(fit.fit_from_s, fit.fit_to_s);
           py::list unexplained;
-          for (const UnexplainedRange& r : fit.goodness.unexplained) unexplained.append(py::make_tuple(r.tau_from, r.tau_to));
-          axis["goodness_of_fit"] = py::dict(py::arg("chi_square") = fit.goodness.chi_square,
-                                             py::arg("dof") = fit.goodness.dof, py::arg("p_value") = fit.goodness.p_value,
-                                             py::arg("unexplained") = unexplained);
+          for (const UnexplainedRange& r : fit.goodness.unexplained)
+            unexplained.append(py::make_tuple(r.tau_from, r.tau_to));
+          axis["goodness_of_fit"] =
+              py::dict(py::arg("chi_square") = fit.goodness.chi_square, py::arg("dof") = fit.goodness.dof,
+                       py::arg("p_value") = fit.goodness.p_value, py::arg("unexplained") = unexplained);
           for (const NoiseParameter& p : fit.parameters) {
             py::dict e;
             e["present"] = p.present;

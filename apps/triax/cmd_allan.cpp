@@ -121,9 +121,8 @@ nlohmann::json parameters_json(const std::array<NoiseFit, 3>& fits) {
                                   {"bias_instability_tau_s", optional_json(c.bias_instability_tau_s)},
                                   {"rate_random_walk", optional_json(c.rate_random_walk)}};
     j[axes[k]]["fit_region_s"] = {fit.fit_from_s, fit.fit_to_s};
-    j[axes[k]]["filter"] = {{"points_left_out", fit.filtered_points},
-                            {"bends_to_s", fit.filtered_to_s},
-                            {"tail", fit.filter_term}};
+    j[axes[k]]["filter"] = {
+        {"points_left_out", fit.filtered_points}, {"bends_to_s", fit.filtered_to_s}, {"tail", fit.filter_term}};
     nlohmann::json unexplained = nlohmann::json::array();
     for (const UnexplainedRange& r : fit.goodness.unexplained) {
       unexplained.push_back({{"tau_s", {r.tau_from, r.tau_to}}, {"curve", r.above ? "above" : "below"}});
@@ -177,10 +176,12 @@ double kalibr_value(const std::array<NoiseFit, 3>& fits, NoiseTerm term, std::st
   }
   const NoiseFit& fit = fits[axis];
   const NoiseParameter& p = fit.parameters[static_cast<std::size_t>(term)];
-  *why = fmt::format("axis {}: IEEE 952 fit read at tau {:.3g} s in its region {:.3g}-{:.3g} s, upper end of [{:.4g}, "
-                     "{:.4g}]",
-                     "xyz"[axis], p.tau_read, p.tau_from, p.tau_to, p.lower, p.upper);
-  if (fit.filtered_points > 0) *why += fmt::format("; above the sensor's filter, which bends the curve up to {:.3g} s", fit.filtered_to_s);
+  *why = fmt::format(
+      "axis {}: IEEE 952 fit read at tau {:.3g} s in its region {:.3g}-{:.3g} s, upper end of [{:.4g}, "
+      "{:.4g}]",
+      "xyz"[axis], p.tau_read, p.tau_from, p.tau_to, p.lower, p.upper);
+  if (fit.filtered_points > 0)
+    *why += fmt::format("; above the sensor's filter, which bends the curve up to {:.3g} s", fit.filtered_to_s);
   const auto& conventional =
       term == NoiseTerm::white ? fit.conventional.white_noise : fit.conventional.rate_random_walk;
   if (conventional) *why += fmt::format("; the conventional line reads {:.4g}", *conventional);
@@ -243,8 +244,8 @@ Command add_allan_command(CLI::App& root) {
                 char* end = nullptr;
                 const long count = std::strtol(f->taus.c_str(), &end, 10);
                 if (*end != '\0' || count < 1 || count > 1000) {
-                  return fail(Error{fmt::format("--taus {}: expected octave, decade, all or a count per decade 1..1000",
-                                                f->taus)});
+                  return fail(Error{
+                      fmt::format("--taus {}: expected octave, decade, all or a count per decade 1..1000", f->taus)});
                 }
                 f->allan.per_decade = static_cast<int>(count);
               }
@@ -293,9 +294,9 @@ Command add_allan_command(CLI::App& root) {
               for (std::size_t k = 0; k < 3; ++k) {
                 const ConventionalNoise& cn = axes[k].conventional;
                 const auto text = [](const std::optional<double>& v) { return v ? fmt::format("{:.4g}", *v) : "-"; };
-                conventional += fmt::format(" {}: {}, {} at {} s, {};", "xyz"[k], text(cn.white_noise),
-                                            text(cn.bias_instability), text(cn.bias_instability_tau_s),
-                                            text(cn.rate_random_walk));
+                conventional +=
+                    fmt::format(" {}: {}, {} at {} s, {};", "xyz"[k], text(cn.white_noise), text(cn.bias_instability),
+                                text(cn.bias_instability_tau_s), text(cn.rate_random_walk));
               }
               summary += conventional + "\n";
             }
@@ -304,10 +305,9 @@ Command add_allan_command(CLI::App& root) {
               const auto& acc = fits[static_cast<std::size_t>(Sensor::accelerometer)];
               if (!gyro || !acc) return fail(Error{"--kalibr needs both sensors: --sensor gyro,accel"});
               std::string why[4];
-              const double values[4] = {kalibr_value(*acc, NoiseTerm::white, &why[0]),
-                                        kalibr_value(*acc, NoiseTerm::random_walk, &why[1]),
-                                        kalibr_value(*gyro, NoiseTerm::white, &why[2]),
-                                        kalibr_value(*gyro, NoiseTerm::random_walk, &why[3])};
+              const double values[4] = {
+                  kalibr_value(*acc, NoiseTerm::white, &why[0]), kalibr_value(*acc, NoiseTerm::random_walk, &why[1]),
+                  kalibr_value(*gyro, NoiseTerm::white, &why[2]), kalibr_value(*gyro, NoiseTerm::random_walk, &why[3])};
               const std::string yaml = fmt::format(
                   "# Written by triax {} from {}: the largest axis of each at the upper end of its 95 %\n"
                   "# interval; 0 where the data did not resolve the term. Inputs in rad/s and m/s^2.\n"

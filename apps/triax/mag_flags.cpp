@@ -56,7 +56,8 @@ void add_mag_flags(CLI::App* app, MagFlags& m) {
   app->add_option("--coverage-warning", m.coverage_warning, "Warn when less of the sphere than this share is covered")
       ->capture_default_str()
       ->group(group);
-  app->add_flag("--no-bounds", m.no_bounds, "Do not check the sanity bounds (by default a fit beyond them is kept with a "
+  app->add_flag("--no-bounds", m.no_bounds,
+                "Do not check the sanity bounds (by default a fit beyond them is kept with a "
                 "warning)")
       ->group(group);
   app->add_flag("--strict-bounds", m.strict_bounds,

@@ -6,10 +6,10 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "pose_jackknife.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/model/ellipsoid.hpp"
 #include "triax/quality/residuals.hpp"
-#include "pose_jackknife.hpp"
 #include "upper_triangular_fit.hpp"
 
 namespace triax {
@@ -107,7 +107,8 @@ Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vec
   const double dof = static_cast<double>(samples.cols()) - 9.0;
   if (dof > 0) {
     std::vector<int> pose;
-    for (std::size_t k = 0; k < intervals.size(); ++k) pose.insert(pose.end(), intervals[k].size(), static_cast<int>(k));
+    for (std::size_t k = 0; k < intervals.size(); ++k)
+      pose.insert(pose.end(), intervals[k].size(), static_cast<int>(k));
     detail::set_pose_jackknife_errors(samples, pose, static_cast<int>(intervals.size()), upper.data(), b.data(), g,
                                       nullptr, 2.0 * summary.final_cost / dof, cal);
   }

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <memory>
 
+#include "pose_jackknife.hpp"
 #include "robust_sigma.hpp"
 #include "triax/fit/accel_norm.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/model/ellipsoid.hpp"
-#include "pose_jackknife.hpp"
 #include "upper_triangular_fit.hpp"
 
 namespace triax {

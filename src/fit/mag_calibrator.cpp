@@ -128,11 +128,12 @@ void describe_uncertainty(const MlFit& fit, const Eigen::VectorXd& residuals, co
         "independent";
     return;
   }
-  const std::string texture =
-      length > 0 ? fmt::format("; the residuals stay correlated over {:g} sample{} and spread {:.1f}x the "
-                               "sample-to-sample noise",
-                               length, length == 1 ? "" : "s", ratio)
-                 : "";
+  const std::string texture = length > 0
+                                  ? fmt::format(
+                                        "; the residuals stay correlated over {:g} sample{} and spread {:.1f}x the "
+                                        "sample-to-sample noise",
+                                        length, length == 1 ? "" : "s", ratio)
+                                  : "";
   // A jackknife of G blocks has G - 1 degrees of freedom: by chance alone its variance
   // exceeds the white one's by up to chi^2_0.999(G - 1) / (G - 1).
   const double dof = fit.jackknife_blocks - 1.0;
@@ -301,12 +302,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   // recording, each at least 100 samples long.
   std::vector<std::uint64_t> index(kept.size());
   for (std::size_t i = 0; i < kept.size(); ++i) index[i] = thinned.kept_[static_cast<std::size_t>(kept[i])].index;
-  const auto G = static_cast<std::uint64_t>(
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(options_.jackknife_blocks, 0)), seen() / 100));
-  std::vector<int> block;
-  if (G >= 2) {
-    for (const std::uint64_t i : index) block.push_back(static_cast<int>(i * G / seen()));
-  }
+  const std::vector<int> block = time_blocks(index);
 
   // 2. The geometric fit for each candidate model.
   MlOptions ml;
@@ -436,6 +432,16 @@ bool set_mag_model(MagCalibratorOptions& o, std::string_view name) {
   return o.planar || o.model || name == "auto";
 }
 
+std::vector<int> MagCalibrator::time_blocks(const std::vector<std::uint64_t>& index) const {
+  const auto G = static_cast<std::uint64_t>(
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(options_.jackknife_blocks, 0)), seen() / 100));
+  std::vector<int> block;
+  if (G >= 2) {
+    for (const std::uint64_t i : index) block.push_back(static_cast<int>(i * G / seen()));
+  }
+  return block;
+}
+
 Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) const {
   if (options_.fit.reference > 0) {
     return Error{
@@ -448,7 +454,9 @@ Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) 
   po.max_iterations = options_.fit.max_iterations;
   const MagBounds& bounds = options_.bounds;
   po.max_axis_ratio = bounds.enabled && bounds.strict ? bounds.max_axis_ratio : INFINITY;
-  auto fit = fit_planar(all, po);
+  std::vector<std::uint64_t> index;
+  for (const Kept& k : kept_) index.push_back(k.index);
+  auto fit = fit_planar(all, po, time_blocks(index));
   if (!fit) return fit.error();
   Calibration cal = std::move(fit->calibration);
   cal.samples = seen();
@@ -479,6 +487,15 @@ Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) 
   q.covered_cells = fit->covered_sectors;
   q.missing = fit->missing;
   q.heading_error_deg = fit->heading_error_deg;
+  q.jackknife_blocks = fit->jackknife_blocks;
+  q.uncertainty_ratio = fit->white_to_honest;
+  q.uncertainty_reason =
+      fit->jackknife_blocks > 0
+          ? fmt::format(
+                "the jackknife over {} time blocks; the centre's errors {:.2f}x the white-noise figure (the "
+                "plane's tilt enters with its white-noise error)",
+                fit->jackknife_blocks, fit->white_to_honest)
+          : "white-noise errors only (too short a recording for a jackknife over time)";
   if (q.coverage < options_.coverage_warning) {
     cal.warnings.push_back(fmt::format("the turn covers only {} of {} sectors of 10 deg: turn it all the way round",
                                        fit->covered_sectors, kHeadingSectors));

@@ -111,12 +111,22 @@ int sector_of(double heading) {
 
 int heading_sector(const Eigen::Vector3d& x_hat) { return sector_of(std::atan2(x_hat[1], x_hat[0])); }
 
-Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
+Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options, std::span<const int> block) {
+  if (!block.empty() && block.size() != static_cast<std::size_t>(x.cols())) {
+    return Error{fmt::format("planar: {} block labels for {} samples", block.size(), x.cols())};
+  }
   if (x.cols() < 20) {
     return Error{fmt::format("planar: only {} samples; a turn needs hundreds all the way round", x.cols())};
   }
   // 1. The plane, refitted without the samples beyond 5 robust sigmas across it (spikes).
   Eigen::Matrix3Xd in = x;
+  std::vector<int> blocks(block.begin(), block.end());  // each sample's time block, kept with it
+  const auto keep_blocks = [&](const std::vector<Eigen::Index>& kept) {
+    if (blocks.empty()) return;
+    std::vector<int> next;
+    for (Eigen::Index i : kept) next.push_back(blocks[static_cast<std::size_t>(i)]);
+    blocks = std::move(next);
+  };
   Plane plane = plane_of(in);
   if (!(plane.spread_along > 0)) return Error{"planar: the samples do not change: the sensor was not turned"};
   for (int pass = 0; pass < 3; ++pass) {
@@ -124,6 +134,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
     const auto kept = inliers(across);
     if (kept.size() == static_cast<std::size_t>(in.cols())) break;
     in = in(Eigen::all, kept).eval();
+    keep_blocks(kept);
     plane = plane_of(in);
   }
   Eigen::Matrix<double, 3, 2> U;
@@ -177,6 +188,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
     if (kept.size() == static_cast<std::size_t>(q.cols())) break;
     in = in(Eigen::all, kept).eval();
     q = q(Eigen::all, kept).eval();
+    keep_blocks(kept);
   }
   fit.screened = static_cast<std::size_t>(x.cols() - in.cols());
   // A row of S may come out negative (the residual cannot tell): flipped back, so that the
@@ -188,11 +200,12 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
   using Jet = ceres::Jet<double, 5>;
   Jet pj[5], r;
   for (int k = 0; k < 5; ++k) pj[k] = Jet(p[k], k);
-  detail::SandwichCovariance sandwich(5, loss.get());
+  const int block_count = blocks.empty() ? 0 : *std::max_element(blocks.begin(), blocks.end()) + 1;
+  detail::SandwichCovariance sandwich(5, loss.get(), block_count);
   std::vector<double> res;
   for (Eigen::Index i = 0; i < q.cols(); ++i) {
     PlanarResidual{q.col(i), R}(pj, &r);
-    sandwich.add(r.a, r.v);
+    sandwich.add(r.a, r.v, block_count ? blocks[static_cast<std::size_t>(i)] : -1);
     res.push_back(r.a);
     if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
   }
@@ -231,11 +244,20 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options) {
                     "round",
                     coverage_text())};
   }
-  const Eigen::Matrix<double, 5, 5> C = sandwich.covariance();
+  // Judged from the white-noise figure (what the samples can determine); the errors reported
+  // are the jackknife's over time blocks where larger (fit/sandwich_covariance.hpp).
+  const Eigen::Matrix<double, 5, 5> white = sandwich.covariance();
+  Eigen::Matrix<double, 5, 5> C = white;
+  if (const auto jackknife = sandwich.block_jackknife()) {
+    C = detail::floor_covariance(white, *jackknife);
+    fit.jackknife_blocks = block_count;
+  }
+  fit.white_to_honest =
+      std::sqrt((C.diagonal().tail<2>().array() / white.diagonal().tail<2>().array().max(1e-300)).maxCoeff());
   const double s = std::sqrt(std::abs(p[0] * p[2]));
   static const char* names[5] = {"S(0,0)", "S(0,1)", "S(1,1)", "the centre's u", "the centre's v"};
   for (int k = 0; k < 5; ++k) {
-    const double relative = std::sqrt(std::max(0.0, C(k, k))) / (k < 3 ? s : R);
+    const double relative = std::sqrt(std::max(0.0, white(k, k))) / (k < 3 ? s : R);
     if (relative > 0.02) {
       return Error{
           fmt::format("planar: the samples barely determine {} (standard error {:.1f} % of {}); {}: turn "

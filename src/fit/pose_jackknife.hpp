@@ -58,9 +58,10 @@ inline bool set_pose_jackknife_errors(const Eigen::Matrix3Xd& samples, const std
   const Eigen::Vector3d b_white(std::sqrt(white(6, 6)), std::sqrt(white(7, 7)), std::sqrt(white(8, 8)));
   const double ratio = cal.b_std->cwiseQuotient(b_white.cwiseMax(1e-300)).maxCoeff();
   cal.options["uncertainty"] =
-      jackknife ? fmt::format("delete-a-pose jackknife over {} poses, white-noise floor; offset errors up to {:.2f}x "
-                              "the white figure",
-                              poses, ratio)
+      jackknife ? fmt::format(
+                      "delete-a-pose jackknife over {} poses, white-noise floor; offset errors up to {:.2f}x "
+                      "the white figure",
+                      poses, ratio)
                 : "white noise only (the jackknife over poses could not be formed)";
   return true;
 }

@@ -430,9 +430,10 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
         fmt::format("{}: the file has only {} lines, all skipped by --skip-lines {}", path, line_no, skip_lines)};
   }
   if (!format.preamble.empty()) {
-    return Error{fmt::format("{}: found only {} key,value preamble lines (\"{}\"), expected a header or rows of numbers "
-                             "below them",
-                             path, format.preamble.size(), format.preamble.front())};
+    return Error{
+        fmt::format("{}: found only {} key,value preamble lines (\"{}\"), expected a header or rows of numbers "
+                    "below them",
+                    path, format.preamble.size(), format.preamble.front())};
   }
   return Error{fmt::format("{}: found only comments and blank lines, expected rows of numbers", path)};
 }

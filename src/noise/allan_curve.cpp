@@ -20,9 +20,10 @@ Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& opt
     std::size_t top = (samples - 1) / 2;
     if (options.max_factor > 0) top = std::min(top, options.max_factor);
     if (static_cast<double>(top) * static_cast<double>(samples) > 2e10) {
-      return Error{fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of work: cap the "
-                               "factors (--max-factor) or space them (octave, decade, or a count per decade)",
-                               top, samples, static_cast<double>(top) * static_cast<double>(samples))};
+      return Error{
+          fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of work: cap the "
+                      "factors (--max-factor) or space them (octave, decade, or a count per decade)",
+                      top, samples, static_cast<double>(top) * static_cast<double>(samples))};
     }
   }
   return Ok{};

@@ -99,8 +99,8 @@ double model_variance(const Eigen::VectorXd& c, double tau) {
 // edf of the noise the model says dominates there; the first round uses the data. With
 // `signed_tail` the 1/tau^2 coefficient may be negative: a filter's tail.
 Eigen::VectorXd weighted_fit(const std::vector<double>& tau, const std::vector<double>& adev,
-                             const std::vector<std::size_t>& m, std::size_t samples, const std::vector<std::size_t>& use,
-                             bool signed_tail) {
+                             const std::vector<std::size_t>& m, std::size_t samples,
+                             const std::vector<std::size_t>& use, bool signed_tail) {
   Eigen::VectorXd best = Eigen::VectorXd::Zero(kTerms);
   std::vector<double> scale(use.size()), fit_edf(use.size());
   for (std::size_t r = 0; r < use.size(); ++r) {
@@ -216,8 +216,9 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
   Eigen::VectorXd best = weighted_fit(tau, adev, m, samples, fitted, bent > 0);
   if (bent > 0 && best[kQuantization] < 0) {
     std::size_t drop = 0;
-    while (drop + 5 < fitted.size() && -best[kQuantization] * unit_variance(NoiseTerm::quantization, tau[fitted[drop]]) >
-                                           0.25 * best[kWhite] * unit_variance(NoiseTerm::white, tau[fitted[drop]])) {
+    while (drop + 5 < fitted.size() &&
+           -best[kQuantization] * unit_variance(NoiseTerm::quantization, tau[fitted[drop]]) >
+               0.25 * best[kWhite] * unit_variance(NoiseTerm::white, tau[fitted[drop]])) {
       ++drop;
     }
     if (drop > 0) {
@@ -326,8 +327,8 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
     fit.conventional.rate_random_walk = line_through(tau, adev, m, samples, points, NoiseTerm::random_walk, 3.0);
   }
   if (!fitted.empty()) {
-    const std::size_t lowest =
-        *std::min_element(fitted.begin(), fitted.end(), [&](std::size_t a, std::size_t b) { return adev[a] < adev[b]; });
+    const std::size_t lowest = *std::min_element(fitted.begin(), fitted.end(),
+                                                 [&](std::size_t a, std::size_t b) { return adev[a] < adev[b]; });
     fit.conventional.bias_instability = adev[lowest] / 0.664;
     fit.conventional.bias_instability_tau_s = tau[lowest];
   }
@@ -356,11 +357,10 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
     const double var = adev[k] * adev[k];
     z[r] = (var - model) / model * std::sqrt(edf / 2);
     fit.goodness.chi_square += z[r] * z[r];
-    outside[r] = var > model * chi_square_quantile(1 - 5e-5, edf) / edf ||
-                 var < model * chi_square_quantile(5e-5, edf) / edf;
+    outside[r] =
+        var > model * chi_square_quantile(1 - 5e-5, edf) / edf || var < model * chi_square_quantile(5e-5, edf) / edf;
   }
-  fit.goodness.p_value =
-      fit.goodness.dof > 0 ? 1.0 - gamma_p(fit.goodness.dof / 2, fit.goodness.chi_square / 2) : 1.0;
+  fit.goodness.p_value = fit.goodness.dof > 0 ? 1.0 - gamma_p(fit.goodness.dof / 2, fit.goodness.chi_square / 2) : 1.0;
   const bool misfit = fit.goodness.p_value < 1e-3;
   std::optional<UnexplainedRange> open;
   for (std::size_t r = 0; r < fitted.size(); ++r) {

@@ -69,8 +69,8 @@ Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
     return Error{fmt::format("moving-average filter of {} samples: expected a whole number 1..1e6", o.filter_value)};
   }
   if (o.filter == SensorFilter::low_pass && !(o.filter_value > 0 && o.filter_value < o.rate_hz / 2)) {
-    return Error{fmt::format("low-pass filter of {} Hz: expected 0 < f < rate / 2 = {} Hz", o.filter_value,
-                             o.rate_hz / 2)};
+    return Error{
+        fmt::format("low-pass filter of {} Hz: expected 0 < f < rate / 2 = {} Hz", o.filter_value, o.rate_hz / 2)};
   }
   const NoiseCoefficients& c = o.coefficients;
   const double dt = 1.0 / o.rate_hz;

@@ -13,8 +13,7 @@ namespace {
 // sqrt(A^T A): the symmetric matrix with A's stretch and no rotation.
 Eigen::Matrix3d symmetric_part(const Eigen::Matrix3d& A) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A.transpose() * A);
-  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
-         eig.eigenvectors().transpose();
+  return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
 }
 
 }  // namespace
@@ -43,9 +42,10 @@ Expected<GravityFieldAngle> gravity_field_angle(const Samples& acc, const Sample
     sum += deg, sum2 += deg * deg, ++n;
   }
   if (n < 100) {
-    return Error{fmt::format("only {} still samples (acceleration within {:g} % of its median): too few for the angle "
-                             "between gravity and the field",
-                             n, 100 * still_tolerance)};
+    return Error{
+        fmt::format("only {} still samples (acceleration within {:g} % of its median): too few for the angle "
+                    "between gravity and the field",
+                    n, 100 * still_tolerance)};
   }
   GravityFieldAngle out;
   out.samples = n;

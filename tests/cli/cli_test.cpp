@@ -209,9 +209,9 @@ TEST(Cli, AllanOfASimulatedStillRecordingWithKalibrOutput) {
 
   // A sensor that filters its output: the bend is found, named, and kept out of N.
   const auto filtered = dir.file("filtered.npy");
-  ASSERT_EQ(run(kTriax + " simulate noise --white 0.002 --duration 3600 --seed 6 --filter lowpass:10 -o " + filtered,
-                &out),
-            0)
+  ASSERT_EQ(
+      run(kTriax + " simulate noise --white 0.002 --duration 3600 --seed 6 --filter lowpass:10 -o " + filtered, &out),
+      0)
       << out;
   ASSERT_EQ(run(kTriax + " allan " + filtered + " -o " + dir.file("filtered.json"), &out), 0) << out;
   EXPECT_NE(out.find("the sensor's own filter bends the curve"), std::string::npos) << out;
@@ -369,8 +369,8 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-unit uT --field-range 60,90 --strict-bounds", &out), 2);
   EXPECT_NE(out.find("outside 60..90"), std::string::npos) << out;
   // By default beyond the bounds is a warning, and the calibration is written.
-  EXPECT_EQ(run(kTriax + " calibrate mag " + rec + " --field-unit uT --field-range 60,90 -o " + dir.file("w.json"), &out),
-            0)
+  EXPECT_EQ(
+      run(kTriax + " calibrate mag " + rec + " --field-unit uT --field-range 60,90 -o " + dir.file("w.json"), &out), 0)
       << out;
   EXPECT_NE(out.find("outside 60..90"), std::string::npos) << out;
   EXPECT_NE(test::read_text(dir.file("w.json")).find("outside 60..90"), std::string::npos);

@@ -111,7 +111,8 @@ TEST(ImuCalibration, ErrorsCoverPoseErrorsTheModelLacks) {
     Eigen::Matrix3Xd& acc = *s->readings[0];
     for (std::size_t k = 1; k < s->still.size(); ++k) {
       const Eigen::Vector3d offset = rng.normal3(0.003);
-      for (std::size_t i = s->still[k].first; i < s->still[k].second; ++i) acc.col(static_cast<Eigen::Index>(i)) += offset;
+      for (std::size_t i = s->still[k].first; i < s->still[k].second; ++i)
+        acc.col(static_cast<Eigen::Index>(i)) += offset;
     }
     auto cal = calibrate_imu(sim::to_recording(*s), {});
     ASSERT_TRUE(cal) << cal.error().message;

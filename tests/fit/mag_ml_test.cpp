@@ -146,7 +146,8 @@ TEST(MagMl, OneStepJackknifeMatchesRefits) {
   for (int i = 0; i < n; ++i) {
     u = (u + 0.05 * rng.unit_vector()).normalized();
     const double t = i / 100.0;
-    x.col(i) = H * u + b_true + rng.normal3(0.3) + Eigen::Vector3d(std::sin(t / 1.3), std::cos(t / 2.1), std::sin(t / 0.9));
+    x.col(i) =
+        H * u + b_true + rng.normal3(0.3) + Eigen::Vector3d(std::sin(t / 1.3), std::cos(t / 2.1), std::sin(t / 0.9));
   }
   std::vector<int> block(n);
   for (int i = 0; i < n; ++i) block[static_cast<std::size_t>(i)] = i * G / n;

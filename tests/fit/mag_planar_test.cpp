@@ -119,26 +119,33 @@ Eigen::Matrix3d true_planar_A(const Turn& t, const PlanarFit& fit) {
 }
 
 // Over 20 seeds the errors of b and A against that truth are as large as the reported
-// standard errors say.
+// standard errors say: white-noise errors alone, and with the jackknife over 20 time blocks
+// (which on white noise must not inflate them beyond honesty).
 TEST(MagPlanar, StandardErrorsAreHonest) {
-  double zb = 0, zA = 0;
-  const int seeds = 20;
-  for (std::uint64_t seed = 100; seed < 100 + static_cast<std::uint64_t>(seeds); ++seed) {
-    const Turn t = simulate_turn(seed, 0.3);
-    auto fit = fit_planar(t.raw, {});
-    ASSERT_TRUE(fit) << fit.error().message;
-    const Calibration& c = fit->calibration;
-    ASSERT_TRUE(c.b_std && c.A_std);
-    const Eigen::Matrix3d A = true_planar_A(t, *fit);
-    for (int k = 0; k < 3; ++k) {
-      zb += std::pow((c.b[k] - t.centre[k]) / (*c.b_std)[k], 2) / 3;
-      for (int j = 0; j < 3; ++j) zA += std::pow((c.A(k, j) - A(k, j)) / (*c.A_std)(k, j), 2) / 9;
+  for (const bool jackknife : {false, true}) {
+    double zb = 0, zA = 0;
+    const int seeds = 20;
+    for (std::uint64_t seed = 100; seed < 100 + static_cast<std::uint64_t>(seeds); ++seed) {
+      const Turn t = simulate_turn(seed, 0.3);
+      std::vector<int> block;
+      if (jackknife) {
+        for (Eigen::Index i = 0; i < t.raw.cols(); ++i) block.push_back(static_cast<int>(20 * i / t.raw.cols()));
+      }
+      auto fit = fit_planar(t.raw, {}, block);
+      ASSERT_TRUE(fit) << fit.error().message;
+      const Calibration& c = fit->calibration;
+      ASSERT_TRUE(c.b_std && c.A_std);
+      const Eigen::Matrix3d A = true_planar_A(t, *fit);
+      for (int k = 0; k < 3; ++k) {
+        zb += std::pow((c.b[k] - t.centre[k]) / (*c.b_std)[k], 2) / 3;
+        for (int j = 0; j < 3; ++j) zA += std::pow((c.A(k, j) - A(k, j)) / (*c.A_std)(k, j), 2) / 9;
+      }
     }
-  }
-  for (const auto& [name, z] : {std::pair{"b", zb}, {"A", zA}}) {
-    const double rms = std::sqrt(z / seeds);
-    EXPECT_GT(rms, 0.7) << name;
-    EXPECT_LT(rms, 1.5) << name;
+    for (const auto& [name, z] : {std::pair{"b", zb}, {"A", zA}}) {
+      const double rms = std::sqrt(z / seeds);
+      EXPECT_GT(rms, 0.7) << name << (jackknife ? " with the jackknife" : "");
+      EXPECT_LT(rms, 1.5) << name << (jackknife ? " with the jackknife" : "");
+    }
   }
 }
 

@@ -82,7 +82,8 @@ double max_abs(const std::vector<double>& v) {
 TEST(MagRealData, SplitOffsetsAgreeWithinTheirErrors) {
   const struct {
     const char* file;
-  } recordings[] = {{"ck_explorer_acc_mag_log.csv"}, {"qmc5883l_filtered_raw_data.csv"}, {"qmc5883l_noisy_raw_data.csv"}};
+  } recordings[] = {
+      {"ck_explorer_acc_mag_log.csv"}, {"qmc5883l_filtered_raw_data.csv"}, {"qmc5883l_noisy_raw_data.csv"}};
   std::vector<double> all;
   for (const auto& r : recordings) {
     const SplitZ z = split_z(r.file);
@@ -126,7 +127,8 @@ TEST(MagRealData, DefaultsCalibrateTheQmc5883l) {
     const Eigen::Matrix3Xd& x = rec[Sensor::magnetometer];
     EXPECT_LE(norm_rms(x, *cal), norm_rms(x, *li)) << file;
     bool offset_warned = false;
-    for (const auto& w : cal->warnings) offset_warned = offset_warned || w.find("the limit is 3.6x") != std::string::npos;
+    for (const auto& w : cal->warnings)
+      offset_warned = offset_warned || w.find("the limit is 3.6x") != std::string::npos;
     EXPECT_TRUE(offset_warned) << file;
   }
 }

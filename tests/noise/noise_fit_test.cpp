@@ -200,11 +200,13 @@ TEST(NoiseFit, GoodnessOfFitNamesWhatTheModelMisses) {
       alarms += fit_axis(*y, axis, o.rate_hz, factors).goodness.unexplained.empty() ? 0 : 1;
     }
     if (seed <= 3) {
-      for (Eigen::Index i = 0; i < y->cols(); ++i) (*y)(0, i) += 5e-4 * std::sin(2 * M_PI * static_cast<double>(i) / 100.0 / 300.0);
+      for (Eigen::Index i = 0; i < y->cols(); ++i)
+        (*y)(0, i) += 5e-4 * std::sin(2 * M_PI * static_cast<double>(i) / 100.0 / 300.0);
       const NoiseFit bumped = fit_axis(*y, 0, o.rate_hz, factors);
       ASSERT_FALSE(bumped.goodness.unexplained.empty()) << "seed " << seed;
       bool near_half_period = false;
-      for (const auto& r : bumped.goodness.unexplained) near_half_period = near_half_period || (r.tau_from <= 300 && r.tau_to >= 60);
+      for (const auto& r : bumped.goodness.unexplained)
+        near_half_period = near_half_period || (r.tau_from <= 300 && r.tau_to >= 60);
       EXPECT_TRUE(near_half_period) << "seed " << seed;
     }
   }

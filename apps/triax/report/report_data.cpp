@@ -119,9 +119,10 @@ json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
     reasons.push_back(fmt::format("model {}, coverage {:.0f} %, predicted heading error {:.3g} deg", q.model,
                                   100 * q.coverage, q.heading_error_deg));
     if (q.b_std_white) {
-      reasons.push_back(fmt::format("standard errors: {} (white-noise figure: heading error {:.3g} deg, offset errors "
-                                    "{:.2f}x smaller)",
-                                    q.uncertainty_reason, q.heading_error_white_deg, q.uncertainty_ratio));
+      reasons.push_back(
+          fmt::format("standard errors: {} (white-noise figure: heading error {:.3g} deg, offset errors "
+                      "{:.2f}x smaller)",
+                      q.uncertainty_reason, q.heading_error_white_deg, q.uncertainty_ratio));
     }
     if (q.angle_samples > 0) {
       reasons.push_back(fmt::format(

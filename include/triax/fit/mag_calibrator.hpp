@@ -88,6 +88,9 @@ class MagCalibrator {
   void rebuild_cells(const Calibration& cal);
   Eigen::Matrix3Xd kept_samples() const;
   Expected<Calibration> finish_planar(const Eigen::Matrix3Xd& all) const;
+  // Each sample's time block (index in the recording * G / seen), for the jackknife; empty
+  // when the recording is too short for two blocks of 100 samples.
+  std::vector<int> time_blocks(const std::vector<std::uint64_t>& index) const;
 
   MagCalibratorOptions options_;
   QuadricScatter scatter_;

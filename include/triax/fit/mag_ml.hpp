@@ -60,10 +60,10 @@ using Covariance12 = Eigen::Matrix<double, 12, 12>;
 struct MlFit {
   Calibration calibration;  // A, b, A_std, b_std (honest: the covariance's), norm RMS
   MagModel model = MagModel::full;
-  double cost = 0.0;             // sum rho(r^2) / 2 at the optimum
-  double sigma = 0.0;            // 1.4826 x the median absolute residual (raw units)
-  double loss_scale = 0.0;       // 0 without a robust loss
-  std::size_t downweighted = 0;  // samples with |r| beyond the loss scale
+  double cost = 0.0;                                     // sum rho(r^2) / 2 at the optimum
+  double sigma = 0.0;                                    // 1.4826 x the median absolute residual (raw units)
+  double loss_scale = 0.0;                               // 0 without a robust loss
+  std::size_t downweighted = 0;                          // samples with |r| beyond the loss scale
   Covariance12 covariance = Covariance12::Zero();        // honest: jackknife over blocks, white floor
   Covariance12 covariance_white = Covariance12::Zero();  // the sandwich: independent residuals
   int jackknife_blocks = 0;                              // blocks the jackknife used (0: none)

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -61,9 +62,12 @@ struct PlanarFit {
   int covered_sectors = 0;
   std::vector<std::string> missing;  // empty arcs, largest first: "heading 90-180 deg"
   double heading_error_deg = 0.0;    // worst-case one-sigma heading error from the uncertainty
+  int jackknife_blocks = 0;          // time blocks of the jackknife behind the errors (0: white only)
+  double white_to_honest = 1.0;      // the centre's largest honest over white-noise standard error
 };
 
 // Refuses what the samples cannot determine (too short an arc, no ellipse), saying why.
-Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options);
+// `block`: each sample's time block for the jackknife (as fit_ml); empty: white errors only.
+Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options, std::span<const int> block = {});
 
 }  // namespace triax

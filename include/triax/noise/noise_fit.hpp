@@ -44,10 +44,10 @@ struct NoiseParameter {
 // The readings straight off the curve, as datasheets quote them (empty where the curve has
 // no such region).
 struct ConventionalNoise {
-  std::optional<double> white_noise;        // the -1/2 line through the white region, read at 1 s
-  std::optional<double> bias_instability;   // min ADEV / 0.664 (outside the filtered region)
+  std::optional<double> white_noise;       // the -1/2 line through the white region, read at 1 s
+  std::optional<double> bias_instability;  // min ADEV / 0.664 (outside the filtered region)
   std::optional<double> bias_instability_tau_s;
-  std::optional<double> rate_random_walk;   // the +1/2 line through the rate random walk's region, at 3 s
+  std::optional<double> rate_random_walk;  // the +1/2 line through the rate random walk's region, at 3 s
 };
 
 // Where the model misses the curve: points outside the model's 99.99 % chi-square band.
@@ -76,7 +76,9 @@ struct NoiseFit {
   GoodnessOfFit goodness;
 
   // The fitted sigma^2(tau): the model with the filter's tail.
-  double variance(double tau) const { return model.variance(tau) + filter_term * unit_variance(NoiseTerm::quantization, tau); }
+  double variance(double tau) const {
+    return model.variance(tau) + filter_term * unit_variance(NoiseTerm::quantization, tau);
+  }
 };
 
 // Equivalent degrees of freedom of an overlapping Allan variance at factor m from
