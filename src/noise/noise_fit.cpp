@@ -326,11 +326,16 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
     // sigma = K sqrt(tau / 3) on the +1/2 line: K is its value at 3 s.
     fit.conventional.rate_random_walk = line_through(tau, adev, m, samples, points, NoiseTerm::random_walk, 3.0);
   }
-  if (!fitted.empty()) {
-    const std::size_t lowest = *std::min_element(fitted.begin(), fitted.end(),
-                                                 [&](std::size_t a, std::size_t b) { return adev[a] < adev[b]; });
-    fit.conventional.bias_instability = adev[lowest] / 0.664;
-    fit.conventional.bias_instability_tau_s = tau[lowest];
+  // The minimum over the points with at least 10 degrees of freedom: the last few factors,
+  // of a handful of pairs each, scatter by a factor of two and would make it a lottery.
+  std::optional<std::size_t> lowest;
+  for (std::size_t k : fitted) {
+    if (allan_edf(NoiseTerm::white, samples, m[k]) < kMinBoundingEdf) continue;
+    if (!lowest || adev[k] < adev[*lowest]) lowest = k;
+  }
+  if (lowest) {
+    fit.conventional.bias_instability = adev[*lowest] / 0.664;
+    fit.conventional.bias_instability_tau_s = tau[*lowest];
   }
 
   // The model against the curve: each point's variance is chi-square with its edf about

@@ -305,6 +305,9 @@
       series.push({ label: "fit " + k, values: a.model[k], colour: colours[i], dash: [5, 4] });
     });
     linePlot("allan", "Allan deviation of the " + a.sensor + " (" + a.source + ") with the fitted noise terms", "tau (s)", "ADEV (" + a.unit + ")", a.tau, series, { log: true });
+    // What the fit left out or could not explain, under the figure.
+    const f = document.getElementById("allan");
+    if (f && a.notes) a.notes.forEach((n) => el("p", { class: "note" }, f, n));
   }
   if (only) document.body.classList.add("only");
   window.triaxReady = true;

@@ -219,8 +219,22 @@ std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& 
   auto curve = allan_of_recording(part, Sensor::gyroscope, {});
   if (!curve || curve->tau.size() < 3) return std::nullopt;
   json adev, model;
+  json notes = json::array();
   for (std::size_t k = 0; k < 3; ++k) {
     const NoiseFit fit = fit_noise(curve->tau, curve->adev[k], curve->m, curve->samples);
+    const char axis = "xyz"[k];
+    if (fit.filtered_points > 0) {
+      notes.push_back(fmt::format("{}: the sensor's filter bends the curve up to tau {:.3g} s; left out of the fit", axis,
+                                  fit.filtered_to_s));
+    }
+    for (const UnexplainedRange& r : fit.goodness.unexplained) {
+      notes.push_back(fmt::format("{}: the model does not explain tau {:.3g}-{:.3g} s (the curve lies {} it)", axis,
+                                  r.tau_from, r.tau_to, r.above ? "above" : "below"));
+    }
+    if (const auto& line = fit.conventional.white_noise) {
+      notes.push_back(fmt::format("{}: white noise {:.4g} (fit), {:.4g} (the -1/2 line at 1 s)", axis,
+                                  fit.parameters[static_cast<std::size_t>(NoiseTerm::white)].value, *line));
+    }
     json values = json::array();
     for (double tau : curve->tau) values.push_back(std::sqrt(std::max(0.0, fit.variance(tau))));
     adev[std::string(1, "xyz"[k])] = curve->adev[k];
@@ -231,7 +245,8 @@ std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& 
               {"source", fmt::format("still {:.1f}-{:.1f} s", rec.time_s(longest.begin), rec.time_s(longest.end - 1))},
               {"tau", curve->tau},
               {"adev", adev},
-              {"model", model}};
+              {"model", model},
+              {"notes", notes}};
 }
 
 // The still intervals an IMU calibration used, from its summary's times: the initial
