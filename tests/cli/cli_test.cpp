@@ -376,6 +376,26 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_NE(test::read_text(dir.file("w.json")).find("outside 60..90"), std::string::npos);
 }
 
+// Where the file has an accelerometer beside the magnetometer, CAL.json's quality holds the
+// independent check (the angle between gravity and the field), for the fit and for li.
+TEST(Cli, MagnetometerCheckedAgainstGravity) {
+  TempDir dir;
+  std::string out;
+  const std::string rec = TRIAX_TEST_DATA "/real/ck_explorer_acc_mag_log.csv";
+  ASSERT_EQ(run(kTriax + " calibrate mag " + rec + " -o " + dir.file("c.json"), &out), 0) << out;
+  EXPECT_NE(out.find("angle between gravity and the field"), std::string::npos) << out;
+  const auto j = nlohmann::json::parse(test::read_text(dir.file("c.json")));
+  const auto& a = j["magnetometer"]["quality"]["gravity_field_angle"];
+  EXPECT_GT(a["samples"].get<int>(), 1000);
+  EXPECT_NEAR(a["mean_deg"].get<double>(), 72.0, 2.0);
+  EXPECT_GT(a["spread_li_deg"].get<double>(), 0.0);
+  EXPECT_EQ(a["accelerometer"], "as recorded");
+  const auto& q = j["magnetometer"]["quality"];
+  EXPECT_EQ(q["jackknife_blocks"].get<int>(), 20);
+  EXPECT_EQ(q["b_std_white"].size(), 3u);
+  EXPECT_FALSE(q["uncertainty_reason"].get<std::string>().empty());
+}
+
 // --field-from-wmm: the reference from the shipped World Magnetic Model, recorded in
 // CAL.json; bad places and dates are errors.
 TEST(Cli, FieldFromTheWorldMagneticModel) {

@@ -393,6 +393,23 @@ TEST(MagCalibrator, SanityBounds) {
   }
 }
 
+// The paper's worst case with its hard iron on every axis (150 uT each: 5.4x the field, beyond
+// ArduPilot's 3.6x) calibrates by default, with the warning; the centre within 6 of its errors.
+TEST(MagCalibrator, PapersWorstCaseCalibratesByDefault) {
+  auto o = sim::worst_case(sim::Scenario::tumble, 7);
+  o.hard_iron = 150 * std::sqrt(3.0);
+  const MagData d = simulate_mag(o);
+  MagCalibratorOptions mo;
+  mo.fit.unit = "uT";
+  mo.bounds = default_mag_bounds("uT");
+  const Calibration cal = calibrate(d.x, mo);
+  ASSERT_TRUE(cal.b_std);
+  EXPECT_GT((cal.A * cal.b).norm() / cal.reference, 5.0);
+  ASSERT_FALSE(cal.warnings.empty());
+  EXPECT_NE(cal.warnings[0].find("the limit is 3.6x"), std::string::npos) << cal.warnings[0];
+  EXPECT_LT(((cal.b - d.truth.b).array() / cal.b_std->array()).abs().maxCoeff(), 6.0);
+}
+
 // The coverage is reported, and low coverage is warned about.
 TEST(MagCalibrator, CoverageReportedAndWarned) {
   const MagData d = upper_half(simulate_mag(hemisphere_tumble(3)));
