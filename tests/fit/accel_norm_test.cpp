@@ -13,14 +13,20 @@
 namespace triax {
 namespace {
 
+// 24 random still poses joined by turns.
+sim::SimulationOptions random_poses(std::uint64_t seed) {
+  sim::SimulationOptions o;
+  o.scenario = sim::Scenario::multi_position;
+  o.seed = seed;
+  o.poses = 24;
+  return o;
+}
+
 // Arbitrary poses: A^T A and b from |A (a - b)| = g. With N still samples and 9
 // parameters each parameter's standard deviation is about sigma sqrt(9 / N); allow 8.
 TEST(AccelNorm, RecoversTheMetricAndBiasFromRandomPoses) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    sim::SimulationOptions o;
-    o.scenario = sim::Scenario::multi_position;
-    o.seed = seed;
-    o.poses = 24;
+    const sim::SimulationOptions o = random_poses(seed);
     auto simulation = sim::simulate(o);
     ASSERT_TRUE(simulation);
     const io::Recording rec = sim::to_recording(*simulation);
@@ -114,11 +120,7 @@ TEST(AccelNorm, ErrorsCoverPoseErrorsTheModelLacks) {
   double z2 = 0;
   int count = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    sim::SimulationOptions o;
-    o.scenario = sim::Scenario::multi_position;
-    o.seed = seed;
-    o.poses = 24;
-    auto simulation = sim::simulate(o);
+    auto simulation = sim::simulate(random_poses(seed));
     ASSERT_TRUE(simulation);
     sim::Random rng(seed + 500);
     Eigen::Matrix3Xd& acc = *simulation->readings[0];

@@ -71,27 +71,42 @@ TEST(ImuCalibration, RecoversTheTruthOfAllThreeSensors) {
 // Over 20 seeds the true errors divided by the reported standard errors have an RMS of
 // 0.7-1.5, for every parameter group. The accelerometer's truth in the fit's frame is the
 // upper-triangular factor of A^T A; the gyroscope's is that frame times A_a^-1 A_g.
-TEST(ImuCalibration, StandardErrorsAreHonest) {
-  double za = 0, zab = 0, zg = 0, zgb = 0, zd = 0;
-  int seeds = 20;
-  for (std::uint64_t seed = 101; seed < 101 + static_cast<std::uint64_t>(seeds); ++seed) {
-    const ImuRun r = run(scenario(seed));
-    const Calibration &ta = *r.sim.truth[0], &tg = *r.sim.truth[1];
-    const Calibration &a = r.cal.accelerometer, &g = r.cal.gyroscope;
-    ASSERT_TRUE(a.A_std && a.b_std && g.A_std && g.b_std && r.cal.alignment);
+// Squared z-scores of the accelerometer's and gyroscope's parameters against the truth, in
+// the calibration's frame (the accelerometer's upper-triangular factor of A^T A).
+struct ImuZ {
+  double accel_A = 0, accel_b = 0, gyro_A = 0, gyro_b = 0;
+
+  void add(const sim::Simulation& sim, const ImuCalibration& cal) {
+    const Calibration &ta = *sim.truth[0], &tg = *sim.truth[1];
+    const Calibration &a = cal.accelerometer, &g = cal.gyroscope;
+    ASSERT_TRUE(a.A_std && a.b_std && g.A_std && g.b_std);
     const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
     const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
     for (int i = 0; i < 3; ++i) {
-      for (int j = i; j < 3; ++j) za += std::pow((a.A(i, j) - U(i, j)) / (*a.A_std)(i, j), 2) / 6;
-      for (int j = 0; j < 3; ++j) zg += std::pow((g.A(i, j) - G(i, j)) / (*g.A_std)(i, j), 2) / 9;
-      zab += std::pow((a.b[i] - ta.b[i]) / (*a.b_std)[i], 2) / 3;
-      zgb += std::pow((g.b[i] - tg.b[i]) / (*g.b_std)[i], 2) / 3;
+      for (int j = i; j < 3; ++j) accel_A += std::pow((a.A(i, j) - U(i, j)) / (*a.A_std)(i, j), 2) / 6;
+      for (int j = 0; j < 3; ++j) gyro_A += std::pow((g.A(i, j) - G(i, j)) / (*g.A_std)(i, j), 2) / 9;
+      accel_b += std::pow((a.b[i] - ta.b[i]) / (*a.b_std)[i], 2) / 3;
+      gyro_b += std::pow((g.b[i] - tg.b[i]) / (*g.b_std)[i], 2) / 3;
     }
+  }
+};
+
+TEST(ImuCalibration, StandardErrorsAreHonest) {
+  ImuZ z;
+  double zd = 0;
+  int seeds = 20;
+  for (std::uint64_t seed = 101; seed < 101 + static_cast<std::uint64_t>(seeds); ++seed) {
+    const ImuRun r = run(scenario(seed));
+    ASSERT_TRUE(r.cal.alignment);
+    z.add(r.sim, r.cal);
     zd += std::pow((r.cal.alignment->dip_deg - 62.0) / r.cal.alignment->dip_std_deg, 2);
   }
-  for (const auto& [name, z] :
-       {std::pair{"accel A", za}, {"accel b", zab}, {"gyro A", zg}, {"gyro b", zgb}, {"dip", zd}}) {
-    const double rms = std::sqrt(z / seeds);
+  for (const auto& [name, sum] : {std::pair{"accel A", z.accel_A},
+                                  {"accel b", z.accel_b},
+                                  {"gyro A", z.gyro_A},
+                                  {"gyro b", z.gyro_b},
+                                  {"dip", zd}}) {
+    const double rms = std::sqrt(sum / seeds);
     EXPECT_GT(rms, 0.7) << name;
     EXPECT_LT(rms, 1.5) << name;
   }
@@ -102,7 +117,7 @@ TEST(ImuCalibration, StandardErrorsAreHonest) {
 // gyroscope's turns are fitted to. The reported errors (delete-a-pose and delete-a-turn
 // jackknives over a white floor) must still cover the truth over 20 seeds.
 TEST(ImuCalibration, ErrorsCoverPoseErrorsTheModelLacks) {
-  double za = 0, zab = 0, zg = 0;
+  ImuZ z;
   const int seeds = 20;
   for (std::uint64_t seed = 201; seed < 201 + static_cast<std::uint64_t>(seeds); ++seed) {
     auto s = sim::simulate(scenario(seed));
@@ -116,19 +131,10 @@ TEST(ImuCalibration, ErrorsCoverPoseErrorsTheModelLacks) {
     }
     auto cal = calibrate_imu(sim::to_recording(*s), {});
     ASSERT_TRUE(cal) << cal.error().message;
-    const Calibration &ta = *s->truth[0], &tg = *s->truth[1];
-    const Calibration &a = cal->accelerometer, &g = cal->gyroscope;
-    ASSERT_TRUE(a.A_std && a.b_std && g.A_std);
-    const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
-    const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = i; j < 3; ++j) za += std::pow((a.A(i, j) - U(i, j)) / (*a.A_std)(i, j), 2) / 6;
-      for (int j = 0; j < 3; ++j) zg += std::pow((g.A(i, j) - G(i, j)) / (*g.A_std)(i, j), 2) / 9;
-      zab += std::pow((a.b[i] - ta.b[i]) / (*a.b_std)[i], 2) / 3;
-    }
+    z.add(*s, *cal);
   }
-  for (const auto& [name, z] : {std::pair{"accel A", za}, {"accel b", zab}, {"gyro A", zg}}) {
-    const double rms = std::sqrt(z / seeds);
+  for (const auto& [name, sum] : {std::pair{"accel A", z.accel_A}, {"accel b", z.accel_b}, {"gyro A", z.gyro_A}}) {
+    const double rms = std::sqrt(sum / seeds);
     RecordProperty(name, std::to_string(rms));
     EXPECT_GT(rms, 0.6) << name;
     EXPECT_LT(rms, 1.6) << name;

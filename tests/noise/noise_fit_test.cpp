@@ -124,6 +124,18 @@ TEST(NoiseFit, QuantizationAndRampWhereTheyDominate) {
   EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::flicker)], 0);
 }
 
+// A MEMS-like gyroscope at 100 Hz: white noise 1e-3 and a flicker floor 1e-4 (and a rate
+// random walk when asked).
+NoiseSimOptions mems(std::uint64_t seed, std::size_t samples, double rate_random_walk = 0) {
+  NoiseSimOptions o;
+  o.seed = seed;
+  o.samples = samples;
+  o.coefficients[NoiseTerm::white] = 1e-3;
+  o.coefficients[NoiseTerm::flicker] = 1e-4;
+  o.coefficients[NoiseTerm::random_walk] = rate_random_walk;
+  return o;
+}
+
 NoiseFit fit_axis(const Eigen::Matrix3Xd& y, int axis, double rate, const std::vector<std::size_t>& factors) {
   std::vector<double> tau;
   for (std::size_t m : factors) tau.push_back(static_cast<double>(m) / rate);
@@ -147,11 +159,7 @@ TEST(NoiseFit, WhiteNoiseHoldsBeyondTheSensorsFilter) {
     int cases = 0, inside = 0;
     double worst = 0, shortest_tau_low = 1;
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-      NoiseSimOptions o;
-      o.seed = seed;
-      o.samples = 1 << 19;
-      o.coefficients[NoiseTerm::white] = 1e-3;
-      o.coefficients[NoiseTerm::flicker] = 1e-4;
+      NoiseSimOptions o = mems(seed, 1 << 19);
       o.filter = f.filter;
       o.filter_value = f.value;
       auto y = simulate_noise(o);
@@ -186,12 +194,7 @@ TEST(NoiseFit, WhiteNoiseHoldsBeyondTheSensorsFilter) {
 TEST(NoiseFit, GoodnessOfFitNamesWhatTheModelMisses) {
   int alarms = 0, cases = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    NoiseSimOptions o;
-    o.seed = seed;
-    o.samples = 1 << 18;
-    o.coefficients[NoiseTerm::white] = 1e-3;
-    o.coefficients[NoiseTerm::flicker] = 1e-4;
-    o.coefficients[NoiseTerm::random_walk] = 1e-5;
+    const NoiseSimOptions o = mems(seed, 1 << 18, 1e-5);
     auto y = simulate_noise(o);
     ASSERT_TRUE(y);
     const auto factors = averaging_factors(o.samples, 10);
