@@ -32,6 +32,7 @@ add_executable(triax_tests
   noise/allan_test.cpp
   noise/noise_fit_test.cpp
   cli/cli_test.cpp
+  cli/hostile_input_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main triax_warnings)
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)

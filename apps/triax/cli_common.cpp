@@ -128,4 +128,52 @@ nlohmann::json intervals_json(const io::Recording& rec, const StaticDetection& d
   return list;
 }
 
+Status check_calibrations_apply(const io::CalibrationFile& file, const io::Recording& rec, const std::string& path) {
+  for (Sensor s : kAllSensors) {
+    if (!file[s] || !rec.has(s)) continue;
+    const Calibration& cal = *file[s];
+    const Eigen::Matrix3Xd& x = rec[s];
+    for (Eigen::Index i = 0; i < x.cols(); ++i) {
+      const Eigen::Vector3d y = cal.apply(x.col(i));
+      if (!y.allFinite() || !std::isfinite(y.norm())) {
+        return Error{
+            fmt::format("{}: the {} calibration applied to {} (row {}: {}, {}, {}) gives a value beyond the "
+                        "largest double: it is not a calibration of this recording",
+                        path, to_string(s), rec.path, i + 1, x(0, i), x(1, i), x(2, i))};
+      }
+    }
+  }
+  return Ok{};
+}
+
+std::optional<std::size_t> first_invalid_utf8(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return i;
+    for (std::size_t k = 1; k < length; ++k) {
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return i;
+    }
+    // Overlong forms and surrogates are no UTF-8 either.
+    const auto c1 = static_cast<unsigned char>(length > 1 ? text[i + 1] : 0);
+    if ((length == 2 && c < 0xC2) || (length == 3 && c == 0xE0 && c1 < 0xA0) ||
+        (length == 3 && c == 0xED && c1 >= 0xA0) || (length == 4 && c == 0xF0 && c1 < 0x90) ||
+        (length == 4 && (c > 0xF4 || (c == 0xF4 && c1 >= 0x90)))) {
+      return i;
+    }
+    i += length;
+  }
+  return std::nullopt;
+}
+
+std::string printable(std::string_view text) {
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    out += c >= 0x20 && c < 0x7F ? std::string(1, ch) : fmt::format("\\x{:02x}", c);
+  }
+  return out;
+}
+
 }  // namespace triax::cli

@@ -6,9 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/io/calibration_json.hpp"
 #include "triax/io/recording.hpp"
 #include "triax/static/static_detector.hpp"
 
@@ -44,6 +46,15 @@ void add_static_flags(CLI::App* app, StaticOptions& options);
 // Prints "triax: error: ..." to stderr and returns kExitInput.
 int fail(const Error& error);
 void warn(const std::string& message);
+
+// Refuses a CAL.json whose calibration of a sensor in `rec` gives a value beyond the largest
+// double (finite numbers in the file can still overflow: b = 1e308 on data of the other sign).
+Status check_calibrations_apply(const io::CalibrationFile& file, const io::Recording& rec, const std::string& path);
+
+// The offset of the first byte that breaks UTF-8 in `text`, if any.
+std::optional<std::size_t> first_invalid_utf8(std::string_view text);
+// `text` with bytes outside printable ASCII as \xNN, for a message.
+std::string printable(std::string_view text);
 bool stderr_is_terminal();
 
 std::string matrix_text(const Eigen::Matrix3d& m, int indent);

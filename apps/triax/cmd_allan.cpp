@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <optional>
@@ -32,6 +33,12 @@ Expected<double> npy_rate(const io::NpyHeader& header, int time_column) {
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
   const double step = dt[dt.size() / 2];
   if (!(step > 0)) return Error{fmt::format("{}: the time column does not increase", header.path)};
+  if (!std::isfinite(1.0 / step) || !(1.0 / step < 1e12)) {
+    return Error{
+        fmt::format("{}: the time column's median step is {:g} s, a rate beyond 1e12 Hz: give the time in "
+                    "seconds or the rate (--rate HZ)",
+                    header.path, step)};
+  }
   return 1.0 / step;
 }
 

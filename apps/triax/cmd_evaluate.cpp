@@ -51,6 +51,7 @@ Command add_evaluate_command(CLI::App& root) {
             if (!options) return fail(options.error());
             auto rec = load(f->input, *options);
             if (!rec) return fail(rec.error());
+            if (auto s = check_calibrations_apply(*cal, *rec, f->calibration); !s) return fail(s.error());
             auto ev = evaluate(*rec, *cal, f->still);
             if (!ev) return fail(ev.error());
             if (f->json) {

@@ -177,6 +177,10 @@ Command add_report_command(CLI::App& root) {
         if (!f->calibration.empty()) {
           auto file = io::read_calibration(f->calibration);
           if (!file) return fail(file.error());
+          if (auto s = check_calibrations_apply(*file, rec, f->calibration); !s) return fail(s.error());
+          if (mag) {
+            if (auto s = check_calibrations_apply(*file, *mag, f->calibration); !s) return fail(s.error());
+          }
           in.calibrations = std::move(*file);
         }
         if (f->imu && f->calibration.empty()) {
@@ -215,10 +219,13 @@ Command add_report_command(CLI::App& root) {
           add_gravity_field_angle(rec, *m, accel ? &*accel : nullptr);
         }
         const nlohmann::json data = report_data(in);
-        if (auto s = io::write_file_atomically(f->output, html_page(data)); !s) return fail(s.error());
+        if (f->output == "-" && !f->png.empty())
+          return fail(Error{"--png photographs the report's file: give -o FILE"});
+        const std::string html = html_page(data);
+        if (auto s = io::write_file_atomically(f->output, html); !s) return fail(s.error());
         const auto ids = figure_ids(data);
         fmt::print("report of {} written to {} ({} figures, {:.2f} MB)\n", source, f->output, ids.size(),
-                   static_cast<double>(std::filesystem::file_size(f->output)) / 1e6);
+                   static_cast<double>(html.size()) / 1e6);
         for (const auto& item : data["summary"]) {
           fmt::print("  {}: {}\n", item["sensor"].get<std::string>(), item["status"].get<std::string>());
         }

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "triax/core/version.hpp"
 #include "triax/io/atomic_file.hpp"
@@ -22,6 +25,53 @@ json matrix_json(const Eigen::Matrix3d& m) {
 }
 
 json vector_json(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
+
+// The optional fields, read with their types checked: the first one of the wrong type (a
+// string for a number, a null) is kept as the error, naming its place, and the default used
+// meanwhile, so the reader goes on to the end and then refuses the file.
+class TypedFields {
+ public:
+  explicit TypedFields(const std::string& path) : path_(path) {}
+
+  template <class T>
+  T get(const json& j, const std::string& where, const char* key, T fallback) {
+    if (!j.is_object() || !j.contains(key)) return fallback;
+    const json& v = j[key];
+    const char* expected = nullptr;
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (v.is_string()) return v.get<std::string>();
+      expected = "a string";
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (v.is_boolean()) return v.get<bool>();
+      expected = "true or false";
+    } else if constexpr (std::is_integral_v<T>) {
+      if (v.is_number_integer() && v.get<long long>() >= 0 &&
+          static_cast<unsigned long long>(v.get<long long>()) <= std::numeric_limits<T>::max()) {
+        return static_cast<T>(v.get<long long>());
+      }
+      if (v.is_number_unsigned() && v.get<unsigned long long>() <= std::numeric_limits<T>::max()) {
+        return static_cast<T>(v.get<unsigned long long>());
+      }
+      expected = "a whole number >= 0";
+    } else {
+      if (v.is_number() && std::isfinite(v.get<double>())) return v.get<double>();
+      expected = "a finite number";
+    }
+    if (!error_) {
+      std::string found = v.dump();
+      if (found.size() > 40) found = found.substr(0, 37) + "...";
+      error_ = Error{fmt::format("{}: {}{}{}: found {}, expected {}", path_, where, where.empty() ? "" : ".", key,
+                                 found, expected)};
+    }
+    return fallback;
+  }
+
+  const std::optional<Error>& error() const { return error_; }
+
+ private:
+  std::string path_;
+  std::optional<Error> error_;
+};
 
 // j[key] as a vector of 3 finite numbers, or nothing.
 std::optional<Eigen::Vector3d> vector_from_json(const json& j, const char* key) {
@@ -81,39 +131,39 @@ json quality_json(const MagnetometerQuality& q) {
   return j;
 }
 
-MagnetometerQuality quality_from_json(const json& j) {
+MagnetometerQuality quality_from_json(const json& j, const std::string& where, TypedFields& typed) {
   MagnetometerQuality q;
-  q.model = j.value("model", std::string());
-  q.model_reason = j.value("model_reason", std::string());
-  q.loss = j.value("loss", std::string());
-  q.loss_scale = j.value("loss_scale", 0.0);
-  q.downweighted = j.value("downweighted", std::size_t{0});
-  q.samples_seen = j.value("samples_seen", std::size_t{0});
-  q.thinned = j.value("thinned", std::size_t{0});
-  q.screened = j.value("screened", std::size_t{0});
-  q.samples_fitted = j.value("samples_fitted", std::size_t{0});
-  q.residual_sigma = j.value("residual_sigma", 0.0);
-  q.coverage = j.value("coverage", 0.0);
-  q.covered_cells = j.value("covered_cells", 0);
+  q.model = typed.get(j, where, "model", std::string());
+  q.model_reason = typed.get(j, where, "model_reason", std::string());
+  q.loss = typed.get(j, where, "loss", std::string());
+  q.loss_scale = typed.get(j, where, "loss_scale", 0.0);
+  q.downweighted = typed.get(j, where, "downweighted", std::size_t{0});
+  q.samples_seen = typed.get(j, where, "samples_seen", std::size_t{0});
+  q.thinned = typed.get(j, where, "thinned", std::size_t{0});
+  q.screened = typed.get(j, where, "screened", std::size_t{0});
+  q.samples_fitted = typed.get(j, where, "samples_fitted", std::size_t{0});
+  q.residual_sigma = typed.get(j, where, "residual_sigma", 0.0);
+  q.coverage = typed.get(j, where, "coverage", 0.0);
+  q.covered_cells = typed.get(j, where, "covered_cells", 0);
   if (j.contains("missing_regions") && j["missing_regions"].is_array()) {
     for (const auto& m : j["missing_regions"]) {
       if (m.is_string()) q.missing.push_back(m.get<std::string>());
     }
   }
-  q.heading_error_deg = j.value("heading_error_deg", 0.0);
-  q.heading_error_white_deg = j.value("heading_error_white_deg", 0.0);
-  q.jackknife_blocks = j.value("jackknife_blocks", 0);
-  q.uncertainty_ratio = j.value("uncertainty_ratio", 1.0);
-  q.residual_correlation = j.value("residual_correlation_samples", 0.0);
-  q.model_error_ratio = j.value("model_error_ratio", 0.0);
-  q.uncertainty_reason = j.value("uncertainty_reason", std::string());
+  q.heading_error_deg = typed.get(j, where, "heading_error_deg", 0.0);
+  q.heading_error_white_deg = typed.get(j, where, "heading_error_white_deg", 0.0);
+  q.jackknife_blocks = typed.get(j, where, "jackknife_blocks", 0);
+  q.uncertainty_ratio = typed.get(j, where, "uncertainty_ratio", 1.0);
+  q.residual_correlation = typed.get(j, where, "residual_correlation_samples", 0.0);
+  q.model_error_ratio = typed.get(j, where, "model_error_ratio", 0.0);
+  q.uncertainty_reason = typed.get(j, where, "uncertainty_reason", std::string());
   if (j.contains("gravity_field_angle") && j["gravity_field_angle"].is_object()) {
     const json& a = j["gravity_field_angle"];
-    q.angle_samples = a.value("samples", std::size_t{0});
-    q.angle_mean_deg = a.value("mean_deg", 0.0);
-    q.angle_spread_deg = a.value("spread_deg", 0.0);
-    q.angle_spread_li_deg = a.value("spread_li_deg", 0.0);
-    q.angle_accelerometer = a.value("accelerometer", std::string());
+    q.angle_samples = typed.get(a, where + ".gravity_field_angle", "samples", std::size_t{0});
+    q.angle_mean_deg = typed.get(a, where + ".gravity_field_angle", "mean_deg", 0.0);
+    q.angle_spread_deg = typed.get(a, where + ".gravity_field_angle", "spread_deg", 0.0);
+    q.angle_spread_li_deg = typed.get(a, where + ".gravity_field_angle", "spread_li_deg", 0.0);
+    q.angle_accelerometer = typed.get(a, where + ".gravity_field_angle", "accelerometer", std::string());
   }
   if (auto m = matrix_from_json(j, "A_std_white")) q.A_std_white = *m;
   if (auto v = vector_from_json(j, "b_std_white")) q.b_std_white = *v;
@@ -137,18 +187,20 @@ json imu_json(const ImuSummary& s) {
   return j;
 }
 
-ImuSummary imu_from_json(const json& j) {
+ImuSummary imu_from_json(const json& j, TypedFields& typed) {
   ImuSummary s;
   if (j.contains("initial_still") && j["initial_still"].is_object()) {
-    s.initial_start_s = j["initial_still"].value("start_s", 0.0);
-    s.initial_end_s = j["initial_still"].value("end_s", 0.0);
-    s.initial_source = j["initial_still"].value("source", std::string());
+    s.initial_start_s = typed.get(j["initial_still"], "imu.initial_still", "start_s", 0.0);
+    s.initial_end_s = typed.get(j["initial_still"], "imu.initial_still", "end_s", 0.0);
+    s.initial_source = typed.get(j["initial_still"], "imu.initial_still", "source", std::string());
   }
-  s.threshold_factor = j.value("threshold_factor", 0.0);
+  s.threshold_factor = typed.get(j, "imu", "threshold_factor", 0.0);
   if (j.contains("threshold_sweep") && j["threshold_sweep"].is_array()) {
     for (const auto& t : j["threshold_sweep"]) {
       if (t.is_object())
-        s.sweep.push_back({t.value("factor", 0.0), t.value("poses", std::size_t{0}), t.value("residual", 0.0)});
+        s.sweep.push_back({typed.get(t, "imu.threshold_sweep", "factor", 0.0),
+                           typed.get(t, "imu.threshold_sweep", "poses", std::size_t{0}),
+                           typed.get(t, "imu.threshold_sweep", "residual", 0.0)});
     }
   }
   if (j.contains("poses_s") && j["poses_s"].is_array()) {
@@ -246,6 +298,7 @@ struct Reader {
     if (!j.contains("A") || !j.contains("b")) return error(name, "expected both \"A\" (3x3) and \"b\" (3)");
     Calibration c;
     c.sensor = sensor;
+    TypedFields typed(path);
     auto A = matrix(j["A"], name + ".A");
     if (!A) return A.error();
     c.A = *A;
@@ -262,20 +315,20 @@ struct Reader {
       if (!s) return s.error();
       c.b_std = *s;
     }
-    c.method = j.value("method", std::string("unknown"));
-    c.centered = j.value("centered", true);
-    c.reference = j.value("reference", 0.0);
-    c.reference_estimated = j.value("reference_estimated", false);
-    c.unit = j.value("unit", std::string());
-    c.samples = j.value("samples", std::size_t{0});
-    c.intervals = j.value("intervals", std::size_t{0});
+    c.method = typed.get(j, name, "method", std::string("unknown"));
+    c.centered = typed.get(j, name, "centered", true);
+    c.reference = typed.get(j, name, "reference", 0.0);
+    c.reference_estimated = typed.get(j, name, "reference_estimated", false);
+    c.unit = typed.get(j, name, "unit", std::string());
+    c.samples = typed.get(j, name, "samples", std::size_t{0});
+    c.intervals = typed.get(j, name, "intervals", std::size_t{0});
     if (j.contains("statistics") && j["statistics"].is_object()) {
       const json& s = j["statistics"];
-      c.stats.norm_rms_before = s.value("norm_rms_before", 0.0);
-      c.stats.norm_rms_after = s.value("norm_rms_after", 0.0);
-      c.stats.iterations = s.value("iterations", 0);
-      c.stats.converged = s.value("converged", true);
-      c.stats.condition = s.value("condition", 0.0);
+      c.stats.norm_rms_before = typed.get(s, name + ".statistics", "norm_rms_before", 0.0);
+      c.stats.norm_rms_after = typed.get(s, name + ".statistics", "norm_rms_after", 0.0);
+      c.stats.iterations = typed.get(s, name + ".statistics", "iterations", 0);
+      c.stats.converged = typed.get(s, name + ".statistics", "converged", true);
+      c.stats.condition = typed.get(s, name + ".statistics", "condition", 0.0);
     }
     if (j.contains("options") && j["options"].is_object()) {
       for (const auto& [k, v] : j["options"].items()) c.options[k] = v.is_string() ? v.get<std::string>() : v.dump();
@@ -285,7 +338,10 @@ struct Reader {
         if (w.is_string()) c.warnings.push_back(w.get<std::string>());
       }
     }
-    if (j.contains("quality") && j["quality"].is_object()) c.magnetometer = quality_from_json(j["quality"]);
+    if (j.contains("quality") && j["quality"].is_object()) {
+      c.magnetometer = quality_from_json(j["quality"], name + ".quality", typed);
+    }
+    if (typed.error()) return *typed.error();
     return c;
   }
 };
@@ -338,7 +394,11 @@ Expected<CalibrationFile> calibration_from_json(const std::string& text, const s
   if (!any) {
     return Error{fmt::format("{}: found no \"accelerometer\", \"gyroscope\" or \"magnetometer\" entry", path)};
   }
-  if (j.contains("imu") && j["imu"].is_object()) file.imu = imu_from_json(j["imu"]);
+  if (j.contains("imu") && j["imu"].is_object()) {
+    TypedFields typed(path);
+    file.imu = imu_from_json(j["imu"], typed);
+    if (typed.error()) return *typed.error();
+  }
   return file;
 }
 

@@ -77,7 +77,10 @@ inline std::optional<std::uint32_t> split_fields(std::string_view line, Delimite
 enum class NumberStatus { ok, not_a_number, not_finite };
 
 inline NumberStatus parse_number(const char* begin, const char* end, double& value) {
-  if (begin < end && *begin == '+') ++begin;  // from_chars rejects a leading '+'
+  if (begin < end && *begin == '+') {
+    ++begin;                                                              // from_chars rejects a leading '+'
+    if (begin < end && *begin == '-') return NumberStatus::not_a_number;  // "+-5" is no number
+  }
   if (begin == end) return NumberStatus::not_a_number;
   const auto result = fast_float::from_chars(begin, end, value);
   if (result.ec != std::errc() || result.ptr != end) return NumberStatus::not_a_number;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -49,6 +50,15 @@ Expected<NpyHeader> inspect_npy(const std::string& path) {
     return Error{fmt::format("{}: .npy format version {} is not supported (1-3)", path, major)};
   in.read(reinterpret_cast<char*>(len), len_bytes);
   for (int k = len_bytes - 1; k >= 0; --k) header_len = header_len * 256 + len[k];
+  // The header's length against the file's before anything is allocated: a lying length
+  // would otherwise cost gigabytes.
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::uint64_t>(in.tellg());
+  in.seekg(8 + len_bytes, std::ios::beg);
+  if (8 + static_cast<std::uint64_t>(len_bytes) + header_len > file_size) {
+    return Error{fmt::format("{}: truncated .npy header: its length field says {} bytes, the file has {} after it",
+                             path, header_len, file_size - std::min<std::uint64_t>(file_size, 8 + len_bytes))};
+  }
   std::string dict(header_len, '\0');
   in.read(dict.data(), header_len);
   if (static_cast<std::uint32_t>(in.gcount()) != header_len)
@@ -73,7 +83,12 @@ Expected<NpyHeader> inspect_npy(const std::string& path) {
     if (std::isdigit(static_cast<unsigned char>(shape[i]))) {
       std::size_t end = i;
       while (end < shape.size() && std::isdigit(static_cast<unsigned char>(shape[end]))) ++end;
-      dims.push_back(std::stoull(shape.substr(i, end - i)));
+      // No real array has 2^63 rows: more than 18 digits is a broken header, not a number to parse.
+      if (end - i > 18) {
+        return Error{fmt::format("{}: found shape {}, whose dimension {} is far beyond any file", path, shape,
+                                 shape.substr(i, end - i))};
+      }
+      dims.push_back(static_cast<std::size_t>(std::stoull(shape.substr(i, end - i))));
       i = end;
     } else {
       ++i;
@@ -85,12 +100,13 @@ Expected<NpyHeader> inspect_npy(const std::string& path) {
   h.rows = dims[0];
   h.cols = dims.size() == 2 ? dims[1] : 1;
   if (h.rows == 0 || h.cols == 0) return Error{fmt::format("{}: the array is empty (shape {})", path, shape)};
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::uint64_t>(in.tellg());
-  const std::uint64_t need = h.data_offset + static_cast<std::uint64_t>(h.rows) * h.cols * h.item_size;
-  if (size < need) {
-    return Error{fmt::format("{}: truncated: shape {} needs {} bytes of data, the file has {}", path, shape,
-                             need - h.data_offset, size > h.data_offset ? size - h.data_offset : 0)};
+  const std::uint64_t size = file_size;
+  const std::uint64_t have = size > h.data_offset ? size - h.data_offset : 0;
+  // rows * cols * item_size without wrapping past 2^64: compared by division.
+  const std::uint64_t row_bytes = static_cast<std::uint64_t>(h.cols) * h.item_size;
+  if (h.cols > (std::uint64_t{1} << 32) || static_cast<std::uint64_t>(h.rows) > have / row_bytes) {
+    return Error{fmt::format("{}: truncated: shape {} needs {} x {} x {} bytes of data, the file has {}", path, shape,
+                             h.rows, h.cols, h.item_size, have)};
   }
   return h;
 }

@@ -180,6 +180,8 @@ double Recording::time_s(std::size_t i) const {
 
 namespace {
 
+constexpr double kMaxTimeNs = 4.6e18;
+
 // Fills the recording block by block, straight from the reader's buffers.
 class RecordingBuilder {
  public:
@@ -271,10 +273,10 @@ Status finish_timing(Recording& rec, const LoadOptions& options) {
 
 Error missing_columns(const TextFormat& format, Sensor sensor) {
   const char p = column_prefix(sensor);
-  return Error{fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
-                           "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
-                           format.path, to_string(sensor), fmt::arg("p", p),
-                           fmt::arg("cols", fmt::join(format.names, ", ")))};
+  return Error{
+      fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
+                  "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
+                  format.path, to_string(sensor), fmt::arg("p", p), fmt::arg("cols", fmt::join(format.names, ", ")))};
 }
 
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
@@ -312,6 +314,9 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
                        : options.time_unit == TimeUnit::ms ? 1e6
                        : options.time_unit == TimeUnit::us ? 1e3
                                                            : 1.0;
+  // Nanoseconds in an int64 reach +-9.2e18; half that keeps every difference of two stamps
+  // in range too, and still holds a ROS epoch stamp (1.7e18 ns) exactly.
+  if (map->time) read.increasing_limit = kMaxTimeNs / to_ns;
   RecordingBuilder builder(rec, *map, read.columns, to_ns);
   read.sink.reserve = [&](std::size_t rows, std::size_t expected) { builder.reserve(rows, expected); };
   read.sink.store = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {

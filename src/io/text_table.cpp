@@ -131,6 +131,15 @@ class BlockParser {
                            detail::describe_token(line.substr(f.begin, f.end - f.begin)), previous));
           return;
         }
+        if (options_.increasing_limit > 0 && !(std::abs(value) <= options_.increasing_limit)) {
+          careful_row(line, line_no, fields, row.data(), out);
+          const Field f = fields[static_cast<std::size_t>(options_.increasing_column)];
+          fail(out, line_no, f.begin + 1,
+               fmt::format("found time {}, expected within +-{:g} in the time unit (146 years: a clock in another "
+                           "unit, or a jump)",
+                           detail::describe_token(line.substr(f.begin, f.end - f.begin)), options_.increasing_limit));
+          return;
+        }
         previous = value;
         have_previous = true;
       }
@@ -384,6 +393,19 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
   while (std::getline(in, line)) {
     ++line_no;
     any_bytes = true;
+    if (line_no == 1 && line.compare(0, 6, "\x93NUMPY") == 0) {
+      return Error{
+          fmt::format("{}: a .npy array, where text was expected (the .npy readers are the magnetometer's "
+                      "streamed calibration and the Allan deviation)",
+                      path)};
+    }
+    // A UTF-8 byte order mark is no part of the first line.
+    if (line_no == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+    // CR alone ends no line here; found inside one, the file uses it throughout.
+    if (const auto cr = line.find('\r'); cr != std::string::npos && cr + 1 < line.size()) {
+      return Error{fmt::format("{}: the lines end in CR alone (classic Mac OS); expected LF or CR LF line ends",
+                               location(path, line_no, cr + 1))};
+    }
     if (line_no <= skip_lines) continue;
     if (detail::classify(line) != LineKind::data) continue;
     format.delimiter = detect_delimiter(line);
@@ -414,6 +436,21 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
           return Error{fmt::format("{}: found an empty header name in column {}, expected a column name",
                                    location(path, line_no, fields[c].begin + 1), c + 1)};
         }
+      }
+      // The first row against the header: a name too few is a ragged row there, not a
+      // sensor's missing columns.
+      std::uint64_t row_no = line_no;
+      while (std::getline(in, line)) {
+        ++row_no;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (detail::classify(line) != LineKind::data) continue;
+        if (detail::split_fields(line, format.delimiter, fields)) break;  // binary: the reader says where
+        if (fields.size() > format.names.size()) {
+          return Error{fmt::format("{}: found {} fields, expected {} (as in the header on line {})",
+                                   location(path, row_no, fields[format.names.size()].begin + 1), fields.size(),
+                                   format.names.size(), line_no)};
+        }
+        break;
       }
     } else if (fields.size() == 4) {
       format.names = {"t", "x", "y", "z"};
@@ -546,6 +583,10 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
     }
     const char* begin = buffer;
     const char* end = buffer + usable;
+    // A UTF-8 byte order mark before the first line (inspect_text drops it too).
+    if (lines_done == 0 && bytes_done == filled && usable >= 3 && std::memcmp(begin, "\xEF\xBB\xBF", 3) == 0) {
+      begin += 3;
+    }
     // Skip the preamble and header lines, once.
     while (lines_to_skip > 0 && begin < end) {
       const char* nl = static_cast<const char*>(std::memchr(begin, '\n', static_cast<std::size_t>(end - begin)));

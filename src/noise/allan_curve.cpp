@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "triax/noise/allan.hpp"
 
@@ -29,6 +30,22 @@ Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& opt
   return Ok{};
 }
 
+// Never a non-finite deviation in the output: the sums overflowed on samples near the largest
+// double (the streamed path cannot scale them first).
+Status check_finite(const AllanCurve& c, const std::string& path) {
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < c.adev[k].size(); ++i) {
+      if (!std::isfinite(c.adev[k][i])) {
+        return Error{
+            fmt::format("{}: the Allan sums of axis {} overflow at tau {:g} s: samples near the largest "
+                        "double (a spike of 1e300?); remove them or scale the data",
+                        path, "xyz"[k], c.tau[i])};
+      }
+    }
+  }
+  return Ok{};
+}
+
 AllanCurve start_curve(Sensor sensor, double rate_hz, std::size_t samples, const std::vector<std::size_t>& factors) {
   AllanCurve c;
   c.sensor = sensor;
@@ -50,13 +67,19 @@ Expected<AllanCurve> allan_of_recording(const io::Recording& rec, Sensor sensor,
   AllanCurve curve = start_curve(sensor, rec.rate_hz, n, factors);
   std::vector<double> axis(n);
   for (int k = 0; k < 3; ++k) {
-    for (std::size_t i = 0; i < n; ++i) axis[i] = x(k, static_cast<Eigen::Index>(i));
+    // Samples beyond 1e100 would overflow the sums of squares: scaled by a power of two
+    // (exact) and the deviation scaled back.
+    const double largest = x.row(k).cwiseAbs().maxCoeff();
+    const double scale = largest > 1e100 ? std::exp2(std::ceil(std::log2(largest))) : 1.0;
+    for (std::size_t i = 0; i < n; ++i) axis[i] = x(k, static_cast<Eigen::Index>(i)) / scale;
     OverlappingAllan allan(factors, options.threads);
     allan.add(axis.data(), n);
     auto r = allan.result();
+    for (double& d : r.deviation) d *= scale;
     curve.adev[static_cast<std::size_t>(k)] = std::move(r.deviation);
     curve.pairs = std::move(r.pairs);
   }
+  if (auto s = check_finite(curve, rec.path); !s) return s.error();
   return curve;
 }
 
@@ -92,6 +115,7 @@ Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, co
       curve.pairs = std::move(r.pairs);
     }
   }
+  if (auto s = check_finite(curve, header.path); !s) return s.error();
   return curve;
 }
 

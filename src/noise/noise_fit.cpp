@@ -203,8 +203,39 @@ std::optional<double> line_through(const std::vector<double>& tau, const std::ve
 
 }  // namespace
 
+namespace {
+NoiseFit fit_noise_scaled(const std::vector<double>& tau, const std::vector<double>& adev,
+                          const std::vector<std::size_t>& m, std::size_t samples);
+}  // namespace
+
 NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& adev, const std::vector<std::size_t>& m,
                    std::size_t samples) {
+  // The fit works in variances, whose squares overflow beyond 1e77 or so: a curve that large
+  // (or that small) is fitted scaled by a power of two and scaled back, exactly.
+  double largest = 0;
+  for (double a : adev) {
+    if (std::isfinite(a)) largest = std::max(largest, a);
+  }
+  if (!(largest > 1e50 || (largest > 0 && largest < 1e-50))) return fit_noise_scaled(tau, adev, m, samples);
+  const double s = std::exp2(std::ceil(std::log2(largest)));
+  std::vector<double> scaled(adev.size());
+  for (std::size_t k = 0; k < adev.size(); ++k) scaled[k] = adev[k] / s;
+  NoiseFit fit = fit_noise_scaled(tau, scaled, m, samples);
+  for (double& v : fit.model.value) v *= s;
+  fit.filter_term = fit.filter_term * s * s;  // in that order: 0 stays 0
+  if (!std::isfinite(fit.filter_term)) fit.filter_term = -std::numeric_limits<double>::max();
+  for (NoiseParameter& p : fit.parameters) p.value *= s, p.lower *= s, p.upper *= s;
+  for (std::optional<double>* v :
+       {&fit.conventional.white_noise, &fit.conventional.bias_instability, &fit.conventional.rate_random_walk}) {
+    if (*v) **v *= s;
+  }
+  return fit;
+}
+
+namespace {
+
+NoiseFit fit_noise_scaled(const std::vector<double>& tau, const std::vector<double>& adev,
+                          const std::vector<std::size_t>& m, std::size_t samples) {
   NoiseFit fit;
   std::vector<std::size_t> use;
   for (std::size_t k = 0; k < tau.size(); ++k) {
@@ -360,6 +391,7 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
     }
     const double edf = allan_edf(dominant, samples, m[k]);
     const double var = adev[k] * adev[k];
+    if (!(model > 0)) continue;  // no term fitted: nothing to test
     z[r] = (var - model) / model * std::sqrt(edf / 2);
     fit.goodness.chi_square += z[r] * z[r];
     outside[r] =
@@ -383,4 +415,5 @@ NoiseFit fit_noise(const std::vector<double>& tau, const std::vector<double>& ad
   return fit;
 }
 
+}  // namespace
 }  // namespace triax

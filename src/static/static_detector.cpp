@@ -60,7 +60,12 @@ std::vector<Eigen::Vector3d> interval_means(const std::vector<StaticInterval>& i
 }
 
 Eigen::Vector3d interval_mean(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_t end) {
-  return x.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)).rowwise().mean();
+  const auto n = static_cast<Eigen::Index>(end - begin);
+  const auto part = x.middleCols(static_cast<Eigen::Index>(begin), n);
+  const Eigen::Vector3d mean = part.rowwise().mean();
+  if (mean.allFinite()) return mean;
+  // Finite samples near the largest double overflow their sum: the sum of x / n cannot.
+  return (part / static_cast<double>(n)).rowwise().sum();
 }
 
 Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOptions& options) {

@@ -29,7 +29,9 @@ json matrix(const Eigen::Matrix3d& m) {
 double shown(double v) {
   if (!std::isfinite(v) || v == 0) return v;
   const double scale = std::pow(10.0, 4 - std::floor(std::log10(std::abs(v))));
-  return std::round(v * scale) / scale;
+  const double rounded = std::round(v * scale) / scale;
+  // Below about 1e-304 the scale overflows, near the largest double the rounding does.
+  return std::isfinite(rounded) ? rounded : v;
 }
 
 // Every `step`-th column, at most `max` of them.
@@ -224,8 +226,8 @@ std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& 
     const NoiseFit fit = fit_noise(curve->tau, curve->adev[k], curve->m, curve->samples);
     const char axis = "xyz"[k];
     if (fit.filtered_points > 0) {
-      notes.push_back(fmt::format("{}: the sensor's filter bends the curve up to tau {:.3g} s; left out of the fit", axis,
-                                  fit.filtered_to_s));
+      notes.push_back(fmt::format("{}: the sensor's filter bends the curve up to tau {:.3g} s; left out of the fit",
+                                  axis, fit.filtered_to_s));
     }
     for (const UnexplainedRange& r : fit.goodness.unexplained) {
       notes.push_back(fmt::format("{}: the model does not explain tau {:.3g}-{:.3g} s (the curve lies {} it)", axis,

@@ -45,9 +45,10 @@ struct BlockSink {
 };
 
 struct ReadOptions {
-  std::vector<int> columns;    // 0-based columns to parse as numbers; the rest are only counted
-  int increasing_column = -1;  // a column (among `columns`) whose values must strictly increase
-  int threads = 0;             // 0: both cores for large files, one otherwise
+  std::vector<int> columns;     // 0-based columns to parse as numbers; the rest are only counted
+  int increasing_column = -1;   // a column (among `columns`) whose values must strictly increase
+  double increasing_limit = 0;  // > 0: and stay within +-this (a clock's range), else an error at the line
+  int threads = 0;              // 0: both cores for large files, one otherwise
   ProgressCallback progress;
   BlockSink sink;
 };
