@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev libceres-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           libfast-float-dev libgtest-dev libbenchmark-dev
-          python3-dev pybind11-dev python3-numpy python3-pytest chromium)
+          python3-dev pybind11-dev python3-numpy python3-pytest chromium
+          clang-16 libfuzzer-16-dev libclang-rt-16-dev)
 # Node.js and npm vendor the report's plotting library and run the browser test; the
 # machine's own are used when there (a Debian nodejs/npm otherwise).
 command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)

@@ -378,6 +378,12 @@ Expected<CalibrationFile> calibration_from_json(const std::string& text, const s
     const auto colon = what.rfind(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
     return Error{fmt::format("{}:{}:{}: not valid JSON: {}", path, line, column, what)};
+  } catch (const json::exception& e) {
+    // A number beyond the largest double (1e505) is valid JSON that no double holds.
+    std::string what = e.what();
+    const auto bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    return Error{fmt::format("{}: {}, expected numbers a double holds", path, what)};
   }
   if (!j.is_object()) return Error{fmt::format("{}: expected a JSON object with sensor entries", path)};
   const Reader reader{path};

@@ -501,7 +501,8 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   constexpr std::size_t kBlock = 4u << 20;
   constexpr std::size_t kParallelMin = 1u << 20;
   // Two buffers: while one is parsed, the worker reads the next block into the other.
-  std::size_t capacity = kBlock;
+  // A small file needs no 4 MiB (one more byte than the file tells the end at the first read).
+  std::size_t capacity = static_cast<std::size_t>(std::clamp<std::uint64_t>(total_bytes + 1, 4096, kBlock));
   std::unique_ptr<char[]> storage[2] = {std::unique_ptr<char[]>(new char[capacity]),
                                         std::unique_ptr<char[]>(new char[capacity])};  // not zeroed
   for (auto& b : storage) detail::advise_huge_pages(b.get(), capacity);

@@ -66,6 +66,9 @@ TEST(HostileInput, CalibrationFieldsOfTheWrongType) {
         "c.json", std::string(R"({"accelerometer": {"A": [[1,0,0],[0,1,0],[0,0,1]], "b": [0,0,0], )") + c.field + "}}");
     expect_refused(kTriax + " evaluate " + rec + " " + file, {c.where});
   }
+  // Found by the CAL.json harness: a number no double holds.
+  const auto huge = dir.write("h.json", R"({"accelerometer": {"A": [[1,0,0],[0,1,0],[0,0,1]], "b": [0,0,6e505]}})");
+  expect_refused(kTriax + " evaluate " + rec + " " + huge, {"h.json", "number overflow", "a double holds"});
   const auto imu = dir.write("i.json", R"({"gyroscope": {"A": [[1,0,0],[0,1,0],[0,0,1]], "b": [0,0,0]},
                                           "imu": {"threshold_factor": "3"}})");
   expect_refused(kTriax + " evaluate " + rec + " " + imu, {"imu.threshold_factor"});

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The library, the CLI and the unit and CLI tests built with AddressSanitizer and
+# UndefinedBehaviorSanitizer in ./build-sanitize, and run there (any report fails the run).
+# The browser and Python tests stay in the normal build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# -O1 with line tables: fast to build (Ceres' automatic derivatives are most of it), and the
+# reports name the file and line.
+flags="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE= -DTRIAX_WERROR=ON -DTRIAX_BUILD_TESTS=ON \
+  -DTRIAX_BUILD_BENCHMARKS=OFF -DTRIAX_PYTHON=OFF \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+cmake --build build-sanitize -j2 --target triax_tests triax_cli
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_report|python_tests"
