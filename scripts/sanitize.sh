@@ -4,10 +4,11 @@
 # The browser and Python tests stay in the normal build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# -O1 with line tables: fast to build (Ceres' automatic derivatives are most of it), and the
-# reports name the file and line.
-flags="-O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE= -DTRIAX_WERROR=ON -DTRIAX_BUILD_TESTS=ON \
+# -O1 with line tables (the Debug type, its flags replaced): fast to build, Ceres' automatic
+# derivatives being most of it, and the reports name the file and line.
+flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTRIAX_WERROR=ON \
+  -DTRIAX_BUILD_TESTS=ON \
   -DTRIAX_BUILD_BENCHMARKS=OFF -DTRIAX_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
 cmake --build build-sanitize -j2 --target triax_tests triax_cli
