@@ -6,9 +6,9 @@ bash scripts/install-deps.sh
 # playwright-core for the browser test, as pinned in tests/browser/package-lock.json.
 npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
 bash scripts/build.sh -DTRIAX_BUILD_TESTS=ON -DTRIAX_BUILD_BENCHMARKS=ON
-# Hostile input stays fixed: each reader's libFuzzer harness (ASan + UBSan) for about a
-# minute on its seed corpus. (scripts/sanitize.sh, the whole suite under the sanitizers, is
-# run by hand until its build time fits here.)
+# Hostile input stays fixed: the unit and CLI tests under ASan + UBSan (a build of their own,
+# about 17 minutes here), then each reader's libFuzzer harness on its seed corpus.
+bash scripts/sanitize.sh
 bash scripts/fuzz.sh
 # Last, so that its summary closes the run.
 ctest --test-dir build --output-on-failure -j2
