@@ -151,18 +151,12 @@ Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std
     Jet Aj[9], r[3];
     for (int k = 0; k < 9; ++k) Aj[k] = Jet(A[k], k);
     detail::SandwichCovariance sandwich(9, nullptr, static_cast<int>(turns.size()));
-    Eigen::Matrix<double, 9, 9> information = Eigen::Matrix<double, 9, 9>::Zero();
     for (std::size_t k = 0; k < residuals.size(); ++k) {
       residuals[k](Aj, r);
-      for (const Jet& component : r) {
-        const Eigen::VectorXd g = component.v;
-        sandwich.add(component.a, g, static_cast<int>(k));
-        information.noalias() += g * g.transpose();
-      }
+      for (const Jet& component : r) sandwich.add(component.a, component.v, static_cast<int>(k));
     }
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
-    if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.vectorD().minCoeff() > 0) {
-      const Eigen::MatrixXd white = rss / dof * ldlt.solve(Eigen::MatrixXd::Identity(9, 9));
+    if (const auto scaled = sandwich.scaled_inverse_information(rss / dof)) {
+      const Eigen::MatrixXd& white = *scaled;
       const auto jackknife = sandwich.block_jackknife();
       const Eigen::MatrixXd C = jackknife ? detail::floor_covariance(white, *jackknife) : white;
       Eigen::Matrix3d A_std;

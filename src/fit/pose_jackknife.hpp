@@ -33,18 +33,13 @@ inline bool set_pose_jackknife_errors(const Eigen::Matrix3Xd& samples, const std
   for (int k = 0; k < 6; ++k) uj[k] = Jet(upper[k], k);
   for (int k = 0; k < 3; ++k) bj[k] = Jet(b[k], 6 + k);
   SandwichCovariance sandwich(9, loss, poses);
-  Eigen::Matrix<double, 9, 9> information = Eigen::Matrix<double, 9, 9>::Zero();
   for (Eigen::Index i = 0; i < samples.cols(); ++i) {
     NormResidual{samples.col(i), gravity}(uj, bj, &r);
-    const Eigen::VectorXd g = r.v;
-    sandwich.add(r.a, g, pose[static_cast<std::size_t>(i)]);
-    double rho[3] = {r.a * r.a, 1, 0};
-    if (loss) loss->Evaluate(r.a * r.a, rho);
-    information.noalias() += rho[1] * g * g.transpose();
+    sandwich.add(r.a, r.v, pose[static_cast<std::size_t>(i)]);
   }
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) return false;
-  const Eigen::MatrixXd white = sigma2 * ldlt.solve(Eigen::MatrixXd::Identity(9, 9));
+  const auto scaled = sandwich.scaled_inverse_information(sigma2);
+  if (!scaled) return false;
+  const Eigen::MatrixXd& white = *scaled;
   const auto jackknife = sandwich.block_jackknife();
   const Eigen::MatrixXd C = jackknife ? floor_covariance(white, *jackknife) : white;
   // Rows of A flipped to a positive diagonal (upper_matrix) flip their standard errors' sign

@@ -67,6 +67,14 @@ class SandwichCovariance {
     return inverse * meat_ * inverse;
   }
 
+  // sigma2 times the inverse of the information: the white-noise covariance of a least-squares
+  // fit whose residual variance is sigma2; empty when the information is singular.
+  std::optional<Eigen::MatrixXd> scaled_inverse_information(double sigma2) const {
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(information_);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) return std::nullopt;
+    return Eigen::MatrixXd(sigma2 * ldlt.solve(Eigen::MatrixXd::Identity(information_.rows(), information_.cols())));
+  }
+
   // The delete-a-block jackknife covariance; empty with fewer than 2 blocks holding
   // residuals, or where leaving a block out leaves the fit undetermined.
   std::optional<Eigen::MatrixXd> block_jackknife() const {
