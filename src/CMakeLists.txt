@@ -8,6 +8,7 @@ add_library(triax
   io/calibration_json.cpp
   io/npy.cpp
   io/sensor_stream.cpp
+  io/median_step.cpp
   io/recording_merge.cpp
   model/ellipsoid.cpp
   model/sphere_grid.cpp

@@ -6,6 +6,7 @@ add_executable(triax_tests
   io/text_table_test.cpp
   io/line_fields_test.cpp
   io/npy_test.cpp
+  io/median_step_test.cpp
   io/recording_test.cpp
   io/calibration_json_test.cpp
   io/apply_file_test.cpp
@@ -31,6 +32,7 @@ add_executable(triax_tests
   geo/wmm_test.cpp
   noise/allan_test.cpp
   noise/noise_fit_test.cpp
+  noise/allan_curve_test.cpp
   cli/cli_test.cpp
   cli/hostile_input_test.cpp
 )

@@ -11,82 +11,21 @@
 #include "cli_common.hpp"
 #include "triax/core/version.hpp"
 #include "triax/io/atomic_file.hpp"
-#include "triax/io/npy.hpp"
-#include "triax/io/sensor_stream.hpp"
 #include "triax/noise/allan_curve.hpp"
 #include "triax/noise/noise_fit.hpp"
 
 namespace triax::cli {
 namespace {
 
-// The time column of a .npy file gives the rate: the median step of its first rows.
-Expected<double> npy_rate(const io::NpyHeader& header, int time_column) {
-  std::vector<double> t;
-  auto s = io::read_npy_columns(header, {time_column},
-                                [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t) {
-                                  if (t.size() < 100000) t.insert(t.end(), block[0].begin(), block[0].begin() + rows);
-                                });
-  if (!s) return s.error();
-  std::vector<double> dt;
-  for (std::size_t i = 1; i < t.size() && i < 100000; ++i) dt.push_back(t[i] - t[i - 1]);
-  if (dt.empty()) return Error{fmt::format("{}: too few rows to find the sample rate", header.path)};
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  const double step = dt[dt.size() / 2];
-  if (!(step > 0)) return Error{fmt::format("{}: the time column does not increase", header.path)};
-  if (!std::isfinite(1.0 / step) || !(1.0 / step < 1e12)) {
-    return Error{
-        fmt::format("{}: the time column's median step is {:g} s, a rate beyond 1e12 Hz: give the time in "
-                    "seconds or the rate (--rate HZ)",
-                    header.path, step)};
-  }
-  return 1.0 / step;
-}
-
-// The samples in [start_s, end_s) seconds from the first (end_s <= 0: to the end).
-Expected<io::Recording> time_slice(io::Recording rec, double start_s, double end_s) {
-  if (start_s <= 0 && end_s <= 0) return rec;
-  std::size_t begin = 0, end = rec.size();
-  while (begin < end && rec.time_s(begin) < start_s) ++begin;
-  if (end_s > 0) {
-    std::size_t e = begin;
-    while (e < end && rec.time_s(e) < end_s) ++e;
-    end = e;
-  }
-  if (end <= begin) return Error{fmt::format("{}: no samples between {} s and {} s", rec.path, start_s, end_s)};
-  for (auto& x : rec.sensors) {
-    if (x) x = x->middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)).eval();
-  }
-  if (!rec.t_ns.empty())
-    rec.t_ns = std::vector<std::int64_t>(rec.t_ns.begin() + static_cast<std::ptrdiff_t>(begin),
-                                         rec.t_ns.begin() + static_cast<std::ptrdiff_t>(end));
-  return rec;
-}
-
+// Streamed from the file, with a progress line on a terminal.
 Expected<AllanCurve> compute(const std::string& path, const InputFlags& in, Sensor sensor, const AllanOptions& options,
-                             double start_s, double end_s) {
-  if (!io::is_npy_path(path)) {
-    auto rec = load_for(path, in, sensor);
-    if (!rec) return rec.error();
-    auto part = time_slice(std::move(*rec), start_s, end_s);
-    if (!part) return part.error();
-    return allan_of_recording(*part, sensor, options);
-  }
-  if (start_s > 0 || end_s > 0) return Error{"--start/--end work on text recordings; slice the .npy array instead"};
-  auto header = io::inspect_npy(path);
-  if (!header) return header.error();
-  auto map = io::npy_columns(*header, in.columns, sensor);
-  if (!map) return map.error();
-  double rate = in.rate;
-  if (map->time && !(rate > 0)) {
-    auto r = npy_rate(*header, *map->time);
-    if (!r) return r.error();
-    rate = *r;
-  }
+                             TimeWindow window) {
+  auto load = load_options(in, sensor, {sensor});
+  if (!load) return load.error();
   const bool tty = stderr_is_terminal();
-  io::ProgressCallback progress;
+  int last = -1;
   if (tty) {
-    progress = [&](std::uint64_t done, std::uint64_t total) {
-      static int last = -1;
+    load->progress = [&](std::uint64_t done, std::uint64_t total) {
       const int pct = total ? static_cast<int>(100 * done / total) : 100;
       if (pct == last) return;
       last = pct;
@@ -94,7 +33,7 @@ Expected<AllanCurve> compute(const std::string& path, const InputFlags& in, Sens
       std::fflush(stderr);
     };
   }
-  auto curve = allan_of_npy(*header, sensor, *(*map)[sensor], rate, options, progress);
+  auto curve = allan_of_file(path, sensor, *load, options, window);
   if (tty) std::fprintf(stderr, "\r\033[K");
   return curve;
 }
@@ -218,7 +157,7 @@ Command add_allan_command(CLI::App& root) {
     InputFlags in;
     std::string kalibr;
     std::string rostopic = "/imu0";
-    double start_s = 0, end_s = 0;
+    TimeWindow window;
     std::string taus;
   };
   auto f = std::make_shared<Flags>();
@@ -235,8 +174,8 @@ Command add_allan_command(CLI::App& root) {
                   "all (every one), or a count per decade");
   app->add_option("--max-factor", f->allan.max_factor, "Largest averaging factor (default: (N - 1) / 2)");
   add_input_flags(app, f->in);
-  app->add_option("--start", f->start_s, "Use the samples from this time on (s from the first; text inputs)");
-  app->add_option("--end", f->end_s, "Use the samples before this time (s from the first; text inputs)");
+  app->add_option("--start", f->window.start_s, "Use the samples from this time on (s from the first)");
+  app->add_option("--end", f->window.end_s, "Use the samples before this time (s from the first)");
   app->add_option("--kalibr", f->kalibr, "Also write Kalibr's imu.yaml (needs --sensor gyro,accel in rad/s, m/s^2)");
   app->add_option("--rostopic", f->rostopic, "rostopic for --kalibr")->capture_default_str();
   return {app, [f]() -> int {
@@ -274,7 +213,7 @@ Command add_allan_command(CLI::App& root) {
             std::string summary;
             double rate = 0;
             for (Sensor sensor : sensors) {
-              auto curve = compute(f->input, f->in, sensor, f->allan, f->start_s, f->end_s);
+              auto curve = compute(f->input, f->in, sensor, f->allan, f->window);
               if (!curve) return fail(curve.error());
               rate = curve->rate_hz;
               const auto axes = fit_axes(*curve);

@@ -78,6 +78,7 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
   if (!options) return options.error();
   auto load = load_options(in, Sensor::magnetometer, {Sensor::magnetometer});
   if (!load) return load.error();
+  load->read_time = false;
   MagCalibrator calibrator(*options);
   std::atomic<int> covered{0};
   std::atomic<std::size_t> seen{0};
@@ -101,8 +102,8 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
       std::fflush(stderr);
     };
   }
-  auto s = io::stream_sensor(path, Sensor::magnetometer, *load, [&](const Eigen::Matrix3Xd& block) {
-    calibrator.add(block);
+  auto s = io::stream_sensor(path, Sensor::magnetometer, *load, [&](const io::SampleBlock& block) {
+    calibrator.add(block.x);
     covered = calibrator.covered_cells();
     seen = calibrator.seen();
   });

@@ -213,4 +213,21 @@ Status write_npy(const std::string& path, std::size_t rows, std::size_t cols,
   return file.commit();
 }
 
+Status NpyTimeCheck::check(const std::vector<double>& t, std::size_t rows, std::size_t first_row) {
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double v = t[i];
+    if (!(std::abs(v) <= limit_)) {
+      return Error{fmt::format("{}: row {}: time {:g} is beyond +-{:g}, the clock's range (check --time-unit)", path_,
+                               first_row + i + 1, v, limit_)};
+    }
+    if (seen_ && !(v > last_)) {
+      return Error{fmt::format("{}: row {}: time {:g} does not increase (the row before: {:g})", path_,
+                               first_row + i + 1, v, last_)};
+    }
+    seen_ = true;
+    last_ = v;
+  }
+  return Ok{};
+}
+
 }  // namespace triax::io

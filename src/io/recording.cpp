@@ -180,6 +180,8 @@ double Recording::time_s(std::size_t i) const {
 
 namespace {
 
+// Nanoseconds in an int64 reach +-9.2e18; half that keeps every difference of two stamps
+// in range too, and still holds a ROS epoch stamp (1.7e18 ns) exactly.
 constexpr double kMaxTimeNs = 4.6e18;
 
 // Fills the recording block by block, straight from the reader's buffers.
@@ -254,18 +256,11 @@ Status finish_timing(Recording& rec, const LoadOptions& options) {
     return Ok{};
   }
   if (rec.t_ns.size() < 2) return Ok{};
-  // The median step: robust to dropped samples and jitter.
-  std::vector<std::int64_t> dt(rec.t_ns.size() - 1);
-  for (std::size_t i = 1; i < rec.t_ns.size(); ++i) dt[i - 1] = rec.t_ns[i] - rec.t_ns[i - 1];
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  const auto median = dt[dt.size() / 2];
-  if (median <= 0) {
-    return Error{
-        fmt::format("{}: the timestamps do not advance at --time-unit resolution (median step {} ns); "
-                    "check the time column and --time-unit",
-                    rec.path, median)};
-  }
-  rec.rate_hz = 1e9 / static_cast<double>(median);
+  MedianStep steps;
+  for (std::int64_t t : rec.t_ns) steps.add(t);
+  auto rate = rate_from_steps(steps, rec.path);
+  if (!rate) return rate.error();
+  rec.rate_hz = *rate;
   return Ok{};
 }
 
@@ -278,6 +273,23 @@ Error missing_columns(const TextFormat& format, Sensor sensor) {
                   "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
                   format.path, to_string(sensor), fmt::arg("p", p), fmt::arg("cols", fmt::join(format.names, ", ")))};
 }
+
+Expected<double> rate_from_steps(MedianStep& steps, const std::string& path) {
+  const std::int64_t median = steps.median();
+  if (median <= 0) {
+    return Error{
+        fmt::format("{}: the timestamps do not advance at --time-unit resolution (median step {} ns); "
+                    "check the time column and --time-unit",
+                    path, median)};
+  }
+  return 1e9 / static_cast<double>(median);
+}
+
+double nanoseconds_per(TimeUnit unit) {
+  return unit == TimeUnit::s ? 1e9 : unit == TimeUnit::ms ? 1e6 : unit == TimeUnit::us ? 1e3 : 1.0;
+}
+
+double time_limit(TimeUnit unit) { return kMaxTimeNs / nanoseconds_per(unit); }
 
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
   auto format = inspect_text(path, options.skip_lines);
@@ -310,13 +322,8 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
   }
   Recording rec;
   rec.path = path;
-  const double to_ns = options.time_unit == TimeUnit::s    ? 1e9
-                       : options.time_unit == TimeUnit::ms ? 1e6
-                       : options.time_unit == TimeUnit::us ? 1e3
-                                                           : 1.0;
-  // Nanoseconds in an int64 reach +-9.2e18; half that keeps every difference of two stamps
-  // in range too, and still holds a ROS epoch stamp (1.7e18 ns) exactly.
-  if (map->time) read.increasing_limit = kMaxTimeNs / to_ns;
+  const double to_ns = nanoseconds_per(options.time_unit);
+  if (map->time) read.increasing_limit = time_limit(options.time_unit);
   RecordingBuilder builder(rec, *map, read.columns, to_ns);
   read.sink.reserve = [&](std::size_t rows, std::size_t expected) { builder.reserve(rows, expected); };
   read.sink.store = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <map>
 #include <mutex>
 
@@ -29,31 +30,54 @@ Expected<ColumnMap> npy_columns(const NpyHeader& header, const std::string& spec
 
 namespace {
 
-Eigen::Matrix3Xd to_block(const std::vector<std::vector<double>>& block, std::size_t rows,
-                          const std::array<int, 3>& at) {
-  Eigen::Matrix3Xd x(3, static_cast<Eigen::Index>(rows));
+// One block of the reader's columns: slots 0..2 the sensor's x, y, z, slot 3 the time.
+struct Block {
+  Eigen::Matrix3Xd x;
+  std::vector<std::int64_t> t_ns;
+};
+
+Block to_block(const std::vector<std::vector<double>>& columns, std::size_t rows, bool timed, double to_ns) {
+  Block b;
+  b.x.resize(3, static_cast<Eigen::Index>(rows));
   for (std::size_t i = 0; i < rows; ++i) {
-    for (int k = 0; k < 3; ++k) x(k, static_cast<Eigen::Index>(i)) = block[static_cast<std::size_t>(at[k])][i];
+    for (std::size_t k = 0; k < 3; ++k) b.x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = columns[k][i];
   }
-  return x;
+  if (timed) {
+    b.t_ns.resize(rows);
+    for (std::size_t i = 0; i < rows; ++i) b.t_ns[i] = std::llround(columns[3][i] * to_ns);
+  }
+  return b;
+}
+
+Status stream_npy(const std::string& path, Sensor sensor, const LoadOptions& options, const SampleSink& sink) {
+  auto header = inspect_npy(path);
+  if (!header) return header.error();
+  auto map = npy_columns(*header, options.columns, sensor);
+  if (!map) return map.error();
+  const auto cols = *(*map)[sensor];
+  std::vector<int> columns{cols[0], cols[1], cols[2]};
+  const bool timed = options.read_time && map->time;
+  if (timed) columns.push_back(*map->time);
+  NpyTimeCheck time_check(path, time_limit(options.time_unit));
+  Status status = Ok{};
+  auto read = read_npy_columns(
+      *header, columns,
+      [&](const std::vector<std::vector<double>>& values, std::size_t rows, std::size_t first_row) {
+        if (!status) return;
+        if (timed) status = time_check.check(values[3], rows, first_row);
+        if (!status) return;
+        const Block b = to_block(values, rows, timed, nanoseconds_per(options.time_unit));
+        sink({b.x, b.t_ns});
+      },
+      options.progress);
+  if (!read) return read.error();
+  return status;
 }
 
 }  // namespace
 
 Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& options, const SampleSink& sink) {
-  if (is_npy_path(path)) {
-    auto header = inspect_npy(path);
-    if (!header) return header.error();
-    auto map = npy_columns(*header, options.columns, sensor);
-    if (!map) return map.error();
-    const auto cols = *(*map)[sensor];
-    return read_npy_columns(
-        *header, {cols[0], cols[1], cols[2]},
-        [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t) {
-          sink(to_block(block, rows, {0, 1, 2}));
-        },
-        options.progress);
-  }
+  if (is_npy_path(path)) return stream_npy(path, sensor, options, sink);
   auto format = inspect_text(path, options.skip_lines);
   if (!format) return format.error();
   auto map = resolve_columns(*format, options.columns, sensor);
@@ -64,18 +88,26 @@ Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& 
   read.threads = options.threads;
   read.progress = options.progress;
   read.columns = {cols[0], cols[1], cols[2]};
+  const bool timed = options.read_time && map->time;
+  if (timed) {
+    read.columns.push_back(*map->time);
+    read.increasing_column = *map->time;
+    read.increasing_limit = time_limit(options.time_unit);
+  }
+  const double to_ns = nanoseconds_per(options.time_unit);
   // Blocks arrive from two threads; hand them on in row order.
   std::mutex mutex;
   std::size_t next = 0;
-  std::map<std::size_t, Eigen::Matrix3Xd> waiting;
+  std::map<std::size_t, Block> waiting;
   read.sink.reserve = [](std::size_t, std::size_t) {};
-  read.sink.store = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {
-    Eigen::Matrix3Xd x = to_block(block, rows, {0, 1, 2});
+  read.sink.store = [&](const std::vector<std::vector<double>>& values, std::size_t rows, std::size_t offset) {
+    Block b = to_block(values, rows, timed, to_ns);
     std::lock_guard<std::mutex> lock(mutex);
-    waiting.emplace(offset, std::move(x));
+    waiting.emplace(offset, std::move(b));
     while (!waiting.empty() && waiting.begin()->first == next) {
-      next += static_cast<std::size_t>(waiting.begin()->second.cols());
-      sink(waiting.begin()->second);
+      const Block& ready = waiting.begin()->second;
+      next += static_cast<std::size_t>(ready.x.cols());
+      sink({ready.x, ready.t_ns});
       waiting.erase(waiting.begin());
     }
   };

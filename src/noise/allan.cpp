@@ -44,10 +44,11 @@ std::vector<std::size_t> averaging_factors(std::size_t n_samples, TauSpacing spa
 
 OverlappingAllan::OverlappingAllan(std::vector<std::size_t> factors, int threads)
     : factors_(std::move(factors)), sums_(factors_.size(), 0.0), next_pair_(factors_.size(), 0), threads_(threads) {
-  const std::size_t m_max = factors_.empty() ? 1 : *std::max_element(factors_.begin(), factors_.end());
-  block_ = std::max<std::size_t>(1u << 16, 1);
-  ring_.assign(2 * m_max + block_ + 1, 0.0);
-  ring_[0] = 0.0;  // S_0
+  blocks_.emplace_back(kBlock, 0.0);  // S_0 = 0
+}
+
+OverlappingAllan::OverlappingAllan(FactorRule rule, int threads) : rule_(rule), threads_(threads) {
+  blocks_.emplace_back(kBlock, 0.0);
 }
 
 void OverlappingAllan::add(const double* y, std::size_t count) { add_any(y, count); }
@@ -57,41 +58,38 @@ template <class T>
 void OverlappingAllan::add_any(const T* y, std::size_t count) {
   if (count == 0) return;
   if (samples_ == 0) offset_ = static_cast<double>(y[0]);
-  const std::size_t size = ring_.size();
   std::size_t k = 0;
   while (k < count) {
-    // Up to the next flush, in a tight loop.
-    const std::size_t take = std::min(count - k, block_ - pending_);
+    // Up to the next flush or the end of a phase block, in a tight loop.
+    const std::size_t j = samples_ + 1;  // index of the next phase value
+    if (j / kBlock - first_block_ == blocks_.size()) blocks_.emplace_back(kBlock);
+    const std::size_t take = std::min({count - k, kBlock - pending_, kBlock - j % kBlock});
+    double* out = phase_at(j);
     double phase = phase_;
-    std::size_t write = write_;
     for (std::size_t t = 0; t < take; ++t) {
       phase += static_cast<double>(y[k + t]) - offset_;
-      if (++write == size) write = 0;
-      ring_[write] = phase;
+      out[t] = phase;
     }
     phase_ = phase;
-    write_ = write;
     samples_ += take;
     pending_ += take;
     k += take;
-    if (pending_ == block_) flush();
+    if (pending_ == kBlock) flush();
   }
 }
 
 void OverlappingAllan::accumulate(std::size_t k, std::size_t last_i) {
   const std::size_t m = factors_[k];
   std::size_t i = next_pair_[k];
-  const std::size_t size = ring_.size();
   double sum = 0.0;
   while (i <= last_i) {
-    // A stretch in which none of S_i, S_{i+m}, S_{i+2m} wraps around the ring.
-    const std::size_t r0 = i % size, r1 = (i + m) % size, r2 = (i + 2 * m) % size;
-    std::size_t run = last_i - i + 1;
-    run = std::min({run, size - r0, size - r1, size - r2});
+    // A stretch in which none of S_i, S_{i+m}, S_{i+2m} crosses into another block.
+    const std::size_t run =
+        std::min({last_i - i + 1, kBlock - i % kBlock, kBlock - (i + m) % kBlock, kBlock - (i + 2 * m) % kBlock});
     using Map = Eigen::Map<const Eigen::ArrayXd>;
-    const Map s0(ring_.data() + r0, static_cast<Eigen::Index>(run));
-    const Map s1(ring_.data() + r1, static_cast<Eigen::Index>(run));
-    const Map s2(ring_.data() + r2, static_cast<Eigen::Index>(run));
+    const Map s0(phase_at(i), static_cast<Eigen::Index>(run));
+    const Map s1(phase_at(i + m), static_cast<Eigen::Index>(run));
+    const Map s2(phase_at(i + 2 * m), static_cast<Eigen::Index>(run));
     sum += (s2 - 2.0 * s1 + s0).square().sum();
     i += run;
   }
@@ -99,8 +97,36 @@ void OverlappingAllan::accumulate(std::size_t k, std::size_t last_i) {
   next_pair_[k] = i;
 }
 
+void OverlappingAllan::add_rule_factors() {
+  // The factors for samples_ + 1 samples are those with 2 m <= samples_: every one a pair
+  // reaches now, a prefix-extension of those before.
+  const auto all = averaging_factors(samples_ + 1, rule_->spacing, rule_->per_decade, rule_->max_factor);
+  for (std::size_t k = factors_.size(); k < all.size(); ++k) {
+    factors_.push_back(all[k]);
+    sums_.push_back(0.0);
+    next_pair_.push_back(0);
+  }
+}
+
+void OverlappingAllan::release_unneeded() {
+  // A factor still to come (no cap on the rule) may start from S_0: keep everything.
+  if (rule_ && rule_->max_factor == 0) return;
+  std::size_t lowest = samples_ + 1;
+  for (std::size_t k = 0; k < factors_.size(); ++k) lowest = std::min(lowest, next_pair_[k]);
+  if (rule_) {
+    const auto capped =
+        averaging_factors(2 * rule_->max_factor + 1, rule_->spacing, rule_->per_decade, rule_->max_factor);
+    if (capped.size() > factors_.size()) lowest = 0;
+  }
+  while (blocks_.size() > 1 && (first_block_ + 1) * kBlock <= lowest) {
+    blocks_.pop_front();
+    ++first_block_;
+  }
+}
+
 void OverlappingAllan::flush() {
   pending_ = 0;
+  if (rule_) add_rule_factors();
   // The newest phase index is samples_; pair i needs i + 2m <= samples_.
   const std::size_t newest = samples_;
   std::vector<std::size_t> work;
@@ -118,15 +144,21 @@ void OverlappingAllan::flush() {
   } else {
     run(0, 1);
   }
+  release_unneeded();
 }
 
 OverlappingAllan::Result OverlappingAllan::result() {
   flush();
+  // A rule's factors: those of averaging_factors(samples_), at least two pairs each.
+  std::size_t count = factors_.size();
+  if (rule_) {
+    while (count > 0 && 2 * factors_[count - 1] + 1 > samples_) --count;
+  }
   Result r;
-  r.factors = factors_;
-  r.pairs = next_pair_;
-  r.deviation.assign(factors_.size(), 0.0);
-  for (std::size_t k = 0; k < factors_.size(); ++k) {
+  r.factors.assign(factors_.begin(), factors_.begin() + static_cast<std::ptrdiff_t>(count));
+  r.pairs.assign(next_pair_.begin(), next_pair_.begin() + static_cast<std::ptrdiff_t>(count));
+  r.deviation.assign(count, 0.0);
+  for (std::size_t k = 0; k < count; ++k) {
     const std::size_t n = next_pair_[k];
     const double m = static_cast<double>(factors_[k]);
     if (n >= 2) r.deviation[k] = std::sqrt(sums_[k] / (2.0 * static_cast<double>(n))) / m;

@@ -5,10 +5,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "triax/io/median_step.hpp"
+#include "triax/io/sensor_stream.hpp"
 #include "triax/noise/allan.hpp"
 
 namespace triax {
 namespace {
+
+// --taus all: every factor costs a pass over the samples; beyond this many sums, hours of work.
+constexpr double kMostSums = 2e10;
 
 Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& options) {
   if (!(rate_hz > 0)) return Error{"the Allan deviation needs the sample rate: a time column or --rate HZ"};
@@ -20,7 +25,7 @@ Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& opt
     // Every factor costs a pass over the samples.
     std::size_t top = (samples - 1) / 2;
     if (options.max_factor > 0) top = std::min(top, options.max_factor);
-    if (static_cast<double>(top) * static_cast<double>(samples) > 2e10) {
+    if (static_cast<double>(top) * static_cast<double>(samples) > kMostSums) {
       return Error{
           fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of work: cap the "
                       "factors (--max-factor) or space them (octave, decade, or a count per decade)",
@@ -46,14 +51,162 @@ Status check_finite(const AllanCurve& c, const std::string& path) {
   return Ok{};
 }
 
+void set_rate(AllanCurve& c, double rate_hz) {
+  c.rate_hz = rate_hz;
+  c.tau.clear();
+  for (std::size_t m : c.m) c.tau.push_back(static_cast<double>(m) / rate_hz);
+}
+
 AllanCurve start_curve(Sensor sensor, double rate_hz, std::size_t samples, const std::vector<std::size_t>& factors) {
   AllanCurve c;
   c.sensor = sensor;
-  c.rate_hz = rate_hz;
   c.samples = samples;
   c.m = factors;
-  for (std::size_t m : factors) c.tau.push_back(static_cast<double>(m) / rate_hz);
+  set_rate(c, rate_hz);
   return c;
+}
+
+// Samples beyond this would overflow the sums of squares: they are scaled by a power of two
+// (exact) and the deviation scaled back.
+constexpr double kLargestUnscaled = 1e100;
+
+double power_of_two_above(double largest) {
+  return largest > kLargestUnscaled ? std::exp2(std::ceil(std::log2(largest))) : 1.0;
+}
+
+// A whole .npy array, in as many passes over the axes as keep the phase values under 1 GiB;
+// the first pass reads the time column too, if there is one.
+Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, const io::ColumnMap& map,
+                                  const io::LoadOptions& load, const AllanOptions& options) {
+  if (auto s = check_inputs(header.rows, load.rate_hz > 0 || map.time ? 1.0 : 0.0, options); !s) return s.error();
+  const std::array<int, 3> columns = *map[sensor];
+  io::MedianStep steps;
+  io::NpyTimeCheck time_check(header.path, io::time_limit(load.time_unit));
+  const double to_ns = io::nanoseconds_per(load.time_unit);
+  const auto factors = averaging_factors(header.rows, options.spacing, options.per_decade, options.max_factor);
+  AllanCurve curve = start_curve(sensor, 0.0, header.rows, factors);
+  const std::size_t ring_bytes = (2 * (factors.empty() ? 1 : factors.back()) + (1u << 16)) * sizeof(double);
+  const std::size_t per_pass = std::max<std::size_t>(1, (std::size_t{1} << 30) / ring_bytes);
+  for (std::size_t first = 0; first < 3; first += per_pass) {
+    const std::size_t count = std::min<std::size_t>(per_pass, 3 - first);
+    std::vector<OverlappingAllan> engines;
+    std::vector<int> cols;
+    for (std::size_t k = 0; k < count; ++k) {
+      engines.emplace_back(factors, options.threads);
+      cols.push_back(columns[first + k]);
+    }
+    const bool timed = first == 0 && map.time;
+    if (timed) cols.push_back(*map.time);
+    Status time_status = Ok{};
+    const std::size_t passes = (3 + per_pass - 1) / per_pass;
+    const std::size_t pass = first / per_pass;
+    auto status = io::read_npy_columns(
+        header, cols,
+        [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t first_row) {
+          if (!time_status) return;
+          if (timed) {
+            time_status = time_check.check(block[count], rows, first_row);
+            if (!time_status) return;
+            for (std::size_t i = 0; i < rows; ++i) steps.add(std::llround(block[count][i] * to_ns));
+          }
+          for (std::size_t k = 0; k < count; ++k) engines[k].add(block[k].data(), rows);
+        },
+        [&](std::uint64_t done, std::uint64_t total) {
+          if (load.progress) load.progress(pass * total + done, passes * total);
+        });
+    if (!status) return status.error();
+    if (!time_status) return time_status.error();
+    for (std::size_t k = 0; k < count; ++k) {
+      auto r = engines[k].result();
+      curve.adev[first + k] = std::move(r.deviation);
+      curve.pairs = std::move(r.pairs);
+    }
+  }
+  if (map.time) {
+    auto rate = io::rate_from_steps(steps, header.path);
+    if (!rate) return rate.error();
+    set_rate(curve, *rate);
+  } else {
+    set_rate(curve, load.rate_hz);
+  }
+  if (auto s = check_finite(curve, header.path); !s) return s.error();
+  return curve;
+}
+
+// What one streamed pass over a file gives.
+struct StreamedPass {
+  std::array<OverlappingAllan::Result, 3> results;
+  std::size_t samples = 0;  // in the window
+  std::array<double, 3> largest{};
+  double rate_hz = 0.0;
+  bool abandoned = false;  // --taus all grew past what check_inputs allows
+};
+
+// Every sample of the window through three open-ended engines, each axis divided by its scale.
+Expected<StreamedPass> stream_pass(const std::string& path, Sensor sensor, const io::LoadOptions& load,
+                                   const AllanOptions& options, TimeWindow window, const std::array<double, 3>& scale) {
+  const FactorRule rule{options.spacing, options.per_decade, options.max_factor};
+  std::array<OverlappingAllan, 3> engines{OverlappingAllan(rule, options.threads),
+                                          OverlappingAllan(rule, options.threads),
+                                          OverlappingAllan(rule, options.threads)};
+  StreamedPass pass;
+  io::MedianStep steps;
+  std::size_t row = 0;
+  std::int64_t t0 = 0;
+  std::vector<double> axis;
+  auto s = io::stream_sensor(path, sensor, load, [&](const io::SampleBlock& b) {
+    const auto rows = static_cast<std::size_t>(b.x.cols());
+    if (!b.t_ns.empty()) {
+      if (row == 0) t0 = b.t_ns[0];
+      for (std::int64_t t : b.t_ns) steps.add(t);
+    }
+    // The rows of this block inside the window, as Recording::time_s counts time.
+    std::size_t from = 0, to = rows;
+    if (!window.all()) {
+      const auto time_s = [&](std::size_t i) {
+        if (!b.t_ns.empty()) return static_cast<double>(b.t_ns[i] - t0) * 1e-9;
+        const auto index = static_cast<double>(row + i);
+        return load.rate_hz > 0 ? index / load.rate_hz : index;
+      };
+      while (from < rows && time_s(from) < window.start_s) ++from;
+      if (window.end_s > 0) {
+        to = from;
+        while (to < rows && time_s(to) < window.end_s) ++to;
+      }
+    }
+    row += rows;
+    if (to <= from) return;
+    const std::size_t count = to - from;
+    pass.samples += count;
+    if (pass.abandoned) return;
+    axis.resize(count);
+    for (std::size_t k = 0; k < 3; ++k) {
+      for (std::size_t i = 0; i < count; ++i) {
+        const double v = b.x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(from + i));
+        pass.largest[k] = std::max(pass.largest[k], std::abs(v));
+        axis[i] = v / scale[k];
+      }
+      engines[k].add(axis.data(), count);
+    }
+    // Every factor costs a pass: stop the work where check_inputs will refuse it anyway.
+    if (options.spacing == TauSpacing::all) {
+      std::size_t top = (pass.samples - 1) / 2;
+      if (options.max_factor > 0) top = std::min(top, options.max_factor);
+      pass.abandoned = static_cast<double>(top) * static_cast<double>(pass.samples) > kMostSums;
+    }
+  });
+  if (!s) return s.error();
+  if (!load.read_time || steps.steps() == 0) {
+    pass.rate_hz = load.rate_hz;
+  } else {
+    auto rate = io::rate_from_steps(steps, path);
+    if (!rate) return rate.error();
+    pass.rate_hz = *rate;
+  }
+  if (!pass.abandoned) {
+    for (std::size_t k = 0; k < 3; ++k) pass.results[k] = engines[k].result();
+  }
+  return pass;
 }
 
 }  // namespace
@@ -67,10 +220,7 @@ Expected<AllanCurve> allan_of_recording(const io::Recording& rec, Sensor sensor,
   AllanCurve curve = start_curve(sensor, rec.rate_hz, n, factors);
   std::vector<double> axis(n);
   for (int k = 0; k < 3; ++k) {
-    // Samples beyond 1e100 would overflow the sums of squares: scaled by a power of two
-    // (exact) and the deviation scaled back.
-    const double largest = x.row(k).cwiseAbs().maxCoeff();
-    const double scale = largest > 1e100 ? std::exp2(std::ceil(std::log2(largest))) : 1.0;
+    const double scale = power_of_two_above(x.row(k).cwiseAbs().maxCoeff());
     for (std::size_t i = 0; i < n; ++i) axis[i] = x(k, static_cast<Eigen::Index>(i)) / scale;
     OverlappingAllan allan(factors, options.threads);
     allan.add(axis.data(), n);
@@ -83,39 +233,40 @@ Expected<AllanCurve> allan_of_recording(const io::Recording& rec, Sensor sensor,
   return curve;
 }
 
-Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, const std::array<int, 3>& columns,
-                                  double rate_hz, const AllanOptions& options, const io::ProgressCallback& progress) {
-  if (auto s = check_inputs(header.rows, rate_hz, options); !s) return s.error();
-  const auto factors = averaging_factors(header.rows, options.spacing, options.per_decade, options.max_factor);
-  AllanCurve curve = start_curve(sensor, rate_hz, header.rows, factors);
-  const std::size_t ring_bytes = (2 * (factors.empty() ? 1 : factors.back()) + (1u << 16)) * sizeof(double);
-  const std::size_t per_pass = std::max<std::size_t>(1, (std::size_t{1} << 30) / ring_bytes);
-  for (std::size_t first = 0; first < 3; first += per_pass) {
-    const std::size_t count = std::min<std::size_t>(per_pass, 3 - first);
-    std::vector<OverlappingAllan> engines;
-    std::vector<int> cols;
-    for (std::size_t k = 0; k < count; ++k) {
-      engines.emplace_back(factors, options.threads);
-      cols.push_back(columns[first + k]);
-    }
-    const std::size_t passes = (3 + per_pass - 1) / per_pass;
-    const std::size_t pass = first / per_pass;
-    auto status = io::read_npy_columns(
-        header, cols,
-        [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t) {
-          for (std::size_t k = 0; k < count; ++k) engines[k].add(block[k].data(), rows);
-        },
-        [&](std::uint64_t done, std::uint64_t total) {
-          if (progress) progress(pass * total + done, passes * total);
-        });
-    if (!status) return status.error();
-    for (std::size_t k = 0; k < count; ++k) {
-      auto r = engines[k].result();
-      curve.adev[first + k] = std::move(r.deviation);
-      curve.pairs = std::move(r.pairs);
-    }
+Expected<AllanCurve> allan_of_file(const std::string& path, Sensor sensor, const io::LoadOptions& load,
+                                   const AllanOptions& options, TimeWindow window) {
+  if (io::is_npy_path(path) && window.all()) {
+    auto header = io::inspect_npy(path);
+    if (!header) return header.error();
+    auto map = io::npy_columns(*header, load.columns, sensor);
+    if (!map) return map.error();
+    if (!load.read_time) map->time.reset();
+    return allan_of_npy(*header, sensor, *map, load, options);
   }
-  if (auto s = check_finite(curve, header.path); !s) return s.error();
+  std::array<double, 3> scale{1.0, 1.0, 1.0};
+  auto pass = stream_pass(path, sensor, load, options, window, scale);
+  if (!pass) return pass.error();
+  if (pass->samples == 0) {
+    return Error{fmt::format("{}: no samples between {} s and {} s", path, window.start_s, window.end_s)};
+  }
+  if (auto s = check_inputs(pass->samples, pass->rate_hz, options); !s) return s.error();
+  // The loaded path scales samples beyond 1e100 before summing; so does a second pass.
+  bool rescale = false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    scale[k] = power_of_two_above(pass->largest[k]);
+    rescale = rescale || scale[k] != 1.0;
+  }
+  if (rescale) {
+    pass = stream_pass(path, sensor, load, options, window, scale);
+    if (!pass) return pass.error();
+  }
+  AllanCurve curve = start_curve(sensor, pass->rate_hz, pass->samples, pass->results[0].factors);
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (double& d : pass->results[k].deviation) d *= scale[k];
+    curve.adev[k] = std::move(pass->results[k].deviation);
+  }
+  curve.pairs = std::move(pass->results[0].pairs);
+  if (auto s = check_finite(curve, path); !s) return s.error();
   return curve;
 }
 

@@ -89,5 +89,82 @@ TEST(Allan, WhiteNoiseFallsAsOneOverRootM) {
   }
 }
 
+// The phase is kept in blocks of 2^16 values: sums whose three terms fall in different blocks,
+// against the definition summed in long double.
+TEST(Allan, SumsAcrossPhaseBlocksMatchTheDefinition) {
+  sim::Random rng(21);
+  const std::size_t n = 300000;
+  std::vector<double> y(n);
+  for (auto& v : y) v = 2.5 + rng.normal();
+  const std::vector<std::size_t> factors{1, 7, 65535, 65536, 65537, 100000, 149999};
+  OverlappingAllan allan(factors, 2);
+  for (std::size_t i = 0; i < n;) {
+    const std::size_t take = std::min<std::size_t>(n - i, 40000 + (i * 31) % 50000);
+    allan.add(y.data() + i, take);
+    i += take;
+  }
+  const auto r = allan.result();
+  std::vector<long double> phase(n + 1, 0.0L);
+  for (std::size_t i = 0; i < n; ++i) phase[i + 1] = phase[i] + (y[i] - y[0]);
+  for (std::size_t k = 0; k < factors.size(); ++k) {
+    const std::size_t m = factors[k], pairs = n + 1 - 2 * m;
+    long double s = 0;
+    for (std::size_t i = 0; i < pairs; ++i) {
+      const long double d = phase[i + 2 * m] - 2 * phase[i + m] + phase[i];
+      s += d * d;
+    }
+    const double expected = static_cast<double>(std::sqrt(s / (2.0L * pairs)) / m);
+    EXPECT_NEAR(r.deviation[k] / expected, 1.0, 1e-9) << m;
+    EXPECT_EQ(r.pairs[k], pairs);
+  }
+}
+
+// A text file's length is learnt at its end: the rule's engine gives, to the last bit, what
+// the factor list of that length gives, with or without a cap, for every spacing.
+TEST(Allan, AFactorRuleEqualsTheListOfTheFinalLength) {
+  sim::Random rng(5);
+  for (std::size_t n : {4u, 1000u, 131072u, 200001u}) {
+    std::vector<double> y(n);
+    double walk = 0;
+    for (auto& v : y) {
+      walk += 1e-3 * rng.normal();
+      v = -1.5 + rng.normal() + walk;
+    }
+    for (TauSpacing spacing : {TauSpacing::per_decade, TauSpacing::octave, TauSpacing::decade, TauSpacing::all}) {
+      for (std::size_t cap : {std::size_t{0}, std::size_t{300}, std::size_t{70000}}) {
+        if (spacing == TauSpacing::all && (cap == 0 || cap > 300) && n > 1000) continue;  // n m sums: too slow
+        const auto factors = averaging_factors(n, spacing, 10, cap);
+        OverlappingAllan listed(factors, 1);
+        OverlappingAllan ruled(FactorRule{spacing, 10, cap}, 1);
+        for (std::size_t i = 0; i < n;) {
+          const std::size_t take = std::min<std::size_t>(n - i, 1 + (i * 7919) % 90000);
+          listed.add(y.data() + i, take);
+          ruled.add(y.data() + i, take);
+          i += take;
+        }
+        const auto a = listed.result(), b = ruled.result();
+        ASSERT_EQ(b.factors, factors) << n << " cap " << cap;
+        EXPECT_EQ(b.pairs, a.pairs);
+        EXPECT_EQ(b.deviation, a.deviation) << n << " cap " << cap;
+      }
+    }
+  }
+}
+
+// With a cap, only the last 2 m_max phase values (and the block being filled) are held, however
+// long the recording; without one, every value is, as the largest factor needs.
+TEST(Allan, ACapBoundsThePhaseHeld) {
+  std::vector<double> y(1u << 16, 0.5);
+  OverlappingAllan capped(FactorRule{TauSpacing::per_decade, 10, 1000}, 1);
+  OverlappingAllan open(FactorRule{TauSpacing::per_decade, 10, 0}, 1);
+  for (int i = 0; i < 20; ++i) {
+    capped.add(y.data(), y.size());
+    open.add(y.data(), y.size());
+  }
+  EXPECT_LE(capped.phase_values_held(), 3u << 16);
+  EXPECT_GE(open.phase_values_held(), 20u << 16);
+  EXPECT_EQ(capped.result().factors.back(), 1000u);
+}
+
 }  // namespace
 }  // namespace triax

@@ -32,6 +32,20 @@ using NpySink =
 Status read_npy_columns(const NpyHeader& header, const std::vector<int>& columns, const NpySink& sink,
                         const ProgressCallback& progress = {});
 
+// A time column has no line to blame: its rows are checked, block by block, as the text
+// reader checks a time column (strictly increasing, within +-limit), the row named.
+class NpyTimeCheck {
+ public:
+  NpyTimeCheck(std::string path, double limit) : path_(std::move(path)), limit_(limit) {}
+  Status check(const std::vector<double>& t, std::size_t rows, std::size_t first_row);
+
+ private:
+  std::string path_;
+  double limit_;
+  bool seen_ = false;
+  double last_ = 0;
+};
+
 }  // namespace triax::io
 
 namespace triax::io {

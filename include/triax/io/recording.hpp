@@ -11,6 +11,7 @@
 
 #include "triax/core/expected.hpp"
 #include "triax/core/sensor.hpp"
+#include "triax/io/median_step.hpp"
 #include "triax/io/text_table.hpp"
 
 namespace triax::io {
@@ -64,6 +65,14 @@ struct LoadOptions {
 
 // "FILE: found no magnetometer columns, expected mx,my,mz ...; the file's columns are: ...".
 Error missing_columns(const TextFormat& format, Sensor sensor);
+
+// The rate of a median step, or why there is none ("FILE: the timestamps do not advance").
+Expected<double> rate_from_steps(MedianStep& steps, const std::string& path);
+
+// A time column's unit in nanoseconds, and the largest stamp (in that unit) a recording
+// takes: +-4.6e18 ns, so that every difference of two stamps fits an int64 too.
+double nanoseconds_per(TimeUnit unit);
+double time_limit(TimeUnit unit);
 
 // Reads the sensors found in the file (all of them, or at least `required`).
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options);

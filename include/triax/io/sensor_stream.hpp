@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 
 #include "triax/core/expected.hpp"
@@ -15,10 +17,15 @@
 
 namespace triax::io {
 
-using SampleSink = std::function<void(const Eigen::Matrix3Xd& block)>;
+struct SampleBlock {
+  const Eigen::Matrix3Xd& x;           // one column per sample
+  std::span<const std::int64_t> t_ns;  // their stamps, when the time is read; else empty
+};
+using SampleSink = std::function<void(const SampleBlock& block)>;
 
-// `options` as for load_recording (columns, skip_lines, threads, progress); the time
-// column is not read. Errors as the readers give them.
+// `options` as for load_recording (columns, skip_lines, time_unit, threads, progress); the
+// time column is read when options.read_time and the file has one, checked as the loader
+// checks it (strictly increasing, in the clock's range). Errors as the readers give them.
 Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& options, const SampleSink& sink);
 
 // The 0-based columns of `sensor` in an .npy array: 3 columns are x y z, 4 are t x y z,

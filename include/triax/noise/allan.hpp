@@ -8,11 +8,14 @@
 // at tau = m / rate. This is allantools' oadev (frequency2phase then calc_adev_phase
 // with stride 1) term for term; the sample interval cancels, so sigma is in y's unit.
 // A constant taken off y first (its first sample) leaves every term unchanged and keeps
-// S small. Memory: a ring of the last 2 m_max + block phase values, whatever N is.
+// S small. Memory: the phase values some factor still needs, kept in blocks of 2^16: the
+// last 2 m_max + 2^16 of them once every factor has started, whatever N is.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <vector>
 
 namespace triax {
@@ -27,15 +30,29 @@ enum class TauSpacing { per_decade, octave, decade, all };
 std::vector<std::size_t> averaging_factors(std::size_t n_samples, TauSpacing spacing, int per_decade,
                                            std::size_t max_factor = 0);
 
+// The factors of a spacing for a length learnt only at the end (a text file's): see
+// OverlappingAllan(FactorRule).
+struct FactorRule {
+  TauSpacing spacing = TauSpacing::per_decade;
+  int per_decade = 10;
+  std::size_t max_factor = 0;  // 0: no cap, and then every phase value is kept to the end
+};
+
 class OverlappingAllan {
  public:
   // `threads`: 0 for both cores on long inputs, else that many.
   explicit OverlappingAllan(std::vector<std::size_t> factors, int threads = 0);
+  // Every factor `rule` gives for the samples seen, each started as the samples reach 2 m;
+  // result() holds those of averaging_factors(samples(), rule...), equal to the last bit to
+  // what the factor list of that length gives.
+  explicit OverlappingAllan(FactorRule rule, int threads = 0);
 
   void add(const double* y, std::size_t count);
   void add(const float* y, std::size_t count);
 
   std::size_t samples() const { return samples_; }
+  // Phase values held now (whole blocks): what the memory bound is about.
+  std::size_t phase_values_held() const { return blocks_.size() * kBlock; }
   const std::vector<std::size_t>& factors() const { return factors_; }
 
   struct Result {
@@ -51,18 +68,22 @@ class OverlappingAllan {
   void add_any(const T* y, std::size_t count);
   void flush();                                        // process the pending phase values
   void accumulate(std::size_t k, std::size_t last_i);  // factor k, pairs up to last_i
+  void add_rule_factors();                             // those the samples now reach
+  void release_unneeded();                             // blocks of phase no factor reads again
+  double* phase_at(std::size_t j) { return blocks_[j / kBlock - first_block_].data() + j % kBlock; }
 
+  static constexpr std::size_t kBlock = std::size_t{1} << 16;
   std::vector<std::size_t> factors_;
+  std::optional<FactorRule> rule_;
   std::vector<double> sums_;
-  std::vector<std::size_t> next_pair_;  // first pair index i not yet summed, per factor
-  std::vector<double> ring_;            // S_j at j mod size
-  std::size_t samples_ = 0;             // y values seen; phase values are samples_ + 1
-  std::size_t pending_ = 0;             // phase values written since the last flush
-  std::size_t write_ = 0;               // ring position of S_{samples_}
+  std::vector<std::size_t> next_pair_;      // first pair index i not yet summed, per factor
+  std::deque<std::vector<double>> blocks_;  // S_j in block j / kBlock, from first_block_ on
+  std::size_t first_block_ = 0;
+  std::size_t samples_ = 0;  // y values seen; phase values are samples_ + 1
+  std::size_t pending_ = 0;  // phase values written since the last flush
   double offset_ = 0.0;
   double phase_ = 0.0;
   int threads_;
-  std::size_t block_;
 };
 
 }  // namespace triax

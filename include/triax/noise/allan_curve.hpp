@@ -1,5 +1,5 @@
 // Allan deviation curves of a sensor's three axes, from a recording in memory or
-// streamed from a .npy file.
+// streamed from a text or .npy file.
 #pragma once
 
 #include <array>
@@ -33,10 +33,20 @@ struct AllanCurve {
 
 Expected<AllanCurve> allan_of_recording(const io::Recording& rec, Sensor sensor, const AllanOptions& options);
 
-// Columns: the sensor's x, y, z (0-based). Memory: one ring of 2 m_max phase values per
-// axis in flight; axes are done in as many passes as keep that under 1 GiB.
-Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, const std::array<int, 3>& columns,
-                                  double rate_hz, const AllanOptions& options,
-                                  const io::ProgressCallback& progress = {});
+// The samples in [start_s, end_s) seconds from the first (end_s <= 0: to the end).
+struct TimeWindow {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  bool all() const { return start_s <= 0 && end_s <= 0; }
+};
+
+// A text or .npy file, streamed, equal to the last bit to allan_of_recording of the loaded
+// file. The rate is the median step of the time column (load.rate_hz without one). A .npy
+// without a window: one ring of 2 m_max phase values per axis in flight, axes in as many
+// passes as keep that under 1 GiB. Else one pass, keeping the phase values the factors still
+// need: bounded by options.max_factor, about 24 bytes a sample without it (a recording
+// loaded whole takes 40). Samples beyond 1e100 take a second pass, scaled.
+Expected<AllanCurve> allan_of_file(const std::string& path, Sensor sensor, const io::LoadOptions& load,
+                                   const AllanOptions& options, TimeWindow window = {});
 
 }  // namespace triax
