@@ -33,6 +33,8 @@ add_executable(triax_cli
   triax/main.cpp
   triax/cli_common.cpp
   triax/cmd_static.cpp
+  triax/cmd_inspect.cpp
+  triax/cmd_convert.cpp
   triax/cmd_calibrate.cpp
   triax/cmd_calibrate_imu.cpp
   triax/mag_flags.cpp

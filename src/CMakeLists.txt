@@ -9,6 +9,10 @@ add_library(triax
   io/npy.cpp
   io/sensor_stream.cpp
   io/median_step.cpp
+  io/byte_source.cpp
+  io/log_stream.cpp
+  io/log_file.cpp
+  io/ulog.cpp
   io/recording_merge.cpp
   model/ellipsoid.cpp
   model/sphere_grid.cpp

@@ -7,6 +7,7 @@ add_executable(triax_tests
   io/line_fields_test.cpp
   io/npy_test.cpp
   io/median_step_test.cpp
+  io/ulog_test.cpp
   io/recording_test.cpp
   io/calibration_json_test.cpp
   io/apply_file_test.cpp
@@ -35,6 +36,7 @@ add_executable(triax_tests
   noise/allan_curve_test.cpp
   cli/cli_test.cpp
   cli/hostile_input_test.cpp
+  cli/log_cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main triax_warnings)
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)

@@ -27,6 +27,10 @@ void add_input_flags(CLI::App* app, InputFlags& flags) {
   app->add_option("--skip-lines", flags.skip_lines, "Lines of preamble to skip before the header or data");
   app->add_option("--rate", flags.rate, "Sample rate in Hz when the file has no time column");
   app->add_option("--time-unit", flags.time_unit, "Unit of the time column: s, ms, us or ns")->capture_default_str();
+  app->add_option("--stream", flags.stream,
+                  "A log's stream, NAME or NAME[N] (see triax inspect; default: the fastest holding the sensors "
+                  "needed)");
+  app->add_option("--instance", flags.instance, "The instance of --stream (default 0)");
 }
 
 Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Sensor> primary,
@@ -42,28 +46,37 @@ Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Se
   o.time_unit = *unit;
   o.primary = primary;
   o.required = std::move(required);
+  o.stream = flags.stream;
+  if (flags.instance < -1) return Error{fmt::format("--instance {}: expected 0 or more", flags.instance)};
+  o.instance = flags.instance;
+  o.warning = [](const std::string& w) { warn(w); };
   return o;
+}
+
+ProgressLine::ProgressLine(std::string path) : path_(std::move(path)), last_(std::chrono::steady_clock::now()) {}
+
+ProgressLine::~ProgressLine() {
+  if (shown_) std::fprintf(stderr, "\r\033[K");
+}
+
+io::ProgressCallback ProgressLine::callback() {
+  if (!stderr_is_terminal()) return {};
+  return [this](std::uint64_t done, std::uint64_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(200) && done < total) return;
+    last_ = now;
+    shown_ = true;
+    const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
+    std::fprintf(stderr, "\rreading %s: %5.1f%% (%.0f MB)", path_.c_str(), pct, static_cast<double>(done) / 1e6);
+    std::fflush(stderr);
+  };
 }
 
 Expected<io::Recording> load(const std::string& path, const io::LoadOptions& options) {
   io::LoadOptions o = options;
-  const bool tty = stderr_is_terminal();
-  auto last = std::chrono::steady_clock::now();
-  bool shown = false;
-  if (tty) {
-    o.progress = [&](std::uint64_t done, std::uint64_t total) {
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last < std::chrono::milliseconds(200) && done < total) return;
-      last = now;
-      shown = true;
-      const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
-      std::fprintf(stderr, "\rreading %s: %5.1f%% (%.0f MB)", path.c_str(), pct, static_cast<double>(done) / 1e6);
-      std::fflush(stderr);
-    };
-  }
-  auto rec = io::load_recording(path, o);
-  if (shown) std::fprintf(stderr, "\r\033[K");
-  return rec;
+  ProgressLine line(path);
+  o.progress = line.callback();
+  return io::load_recording(path, o);
 }
 
 Expected<io::Recording> load_for(const std::string& path, const InputFlags& flags, Sensor sensor) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -30,10 +31,28 @@ struct InputFlags {
   std::size_t skip_lines = 0;
   double rate = 0.0;
   std::string time_unit = "s";
+  std::string stream;  // a log's stream (ULog topic[instance])
+  int instance = -1;
 };
 void add_input_flags(CLI::App* app, InputFlags& flags);
 Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Sensor> primary,
                                        std::vector<Sensor> required);
+// "reading FILE: 42.0% (12 MB)" on a terminal, at most every 200 ms, cleared when it goes;
+// nothing when stderr is not a terminal.
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string path);
+  ~ProgressLine();
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  io::ProgressCallback callback();
+
+ private:
+  std::string path_;
+  std::chrono::steady_clock::time_point last_;
+  bool shown_ = false;
+};
+
 // Loads with a progress line on a terminal.
 Expected<io::Recording> load(const std::string& path, const io::LoadOptions& options);
 
@@ -72,6 +91,8 @@ Command add_simulate_command(CLI::App& root);
 Command add_demo_command(CLI::App& root);
 Command add_allan_command(CLI::App& root);
 Command add_report_command(CLI::App& root);
+Command add_inspect_command(CLI::App& root);
+Command add_convert_command(CLI::App& root);
 
 // The command line as typed, for the record (reports).
 void set_command_line(std::string line);

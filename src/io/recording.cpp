@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "huge_pages.hpp"
+#include "triax/io/log_file.hpp"
 
 namespace triax::io {
 namespace {
@@ -292,6 +293,7 @@ double nanoseconds_per(TimeUnit unit) {
 double time_limit(TimeUnit unit) { return kMaxTimeNs / nanoseconds_per(unit); }
 
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
+  if (is_log(path)) return load_log(path, options);
   auto format = inspect_text(path, options.skip_lines);
   if (!format) return format.error();
   auto map = resolve_columns(*format, options.columns, options.primary);

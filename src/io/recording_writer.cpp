@@ -5,6 +5,24 @@
 #include "triax/io/atomic_file.hpp"
 
 namespace triax::io {
+namespace {
+
+// Seconds from integer nanoseconds, exactly (a ROS epoch stamp keeps its nanoseconds), with at
+// least 6 decimals.
+void write_seconds(fmt::memory_buffer& out, std::int64_t t_ns) {
+  const bool negative = t_ns < 0;
+  const std::uint64_t magnitude = negative ? 0 - static_cast<std::uint64_t>(t_ns) : static_cast<std::uint64_t>(t_ns);
+  std::uint64_t fraction = magnitude % 1000000000u;
+  int digits = 9;
+  while (digits > 6 && fraction % 10 == 0) {
+    fraction /= 10;
+    --digits;
+  }
+  fmt::format_to(std::back_inserter(out), "{}{}.{:0{}}", negative ? "-" : "", magnitude / 1000000000u, fraction,
+                 digits);
+}
+
+}  // namespace
 
 Status write_recording_csv(const std::string& path, const Recording& rec, int digits) {
   AtomicFile file(path);
@@ -20,12 +38,14 @@ Status write_recording_csv(const std::string& path, const Recording& rec, int di
       header += axis;
     }
   }
+  const bool has_temperature = rec.temperature.size() == rec.size() && rec.size() > 0;
+  if (has_temperature) header += header.empty() ? "temp" : ",temp";
   fmt::format_to(std::back_inserter(out), "{}\n", header);
   const std::size_t n = rec.size();
   for (std::size_t i = 0; i < n; ++i) {
     bool first = true;
     if (has_time) {
-      fmt::format_to(std::back_inserter(out), "{:.6f}", static_cast<double>(rec.t_ns[i]) * 1e-9);
+      write_seconds(out, rec.t_ns[i]);
       first = false;
     }
     for (Sensor s : kAllSensors) {
@@ -40,6 +60,10 @@ Status write_recording_csv(const std::string& path, const Recording& rec, int di
         }
         first = false;
       }
+    }
+    if (has_temperature) {
+      if (!first) out.push_back(',');
+      fmt::format_to(std::back_inserter(out), "{}", rec.temperature[i]);
     }
     out.push_back('\n');
     if (out.size() > (1u << 20)) {

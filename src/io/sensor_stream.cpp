@@ -6,6 +6,8 @@
 #include <map>
 #include <mutex>
 
+#include "triax/io/log_file.hpp"
+
 namespace triax::io {
 
 Expected<ColumnMap> npy_columns(const NpyHeader& header, const std::string& spec, Sensor sensor) {
@@ -74,10 +76,29 @@ Status stream_npy(const std::string& path, Sensor sensor, const LoadOptions& opt
   return status;
 }
 
+// A log's stream: the one options name, or the fastest holding `sensor`.
+Status stream_log(const std::string& path, Sensor sensor, const LoadOptions& options, const SampleSink& sink) {
+  LoadOptions o = options;
+  o.required = {sensor};
+  auto chosen = choose_stream(path, o);
+  if (!chosen) return chosen.error();
+  ProgressCallback second_half;
+  if (options.progress) {
+    second_half = [&](std::uint64_t done, std::uint64_t total) { options.progress(total / 2 + done / 2, total); };
+  }
+  return read_log(
+      path, chosen->stream,
+      [&](const LogBlock& b) {
+        sink({*b.sensors[static_cast<int>(sensor)], options.read_time ? b.t_ns : std::span<const std::int64_t>()});
+      },
+      second_half);
+}
+
 }  // namespace
 
 Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& options, const SampleSink& sink) {
   if (is_npy_path(path)) return stream_npy(path, sensor, options, sink);
+  if (is_log(path)) return stream_log(path, sensor, options, sink);
   auto format = inspect_text(path, options.skip_lines);
   if (!format) return format.error();
   auto map = resolve_columns(*format, options.columns, sensor);

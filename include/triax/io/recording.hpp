@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +42,7 @@ struct Recording {
   std::vector<std::int64_t> t_ns;                          // empty without a time column
   double rate_hz = 0.0;                                    // from the timestamps, or given; 0: unknown
   std::array<std::optional<Eigen::Matrix3Xd>, 3> sensors;  // one column per sample
+  std::vector<double> temperature;                         // per sample, deg C (a log's); else empty
 
   std::size_t size() const;
   bool has(Sensor s) const { return sensors[static_cast<int>(s)].has_value(); }
@@ -61,6 +63,11 @@ struct LoadOptions {
   TimeUnit time_unit = TimeUnit::s;
   int threads = 0;
   ProgressCallback progress;
+  // Logs (ULog, ...): the stream to read (see find_stream), and where the reader's warnings go
+  // (damage read past, samples skipped); the library never prints them.
+  std::string stream;
+  int instance = -1;
+  std::function<void(const std::string&)> warning;
 };
 
 // "FILE: found no magnetometer columns, expected mx,my,mz ...; the file's columns are: ...".

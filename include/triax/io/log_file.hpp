@@ -1,0 +1,34 @@
+// A log in any format triax reads, told by its first bytes: inspected, one stream read, or
+// one stream loaded as a Recording (what load_recording and stream_sensor do for a log).
+#pragma once
+
+#include <string>
+
+#include "triax/core/expected.hpp"
+#include "triax/io/log_stream.hpp"
+#include "triax/io/recording.hpp"
+
+namespace triax::io {
+
+enum class LogFormat { none, ulog };
+LogFormat log_format(const std::string& path);
+inline bool is_log(const std::string& path) { return log_format(path) != LogFormat::none; }
+
+Expected<LogContents> inspect_log(const std::string& path, const ProgressCallback& progress = {});
+Status read_log(const std::string& path, const LogStream& stream, const LogSink& sink,
+                const ProgressCallback& progress = {});
+
+// The stream options.stream names, or by default the fastest holding options.required (both
+// the accelerometer and the gyroscope when nothing is required): every sensor it holds, or
+// the required ones alone with options.only_required, its temperature, its stamps. The log's
+// warnings and the samples it skipped go to options.warning.
+Expected<Recording> load_log(const std::string& path, const LoadOptions& options);
+
+// The stream and its contents as load_log chose them, for a caller that streams it itself.
+struct ChosenStream {
+  LogContents contents;
+  LogStream stream;
+};
+Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions& options);
+
+}  // namespace triax::io

@@ -1,0 +1,54 @@
+// A binary file read forward through a buffer, with the offset of every byte known, for the
+// log readers: `take(n)` gives the next n bytes in one piece, or nothing where the file ends
+// first (a log cut short). Internal header.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "triax/core/expected.hpp"
+
+namespace triax::io::detail {
+
+class ByteSource {
+ public:
+  static Expected<ByteSource> open(const std::string& path);
+
+  std::uint64_t size() const { return size_; }
+  std::uint64_t offset() const { return offset_; }
+  bool at_end() const { return offset_ >= size_; }
+  // The next n bytes, consumed; empty where fewer than n are left (the offset then stays).
+  std::optional<std::span<const std::uint8_t>> take(std::size_t n);
+  // The next n bytes without consuming them.
+  std::optional<std::span<const std::uint8_t>> peek(std::size_t n);
+  void seek(std::uint64_t offset);
+
+ private:
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  bool fill(std::size_t n);
+
+  std::unique_ptr<std::FILE, Closer> file_;
+  std::uint64_t size_ = 0;
+  std::uint64_t offset_ = 0;     // of the next byte handed out
+  std::uint64_t buffer_at_ = 0;  // file offset of buffer_[0]
+  std::vector<std::uint8_t> buffer_;
+  std::size_t begin_ = 0, end_ = 0;  // the buffered bytes not yet handed out
+};
+
+// Little-endian values from bytes.
+template <class T>
+T little(const std::uint8_t* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+}  // namespace triax::io::detail

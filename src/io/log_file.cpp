@@ -1,0 +1,117 @@
+#include "triax/io/log_file.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "triax/io/ulog.hpp"
+
+namespace triax::io {
+
+LogFormat log_format(const std::string& path) {
+  if (is_ulog(path)) return LogFormat::ulog;
+  return LogFormat::none;
+}
+
+Expected<LogContents> inspect_log(const std::string& path, const ProgressCallback& progress) {
+  switch (log_format(path)) {
+    case LogFormat::ulog:
+      return inspect_ulog(path, progress);
+    case LogFormat::none:
+      break;
+  }
+  return Error{fmt::format("{}: not a log triax reads (ULog)", path)};
+}
+
+Status read_log(const std::string& path, const LogStream& stream, const LogSink& sink,
+                const ProgressCallback& progress) {
+  switch (log_format(path)) {
+    case LogFormat::ulog:
+      return read_ulog(path, stream, sink, progress);
+    case LogFormat::none:
+      break;
+  }
+  return Error{fmt::format("{}: not a log triax reads (ULog)", path)};
+}
+
+Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions& options) {
+  // Inspecting is the first of two passes: progress shows half for each.
+  ProgressCallback half;
+  if (options.progress) {
+    half = [&](std::uint64_t done, std::uint64_t total) { options.progress(done / 2, total); };
+  }
+  auto contents = inspect_log(path, half);
+  if (!contents) return contents.error();
+  StreamRequest request;
+  request.name = options.stream;
+  request.instance = options.instance;
+  request.needed = options.required;
+  if (request.needed.empty() && request.name.empty()) request.needed = {Sensor::accelerometer, Sensor::gyroscope};
+  std::string why;
+  const LogStream* stream = find_stream(*contents, request, &why);
+  if (!stream) return Error{why};
+  if (options.warning) {
+    for (const std::string& w : contents->warnings) options.warning(w);
+    if (stream->skipped > 0) {
+      options.warning(
+          fmt::format("{}: {} of stream {}'s {} samples skipped (a value not finite, or a stamp not "
+                      "after the one before)",
+                      path, stream->skipped, stream->name, stream->count + stream->skipped));
+    }
+  }
+  ChosenStream out{std::move(*contents), *stream};
+  return out;
+}
+
+Expected<Recording> load_log(const std::string& path, const LoadOptions& options) {
+  auto chosen = choose_stream(path, options);
+  if (!chosen) return chosen.error();
+  const LogStream& stream = chosen->stream;
+  std::vector<Sensor> kept;
+  for (Sensor s : stream.sensors) {
+    const bool required = std::find(options.required.begin(), options.required.end(), s) != options.required.end();
+    if (required || !options.only_required) kept.push_back(s);
+  }
+  Recording rec;
+  rec.path = path;
+  rec.t_ns.reserve(stream.count);
+  for (Sensor s : kept) rec.sensors[static_cast<int>(s)] = Eigen::Matrix3Xd(3, static_cast<Eigen::Index>(stream.count));
+  if (stream.temperature) rec.temperature.reserve(stream.count);
+  std::size_t row = 0;
+  ProgressCallback half;
+  if (options.progress) {
+    half = [&](std::uint64_t done, std::uint64_t total) { options.progress(total / 2 + done / 2, total); };
+  }
+  auto s = read_log(
+      path, stream,
+      [&](const LogBlock& b) {
+        const std::size_t n = b.t_ns.size();
+        if (row + n > stream.count) return;  // the file changed between the passes
+        rec.t_ns.insert(rec.t_ns.end(), b.t_ns.begin(), b.t_ns.end());
+        for (Sensor sensor : kept) {
+          rec[sensor].middleCols(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(n)) =
+              *b.sensors[static_cast<int>(sensor)];
+        }
+        if (stream.temperature)
+          rec.temperature.insert(rec.temperature.end(), b.temperature.begin(), b.temperature.end());
+        row += n;
+      },
+      half);
+  if (!s) return s.error();
+  if (row != stream.count) {
+    return Error{fmt::format("{}: stream {} gave {} samples on reading and {} on inspection: did the file change?",
+                             path, stream.name, row, stream.count)};
+  }
+  if (rec.temperature.size() != row) rec.temperature.clear();
+  if (row >= 2) {
+    MedianStep steps;
+    for (std::int64_t t : rec.t_ns) steps.add(t);
+    auto rate = rate_from_steps(steps, path);
+    if (!rate) return rate.error();
+    rec.rate_hz = *rate;
+  }
+  return rec;
+}
+
+}  // namespace triax::io

@@ -1,0 +1,224 @@
+#include "triax/io/ulog.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "test_helpers.hpp"
+#include "triax/io/log_file.hpp"
+
+namespace triax::io {
+namespace {
+
+const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
+
+const LogStream& stream(const LogContents& c, const std::string& name) {
+  for (const LogStream& s : c.streams) {
+    if (s.name == name) return s;
+  }
+  ADD_FAILURE() << "no stream " << name;
+  static const LogStream none;
+  return none;
+}
+
+struct Means {
+  std::size_t rows = 0;
+  std::array<Eigen::Vector3d, 3> mean{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  double temperature = 0;
+  std::int64_t first_ns = 0, last_ns = 0;
+};
+
+Means read_means(const std::string& path, const LogStream& s) {
+  Means m;
+  auto status = read_ulog(path, s, [&](const LogBlock& b) {
+    if (m.rows == 0) m.first_ns = b.t_ns.front();
+    m.last_ns = b.t_ns.back();
+    for (Sensor x : s.sensors) m.mean[static_cast<int>(x)] += b.sensors[static_cast<int>(x)]->rowwise().sum();
+    for (double t : b.temperature) m.temperature += t;
+    m.rows += b.t_ns.size();
+  });
+  EXPECT_TRUE(status) << status.error().message;
+  for (auto& v : m.mean) v /= static_cast<double>(m.rows);
+  m.temperature /= static_cast<double>(m.rows);
+  return m;
+}
+
+void expect_mean(const Eigen::Vector3d& got, double x, double y, double z) {
+  // The README prints 6 decimals.
+  EXPECT_NEAR(got.x(), x, 6e-7);
+  EXPECT_NEAR(got.y(), y, 6e-7);
+  EXPECT_NEAR(got.z(), z, 6e-7);
+}
+
+// The facts of ../shared/data/logs/README.md: counts, stamps (µs), means, device ids.
+TEST(Ulog, SampleLogSmallHasTheFactsOfItsReadme) {
+  const std::string path = kLogs + "sample_log_small.ulg";
+  ASSERT_TRUE(is_ulog(path));
+  auto c = inspect_ulog(path);
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->format, "ULog v1");
+  EXPECT_EQ(c->streams.size(), 11u);
+  const LogStream& combined = stream(*c, "sensor_combined[0]");
+  EXPECT_EQ(combined.count, 1298u);
+  EXPECT_EQ(combined.first_ns, 20'326'716'000);
+  EXPECT_EQ(combined.last_ns, 26'822'868'000);
+  EXPECT_NEAR(combined.rate_hz, 204.6, 0.1);
+  const Means m = read_means(path, combined);
+  EXPECT_EQ(m.rows, 1298u);
+  EXPECT_EQ(m.first_ns, combined.first_ns);
+  expect_mean(m.mean[0], -0.017123, -0.166935, -9.621495);
+  expect_mean(m.mean[1], 0.004458, 0.000312, 0.001010);
+
+  const LogStream& accel = stream(*c, "sensor_accel[0]");
+  EXPECT_EQ(accel.count, 6u);
+  EXPECT_EQ(accel.device_id, 2424842u);
+  const Means a = read_means(path, accel);
+  expect_mean(a.mean[0], 0.678418, 0.263326, -9.752327);
+  EXPECT_NEAR(a.temperature, 40.1931, 1e-4);
+  EXPECT_EQ(stream(*c, "sensor_accel[1]").device_id, 3670050u);
+  expect_mean(read_means(path, stream(*c, "sensor_gyro[2]")).mean[1], -0.006827, -0.019316, -0.002458);
+  expect_mean(read_means(path, stream(*c, "sensor_mag[1]")).mean[2], 0.429426, -0.117675, -0.057350);
+  EXPECT_EQ(stream(*c, "sensor_mag[2]").count, 0u);  // subscribed, never written
+
+  const LogStream& vm = stream(*c, "vehicle_magnetometer[0]");
+  EXPECT_EQ(vm.count, 319u);
+  EXPECT_EQ(vm.first_ns, 20'310'847'000);
+  EXPECT_EQ(vm.last_ns, 26'810'846'000);
+  expect_mean(read_means(path, vm).mean[2], 0.430329, -0.117659, -0.058629);
+
+  ASSERT_EQ(c->warnings.size(), 1u);
+  EXPECT_NE(c->warnings[0].find("dropped data once (30 ms in all)"), std::string::npos) << c->warnings[0];
+  bool found = false;
+  for (const LogParameter& p : c->parameters) {
+    if (p.name == "CAL_ACC0_ID") found = true;
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(c->parameters.size(), 980u);
+}
+
+// A later PX4: the structs change (timestamp_sample in vehicle_magnetometer), the names do not.
+TEST(Ulog, RobologsLayoutsAreBuiltFromTheLogsFormats) {
+  const std::string path = kLogs + "robologs_test.ulg";
+  auto c = inspect_ulog(path);
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_TRUE(c->warnings.empty());
+  const LogStream& combined = stream(*c, "sensor_combined[0]");
+  EXPECT_EQ(combined.count, 1737u);
+  EXPECT_EQ(combined.first_ns, 3'271'491'000);
+  EXPECT_EQ(combined.last_ns, 12'208'525'000);
+  const Means m = read_means(path, combined);
+  expect_mean(m.mean[0], -0.456585, 0.204385, -9.746838);
+  expect_mean(m.mean[1], -0.045783, 0.001245, -0.069258);
+  EXPECT_EQ(stream(*c, "sensor_gyro[1]").device_id, 4325386u);
+  expect_mean(read_means(path, stream(*c, "sensor_accel[1]")).mean[0], -0.388180, 0.397118, -7.593769);
+  const LogStream& vm1 = stream(*c, "vehicle_magnetometer[1]");
+  EXPECT_EQ(vm1.count, 19u);
+  EXPECT_EQ(vm1.device_id, 396809u);
+  expect_mean(read_means(path, vm1).mean[2], -0.098088, 0.295121, 0.377304);
+  EXPECT_EQ(c->parameters.size(), 867u);
+}
+
+bool has_warning(const LogContents& c, const std::string& text) {
+  for (const auto& w : c.warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A log cut short by a crash is the normal case: everything before the cut is read, and the
+// warning gives the offset of the message it ends in.
+TEST(Ulog, ALogCutShortIsReadUpToTheCut) {
+  test::TempDir dir;
+  const std::string full = bytes_of(kLogs + "sample_log_small.ulg");
+  auto whole = inspect_ulog(kLogs + "sample_log_small.ulg");
+  ASSERT_TRUE(whole);
+  const std::size_t all = stream(*whole, "sensor_combined[0]").count;
+  std::size_t before = 0;
+  for (double share : {0.3, 0.6, 0.9}) {
+    const auto cut = static_cast<std::size_t>(share * static_cast<double>(full.size())) + 1;
+    const std::string path = dir.write("cut.ulg", full.substr(0, cut));
+    auto c = inspect_ulog(path);
+    ASSERT_TRUE(c) << c.error().message;
+    const std::size_t n = stream(*c, "sensor_combined[0]").count;
+    EXPECT_GT(n, before);
+    EXPECT_LT(n, all);
+    before = n;
+    EXPECT_TRUE(has_warning(*c, path + ":")) << share;
+    EXPECT_TRUE(has_warning(*c, "the log ends within a message")) << share;
+    EXPECT_EQ(read_means(path, stream(*c, "sensor_combined[0]")).rows, n);
+  }
+}
+
+// Damage inside the log: the reader skips to the next sync marker and goes on.
+TEST(Ulog, DamageIsSkippedToTheNextSyncMarker) {
+  test::TempDir dir;
+  std::string bytes = bytes_of(kLogs + "sample_log_small.ulg");
+  const std::size_t at = bytes.size() / 2;
+  for (std::size_t i = 0; i < 200; ++i) bytes[at + i] = static_cast<char>(0xEE);
+  const std::string path = dir.write("damaged.ulg", bytes);
+  auto c = inspect_ulog(path);
+  ASSERT_TRUE(c) << c.error().message;
+  const std::size_t n = stream(*c, "sensor_combined[0]").count;
+  EXPECT_GT(n, 1000u);
+  EXPECT_LT(n, 1298u);
+  EXPECT_TRUE(has_warning(*c, "to the next sync marker"));
+}
+
+TEST(Ulog, NotAULogOrANewerOneIsRefused) {
+  test::TempDir dir;
+  EXPECT_FALSE(is_ulog(dir.write("a.csv", "t,x,y,z\n")));
+  auto none = inspect_ulog(dir.file("missing.ulg"));
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("cannot open"), std::string::npos);
+  // Flag bits with an incompatible bit beyond "data appended".
+  std::string log = "ULog\x01\x12\x35\x01" + std::string(8, '\0');
+  std::string flags(40, '\0');
+  flags[8] = 0x02;
+  log += std::string("\x28\x00", 2) + "B" + flags;
+  auto newer = inspect_ulog(dir.write("newer.ulg", log));
+  ASSERT_FALSE(newer);
+  EXPECT_NE(newer.error().message.find(":16: incompatible flag bits 0x02"), std::string::npos) << newer.error().message;
+}
+
+// Through load_recording, as every command reads a file: the fastest stream with what is needed.
+TEST(Ulog, LoadRecordingChoosesTheFastestStreamHoldingWhatIsNeeded) {
+  LoadOptions o;
+  o.required = {Sensor::magnetometer};
+  std::vector<std::string> warnings;
+  o.warning = [&](const std::string& w) { warnings.push_back(w); };
+  auto mag = load_recording(kLogs + "sample_log_small.ulg", o);
+  ASSERT_TRUE(mag) << mag.error().message;
+  EXPECT_EQ(mag->size(), 319u);  // vehicle_magnetometer at 50 Hz, not sensor_mag at 1 Hz
+  EXPECT_NEAR(mag->rate_hz, 50.0, 0.01);
+  EXPECT_EQ(warnings.size(), 1u);
+  o.required = {Sensor::accelerometer};
+  o.stream = "sensor_accel";
+  o.instance = 2;
+  auto accel = load_recording(kLogs + "sample_log_small.ulg", o);
+  ASSERT_TRUE(accel) << accel.error().message;
+  EXPECT_EQ(accel->size(), 6u);
+  EXPECT_EQ(accel->temperature.size(), 6u);
+  o.stream = "sensor_accel[3]";
+  o.instance = -1;
+  auto missing = load_recording(kLogs + "sample_log_small.ulg", o);
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("no stream sensor_accel[3]; the log has: sensor_accel[0] (accelerometer, 6 "
+                                         "samples)"),
+            std::string::npos)
+      << missing.error().message;
+  o.stream = "sensor_gyro[0]";
+  auto wrong = load_recording(kLogs + "sample_log_small.ulg", o);
+  ASSERT_FALSE(wrong);
+  EXPECT_NE(wrong.error().message.find("stream sensor_gyro[0] holds the gyroscope, not the accelerometer"),
+            std::string::npos)
+      << wrong.error().message;
+}
+
+}  // namespace
+}  // namespace triax::io
