@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -19,7 +20,8 @@ Expected<ByteSource> ByteSource::open(const std::string& path) {
   if (size < 0) return Error{fmt::format("{}: cannot tell its size", path)};
   s.size_ = static_cast<std::uint64_t>(size);
   std::fseek(s.file_.get(), 0, SEEK_SET);
-  s.buffer_.resize(kBuffer + 65536 + 16);
+  // A small file needs no large buffer (the fuzzer opens thousands a second).
+  s.buffer_.resize(static_cast<std::size_t>(std::min<std::uint64_t>(kBuffer, s.size_)) + 16);
   return s;
 }
 

@@ -73,13 +73,14 @@ std::optional<std::uint64_t> u64_at(std::span<const std::uint8_t> payload, const
 }
 
 // What a topic of interest holds, and where.
+// Copies of the fields: a format defined again later must not change a subscription's.
 struct Layout {
   std::vector<Sensor> sensors;
-  std::array<std::array<const Field*, 3>, 3> value{};  // per Sensor, x y z (null: absent)
-  std::array<std::array<std::size_t, 3>, 3> index{};   // element of an array field
-  const Field* time = nullptr;                         // timestamp_sample, else timestamp
-  const Field* temperature = nullptr;
-  const Field* device_id = nullptr;
+  std::array<std::array<Field, 3>, 3> value{};        // per Sensor, x y z
+  std::array<std::array<std::size_t, 3>, 3> index{};  // element of an array field
+  Field time;                                         // timestamp_sample, else timestamp
+  std::optional<Field> temperature;
+  std::optional<Field> device_id;
   std::array<std::string, 3> units;
   std::string note;
 };
@@ -92,24 +93,28 @@ const Field* field(const Format& f, const std::string& name) {
 }
 
 // The IMU topics PX4 logs, by their fields (layouts change between versions, names do not).
+std::optional<Field> copy_of(const Field* f) { return f ? std::optional<Field>(*f) : std::nullopt; }
+
 std::optional<Layout> layout_of(const Format& f) {
   Layout l;
-  l.time = field(f, "timestamp_sample");
-  if (!l.time || l.time->type != "uint64_t") l.time = field(f, "timestamp");
-  if (!l.time || l.time->type != "uint64_t") return std::nullopt;
+  const Field* time = field(f, "timestamp_sample");
+  if (!time || time->type != "uint64_t") time = field(f, "timestamp");
+  if (f.name == "sensor_combined") time = field(f, "timestamp");  // the gyroscope's stamp
+  if (!time || time->type != "uint64_t") return std::nullopt;
+  l.time = *time;
   const auto triple = [&](Sensor s, const char* x, const char* y, const char* z) {
     const Field* a = field(f, x);
     const Field* b = field(f, y);
     const Field* c = field(f, z);
     if (!a || !b || !c) return false;
-    l.value[static_cast<int>(s)] = {a, b, c};
+    l.value[static_cast<int>(s)] = {*a, *b, *c};
     l.sensors.push_back(s);
     return true;
   };
   const auto array3 = [&](Sensor s, const char* name) {
     const Field* a = field(f, name);
     if (!a || a->count != 3) return false;
-    l.value[static_cast<int>(s)] = {a, a, a};
+    l.value[static_cast<int>(s)] = {*a, *a, *a};
     l.index[static_cast<int>(s)] = {0, 1, 2};
     l.sensors.push_back(s);
     return true;
@@ -119,7 +124,6 @@ std::optional<Layout> layout_of(const Format& f) {
   const std::string raw = "the driver's readings, before PX4 applies its calibration (CAL_*)";
   if (f.name == "sensor_combined") {
     // The gyroscope's stamp; the accelerometer's is within a sample of it.
-    l.time = field(f, "timestamp");
     if (!array3(Sensor::accelerometer, "accelerometer_m_s2") || !array3(Sensor::gyroscope, "gyro_rad"))
       return std::nullopt;
     l.note = calibrated;
@@ -128,12 +132,12 @@ std::optional<Layout> layout_of(const Format& f) {
                      : f.name == "sensor_gyro" ? Sensor::gyroscope
                                                : Sensor::magnetometer;
     if (!triple(s, "x", "y", "z")) return std::nullopt;
-    l.temperature = field(f, "temperature");
-    l.device_id = field(f, "device_id");
+    l.temperature = copy_of(field(f, "temperature"));
+    l.device_id = copy_of(field(f, "device_id"));
     l.note = raw;
   } else if (f.name == "vehicle_magnetometer") {
     if (!array3(Sensor::magnetometer, "magnetometer_ga")) return std::nullopt;
-    l.device_id = field(f, "device_id");
+    l.device_id = copy_of(field(f, "device_id"));
     l.note = calibrated;
   } else {
     return std::nullopt;
@@ -438,7 +442,7 @@ void Parser::subscribe(std::span<const std::uint8_t> body) {
     st.name = fmt::format("{}[{}]", s->topic, s->instance);
     st.sensors = s->layout->sensors;
     st.units = s->layout->units;
-    st.temperature = s->layout->temperature != nullptr;
+    st.temperature = s->layout->temperature.has_value();
     st.note = s->layout->note;
     s->wanted = wanted && wanted->topic == st.topic && wanted->instance == st.instance;
   }
@@ -454,19 +458,21 @@ void Parser::data(std::span<const std::uint8_t> body) {
   if (!s.layout || (wanted && !s.wanted)) return;
   const auto payload = body.subspan(2);
   const Layout& l = *s.layout;
-  const auto stamp = u64_at(payload, *l.time);
+  const auto stamp = u64_at(payload, l.time);
   if (!stamp) {
     ++s.stream.skipped;
     return;
   }
-  if (l.device_id && !s.stream.device_id) {
-    if (auto id = number_at(payload, *l.device_id)) s.stream.device_id = static_cast<std::uint32_t>(*id);
+  // PX4's device ids are 32-bit: a field of another type is not one.
+  if (l.device_id && l.device_id->type == "uint32_t" && !s.stream.device_id &&
+      l.device_id->offset + 4 <= payload.size()) {
+    s.stream.device_id = little<std::uint32_t>(payload.data() + l.device_id->offset);
   }
   std::array<Eigen::Vector3d, 3> v;
   for (Sensor sensor : l.sensors) {
     const int k = static_cast<int>(sensor);
     for (int a = 0; a < 3; ++a) {
-      const auto value = number_at(payload, *l.value[k][a], l.index[k][a]);
+      const auto value = number_at(payload, l.value[k][a], l.index[k][a]);
       if (!value || !std::isfinite(*value)) {
         ++s.stream.skipped;
         return;

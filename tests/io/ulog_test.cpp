@@ -220,5 +220,66 @@ TEST(Ulog, LoadRecordingChoosesTheFastestStreamHoldingWhatIsNeeded) {
       << wrong.error().message;
 }
 
+// A ULog written by hand: header, then messages of (type, body).
+class UlogBytes {
+ public:
+  UlogBytes() { bytes_ = std::string("ULog\x01\x12\x35\x01", 8) + std::string(8, '\0'); }
+  UlogBytes& message(char type, const std::string& body) {
+    bytes_ += static_cast<char>(body.size() & 0xFF);
+    bytes_ += static_cast<char>(body.size() >> 8);
+    bytes_ += type;
+    bytes_ += body;
+    return *this;
+  }
+  template <class T>
+  static std::string raw(T v) {
+    return std::string(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+// Found by fuzzing: a device id in a field of another type (here uint64, beyond 32 bits) was
+// converted to 32 bits regardless. Only a 32-bit unsigned field is an id.
+TEST(Ulog, ADeviceIdOfAnotherTypeIsNotAnId) {
+  test::TempDir dir;
+  UlogBytes log;
+  log.message('F', "sensor_mag:uint64_t timestamp;uint64_t device_id;float x;float y;float z;")
+      .message('A', std::string("\x00\x00\x00", 3) + "sensor_mag");
+  for (std::uint64_t i = 1; i <= 3; ++i) {
+    log.message('D', std::string(2, '\0') + UlogBytes::raw<std::uint64_t>(1000 * i) +
+                         UlogBytes::raw<std::uint64_t>(4489190000000000000ull) + UlogBytes::raw(0.1f) +
+                         UlogBytes::raw(0.2f) + UlogBytes::raw(0.3f));
+  }
+  auto c = inspect_ulog(dir.write("id.ulg", log.bytes()));
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_EQ(c->streams.size(), 1u);
+  EXPECT_EQ(c->streams[0].count, 3u);
+  EXPECT_FALSE(c->streams[0].device_id.has_value());
+}
+
+// Found by fuzzing: a format defined again after a subscription to it freed the fields the
+// subscription read (use after free). The subscription keeps the layout it was made with.
+TEST(Ulog, AFormatDefinedAgainLeavesTheSubscriptionsLayout) {
+  test::TempDir dir;
+  UlogBytes log;
+  log.message('F', "sensor_gyro:uint64_t timestamp;float x;float y;float z;")
+      .message('A', std::string("\x00\x00\x00", 3) + "sensor_gyro")
+      .message('F', "sensor_gyro:uint8_t a;");
+  for (std::uint64_t i = 1; i <= 4; ++i) {
+    log.message('D', std::string(2, '\0') + UlogBytes::raw<std::uint64_t>(1000 * i) + UlogBytes::raw(0.5f) +
+                         UlogBytes::raw(-0.25f) + UlogBytes::raw(2.0f));
+  }
+  const std::string path = dir.write("again.ulg", log.bytes());
+  auto c = inspect_ulog(path);
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_EQ(c->streams.size(), 1u);
+  EXPECT_EQ(c->streams[0].count, 4u);
+  const Means m = read_means(path, c->streams[0]);
+  expect_mean(m.mean[1], 0.5, -0.25, 2.0);
+}
+
 }  // namespace
 }  // namespace triax::io
