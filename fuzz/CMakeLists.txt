@@ -30,7 +30,8 @@ add_library(triax_readers STATIC
   ${root}/src/io/byte_source.cpp
   ${root}/src/io/log_stream.cpp
   ${root}/src/io/log_file.cpp
-  ${root}/src/io/ulog.cpp)
+  ${root}/src/io/ulog.cpp
+  ${root}/src/io/stream_collector.cpp)
 target_include_directories(triax_readers PUBLIC ${root}/include ${root}/src)
 target_compile_options(triax_readers PRIVATE ${sanitizers})
 target_link_libraries(triax_readers PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float

@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "byte_source.hpp"
-#include "triax/io/median_step.hpp"
+#include "stream_collector.hpp"
 
 namespace triax::io {
 namespace {
@@ -21,7 +21,6 @@ using detail::little;
 
 constexpr std::array<std::uint8_t, 7> kMagic{0x55, 0x4C, 0x6F, 0x67, 0x01, 0x12, 0x35};
 constexpr std::array<std::uint8_t, 8> kSyncMagic{0x2F, 0x73, 0x13, 0x20, 0x25, 0x0C, 0xBB, 0x12};
-constexpr std::size_t kBlockRows = 4096;
 
 // One field of a format message, its place in the payload resolved.
 struct Field {
@@ -151,15 +150,7 @@ struct Subscription {
   std::string topic;
   int instance = 0;
   std::optional<Layout> layout;
-  LogStream stream;
-  MedianStep steps;
-  bool started = false;
-  std::int64_t last_ns = 0;
-  bool wanted = false;  // read_ulog's stream
-  // The block being filled.
-  std::vector<std::int64_t> t_ns;
-  std::array<Eigen::Matrix3Xd, 3> x;
-  std::vector<double> temperature;
+  std::optional<detail::StreamCollector> collector;  // for the topics of interest
 };
 
 class Parser {
@@ -184,7 +175,6 @@ class Parser {
   void data(std::span<const std::uint8_t> body);
   bool resolve(Format& f, int depth);
   bool resync(std::uint64_t from);
-  void flush(Subscription& s);
   void finish();
 
   std::string path_;
@@ -436,7 +426,7 @@ void Parser::subscribe(std::span<const std::uint8_t> body) {
     }
   }
   if (s->layout) {
-    LogStream& st = s->stream;
+    LogStream st;
     st.topic = s->topic;
     st.instance = s->instance;
     st.name = fmt::format("{}[{}]", s->topic, s->instance);
@@ -444,7 +434,8 @@ void Parser::subscribe(std::span<const std::uint8_t> body) {
     st.units = s->layout->units;
     st.temperature = s->layout->temperature.has_value();
     st.note = s->layout->note;
-    s->wanted = wanted && wanted->topic == st.topic && wanted->instance == st.instance;
+    const bool chosen = wanted && wanted->topic == st.topic && wanted->instance == st.instance;
+    s->collector.emplace(std::move(st), chosen);
   }
   subscriptions_.push_back(s);
   by_id_[id] = s;
@@ -455,86 +446,39 @@ void Parser::data(std::span<const std::uint8_t> body) {
   auto it = by_id_.find(little<std::uint16_t>(body.data()));
   if (it == by_id_.end()) return;
   Subscription& s = *it->second;
-  if (!s.layout || (wanted && !s.wanted)) return;
+  if (!s.collector || (wanted && !s.collector->wanted())) return;
+  detail::StreamCollector& c = *s.collector;
   const auto payload = body.subspan(2);
   const Layout& l = *s.layout;
+  // Microseconds since boot (below 2^52: 142 years, so that nanoseconds fit).
   const auto stamp = u64_at(payload, l.time);
-  if (!stamp) {
-    ++s.stream.skipped;
+  if (!stamp || *stamp > (std::uint64_t{1} << 52)) {
+    c.skip();
     return;
   }
   // PX4's device ids are 32-bit: a field of another type is not one.
-  if (l.device_id && l.device_id->type == "uint32_t" && !s.stream.device_id &&
+  if (l.device_id && l.device_id->type == "uint32_t" && !c.stream().device_id &&
       l.device_id->offset + 4 <= payload.size()) {
-    s.stream.device_id = little<std::uint32_t>(payload.data() + l.device_id->offset);
+    c.stream().device_id = little<std::uint32_t>(payload.data() + l.device_id->offset);
   }
   std::array<Eigen::Vector3d, 3> v;
   for (Sensor sensor : l.sensors) {
     const int k = static_cast<int>(sensor);
     for (int a = 0; a < 3; ++a) {
       const auto value = number_at(payload, l.value[k][a], l.index[k][a]);
-      if (!value || !std::isfinite(*value)) {
-        ++s.stream.skipped;
-        return;
-      }
-      v[k][a] = *value;
+      v[k][a] = value ? *value : std::nan("");
     }
   }
-  // Microseconds since boot; a stamp that does not advance is a repeat, not a sample.
-  if (*stamp > (std::uint64_t{1} << 52)) {
-    ++s.stream.skipped;
-    return;
-  }
-  const auto t_ns = static_cast<std::int64_t>(*stamp) * 1000;
-  if (s.started && t_ns <= s.last_ns) {
-    ++s.stream.skipped;
-    return;
-  }
-  if (!s.started) s.stream.first_ns = t_ns;
-  s.started = true;
-  s.last_ns = t_ns;
-  s.stream.last_ns = t_ns;
-  ++s.stream.count;
-  s.steps.add(t_ns);
-  if (!s.wanted) return;
-  s.t_ns.push_back(t_ns);
-  const std::size_t row = s.t_ns.size() - 1;
-  for (Sensor sensor : l.sensors) {
-    Eigen::Matrix3Xd& x = s.x[static_cast<int>(sensor)];
-    if (x.cols() == 0) x.resize(3, kBlockRows);
-    x.col(static_cast<Eigen::Index>(row)) = v[static_cast<int>(sensor)];
-  }
-  if (l.temperature) {
-    const auto temp = number_at(payload, *l.temperature);
-    s.temperature.push_back(temp ? *temp : std::nan(""));
-  }
-  if (s.t_ns.size() == kBlockRows) flush(s);
-}
-
-void Parser::flush(Subscription& s) {
-  if (s.t_ns.empty()) return;
-  const auto rows = static_cast<Eigen::Index>(s.t_ns.size());
-  std::array<Eigen::Matrix3Xd, 3> parts;
-  LogBlock b;
-  b.t_ns = s.t_ns;
-  for (Sensor sensor : s.layout->sensors) {
-    const int k = static_cast<int>(sensor);
-    parts[k] = s.x[k].leftCols(rows);
-    b.sensors[k] = &parts[k];
-  }
-  if (!s.temperature.empty()) b.temperature = s.temperature;
-  if (sink) sink(b);
-  s.t_ns.clear();
-  s.temperature.clear();
+  std::optional<double> temperature;
+  if (l.temperature) temperature = number_at(payload, *l.temperature);
+  c.add(static_cast<std::int64_t>(*stamp) * 1000, v, temperature, sink);
 }
 
 void Parser::finish() {
   for (auto& s : subscriptions_) {
-    if (!s->layout) continue;
-    if (s->wanted) flush(*s);
-    if (s->steps.steps() > 0)
-      s->stream.rate_hz = 1e9 / static_cast<double>(std::max<std::int64_t>(1, s->steps.median()));
-    contents.streams.push_back(s->stream);
+    if (!s->collector) continue;
+    s->collector->finish(sink);
+    contents.streams.push_back(s->collector->stream());
   }
   std::sort(contents.streams.begin(), contents.streams.end(),
             [](const LogStream& a, const LogStream& b) { return a.name < b.name; });
