@@ -31,13 +31,14 @@ add_library(triax_readers STATIC
   ${root}/src/io/log_stream.cpp
   ${root}/src/io/log_file.cpp
   ${root}/src/io/ulog.cpp
+  ${root}/src/io/dataflash.cpp
   ${root}/src/io/stream_collector.cpp)
 target_include_directories(triax_readers PUBLIC ${root}/include ${root}/src)
 target_compile_options(triax_readers PRIVATE ${sanitizers})
 target_link_libraries(triax_readers PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float
                       Threads::Threads)
 
-foreach(harness text_table npy calibration_json ulog)
+foreach(harness text_table npy calibration_json log)
   add_executable(fuzz_${harness} fuzz_${harness}.cpp)
   target_compile_options(fuzz_${harness} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
   target_link_options(fuzz_${harness} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -9,12 +9,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-120}
 seed=${FUZZ_SEED:-1}
-declare -A runs=([text_table]=${FUZZ_RUNS:-30000} [npy]=${FUZZ_RUNS:-60000} [calibration_json]=${FUZZ_RUNS:-150000} [ulog]=${FUZZ_RUNS:-30000})
+declare -A runs=([text_table]=${FUZZ_RUNS:-30000} [npy]=${FUZZ_RUNS:-60000} [calibration_json]=${FUZZ_RUNS:-150000} [log]=${FUZZ_RUNS:-15000})
 CC=clang-16 CXX=clang++-16 cmake -S fuzz -B build-fuzz >/dev/null
 cmake --build build-fuzz -j2
 mkdir -p build-fuzz/artifacts
 status=0
-for name in text_table npy calibration_json ulog; do
+for name in text_table npy calibration_json log; do
   work=build-fuzz/corpus/$name
   rm -rf "$work" && mkdir -p "$work" && cp fuzz/corpus/$name/* "$work"/
   echo "fuzzing $name: ${runs[$name]} inputs from seed $seed, at most ${seconds} s"

@@ -13,6 +13,7 @@ add_library(triax
   io/log_stream.cpp
   io/log_file.cpp
   io/ulog.cpp
+  io/dataflash.cpp
   io/stream_collector.cpp
   io/recording_merge.cpp
   model/ellipsoid.cpp

@@ -8,6 +8,7 @@ add_executable(triax_tests
   io/npy_test.cpp
   io/median_step_test.cpp
   io/ulog_test.cpp
+  io/dataflash_test.cpp
   io/recording_test.cpp
   io/calibration_json_test.cpp
   io/apply_file_test.cpp

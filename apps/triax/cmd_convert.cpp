@@ -24,7 +24,7 @@ Command add_convert_command(CLI::App& root) {
   app->add_option("--stream", f->in.stream, "The stream, NAME or NAME[N] (default: the fastest IMU stream)");
   app->add_option("--instance", f->in.instance, "The instance of --stream (default 0)");
   return {app, [f]() -> int {
-            if (!io::is_log(f->input)) return fail(Error{fmt::format("{}: not a log triax reads (ULog)", f->input)});
+            if (!io::is_log(f->input)) return fail(Error{fmt::format("{}: not a log triax reads (ULog, DataFlash)", f->input)});
             auto options = load_options(f->in, std::nullopt, {});
             if (!options) return fail(options.error());
             auto rec = load(f->input, *options);

@@ -54,6 +54,18 @@ std::optional<std::span<const std::uint8_t>> ByteSource::take(std::size_t n) {
   return bytes;
 }
 
+bool ByteSource::skip_to(std::uint8_t byte) {
+  while (true) {
+    if (begin_ == end_ && !fill(1)) return false;
+    const std::uint8_t* from = buffer_.data() + begin_;
+    const auto* hit = static_cast<const std::uint8_t*>(std::memchr(from, byte, end_ - begin_));
+    const std::size_t skipped = hit ? static_cast<std::size_t>(hit - from) : end_ - begin_;
+    begin_ += skipped;
+    offset_ += skipped;
+    if (hit) return true;
+  }
+}
+
 void ByteSource::seek(std::uint64_t offset) {
   if (offset >= buffer_at_ && offset <= buffer_at_ + end_) {
     begin_ = static_cast<std::size_t>(offset - buffer_at_);

@@ -28,6 +28,8 @@ class ByteSource {
   // The next n bytes without consuming them.
   std::optional<std::span<const std::uint8_t>> peek(std::size_t n);
   void seek(std::uint64_t offset);
+  // Skips to the next occurrence of `byte` (true), or to the end (false).
+  bool skip_to(std::uint8_t byte);
 
  private:
   struct Closer {

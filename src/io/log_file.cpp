@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "triax/io/dataflash.hpp"
 #include "triax/io/ulog.hpp"
 
 namespace triax::io {
 
 LogFormat log_format(const std::string& path) {
   if (is_ulog(path)) return LogFormat::ulog;
+  if (is_dataflash(path)) return LogFormat::dataflash;
   return LogFormat::none;
 }
 
@@ -18,10 +20,12 @@ Expected<LogContents> inspect_log(const std::string& path, const ProgressCallbac
   switch (log_format(path)) {
     case LogFormat::ulog:
       return inspect_ulog(path, progress);
+    case LogFormat::dataflash:
+      return inspect_dataflash(path, progress);
     case LogFormat::none:
       break;
   }
-  return Error{fmt::format("{}: not a log triax reads (ULog)", path)};
+  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash)", path)};
 }
 
 Status read_log(const std::string& path, const LogStream& stream, const LogSink& sink,
@@ -29,10 +33,12 @@ Status read_log(const std::string& path, const LogStream& stream, const LogSink&
   switch (log_format(path)) {
     case LogFormat::ulog:
       return read_ulog(path, stream, sink, progress);
+    case LogFormat::dataflash:
+      return read_dataflash(path, stream, sink, progress);
     case LogFormat::none:
       break;
   }
-  return Error{fmt::format("{}: not a log triax reads (ULog)", path)};
+  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash)", path)};
 }
 
 Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions& options) {

@@ -180,6 +180,7 @@ class Parser {
   std::string path_;
   ByteSource src_;
   std::map<std::string, Format> formats_;
+  std::map<std::string, std::size_t> parameter_index_;  // in contents.parameters
   std::map<std::uint16_t, std::shared_ptr<Subscription>> by_id_;
   std::vector<std::shared_ptr<Subscription>> subscriptions_;
   std::vector<std::uint64_t> appended_;  // offsets where appended data starts
@@ -253,7 +254,7 @@ Status Parser::run(const ProgressCallback& progress) {
 
 bool Parser::resync(std::uint64_t from) {
   src_.seek(from);
-  while (true) {
+  while (src_.skip_to(kSyncMagic[0])) {
     auto window = src_.peek(kSyncMagic.size());
     if (!window) return false;
     if (std::equal(kSyncMagic.begin(), kSyncMagic.end(), window->begin())) {
@@ -263,6 +264,7 @@ bool Parser::resync(std::uint64_t from) {
     }
     src_.take(1);
   }
+  return false;
 }
 
 Status Parser::message(char type, std::span<const std::uint8_t> body, std::uint64_t at) {
@@ -401,13 +403,12 @@ void Parser::parameter(std::span<const std::uint8_t> body) {
   } else {
     return;
   }
-  for (LogParameter& p : contents.parameters) {
-    if (p.name == name) {
-      p.value = v;
-      return;
-    }
+  auto [it, inserted] = parameter_index_.try_emplace(name, contents.parameters.size());
+  if (inserted) {
+    contents.parameters.push_back({name, v});
+  } else {
+    contents.parameters[it->second].value = v;
   }
-  contents.parameters.push_back({name, v});
 }
 
 void Parser::subscribe(std::span<const std::uint8_t> body) {

@@ -1,0 +1,224 @@
+#include "triax/io/dataflash.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <cstring>
+
+#include "test_helpers.hpp"
+#include "triax/io/log_file.hpp"
+
+namespace triax::io {
+namespace {
+
+const std::string kLog = std::string(TRIAX_TEST_DATA) + "/logs/backend_log_80k.bin";
+
+const LogStream& stream(const LogContents& c, const std::string& name) {
+  for (const LogStream& s : c.streams) {
+    if (s.name == name) return s;
+  }
+  ADD_FAILURE() << "no stream " << name;
+  static const LogStream none;
+  return none;
+}
+
+double parameter(const LogContents& c, const std::string& name) {
+  for (const LogParameter& p : c.parameters) {
+    if (p.name == name) return p.value;
+  }
+  ADD_FAILURE() << "no parameter " << name;
+  return 0;
+}
+
+struct Means {
+  std::size_t rows = 0;
+  std::array<Eigen::Vector3d, 3> mean{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  double temperature = 0;
+};
+
+Means read_means(const std::string& path, const LogStream& s) {
+  Means m;
+  auto status = read_dataflash(path, s, [&](const LogBlock& b) {
+    for (Sensor x : s.sensors) m.mean[static_cast<int>(x)] += b.sensors[static_cast<int>(x)]->rowwise().sum();
+    for (double t : b.temperature) m.temperature += t;
+    m.rows += b.t_ns.size();
+  });
+  EXPECT_TRUE(status) << status.error().message;
+  for (auto& v : m.mean) v /= static_cast<double>(m.rows);
+  m.temperature /= static_cast<double>(m.rows);
+  return m;
+}
+
+// AP_Compass_Backend::correct_field (ArduPilot master, libraries/AP_Compass/AP_Compass_Backend.cpp):
+// mag += offsets; mag *= scale_factor (when in 1/1.5..1.5); mag = M * mag; mag += motor_offset.
+Eigen::Vector3d correct_field(Eigen::Vector3d raw, const Eigen::Vector3d& ofs, const Eigen::Vector3d& dia,
+                              const Eigen::Vector3d& odi, double scale, const Eigen::Vector3d& motor) {
+  raw += ofs;
+  if (scale >= 1.0 / 1.5 && scale <= 1.5) raw *= scale;
+  Eigen::Matrix3d M;
+  M << dia.x(), odi.x(), odi.y(), odi.x(), dia.y(), odi.z(), odi.y(), odi.z(), dia.z();
+  return M * raw + motor;
+}
+
+// The facts of ../shared/data/logs/README.md, and MAG given back raw with the log's parameters.
+TEST(Dataflash, BackendLogHasTheFactsOfItsReadme) {
+  ASSERT_TRUE(is_dataflash(kLog));
+  auto c = inspect_dataflash(kLog);
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->parameters.size(), 1077u);
+  ASSERT_FALSE(c->description.empty());
+  EXPECT_EQ(c->description[0], "ArduCopter V4.6.2 (1ebd4d99)");
+  // 80 KiB of a longer log: the last 2 bytes are the start of a message.
+  ASSERT_EQ(c->warnings.size(), 1u);
+  EXPECT_NE(c->warnings[0].find(":81918: the log ends within a message header (2 bytes left)"), std::string::npos)
+      << c->warnings[0];
+  const LogStream& imu0 = stream(*c, "IMU[0]");
+  EXPECT_EQ(imu0.count, 10u);
+  EXPECT_EQ(imu0.first_ns, 140'209'868'000);
+  EXPECT_EQ(imu0.last_ns, 140'575'610'000);
+  EXPECT_TRUE(imu0.temperature);
+  const Means m0 = read_means(kLog, imu0);
+  EXPECT_NEAR(m0.mean[0].x(), 0.603044, 6e-7);
+  EXPECT_NEAR(m0.mean[0].y(), 0.868615, 6e-7);
+  EXPECT_NEAR(m0.mean[0].z(), -9.759360, 6e-7);
+  EXPECT_NEAR(m0.mean[1].x(), 0.004689, 6e-7);
+  EXPECT_NEAR(m0.mean[1].z(), -0.000334, 6e-7);
+  EXPECT_NEAR(m0.temperature, 37.308687, 6e-7);
+  EXPECT_NEAR(read_means(kLog, stream(*c, "IMU[1]")).mean[0].y(), 0.915751, 6e-7);
+
+  // MAG logs M (s (raw + OFS)) + motor (here MO = 0): its mean, from the README, taken back.
+  for (int i : {0, 1}) {
+    const LogStream& mag = stream(*c, "MAG[" + std::to_string(i) + "]");
+    EXPECT_EQ(mag.count, 4u);
+    EXPECT_EQ(mag.first_ns, 140'286'214'000);
+    EXPECT_EQ(mag.units[2], "mGauss");
+    const std::string n = i == 0 ? "" : "2";
+    Eigen::Vector3d ofs, dia, odi;
+    for (int a = 0; a < 3; ++a) {
+      const std::string axis(1, "XYZ"[a]);
+      ofs[a] = parameter(*c, "COMPASS_OFS" + n + "_" + axis);
+      dia[a] = parameter(*c, "COMPASS_DIA" + n + "_" + axis);
+      odi[a] = parameter(*c, "COMPASS_ODI" + n + "_" + axis);
+    }
+    const Eigen::Vector3d logged =
+        i == 0 ? Eigen::Vector3d(-47.75, -234.75, 453.75) : Eigen::Vector3d(-71.5, -225.75, 446.75);
+    const Eigen::Vector3d raw = read_means(kLog, mag).mean[2];
+    EXPECT_LT((correct_field(raw, ofs, dia, odi, 0.0, Eigen::Vector3d::Zero()) - logged).norm(), 1e-9) << i;
+  }
+  EXPECT_NEAR(parameter(*c, "COMPASS_DIA2_X"), 1.0230, 1e-4);
+}
+
+// A DataFlash log written by hand: FMT messages, then messages of a defined type.
+class DataflashBytes {
+ public:
+  DataflashBytes& format(std::uint8_t type, std::uint8_t length, const std::string& name, const std::string& types,
+                         const std::string& columns) {
+    std::string m("\xA3\x95\x80", 3);
+    m += static_cast<char>(type);
+    m += static_cast<char>(length);
+    m += padded(name, 4) + padded(types, 16) + padded(columns, 64);
+    bytes_ += m;
+    return *this;
+  }
+  DataflashBytes& message(std::uint8_t type, const std::string& payload) {
+    bytes_ += std::string("\xA3\x95", 2) + static_cast<char>(type) + payload;
+    return *this;
+  }
+  template <class T>
+  static std::string raw(T v) {
+    return std::string(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  static std::string padded(const std::string& s, std::size_t n) { return s + std::string(n - s.size(), '\0'); }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+// The round trip ArduPilot makes: raw fields through correct_field with a soft-iron matrix,
+// a scale and a motor offset, logged as whole milligauss; the reader gives the raw field
+// back to within what the rounding leaves. Parameters changed mid-log apply from then on.
+TEST(Dataflash, MagIsGivenBackRawWithTheParametersOfItsTime) {
+  test::TempDir dir;
+  DataflashBytes log;
+  log.format(32, 35, "PARM", "QNff", "TimeUS,Name,Value,Default")
+      .format(113, 35, "MAG", "QBhhhhhhhhhBI", "TimeUS,I,MagX,MagY,MagZ,OfsX,OfsY,OfsZ,MOX,MOY,MOZ,Health,S");
+  const auto parm = [&](const std::string& name, float value) {
+    log.message(32, DataflashBytes::raw<std::uint64_t>(1) + DataflashBytes::padded(name, 16) +
+                        DataflashBytes::raw(value) + DataflashBytes::raw(0.0f));
+  };
+  Eigen::Vector3d ofs(-120.5, 33.25, 80.0), dia(1.05, 0.97, 1.02), odi(0.03, -0.02, 0.01);
+  const double scale = 1.1;
+  const char* axes[3] = {"X", "Y", "Z"};
+  const auto set_all = [&] {
+    for (int a = 0; a < 3; ++a) {
+      parm(std::string("COMPASS_OFS2_") + axes[a], static_cast<float>(ofs[a]));
+      parm(std::string("COMPASS_DIA2_") + axes[a], static_cast<float>(dia[a]));
+      parm(std::string("COMPASS_ODI2_") + axes[a], static_cast<float>(odi[a]));
+    }
+    parm("COMPASS_SCALE2", static_cast<float>(scale));
+  };
+  set_all();
+  sim::Random rng(9);
+  std::vector<Eigen::Vector3d> raws;
+  for (int k = 0; k < 40; ++k) {
+    if (k == 20) {  // a new calibration mid-log
+      ofs = Eigen::Vector3d(10.0, -5.5, 2.0);
+      set_all();
+    }
+    const Eigen::Vector3d raw(rng.uniform(-400, 400), rng.uniform(-400, 400), rng.uniform(-400, 400));
+    const Eigen::Vector3d motor(3.0, -2.0, 1.0);
+    const Eigen::Vector3d field = correct_field(raw, ofs.cast<float>().cast<double>(), dia.cast<float>().cast<double>(),
+                                                odi.cast<float>().cast<double>(), static_cast<float>(scale), motor);
+    std::string p = DataflashBytes::raw<std::uint64_t>(1000000 + 100000 * k) + DataflashBytes::raw<std::uint8_t>(1);
+    for (int a = 0; a < 3; ++a) p += DataflashBytes::raw(static_cast<std::int16_t>(std::lround(field[a])));
+    for (int a = 0; a < 3; ++a) p += DataflashBytes::raw(static_cast<std::int16_t>(std::lround(ofs[a])));
+    for (int a = 0; a < 3; ++a) p += DataflashBytes::raw(static_cast<std::int16_t>(motor[a]));
+    p += DataflashBytes::raw<std::uint8_t>(1) + DataflashBytes::raw<std::uint32_t>(0);
+    log.message(113, p);
+    raws.push_back(raw);
+  }
+  const std::string path = dir.write("mag.bin", log.bytes());
+  auto c = inspect_dataflash(path);
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_TRUE(c->warnings.empty());
+  const LogStream& mag = stream(*c, "MAG[1]");
+  ASSERT_EQ(mag.count, 40u);
+  std::size_t row = 0;
+  // Rounding to whole milligauss moves each axis by 0.5 at most; M^-1 / s grows that by < 1.
+  auto s = read_dataflash(path, mag, [&](const LogBlock& b) {
+    for (Eigen::Index i = 0; i < b.sensors[2]->cols(); ++i, ++row) {
+      EXPECT_LT((b.sensors[2]->col(i) - raws[row]).cwiseAbs().maxCoeff(), 1.0) << row;
+    }
+  });
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_EQ(row, 40u);
+}
+
+// Damage inside the log is passed by scanning for the next header.
+TEST(Dataflash, DamageIsSkippedToTheNextMessage) {
+  test::TempDir dir;
+  std::string bytes = test::read_text(kLog);
+  for (std::size_t i = 0; i < 50; ++i) bytes[60000 + i] = static_cast<char>(0x11);
+  const std::string path = dir.write("damaged.bin", bytes);
+  auto c = inspect_dataflash(path);
+  ASSERT_TRUE(c) << c.error().message;
+  bool skipped = false;
+  for (const auto& w : c->warnings) skipped = skipped || w.find("damaged bytes") != std::string::npos;
+  EXPECT_TRUE(skipped);
+  EXPECT_GE(stream(*c, "IMU[0]").count, 9u);
+  EXPECT_FALSE(is_dataflash(dir.write("text.bin", "t,x,y,z\n")));
+}
+
+TEST(Dataflash, CommandsChooseTheFastestStream) {
+  LoadOptions o;
+  o.required = {Sensor::accelerometer, Sensor::gyroscope};
+  auto rec = load_recording(kLog, o);
+  ASSERT_TRUE(rec) << rec.error().message;
+  EXPECT_EQ(rec->size(), 10u);
+  EXPECT_EQ(rec->temperature.size(), 10u);
+}
+
+}  // namespace
+}  // namespace triax::io
