@@ -14,4 +14,9 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-
 cmake --build build-sanitize -j2 --target triax_tests triax_cli
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_report|python_tests"
+# Left out besides: the statistical tests that repeat one calibration over many seeds (their
+# single-seed siblings run the same code here); under the sanitizers they took 320 s of 425.
+statistical="ImuCalibration.StandardErrorsAreHonest|ImuCalibration.ErrorsCoverPoseErrorsTheModelLacks"
+statistical+="|NoiseFit.RecoveredCoefficientsLieInTheirOwnIntervals|NoiseFit.WhiteNoiseHoldsBeyondTheSensorsFilter"
+statistical+="|MagCalibrator.FullSphereNoWorseThanLi"
+ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_report|python_tests|$statistical"

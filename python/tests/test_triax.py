@@ -193,3 +193,30 @@ def test_imu_matches_the_cli(tmp):
         triax.calibrate_imu(rec.accel, rec.gyro, rec.rate, mag=rec.mag, mag_rate=-1)
     with pytest.raises(ValueError, match="still poses"):
         triax.calibrate_imu(rec.accel[:4000], rec.gyro[:4000], rec.rate)
+
+
+LOGS = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "data", "logs")
+
+
+def test_flight_logs_are_read_as_the_cli_reads_them(tmp):
+    path = os.path.join(LOGS, "sample_log_small.ulg")
+    info = triax.inspect(path)
+    assert info["format"] == "ULog v1"
+    names = [s["name"] for s in info["streams"]]
+    assert "sensor_combined[0]" in names and len(info["parameters"]) == 980
+    with pytest.warns(UserWarning, match="dropped data once"):
+        rec = triax.read(path)
+    assert rec.accel.shape == (1298, 3) and rec.gyro.shape == (1298, 3)
+    np.testing.assert_allclose(rec.accel.mean(axis=0), [-0.017123, -0.166935, -9.621495], atol=6e-7)
+    assert rec.t[0] == pytest.approx(20.326716)
+    with pytest.warns(UserWarning):
+        accel = triax.read(path, stream="sensor_accel", instance=1)
+    assert accel.temperature.shape == (6,) and accel.gyro is None
+    out = os.path.join(tmp, "sc.csv")
+    run("convert", path, "-o", out)
+    assert np.array_equal(triax.read(out).gyro, rec.gyro)
+    with pytest.raises(ValueError, match=r"no stream sensor_accel\[5\]"):
+        triax.read(os.path.join(LOGS, "robologs_test.ulg"), stream="sensor_accel[5]")
+    dataflash = triax.inspect(os.path.join(LOGS, "backend_log_80k.bin"))
+    assert [s["name"] for s in dataflash["streams"]] == ["IMU[0]", "IMU[1]", "MAG[0]", "MAG[1]"]
+    assert "81918" in dataflash["warnings"][0]

@@ -10,7 +10,7 @@ float64 C-order arrays are used in place. Errors are ValueError with the CLI's m
     print(cal.A, cal.b, cal.norm_rms_after)
 """
 from ._triax import (CONVENTION, Calibration, Recording, __version__, allan, calibrate_accel, calibrate_gyro,
-                     calibrate_imu, calibrate_mag, read, static_intervals)
+                     calibrate_imu, calibrate_mag, inspect, read, static_intervals)
 
 __all__ = ["CONVENTION", "Calibration", "Recording", "__version__", "allan", "calibrate_accel", "calibrate_gyro",
-           "calibrate_imu", "calibrate_mag", "read", "static_intervals"]
+           "calibrate_imu", "calibrate_mag", "inspect", "read", "static_intervals"]
