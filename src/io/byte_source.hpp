@@ -3,6 +3,7 @@
 // first (a log cut short). Internal header.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -44,6 +45,17 @@ class ByteSource {
   std::vector<std::uint8_t> buffer_;
   std::size_t begin_ = 0, end_ = 0;  // the buffered bytes not yet handed out
 };
+
+// Whether the file's first bytes are `magic` (false when it cannot be read).
+template <std::size_t N>
+bool file_starts_with(const std::string& path, const std::array<std::uint8_t, N>& magic) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  std::array<std::uint8_t, N> head{};
+  const bool ok = std::fread(head.data(), 1, N, f) == N && head == magic;
+  std::fclose(f);
+  return ok;
+}
 
 // Little-endian values from bytes.
 template <class T>

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "byte_source.hpp"
+#include "log_parse.hpp"
 #include "stream_collector.hpp"
 
 namespace triax::io {
@@ -475,31 +476,16 @@ void Parser::sample(const Format& f, const Kind& k, const std::uint8_t* m) {
 }  // namespace
 
 bool is_dataflash(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
-  std::array<std::uint8_t, 3> head{};
-  const bool ok = std::fread(head.data(), 1, head.size(), f) == head.size() && head[0] == kHead1 && head[1] == kHead2 &&
-                  head[2] == kFmtId;
-  std::fclose(f);
-  return ok;
+  return detail::file_starts_with(path, std::array<std::uint8_t, 3>{kHead1, kHead2, kFmtId});
 }
 
 Expected<LogContents> inspect_dataflash(const std::string& path, const ProgressCallback& progress) {
-  auto source = ByteSource::open(path);
-  if (!source) return source.error();
-  Parser parser(path, std::move(*source));
-  if (auto s = parser.run(progress); !s) return s.error();
-  return std::move(parser.contents);
+  return detail::inspect_with<Parser>(path, progress);
 }
 
 Status read_dataflash(const std::string& path, const LogStream& stream, const LogSink& sink,
                       const ProgressCallback& progress) {
-  auto source = ByteSource::open(path);
-  if (!source) return source.error();
-  Parser parser(path, std::move(*source));
-  parser.wanted = &stream;
-  parser.sink = sink;
-  return parser.run(progress);
+  return detail::read_with<Parser>(path, stream, sink, progress);
 }
 
 }  // namespace triax::io

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "byte_source.hpp"
+#include "log_parse.hpp"
 #include "stream_collector.hpp"
 
 namespace triax::io {
@@ -492,31 +493,15 @@ void Parser::finish() {
 
 }  // namespace
 
-bool is_ulog(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
-  std::array<std::uint8_t, 7> head{};
-  const bool ok = std::fread(head.data(), 1, head.size(), f) == head.size() && head == kMagic;
-  std::fclose(f);
-  return ok;
-}
+bool is_ulog(const std::string& path) { return detail::file_starts_with(path, kMagic); }
 
 Expected<LogContents> inspect_ulog(const std::string& path, const ProgressCallback& progress) {
-  auto source = ByteSource::open(path);
-  if (!source) return source.error();
-  Parser parser(path, std::move(*source));
-  if (auto s = parser.run(progress); !s) return s.error();
-  return std::move(parser.contents);
+  return detail::inspect_with<Parser>(path, progress);
 }
 
 Status read_ulog(const std::string& path, const LogStream& stream, const LogSink& sink,
                  const ProgressCallback& progress) {
-  auto source = ByteSource::open(path);
-  if (!source) return source.error();
-  Parser parser(path, std::move(*source));
-  parser.wanted = &stream;
-  parser.sink = sink;
-  return parser.run(progress);
+  return detail::read_with<Parser>(path, stream, sink, progress);
 }
 
 }  // namespace triax::io

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "log_test_helpers.hpp"
 #include "test_helpers.hpp"
 #include "triax/io/log_file.hpp"
 
@@ -14,14 +15,7 @@ namespace {
 
 const std::string kLog = std::string(TRIAX_TEST_DATA) + "/logs/backend_log_80k.bin";
 
-const LogStream& stream(const LogContents& c, const std::string& name) {
-  for (const LogStream& s : c.streams) {
-    if (s.name == name) return s;
-  }
-  ADD_FAILURE() << "no stream " << name;
-  static const LogStream none;
-  return none;
-}
+const LogStream& stream(const LogContents& c, const std::string& name) { return log_test::stream_named(c, name); }
 
 double parameter(const LogContents& c, const std::string& name) {
   for (const LogParameter& p : c.parameters) {
@@ -31,24 +25,8 @@ double parameter(const LogContents& c, const std::string& name) {
   return 0;
 }
 
-struct Means {
-  std::size_t rows = 0;
-  std::array<Eigen::Vector3d, 3> mean{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  double temperature = 0;
-};
-
-Means read_means(const std::string& path, const LogStream& s) {
-  Means m;
-  auto status = read_dataflash(path, s, [&](const LogBlock& b) {
-    for (Sensor x : s.sensors) m.mean[static_cast<int>(x)] += b.sensors[static_cast<int>(x)]->rowwise().sum();
-    for (double t : b.temperature) m.temperature += t;
-    m.rows += b.t_ns.size();
-  });
-  EXPECT_TRUE(status) << status.error().message;
-  for (auto& v : m.mean) v /= static_cast<double>(m.rows);
-  m.temperature /= static_cast<double>(m.rows);
-  return m;
-}
+using log_test::Means;
+using log_test::read_means;
 
 // AP_Compass_Backend::correct_field (ArduPilot master, libraries/AP_Compass/AP_Compass_Backend.cpp):
 // mag += offsets; mag *= scale_factor (when in 1/1.5..1.5); mag = M * mag; mag += motor_offset.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "log_test_helpers.hpp"
 #include "test_helpers.hpp"
 #include "triax/io/log_file.hpp"
 
@@ -13,36 +14,10 @@ namespace {
 
 const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
 
-const LogStream& stream(const LogContents& c, const std::string& name) {
-  for (const LogStream& s : c.streams) {
-    if (s.name == name) return s;
-  }
-  ADD_FAILURE() << "no stream " << name;
-  static const LogStream none;
-  return none;
-}
+const LogStream& stream(const LogContents& c, const std::string& name) { return log_test::stream_named(c, name); }
 
-struct Means {
-  std::size_t rows = 0;
-  std::array<Eigen::Vector3d, 3> mean{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  double temperature = 0;
-  std::int64_t first_ns = 0, last_ns = 0;
-};
-
-Means read_means(const std::string& path, const LogStream& s) {
-  Means m;
-  auto status = read_ulog(path, s, [&](const LogBlock& b) {
-    if (m.rows == 0) m.first_ns = b.t_ns.front();
-    m.last_ns = b.t_ns.back();
-    for (Sensor x : s.sensors) m.mean[static_cast<int>(x)] += b.sensors[static_cast<int>(x)]->rowwise().sum();
-    for (double t : b.temperature) m.temperature += t;
-    m.rows += b.t_ns.size();
-  });
-  EXPECT_TRUE(status) << status.error().message;
-  for (auto& v : m.mean) v /= static_cast<double>(m.rows);
-  m.temperature /= static_cast<double>(m.rows);
-  return m;
-}
+using log_test::Means;
+using log_test::read_means;
 
 void expect_mean(const Eigen::Vector3d& got, double x, double y, double z) {
   // The README prints 6 decimals.
