@@ -16,6 +16,10 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(FastFloat REQUIRED)
 find_package(Threads REQUIRED)
+# The log readers' decompressors: bz2 and lz4 chunks of ROS 1 bags.
+find_package(BZip2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -32,11 +36,12 @@ add_library(triax_readers STATIC
   ${root}/src/io/log_file.cpp
   ${root}/src/io/ulog.cpp
   ${root}/src/io/dataflash.cpp
+  ${root}/src/io/rosbag.cpp
   ${root}/src/io/stream_collector.cpp)
 target_include_directories(triax_readers PUBLIC ${root}/include ${root}/src)
 target_compile_options(triax_readers PRIVATE ${sanitizers})
 target_link_libraries(triax_readers PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float
-                      Threads::Threads)
+                      Threads::Threads BZip2::BZip2 PkgConfig::LZ4)
 
 foreach(harness text_table npy calibration_json log)
   add_executable(fuzz_${harness} fuzz_${harness}.cpp)

@@ -317,7 +317,8 @@ PYBIND11_MODULE(_triax, m) {
         d["warnings"] = c.warnings;
         return d;
       },
-      py::arg("path"), "The streams, parameters and warnings of a flight log (ULog, DataFlash), as triax inspect.");
+      py::arg("path"),
+      "The streams, parameters and warnings of a flight log (ULog, DataFlash, ROS 1 bag), as triax inspect.");
 
   m.def(
       "static_intervals",

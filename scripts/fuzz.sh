@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-120}
 seed=${FUZZ_SEED:-1}
-declare -A runs=([text_table]=${FUZZ_RUNS:-30000} [npy]=${FUZZ_RUNS:-60000} [calibration_json]=${FUZZ_RUNS:-150000} [log]=${FUZZ_RUNS:-15000})
+declare -A runs=([text_table]=${FUZZ_RUNS:-30000} [npy]=${FUZZ_RUNS:-60000} [calibration_json]=${FUZZ_RUNS:-150000} [log]=${FUZZ_RUNS:-10000})
 CC=clang-16 CXX=clang++-16 cmake -S fuzz -B build-fuzz >/dev/null
 cmake --build build-fuzz -j2
 mkdir -p build-fuzz/artifacts

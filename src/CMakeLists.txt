@@ -14,6 +14,7 @@ add_library(triax
   io/log_file.cpp
   io/ulog.cpp
   io/dataflash.cpp
+  io/rosbag.cpp
   io/stream_collector.cpp
   io/recording_merge.cpp
   model/ellipsoid.cpp
@@ -58,5 +59,6 @@ target_include_directories(triax PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(triax
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float Threads::Threads $<BUILD_INTERFACE:triax_warnings>)
+  PRIVATE Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float Threads::Threads
+          BZip2::BZip2 PkgConfig::LZ4 $<BUILD_INTERFACE:triax_warnings>)
 install(TARGETS triax EXPORT triaxTargets)

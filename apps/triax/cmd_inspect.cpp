@@ -47,11 +47,12 @@ Command add_inspect_command(CLI::App& root) {
     bool json = false;
   };
   auto f = std::make_shared<Flags>();
-  CLI::App* app = root.add_subcommand("inspect", "List the sensor streams of a flight log (ULog)");
+  CLI::App* app =
+      root.add_subcommand("inspect", "List the sensor streams of a flight log or bag (ULog, DataFlash, ROS 1 bag)");
   app->footer(
       "Every command reads a log's stream: name it with --stream NAME[N] (default: the fastest holding the sensors "
       "the command needs).\nExample: triax inspect flight.ulg");
-  app->add_option("LOG", f->input, "Flight log (.ulg)")->required();
+  app->add_option("LOG", f->input, "Flight log or bag (.ulg, .bin, .bag)")->required();
   app->add_flag("--json", f->json, "Print JSON instead of a table");
   return {app, [f]() -> int {
             auto contents = [&] {
@@ -81,9 +82,11 @@ Command add_inspect_command(CLI::App& root) {
             fmt::print("  {:<26} {:>8} {:>10} {:>12} {:>12}  {}\n", "stream", "samples", "rate Hz", "first s", "last s",
                        "holds");
             for (const auto& s : contents->streams) {
-              fmt::print("  {:<26} {:>8} {:>10.4g} {:>12.6f} {:>12.6f}  {}{}\n", s.name, s.count, s.rate_hz,
-                         static_cast<double>(s.first_ns) * 1e-9, static_cast<double>(s.last_ns) * 1e-9, sensors_text(s),
-                         s.device_id ? fmt::format(", device id {}", *s.device_id) : "");
+              fmt::print(
+                  "  {:<26} {:>8} {:>10.4g} {:>12.6f} {:>12.6f}  {}{}{}\n", s.name, s.count, s.rate_hz,
+                  static_cast<double>(s.first_ns) * 1e-9, static_cast<double>(s.last_ns) * 1e-9, sensors_text(s),
+                  s.device_id ? fmt::format(", device id {}", *s.device_id) : "",
+                  s.skipped > 0 ? fmt::format(" ({} skipped: not finite, or a stamp not advancing)", s.skipped) : "");
             }
             std::vector<std::string> notes;
             for (const auto& s : contents->streams) {

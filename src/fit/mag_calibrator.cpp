@@ -169,6 +169,9 @@ void MagCalibrator::add(const Samples& block) {
     const std::size_t first = seen() - static_cast<std::size_t>(n);
     for (Eigen::Index k = 0; k < n; ++k) {
       const Eigen::Vector3d h = block.col(i + k);
+      const double norm = h.norm();
+      norm_min_ = std::min(norm_min_, norm);
+      norm_max_ = std::max(norm_max_, norm);
       int cell = -1;
       if (running_) {
         cell = grid.cell(running_->A * (h - running_->b));
@@ -276,6 +279,15 @@ Expected<Calibration> MagCalibrator::finish() const {
                  coverage_of_directions(all.colwise() - centre).describe() +
                  "; or, for a turn about the vertical only (a table, a ground vehicle), --model planar calibrates "
                  "the horizontal field"};
+  }
+  // A driver that normalises its output (the SparkFun Razor's ROS driver publishes vectors of
+  // norm 1e-4 T) leaves the direction only: no offset can be recovered from it.
+  if (norm_max_ > 0 && norm_max_ - norm_min_ <= 1e-6 * norm_max_) {
+    return Error{fmt::format(
+        "every one of the {} magnetometer samples has the norm {:.6g}: these are directions (a driver that "
+        "normalises its output?), not a measured field, and no offset can be recovered from them; record the "
+        "sensor's raw readings",
+        seen(), norm_max_)};
   }
 
   // 1. The start; the kept samples thinned in its cells (so a long still pose weighs

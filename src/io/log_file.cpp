@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "triax/io/dataflash.hpp"
+#include "triax/io/rosbag.hpp"
 #include "triax/io/ulog.hpp"
 
 namespace triax::io {
@@ -13,6 +14,7 @@ namespace triax::io {
 LogFormat log_format(const std::string& path) {
   if (is_ulog(path)) return LogFormat::ulog;
   if (is_dataflash(path)) return LogFormat::dataflash;
+  if (is_rosbag(path)) return LogFormat::rosbag;
   return LogFormat::none;
 }
 
@@ -22,10 +24,12 @@ Expected<LogContents> inspect_log(const std::string& path, const ProgressCallbac
       return inspect_ulog(path, progress);
     case LogFormat::dataflash:
       return inspect_dataflash(path, progress);
+    case LogFormat::rosbag:
+      return inspect_rosbag(path, progress);
     case LogFormat::none:
       break;
   }
-  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash)", path)};
+  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash, ROS 1 bag)", path)};
 }
 
 Status read_log(const std::string& path, const LogStream& stream, const LogSink& sink,
@@ -35,10 +39,12 @@ Status read_log(const std::string& path, const LogStream& stream, const LogSink&
       return read_ulog(path, stream, sink, progress);
     case LogFormat::dataflash:
       return read_dataflash(path, stream, sink, progress);
+    case LogFormat::rosbag:
+      return read_rosbag(path, stream, sink, progress);
     case LogFormat::none:
       break;
   }
-  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash)", path)};
+  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash, ROS 1 bag)", path)};
 }
 
 Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions& options) {

@@ -69,5 +69,23 @@ TEST(LogCli, CommandsReadTheLogsStreams) {
   EXPECT_NE(out.find("no stream sensor_baro[0]; the log has: sensor_accel[0]"), std::string::npos) << out;
 }
 
+// A ROS 1 bag: the Imu topic by default, NaN magnetometer messages skipped with a warning, and
+// a magnetometer of unit vectors refused for calibration with the reason.
+TEST(LogCli, RosBagsAreReadAndTheirPitfallsNamed) {
+  TempDir dir;
+  std::string out;
+  const std::string logs = std::string(TRIAX_TEST_DATA) + "/logs/";
+  ASSERT_EQ(run(kTriax + " convert " + logs + "phidgets_imu_upside_down.bag -o " + dir.file("imu.csv"), &out), 0)
+      << out;
+  EXPECT_NE(out.find("13964 samples at 250.007 Hz"), std::string::npos) << out;
+  EXPECT_NE(test::read_text(dir.file("imu.csv")).find("\n1360242236.211312933,"), std::string::npos);
+  ASSERT_EQ(
+      run(kTriax + " convert " + logs + "phidgets_imu_upside_down.bag --stream /imu/mag -o " + dir.file("m.csv"), &out),
+      0);
+  EXPECT_NE(out.find("6990 of stream /imu/mag's 13964 samples skipped"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate mag " + logs + "sparkfun_razor.bag -o " + dir.file("mag.json"), &out), 2);
+  EXPECT_NE(out.find("these are directions (a driver that normalises its output?)"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace triax

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -95,6 +96,9 @@ class MagCalibrator {
   MagCalibratorOptions options_;
   QuadricScatter scatter_;
   std::vector<Kept> kept_;
+  // The samples' smallest and largest norm: all alike, they are directions, not a field.
+  double norm_min_ = INFINITY;
+  double norm_max_ = 0.0;
   // Per cell, the kept indices as a max-heap on priority: the top goes first.
   std::array<std::vector<std::size_t>, model::SphereGrid::kCells> cells_;
   std::array<bool, model::SphereGrid::kCells> seen_cells_{};  // by the running fit

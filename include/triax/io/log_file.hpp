@@ -10,7 +10,7 @@
 
 namespace triax::io {
 
-enum class LogFormat { none, ulog, dataflash };
+enum class LogFormat { none, ulog, dataflash, rosbag };
 LogFormat log_format(const std::string& path);
 inline bool is_log(const std::string& path) { return log_format(path) != LogFormat::none; }
 
