@@ -399,6 +399,19 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
                       "streamed calibration and the Allan deviation)",
                       path)};
     }
+    // A log reaches this reader only where a command rewrites text (apply).
+    if (line_no == 1) {
+      const char* log = line.compare(0, 7, "ULog\x01\x12\x35") == 0 ? "a PX4 ULog"
+                        : line.compare(0, 3, "\xA3\x95\x80") == 0   ? "an ArduPilot DataFlash log"
+                        : line.compare(0, 12, "#ROSBAG V2.0") == 0  ? "a ROS 1 bag"
+                                                                    : nullptr;
+      if (log) {
+        return Error{
+            fmt::format("{}: {}, where a text recording was expected (this command rewrites text); write "
+                        "the stream as CSV first: triax convert {} --stream NAME -o REC.csv",
+                        path, log, path)};
+      }
+    }
     // A UTF-8 byte order mark is no part of the first line.
     if (line_no == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     // CR alone ends no line here; found inside one, the file uses it throughout.

@@ -65,6 +65,17 @@ TEST(LogCli, CommandsReadTheLogsStreams) {
   EXPECT_NE(out.find("turn the sensor through all orientations"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " calibrate mag " + kLog + " --stream sensor_mag[2] -o " + dir.file("mag.json"), &out), 2);
   EXPECT_NE(out.find("stream sensor_mag[2] has no samples"), std::string::npos) << out;
+  // apply rewrites text in place: a log is named as such, with the way out.
+  ASSERT_EQ(
+      run(kTriax + " simulate six-position --seed 1 -o " + dir.file("six.csv") + " --truth " + dir.file("truth.json"),
+          &out),
+      0);
+  ASSERT_EQ(run(kTriax + " calibrate accel " + dir.file("six.csv") + " -o " + dir.file("cal.json"), &out), 0) << out;
+  EXPECT_EQ(run(kTriax + " apply " + dir.file("cal.json") + " " + kLog + " -o " + dir.file("applied.csv"), &out), 2);
+  EXPECT_NE(out.find("a PX4 ULog, where a text recording was expected (this command rewrites text); write the "
+                     "stream as CSV first: triax convert"),
+            std::string::npos)
+      << out;
   EXPECT_EQ(run(kTriax + " convert " + kLog + " --stream sensor_baro -o " + dir.file("x.csv"), &out), 2);
   EXPECT_NE(out.find("no stream sensor_baro[0]; the log has: sensor_accel[0]"), std::string::npos) << out;
 }
