@@ -76,6 +76,16 @@ Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions&
   return out;
 }
 
+Status read_chosen(const std::string& path, const ChosenStream& chosen, const LogSink& sink,
+                   const ProgressCallback& progress) {
+  // Reading is the second of the two passes.
+  ProgressCallback second_half;
+  if (progress) {
+    second_half = [&](std::uint64_t done, std::uint64_t total) { progress(total / 2 + done / 2, total); };
+  }
+  return read_log(path, chosen.stream, sink, second_half);
+}
+
 Expected<Recording> load_log(const std::string& path, const LoadOptions& options) {
   auto chosen = choose_stream(path, options);
   if (!chosen) return chosen.error();
@@ -91,12 +101,8 @@ Expected<Recording> load_log(const std::string& path, const LoadOptions& options
   for (Sensor s : kept) rec.sensors[static_cast<int>(s)] = Eigen::Matrix3Xd(3, static_cast<Eigen::Index>(stream.count));
   if (stream.temperature) rec.temperature.reserve(stream.count);
   std::size_t row = 0;
-  ProgressCallback half;
-  if (options.progress) {
-    half = [&](std::uint64_t done, std::uint64_t total) { options.progress(total / 2 + done / 2, total); };
-  }
-  auto s = read_log(
-      path, stream,
+  auto s = read_chosen(
+      path, *chosen,
       [&](const LogBlock& b) {
         const std::size_t n = b.t_ns.size();
         if (row + n > stream.count) return;  // the file changed between the passes
@@ -109,20 +115,15 @@ Expected<Recording> load_log(const std::string& path, const LoadOptions& options
           rec.temperature.insert(rec.temperature.end(), b.temperature.begin(), b.temperature.end());
         row += n;
       },
-      half);
+      options.progress);
   if (!s) return s.error();
   if (row != stream.count) {
     return Error{fmt::format("{}: stream {} gave {} samples on reading and {} on inspection: did the file change?",
                              path, stream.name, row, stream.count)};
   }
   if (rec.temperature.size() != row) rec.temperature.clear();
-  if (row >= 2) {
-    MedianStep steps;
-    for (std::int64_t t : rec.t_ns) steps.add(t);
-    auto rate = rate_from_steps(steps, path);
-    if (!rate) return rate.error();
-    rec.rate_hz = *rate;
-  }
+  // Inspection took the median step of these very stamps (strictly increasing, so it is > 0).
+  if (row >= 2) rec.rate_hz = stream.rate_hz;
   return rec;
 }
 

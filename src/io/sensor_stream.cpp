@@ -82,16 +82,12 @@ Status stream_log(const std::string& path, Sensor sensor, const LoadOptions& opt
   o.required = {sensor};
   auto chosen = choose_stream(path, o);
   if (!chosen) return chosen.error();
-  ProgressCallback second_half;
-  if (options.progress) {
-    second_half = [&](std::uint64_t done, std::uint64_t total) { options.progress(total / 2 + done / 2, total); };
-  }
-  return read_log(
-      path, chosen->stream,
+  return read_chosen(
+      path, *chosen,
       [&](const LogBlock& b) {
         sink({*b.sensors[static_cast<int>(sensor)], options.read_time ? b.t_ns : std::span<const std::int64_t>()});
       },
-      second_half);
+      options.progress);
 }
 
 }  // namespace

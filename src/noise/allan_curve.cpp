@@ -15,22 +15,30 @@ namespace {
 // --taus all: every factor costs a pass over the samples; beyond this many sums, hours of work.
 constexpr double kMostSums = 2e10;
 
+// The largest averaging factor for this many samples (two pairs at least), or the cap.
+std::size_t largest_factor(std::size_t samples, const AllanOptions& options) {
+  const std::size_t top = samples > 0 ? (samples - 1) / 2 : 0;
+  return options.max_factor > 0 ? std::min(top, options.max_factor) : top;
+}
+
+// --taus all costs a pass over the samples per factor.
+bool too_many_sums(std::size_t samples, const AllanOptions& options) {
+  return options.spacing == TauSpacing::all &&
+         static_cast<double>(largest_factor(samples, options)) * static_cast<double>(samples) > kMostSums;
+}
+
 Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& options) {
   if (!(rate_hz > 0)) return Error{"the Allan deviation needs the sample rate: a time column or --rate HZ"};
   if (options.per_decade < 1 || options.per_decade > 1000) {
     return Error{fmt::format("--per-decade {}: expected 1..1000", options.per_decade)};
   }
   if (samples < 5) return Error{fmt::format("only {} samples; the Allan deviation needs at least 5", samples)};
-  if (options.spacing == TauSpacing::all) {
-    // Every factor costs a pass over the samples.
-    std::size_t top = (samples - 1) / 2;
-    if (options.max_factor > 0) top = std::min(top, options.max_factor);
-    if (static_cast<double>(top) * static_cast<double>(samples) > kMostSums) {
-      return Error{
-          fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of work: cap the "
-                      "factors (--max-factor) or space them (octave, decade, or a count per decade)",
-                      top, samples, static_cast<double>(top) * static_cast<double>(samples))};
-    }
+  if (too_many_sums(samples, options)) {
+    const std::size_t top = largest_factor(samples, options);
+    return Error{
+        fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of work: cap the "
+                    "factors (--max-factor) or space them (octave, decade, or a count per decade)",
+                    top, samples, static_cast<double>(top) * static_cast<double>(samples))};
   }
   return Ok{};
 }
@@ -189,11 +197,7 @@ Expected<StreamedPass> stream_pass(const std::string& path, Sensor sensor, const
       engines[k].add(axis.data(), count);
     }
     // Every factor costs a pass: stop the work where check_inputs will refuse it anyway.
-    if (options.spacing == TauSpacing::all) {
-      std::size_t top = (pass.samples - 1) / 2;
-      if (options.max_factor > 0) top = std::min(top, options.max_factor);
-      pass.abandoned = static_cast<double>(top) * static_cast<double>(pass.samples) > kMostSums;
-    }
+    pass.abandoned = too_many_sums(pass.samples, options);
   });
   if (!s) return s.error();
   if (!load.read_time || steps.steps() == 0) {

@@ -30,5 +30,8 @@ struct ChosenStream {
   LogStream stream;
 };
 Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions& options);
+// The chosen stream's samples, progress continuing where choose_stream's left off.
+Status read_chosen(const std::string& path, const ChosenStream& chosen, const LogSink& sink,
+                   const ProgressCallback& progress);
 
 }  // namespace triax::io
