@@ -20,10 +20,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(FastFloat REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
-# The log readers' decompressors: bz2 and lz4 chunks of ROS 1 bags.
-find_package(BZip2 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+include(cmake/triaxLogDependencies.cmake)
 
 add_library(triax_warnings INTERFACE)
 target_compile_options(triax_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null
@@ -65,4 +62,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/triaxConfigVersion.
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/triaxConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/triaxConfigVersion.cmake
+  cmake/triaxLogDependencies.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/triax)

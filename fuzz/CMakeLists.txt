@@ -16,10 +16,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(FastFloat REQUIRED)
 find_package(Threads REQUIRED)
-# The log readers' decompressors: bz2 and lz4 chunks of ROS 1 bags.
-find_package(BZip2 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../cmake/triaxLogDependencies.cmake)
 
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -37,11 +34,15 @@ add_library(triax_readers STATIC
   ${root}/src/io/ulog.cpp
   ${root}/src/io/dataflash.cpp
   ${root}/src/io/rosbag.cpp
+  ${root}/src/io/rosbag2.cpp
+  ${root}/src/io/mcap.cpp
+  ${root}/src/io/ros_message.cpp
+  ${root}/src/io/decompress.cpp
   ${root}/src/io/stream_collector.cpp)
 target_include_directories(triax_readers PUBLIC ${root}/include ${root}/src)
 target_compile_options(triax_readers PRIVATE ${sanitizers})
 target_link_libraries(triax_readers PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float
-                      Threads::Threads BZip2::BZip2 PkgConfig::LZ4)
+                      Threads::Threads ${TRIAX_LOG_LIBRARIES})
 
 foreach(harness text_table npy calibration_json log)
   add_executable(fuzz_${harness} fuzz_${harness}.cpp)

@@ -1,6 +1,5 @@
-// The log readers (ULog, DataFlash, told by the first bytes): inspection, then every stream
-// found, read whole. A stream must give the samples inspection counted, finite, with stamps
-// that increase.
+// The log readers (ULog, DataFlash, ROS 1 bags, MCAP, rosbag2 .db3, told by the first bytes): inspection, then every
+// stream found, read whole. A stream must give the samples inspection counted, finite, with stamps that increase.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>

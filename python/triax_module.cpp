@@ -318,7 +318,7 @@ PYBIND11_MODULE(_triax, m) {
         return d;
       },
       py::arg("path"),
-      "The streams, parameters and warnings of a flight log (ULog, DataFlash, ROS 1 bag), as triax inspect.");
+      "The streams, parameters and warnings of a flight log (ULog, DataFlash, ROS 1 bag, ROS 2 bag, MCAP), as triax inspect.");
 
   m.def(
       "static_intervals",

@@ -15,6 +15,10 @@ add_library(triax
   io/ulog.cpp
   io/dataflash.cpp
   io/rosbag.cpp
+  io/rosbag2.cpp
+  io/mcap.cpp
+  io/ros_message.cpp
+  io/decompress.cpp
   io/stream_collector.cpp
   io/recording_merge.cpp
   model/ellipsoid.cpp
@@ -60,5 +64,5 @@ target_include_directories(triax PUBLIC
 target_link_libraries(triax
   PUBLIC Eigen3::Eigen
   PRIVATE Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json FastFloat::fast_float Threads::Threads
-          BZip2::BZip2 PkgConfig::LZ4 $<BUILD_INTERFACE:triax_warnings>)
+          ${TRIAX_LOG_LIBRARIES} $<BUILD_INTERFACE:triax_warnings>)
 install(TARGETS triax EXPORT triaxTargets)

@@ -10,6 +10,8 @@ add_executable(triax_tests
   io/ulog_test.cpp
   io/dataflash_test.cpp
   io/rosbag_test.cpp
+  io/mcap_test.cpp
+  io/rosbag2_test.cpp
   io/recording_test.cpp
   io/calibration_json_test.cpp
   io/apply_file_test.cpp
@@ -40,7 +42,7 @@ add_executable(triax_tests
   cli/hostile_input_test.cpp
   cli/log_cli_test.cpp
 )
-target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main BZip2::BZip2 PkgConfig::LZ4 triax_warnings)
+target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main ${TRIAX_LOG_LIBRARIES} triax_warnings)
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(triax_tests PRIVATE
   TRIAX_BINARY="$<TARGET_FILE:triax_cli>"

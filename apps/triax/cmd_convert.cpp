@@ -19,13 +19,13 @@ Command add_convert_command(CLI::App& root) {
   app->footer(
       "Time in seconds on the log's own clock, units as triax inspect states them.\n"
       "Example: triax convert flight.ulg --stream sensor_accel[1] -o accel1.csv");
-  app->add_option("LOG", f->input, "Flight log or bag (.ulg, .bin, .bag)")->required();
+  app->add_option("LOG", f->input, "Flight log or bag (.ulg, .bin, .bag, a ROS 2 bag folder, .db3, .mcap)")->required();
   app->add_option("-o,--output", f->output, "CSV file to write ('-': standard output)")->required();
   app->add_option("--stream", f->in.stream, "The stream, NAME or NAME[N] (default: the fastest IMU stream)");
   app->add_option("--instance", f->in.instance, "The instance of --stream (default 0)");
   return {app, [f]() -> int {
             if (!io::is_log(f->input))
-              return fail(Error{fmt::format("{}: not a log triax reads (ULog, DataFlash, ROS 1 bag)", f->input)});
+              return fail(Error{fmt::format("{}: not a log triax reads ({})", f->input, io::kLogFormats)});
             auto options = load_options(f->in, std::nullopt, {});
             if (!options) return fail(options.error());
             auto rec = load(f->input, *options);

@@ -16,7 +16,7 @@ std::string sensors_text(const io::LogStream& s) {
     if (!out.empty()) out += " + ";
     out += fmt::format("{} ({})", to_string(x), s.units[static_cast<std::size_t>(x)]);
   }
-  if (s.temperature) out += " + temperature (deg C)";
+  if (s.temperature) out += out.empty() ? "temperature (deg C)" : " + temperature (deg C)";
   return out;
 }
 
@@ -47,12 +47,12 @@ Command add_inspect_command(CLI::App& root) {
     bool json = false;
   };
   auto f = std::make_shared<Flags>();
-  CLI::App* app =
-      root.add_subcommand("inspect", "List the sensor streams of a flight log or bag (ULog, DataFlash, ROS 1 bag)");
+  CLI::App* app = root.add_subcommand(
+      "inspect", fmt::format("List the sensor streams of a flight log or bag ({})", io::kLogFormats));
   app->footer(
       "Every command reads a log's stream: name it with --stream NAME[N] (default: the fastest holding the sensors "
       "the command needs).\nExample: triax inspect flight.ulg");
-  app->add_option("LOG", f->input, "Flight log or bag (.ulg, .bin, .bag)")->required();
+  app->add_option("LOG", f->input, "Flight log or bag (.ulg, .bin, .bag, a ROS 2 bag folder, .db3, .mcap)")->required();
   app->add_flag("--json", f->json, "Print JSON instead of a table");
   return {app, [f]() -> int {
             auto contents = [&] {

@@ -6,7 +6,9 @@
 #include <cstdio>
 
 #include "triax/io/dataflash.hpp"
+#include "triax/io/mcap.hpp"
 #include "triax/io/rosbag.hpp"
+#include "triax/io/rosbag2.hpp"
 #include "triax/io/ulog.hpp"
 
 namespace triax::io {
@@ -15,6 +17,8 @@ LogFormat log_format(const std::string& path) {
   if (is_ulog(path)) return LogFormat::ulog;
   if (is_dataflash(path)) return LogFormat::dataflash;
   if (is_rosbag(path)) return LogFormat::rosbag;
+  if (is_mcap(path)) return LogFormat::mcap;
+  if (is_rosbag2(path)) return LogFormat::rosbag2;
   return LogFormat::none;
 }
 
@@ -26,10 +30,14 @@ Expected<LogContents> inspect_log(const std::string& path, const ProgressCallbac
       return inspect_dataflash(path, progress);
     case LogFormat::rosbag:
       return inspect_rosbag(path, progress);
+    case LogFormat::rosbag2:
+      return inspect_rosbag2(path, progress);
+    case LogFormat::mcap:
+      return inspect_mcap(path, progress);
     case LogFormat::none:
       break;
   }
-  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash, ROS 1 bag)", path)};
+  return Error{fmt::format("{}: not a log triax reads ({})", path, kLogFormats)};
 }
 
 Status read_log(const std::string& path, const LogStream& stream, const LogSink& sink,
@@ -41,10 +49,14 @@ Status read_log(const std::string& path, const LogStream& stream, const LogSink&
       return read_dataflash(path, stream, sink, progress);
     case LogFormat::rosbag:
       return read_rosbag(path, stream, sink, progress);
+    case LogFormat::rosbag2:
+      return read_rosbag2(path, stream, sink, progress);
+    case LogFormat::mcap:
+      return read_mcap(path, stream, sink, progress);
     case LogFormat::none:
       break;
   }
-  return Error{fmt::format("{}: not a log triax reads (ULog, DataFlash, ROS 1 bag)", path)};
+  return Error{fmt::format("{}: not a log triax reads ({})", path, kLogFormats)};
 }
 
 Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions& options) {

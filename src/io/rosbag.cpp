@@ -1,8 +1,6 @@
 #include "triax/io/rosbag.hpp"
 
-#include <bzlib.h>
 #include <fmt/format.h>
-#include <lz4frame.h>
 
 #include <algorithm>
 #include <array>
@@ -12,15 +10,16 @@
 #include <string_view>
 
 #include "byte_source.hpp"
+#include "decompress.hpp"
 #include "log_parse.hpp"
-#include "stream_collector.hpp"
+#include "ros_message.hpp"
 
 namespace triax::io {
 namespace {
 
 using detail::ByteSource;
 using detail::little;
-using detail::StreamCollector;
+using detail::RosTopics;
 
 constexpr std::string_view kMagic = "#ROSBAG V2.0\n";
 constexpr std::uint8_t kMessage = 0x02, kBagHeader = 0x03, kChunk = 0x05, kConnection = 0x07;
@@ -62,49 +61,6 @@ std::string text_field(const Fields& f, const std::string& name) {
   return it == f.end() ? std::string() : it->second;
 }
 
-// ROS 1 serialization: little-endian, no padding; a string is a uint32 length and its bytes.
-class Reader {
- public:
-  explicit Reader(Bytes b) : b_(b) {}
-  template <class T>
-  std::optional<T> get() {
-    if (sizeof(T) > b_.size() - pos_) return std::nullopt;
-    const T v = little<T>(b_.data() + pos_);
-    pos_ += sizeof(T);
-    return v;
-  }
-  bool skip(std::size_t n) {
-    if (n > b_.size() - pos_) return false;
-    pos_ += n;
-    return true;
-  }
-  bool skip_string() {
-    const auto n = get<std::uint32_t>();
-    return n && skip(*n);
-  }
-  std::optional<Eigen::Vector3d> vector3() {
-    Eigen::Vector3d v;
-    for (int k = 0; k < 3; ++k) {
-      const auto x = get<double>();
-      if (!x) return std::nullopt;
-      v[k] = *x;
-    }
-    return v;
-  }
-
- private:
-  Bytes b_;
-  std::size_t pos_ = 0;
-};
-
-enum class MessageType { imu, magnetic_field };
-
-struct Connection {
-  std::string topic;
-  std::optional<MessageType> type;
-  StreamCollector* collector = nullptr;
-};
-
 class Parser {
  public:
   Parser(std::string path, ByteSource source) : path_(std::move(path)), src_(std::move(source)) {}
@@ -121,8 +77,6 @@ class Parser {
   void connection(const Fields& header, Bytes data);
   void message(const Fields& header, Bytes data);
   void chunk(const Fields& header, Bytes data, std::uint64_t at);
-  // `data` into chunk_, exactly `size` bytes of it (false otherwise).
-  bool decompress(const std::string& compression, Bytes data, std::size_t size);
   // The connections written again after the chunks (where index_pos points), read first, so
   // that a damaged chunk holding a connection's first record does not lose its messages.
   void connections_at(std::uint64_t index_pos);
@@ -131,14 +85,15 @@ class Parser {
 
   std::string path_;
   ByteSource src_;
-  std::map<std::uint32_t, Connection> connections_;
-  std::map<std::string, StreamCollector> streams_;  // by topic
+  std::map<std::uint32_t, int> connections_;  // their RosTopics handles
+  std::optional<RosTopics> topics_;
   std::vector<std::uint8_t> chunk_;
 };
 
 Status Parser::run(const ProgressCallback& progress) {
   contents.path = path_;
   contents.format = "ROS 1 bag 2.0";
+  topics_.emplace(wanted, sink);
   auto magic = src_.take(kMagic.size());
   if (!magic || !std::equal(kMagic.begin(), kMagic.end(), magic->begin())) {
     return Error{fmt::format("{}: not a ROS 1 bag (expected \"#ROSBAG V2.0\" on its first line)", path_)};
@@ -169,10 +124,7 @@ Status Parser::run(const ProgressCallback& progress) {
       progress(src_.offset(), src_.size());
     }
   }
-  for (auto& [topic, c] : streams_) {
-    c.finish(sink);
-    contents.streams.push_back(c.stream());
-  }
+  topics_->finish(contents);
   if (progress) progress(src_.size(), src_.size());
   return Ok{};
 }
@@ -270,8 +222,7 @@ void Parser::chunk(const Fields& header, Bytes data, std::uint64_t at) {
   if (compression == "none") {
     inner = data;
   } else if (compression == "bz2" || compression == "lz4") {
-    // The buffer grows with what decompresses, never to a size the header only claims.
-    if (!decompress(compression, data, *size)) {
+    if (!detail::decompress(*detail::compression_named(compression), data, *size, chunk_)) {
       contents.warnings.push_back(fmt::format("{}:{}: a {} chunk that does not decompress to its {} bytes: skipped",
                                               path_, at, compression, *size));
       return;
@@ -288,133 +239,30 @@ void Parser::chunk(const Fields& header, Bytes data, std::uint64_t at) {
   }
 }
 
-bool Parser::decompress(const std::string& compression, Bytes data, std::size_t size) {
-  chunk_.clear();
-  std::size_t done = 0;
-  const auto grow = [&] {
-    chunk_.resize(std::min(size, std::max<std::size_t>(2 * chunk_.size(), 1u << 16)));
-    return chunk_.size() > done;
-  };
-  if (compression == "bz2") {
-    bz_stream z{};
-    if (BZ2_bzDecompressInit(&z, 0, 0) != BZ_OK) return false;
-    z.next_in = const_cast<char*>(reinterpret_cast<const char*>(data.data()));
-    z.avail_in = static_cast<unsigned int>(data.size());
-    int rc = BZ_OK;
-    while (rc == BZ_OK && grow()) {
-      z.next_out = reinterpret_cast<char*>(chunk_.data() + done);
-      z.avail_out = static_cast<unsigned int>(chunk_.size() - done);
-      rc = BZ2_bzDecompress(&z);
-      const std::size_t before = done;
-      done = chunk_.size() - z.avail_out;
-      if (rc == BZ_OK && done == before && z.avail_in == 0) break;  // the input ran out first
-    }
-    BZ2_bzDecompressEnd(&z);
-    return rc == BZ_STREAM_END && done == size;
-  }
-  // roslz4 writes the LZ4 frame format.
-  LZ4F_dctx* context = nullptr;
-  if (LZ4F_isError(LZ4F_createDecompressionContext(&context, LZ4F_VERSION))) return false;
-  std::size_t read = 0, hint = 1;
-  while (hint != 0 && read < data.size() && grow()) {
-    std::size_t out = chunk_.size() - done, in = data.size() - read;
-    hint = LZ4F_decompress(context, chunk_.data() + done, &out, data.data() + read, &in, nullptr);
-    if (LZ4F_isError(hint)) break;
-    done += out;
-    read += in;
-  }
-  LZ4F_freeDecompressionContext(context);
-  return !LZ4F_isError(hint) && hint == 0 && done == size;
-}
-
 void Parser::connection(const Fields& header, Bytes data) {
   const auto id = u32_field(header, "conn");
   if (!id || connections_.count(*id)) return;  // connections are written again after the chunks
   const auto fields = fields_of(data);
-  Connection c;
-  c.topic = text_field(header, "topic");
-  if (c.topic.empty()) c.topic = text_field(fields, "topic");
-  const std::string type = text_field(fields, "type");
-  if (type == "sensor_msgs/Imu") c.type = MessageType::imu;
-  if (type == "sensor_msgs/MagneticField") c.type = MessageType::magnetic_field;
-  if (c.type && !c.topic.empty()) {
-    auto it = streams_.find(c.topic);
-    if (it == streams_.end()) {
-      LogStream s;
-      s.name = s.topic = c.topic;
-      s.instance = 0;
-      if (*c.type == MessageType::imu) {
-        s.sensors = {Sensor::accelerometer, Sensor::gyroscope};
-      } else {
-        s.sensors = {Sensor::magnetometer};
-      }
-      s.units = {"m/s^2", "rad/s", "T"};
-      s.note = "sensor_msgs/" + std::string(*c.type == MessageType::imu ? "Imu" : "MagneticField") +
-               " at its header stamps (REP 103 units)";
-      const bool chosen = wanted && wanted->topic == s.topic;
-      it = streams_.emplace(c.topic, StreamCollector(std::move(s), chosen)).first;
-    }
-    c.collector = &it->second;
-  }
-  connections_.emplace(*id, std::move(c));
+  std::string topic = text_field(header, "topic");
+  if (topic.empty()) topic = text_field(fields, "topic");
+  connections_.emplace(*id, topics_->topic(topic, text_field(fields, "type")));
 }
 
 void Parser::message(const Fields& header, Bytes data) {
   const auto id = u32_field(header, "conn");
   if (!id) return;
   auto it = connections_.find(*id);
-  if (it == connections_.end() || !it->second.collector) return;
-  StreamCollector& c = *it->second.collector;
-  if (wanted && !c.wanted()) return;
-  Reader r(data);
-  // std_msgs/Header: seq, stamp (sec, nsec), frame_id.
-  const auto seq = r.get<std::uint32_t>();
-  const auto sec = r.get<std::uint32_t>();
-  const auto nsec = r.get<std::uint32_t>();
-  if (!seq || !sec || !nsec || !r.skip_string()) {
-    c.skip();
-    return;
+  if (it == connections_.end() || !topics_->needed(it->second)) return;
+  // The time the bag recorded the message, for messages without a stamp.
+  std::int64_t receive_ns = 0;
+  if (auto time = header.find("time"); time != header.end() && time->second.size() >= 8) {
+    receive_ns = static_cast<std::int64_t>(little<std::uint32_t>(bytes_of(time->second))) * 1'000'000'000 +
+                 little<std::uint32_t>(bytes_of(time->second) + 4);
   }
-  std::int64_t t_ns = static_cast<std::int64_t>(*sec) * 1'000'000'000 + *nsec;
-  if (t_ns == 0) {
-    // No stamp: the time the bag recorded the message.
-    auto time = header.find("time");
-    if (time == header.end() || time->second.size() < 8) {
-      c.skip();
-      return;
-    }
-    t_ns = static_cast<std::int64_t>(little<std::uint32_t>(bytes_of(time->second))) * 1'000'000'000 +
-           little<std::uint32_t>(bytes_of(time->second) + 4);
-  }
-  std::array<Eigen::Vector3d, 3> v;
-  if (it->second.type == MessageType::imu) {
-    // orientation (4), its covariance (9), angular_velocity, its covariance, linear_acceleration.
-    if (!r.skip(13 * 8)) {
-      c.skip();
-      return;
-    }
-    const auto gyro = r.vector3();
-    const bool gyro_cov = r.skip(9 * 8);
-    const auto acc = r.vector3();
-    if (!gyro || !gyro_cov || !acc) {
-      c.skip();
-      return;
-    }
-    v[static_cast<int>(Sensor::gyroscope)] = *gyro;
-    v[static_cast<int>(Sensor::accelerometer)] = *acc;
-  } else {
-    const auto field = r.vector3();
-    if (!field) {
-      c.skip();
-      return;
-    }
-    v[static_cast<int>(Sensor::magnetometer)] = *field;
-  }
-  c.add(t_ns, v, std::nullopt, sink);
+  topics_->message(it->second, detail::RosEncoding::ros1, data, receive_ns);
 }
 
 }  // namespace
-
 bool is_rosbag(const std::string& path) {
   std::array<std::uint8_t, 13> magic{};
   std::copy(kMagic.begin(), kMagic.end(), magic.begin());

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <vector>
 
 #include "triax/io/log_file.hpp"
 
@@ -40,6 +41,37 @@ inline Means read_means(const std::string& path, const LogStream& s) {
   for (auto& v : m.mean) v /= static_cast<double>(m.rows);
   m.temperature /= static_cast<double>(m.rows);
   return m;
+}
+
+// Every sample of a stream, to compare one container with another to the last bit.
+struct Samples {
+  std::vector<std::int64_t> t_ns;
+  std::vector<double> values;  // the stream's sensors, then its temperature, row by row
+  bool operator==(const Samples&) const = default;
+};
+
+inline Samples read_samples(const std::string& path, const LogStream& s) {
+  Samples out;
+  auto status = read_log(path, s, [&](const LogBlock& b) {
+    for (std::size_t i = 0; i < b.t_ns.size(); ++i) {
+      out.t_ns.push_back(b.t_ns[i]);
+      for (Sensor x : s.sensors) {
+        for (int k = 0; k < 3; ++k)
+          out.values.push_back((*b.sensors[static_cast<int>(x)])(k, static_cast<Eigen::Index>(i)));
+      }
+      if (!b.temperature.empty()) out.values.push_back(b.temperature[i]);
+    }
+  });
+  EXPECT_TRUE(status) << status.error().message;
+  return out;
+}
+
+// The samples of stream `name` of the log at `path`.
+inline Samples samples_named(const std::string& path, const std::string& name) {
+  auto c = inspect_log(path);
+  EXPECT_TRUE(c) << c.error().message;
+  if (!c) return {};
+  return read_samples(path, stream_named(*c, name));
 }
 
 }  // namespace triax::io::log_test

@@ -1,5 +1,5 @@
-// A log in any format triax reads, told by its first bytes: inspected, one stream read, or
-// one stream loaded as a Recording (what load_recording and stream_sensor do for a log).
+// A log in any format triax reads, told by its first bytes (a ROS 2 bag folder by its files): inspected, one stream
+// read, or one stream loaded as a Recording (what load_recording and stream_sensor do for a log).
 #pragma once
 
 #include <string>
@@ -10,8 +10,10 @@
 
 namespace triax::io {
 
-enum class LogFormat { none, ulog, dataflash, rosbag };
+enum class LogFormat { none, ulog, dataflash, rosbag, rosbag2, mcap };
 LogFormat log_format(const std::string& path);
+// The formats, as messages and help texts name them.
+inline constexpr const char* kLogFormats = "ULog, DataFlash, ROS 1 bag, ROS 2 bag (sqlite3 or MCAP), MCAP";
 inline bool is_log(const std::string& path) { return log_format(path) != LogFormat::none; }
 
 Expected<LogContents> inspect_log(const std::string& path, const ProgressCallback& progress = {});

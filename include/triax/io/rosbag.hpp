@@ -1,6 +1,6 @@
 // ROS 1 bags (format 2.0), written to the ROS wiki's "Bags/Format/2.0" with rosbag's
-// bag.py as the reference (see docs/formats.md): sensor_msgs/Imu and
-// sensor_msgs/MagneticField topics, chunks uncompressed, bz2 or lz4, each chunk decompressed
+// bag.py as the reference (see docs/formats.md): sensor_msgs/Imu, MagneticField and
+// Temperature topics, chunks uncompressed, bz2 or lz4, each chunk decompressed
 // alone so a bag of any size streams; header stamps (the record time where a stamp is zero).
 // A chunk that does not decompress is skipped with a warning; a bag cut short is read up to
 // the cut.
