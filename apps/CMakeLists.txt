@@ -35,6 +35,8 @@ add_executable(triax_cli
   triax/cmd_static.cpp
   triax/cmd_inspect.cpp
   triax/cmd_convert.cpp
+  triax/cmd_export.cpp
+  triax/export_step.cpp
   triax/cmd_calibrate.cpp
   triax/cmd_calibrate_imu.cpp
   triax/mag_flags.cpp

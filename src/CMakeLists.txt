@@ -19,6 +19,11 @@ add_library(triax
   io/mcap.cpp
   io/ros_message.cpp
   io/decompress.cpp
+  io/parameter_export.cpp
+  io/export_ardupilot.cpp
+  io/export_px4.cpp
+  io/export_kalibr.cpp
+  io/export_ros.cpp
   io/stream_collector.cpp
   io/recording_merge.cpp
   model/ellipsoid.cpp

@@ -12,6 +12,7 @@ add_executable(triax_tests
   io/rosbag_test.cpp
   io/mcap_test.cpp
   io/rosbag2_test.cpp
+  io/parameter_export_test.cpp
   io/recording_test.cpp
   io/calibration_json_test.cpp
   io/apply_file_test.cpp
@@ -41,6 +42,7 @@ add_executable(triax_tests
   cli/cli_test.cpp
   cli/hostile_input_test.cpp
   cli/log_cli_test.cpp
+  cli/export_cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main ${TRIAX_LOG_LIBRARIES} triax_warnings)
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)

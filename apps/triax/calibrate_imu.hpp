@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "export_step.hpp"
 #include "mag_flags.hpp"
 #include "triax/fit/imu_calibration.hpp"
 #include "triax/fit/method.hpp"
@@ -35,6 +36,7 @@ struct ImuRequest {
   std::string output;
   bool update = false;
   std::string field_source;
+  ExportFlags exported;  // --export, when asked
 };
 int calibrate_imu_command(const ImuRequest& request);
 

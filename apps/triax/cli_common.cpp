@@ -21,7 +21,7 @@ std::string& stored_command_line() {
 void set_command_line(std::string line) { stored_command_line() = std::move(line); }
 const std::string& command_line() { return stored_command_line(); }
 
-void add_input_flags(CLI::App* app, InputFlags& flags) {
+void add_input_flags(CLI::App* app, InputFlags& flags, bool with_instance) {
   app->add_option("--columns", flags.columns,
                   "Columns by 1-based number or header name, e.g. t=1,ax=2,ay=3,az=4 (default: from the header)");
   app->add_option("--skip-lines", flags.skip_lines, "Lines of preamble to skip before the header or data");
@@ -30,7 +30,7 @@ void add_input_flags(CLI::App* app, InputFlags& flags) {
   app->add_option("--stream", flags.stream,
                   "A log's stream, NAME or NAME[N] (see triax inspect; default: the fastest holding the sensors "
                   "needed)");
-  app->add_option("--instance", flags.instance, "The instance of --stream (default 0)");
+  if (with_instance) app->add_option("--instance", flags.instance, "The instance of --stream (default 0)");
 }
 
 Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Sensor> primary,

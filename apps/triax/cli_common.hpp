@@ -34,7 +34,7 @@ struct InputFlags {
   std::string stream;  // a log's stream (ULog topic[instance])
   int instance = -1;
 };
-void add_input_flags(CLI::App* app, InputFlags& flags);
+void add_input_flags(CLI::App* app, InputFlags& flags, bool with_instance = true);
 Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Sensor> primary,
                                        std::vector<Sensor> required);
 // "reading FILE: 42.0% (12 MB)" on a terminal, at most every 200 ms, cleared when it goes;
@@ -92,6 +92,7 @@ Command add_demo_command(CLI::App& root);
 Command add_allan_command(CLI::App& root);
 Command add_report_command(CLI::App& root);
 Command add_inspect_command(CLI::App& root);
+Command add_export_command(CLI::App& root);
 Command add_convert_command(CLI::App& root);
 
 // The command line as typed, for the record (reports).

@@ -9,6 +9,7 @@
 
 #include "calibrate_imu.hpp"
 #include "cli_common.hpp"
+#include "export_step.hpp"
 #include "field_angle_check.hpp"
 #include "mag_flags.hpp"
 #include "triax/fit/calibrate.hpp"
@@ -141,6 +142,7 @@ Command add_calibrate_command(CLI::App& root) {
     StaticOptions still;
     MagFlags mag;
     ImuFlags imu;
+    ExportFlags exported;
   };
   auto f = std::make_shared<Flags>();
   CLI::App* app = root.add_subcommand("calibrate", "Calibrate one sensor from a recording");
@@ -149,7 +151,8 @@ Command add_calibrate_command(CLI::App& root) {
       "ml (the default: li refined geometrically, with coverage, model choice and bounds).\n"
       "Example: triax calibrate accel six.csv -o cal.json --gravity 9.80665\n"
       "         triax calibrate imu --accel acc.txt --gyro gyro.txt --gravity 9.81744 -o cal.json\n"
-      "         triax calibrate mag tumble.csv -o cal.json --update");
+      "         triax calibrate mag tumble.csv -o cal.json --update\n"
+      "         triax calibrate mag flight.ulg --stream sensor_mag -o cal.json --export px4 --export-file mag.params");
   app->add_option("SENSOR", f->sensor, "accel, gyro, mag, or imu (all three from one multi-pose recording)")
       ->required();
   app->add_option("FILE", f->input, "Recording (CSV, TSV or whitespace-separated; .npy for mag)");
@@ -172,6 +175,10 @@ Command add_calibrate_command(CLI::App& root) {
   add_static_flags(app, f->still);
   add_mag_flags(app, f->mag);
   add_imu_flags(app, f->imu);
+  app->add_option("--export", f->exported.target,
+                  "Also write the calibration for ardupilot, px4, kalibr or ros (see triax export)");
+  app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");
+  add_export_flags(app, f->exported, "--export-instance");
   return {app, [f]() -> int {
             const bool imu = f->sensor == "imu";
             const auto sensor = sensor_from_string(f->sensor);
@@ -219,6 +226,7 @@ Command add_calibrate_command(CLI::App& root) {
               r.output = f->output;
               r.update = f->update;
               r.field_source = field_source;
+              r.exported = f->exported;
               return calibrate_imu_command(r);
             }
             CalibrateOptions co;
@@ -250,6 +258,8 @@ Command add_calibrate_command(CLI::App& root) {
             if (!run) return fail(run.error());
             Calibration& cal = run->calibration;
             cal.options["input"] = f->input;
+            cal.input_unit = f->exported.raw_units[static_cast<int>(*sensor)];
+            if (cal.input_unit.empty()) record_log_sensor(f->input, f->in, *sensor, cal);
             cal.options["method_requested"] = f->method;
             if (!field_source.empty()) cal.options["field_source"] = field_source;
             if (run->detection) {
@@ -276,15 +286,20 @@ Command add_calibrate_command(CLI::App& root) {
               }
             }
             file[*sensor] = cal;
+            ExportRecording recording;
+            recording.in = f->in;
+            recording.paths[static_cast<int>(*sensor)] = f->input;
             if (f->output.empty()) {
-              fmt::print("{}", io::to_json(file));
               for (const auto& w : cal.warnings) warn(w);
+              if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->input);
+              fmt::print("{}", io::to_json(file));
               return kExitOk;
             }
             if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
             print_summary(*run, f->input);
             if (!field_source.empty()) fmt::print("  field from {}\n", field_source);
             fmt::print("  written to {}\n", f->output);
+            if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->output);
             return kExitOk;
           }};
 }

@@ -152,9 +152,27 @@ int calibrate_imu_command(const ImuRequest& r) {
     if (!r.field_source.empty()) cal->magnetometer->options["field_source"] = r.field_source;
     file[Sensor::magnetometer] = *cal->magnetometer;
   }
+  // The units and device ids the log states, or as given.
+  ExportRecording recording;
+  recording.in = r.in;
+  for (Sensor s : kAllSensors) {
+    auto& c = file[s];
+    if (!c || (s == Sensor::magnetometer && !cal->magnetometer)) continue;
+    const std::string path = s == Sensor::magnetometer    ? (r.imu.mag.empty() ? r.input : r.imu.mag)
+                             : !r.input.empty()           ? r.input
+                             : s == Sensor::accelerometer ? r.imu.accel
+                                                          : r.imu.gyro;
+    recording.paths[static_cast<int>(s)] = path;
+    c->input_unit = r.exported.raw_units[static_cast<int>(s)];
+    if (c->input_unit.empty()) record_log_sensor(path, r.in, s, *c);
+  }
   io::ImuSummary summary = imu_summary(rec, *cal);
   file.imu = summary;
 
+  if (r.output.empty() && !r.exported.target.empty()) {
+    for (const auto& w : cal->warnings) warn(w);
+    return run_export(file, r.exported, recording, source);
+  }
   if (r.output.empty()) {
     fmt::print("{}", io::to_json(file));
   } else {
@@ -187,6 +205,7 @@ int calibrate_imu_command(const ImuRequest& r) {
   if (cal->magnetometer) {
     for (const auto& w : cal->magnetometer->warnings) warn("magnetometer: " + w);
   }
+  if (!r.exported.target.empty()) return run_export(file, r.exported, recording, r.output.empty() ? source : r.output);
   return kExitOk;
 }
 

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands = {add_calibrate_command(app), add_static_command(app),  add_apply_command(app),
                                    add_evaluate_command(app),  add_compare_command(app), add_simulate_command(app),
                                    add_demo_command(app),      add_allan_command(app),   add_report_command(app),
-                                   add_inspect_command(app),   add_convert_command(app)};
+                                   add_inspect_command(app),   add_convert_command(app), add_export_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -238,6 +238,8 @@ json calibration_json(const Calibration& c) {
   j["reference"] = c.reference;
   j["reference_estimated"] = c.reference_estimated;
   j["unit"] = c.unit;
+  if (!c.input_unit.empty()) j["input_unit"] = c.input_unit;
+  if (c.device_id) j["device_id"] = *c.device_id;
   j["samples"] = c.samples;
   j["intervals"] = c.intervals;
   json stats;
@@ -320,6 +322,8 @@ struct Reader {
     c.reference = typed.get(j, name, "reference", 0.0);
     c.reference_estimated = typed.get(j, name, "reference_estimated", false);
     c.unit = typed.get(j, name, "unit", std::string());
+    c.input_unit = typed.get(j, name, "input_unit", std::string());
+    if (j.contains("device_id")) c.device_id = typed.get(j, name, "device_id", std::uint32_t{0});
     c.samples = typed.get(j, name, "samples", std::size_t{0});
     c.intervals = typed.get(j, name, "intervals", std::size_t{0});
     if (j.contains("statistics") && j["statistics"].is_object()) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -76,9 +77,11 @@ struct Calibration {
   bool centered = true;    // mean removed before the fit
   double reference = 1.0;  // expected |x_hat|: gravity or field strength
   bool reference_estimated = false;
-  std::string unit;           // unit of x_hat, e.g. "g", "m/s^2", "uT", "input"
-  std::size_t samples = 0;    // samples the fit used
-  std::size_t intervals = 0;  // static intervals the fit used (0: all samples)
+  std::string unit;                        // unit of x_hat, e.g. "g", "m/s^2", "uT", "input"
+  std::string input_unit;                  // unit of x_m, where the input states it (a log: "m/s^2", "gauss")
+  std::optional<std::uint32_t> device_id;  // the sensor's id in the log (PX4's device_id)
+  std::size_t samples = 0;                 // samples the fit used
+  std::size_t intervals = 0;               // static intervals the fit used (0: all samples)
   FitStatistics stats;
   std::map<std::string, std::string> options;  // method options, for the record
   std::vector<std::string> warnings;

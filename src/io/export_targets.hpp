@@ -1,0 +1,55 @@
+// What each export target holds of a sensor and how its file is written: one file per target
+// (export_ardupilot.cpp, export_px4.cpp, export_kalibr.cpp, export_ros.cpp), and what they
+// share (parameter_export.cpp). Internal header.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <string>
+#include <vector>
+
+#include "triax/io/parameter_export.hpp"
+
+namespace triax::io::detail {
+
+// Sets s.target_A, s.target_b (and s.frame), and says what is dropped; an error where the
+// target cannot take the sensor at all.
+Status ardupilot_hold(TargetSensor& s, const ExportOptions& options);
+Status px4_hold(TargetSensor& s, const ExportOptions& options);
+Status kalibr_hold(TargetSensor& s, const ExportOptions& options);
+Status ros_hold(TargetSensor& s, const ExportOptions& options);
+
+std::string ardupilot_file(const std::vector<TargetSensor>& sensors, const std::vector<DroppedError>& errors,
+                           const ExportOptions& options, const std::string& source);
+std::string px4_file(const std::vector<TargetSensor>& sensors, const std::vector<DroppedError>& errors,
+                     const ExportOptions& options, const std::string& source);
+std::string kalibr_file(const std::vector<TargetSensor>& sensors, const std::vector<DroppedError>& errors,
+                        const ExportOptions& options, const std::string& source);
+std::string ros_file(const std::vector<TargetSensor>& sensors, const std::vector<DroppedError>& errors,
+                     const ExportOptions& options, const std::string& source);
+
+// A = Q P: the rotation and the symmetric positive factor (nothing where det A <= 0).
+struct Polar {
+  Eigen::Matrix3d Q, P;
+};
+std::optional<Polar> polar(const Eigen::Matrix3d& A);
+// M = L Q with L lower triangular of positive diagonal and Q a rotation (nothing where
+// det M <= 0).
+struct LowerRotation {
+  Eigen::Matrix3d L, Q;
+};
+std::optional<LowerRotation> lower_times_rotation(const Eigen::Matrix3d& M);
+// The magnetometer as a symmetric matrix and an offset (ArduPilot, PX4): A's rotation is
+// dropped, or, for a magnetometer fitted alone, moved into s.frame as the fit's convention.
+Status hold_symmetric(TargetSensor& s, const char* target);
+// The angle of a rotation, in degrees.
+double rotation_deg(const Eigen::Matrix3d& R);
+
+// The comment lines every file opens with, and the ones stating what a sensor drops (`mark`
+// starts a comment: "#").
+std::string header_lines(std::string_view mark, ExportTarget target, const std::string& source);
+std::string dropped_lines(std::string_view mark, const TargetSensor& s, const DroppedError& e);
+// A number as the file should hold it: enough digits for a float32 parameter to round-trip.
+inline std::string number(double v) { return fmt::format("{:.9g}", v); }
+
+}  // namespace triax::io::detail
