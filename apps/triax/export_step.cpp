@@ -86,6 +86,10 @@ void record_log_sensor(const std::string& path, const InputFlags& in, Sensor sen
   const std::string unit = chosen->stream.units[static_cast<int>(sensor)];
   if (!unit.empty()) cal.input_unit = unit;
   if (chosen->stream.device_id) cal.device_id = chosen->stream.device_id;
+  // Parameters fitted to what the firmware had calibrated would be applied to raw readings.
+  if (chosen->stream.note.rfind("calibrated", 0) == 0) {
+    cal.options["input_calibrated"] = fmt::format("{} stream {}: {}", path, chosen->stream.name, chosen->stream.note);
+  }
 }
 
 }  // namespace triax::cli

@@ -119,6 +119,14 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
     const auto& cal = file[sensor];
     if (!cal) continue;
     if (target == ExportTarget::kalibr && sensor == Sensor::magnetometer) continue;  // no magnetometer model
+    const bool autopilot = target == ExportTarget::ardupilot || target == ExportTarget::px4;
+    if (auto calibrated = cal->options.find("input_calibrated"); autopilot && calibrated != cal->options.end()) {
+      return Error{fmt::format(
+          "the {} was fitted to readings the firmware had calibrated already ({}): its parameters apply to the raw "
+          "readings, so fit the raw stream instead (PX4: sensor_accel, sensor_gyro, sensor_mag; ArduPilot: ACC, GYR, "
+          "MAG)",
+          to_string(sensor), calibrated->second)};
+    }
     TargetSensor s;
     s.sensor = sensor;
     s.unit = target_unit(target, sensor);

@@ -37,6 +37,22 @@ TEST(ExportCli, CalibrateFromAUlogToPx4Parameters) {
   EXPECT_NE(out.find("model: scale-misalignment"), std::string::npos) << out;
 }
 
+// sensor_combined is what PX4 calibrated: parameters fitted to it would apply to raw readings.
+TEST(ExportCli, AStreamTheFirmwareCalibratedIsRefusedForItsParameters) {
+  TempDir dir;
+  std::string out;
+  EXPECT_EQ(run(kTriax + " calibrate gyro " + kLogs + "robologs_test.ulg --stream sensor_combined -o " +
+                    dir.file("cal.json") + " --export px4 --export-file " + dir.file("gyro.params"),
+                &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("the gyroscope was fitted to readings the firmware had calibrated already"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("stream sensor_combined[0]: calibrated by PX4"), std::string::npos) << out;
+  EXPECT_NE(out.find("fit the raw stream instead (PX4: sensor_accel, sensor_gyro, sensor_mag"), std::string::npos)
+      << out;
+}
+
 TEST(ExportCli, WhatCannotBeExportedIsRefusedWithTheReason) {
   TempDir dir;
   const std::string cal = dir.write("cal.json", R"json({"triax_version": "0.1.0", "convention": "x_hat = A (x_m - b)",
