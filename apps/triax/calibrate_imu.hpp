@@ -45,6 +45,7 @@ int calibrate_imu_command(const ImuRequest& request);
 struct ImuRecording {
   io::Recording imu;
   std::optional<io::Recording> magnetometer;
+  std::string magnetometer_stream;  // a log's magnetometer stream taken beside the IMU's
 };
 Expected<ImuRecording> load_imu_recording(const std::string& input, const InputFlags& in, const ImuFlags& imu);
 // calibrate_imu's options from the flags.

@@ -287,7 +287,7 @@ Command add_calibrate_command(CLI::App& root) {
             }
             file[*sensor] = cal;
             ExportRecording recording;
-            recording.in = f->in;
+            recording.in.fill(f->in);
             recording.paths[static_cast<int>(*sensor)] = f->input;
             if (f->output.empty()) {
               for (const auto& w : cal.warnings) warn(w);

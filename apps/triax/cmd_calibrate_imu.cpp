@@ -6,6 +6,7 @@
 #include "calibrate_imu.hpp"
 #include "triax/fit/imu_calibration.hpp"
 #include "triax/io/calibration_json.hpp"
+#include "triax/io/log_file.hpp"
 #include "triax/io/recording_merge.hpp"
 
 namespace triax::cli {
@@ -75,6 +76,23 @@ Expected<ImuRecording> load_imu_recording(const std::string& input, const InputF
     auto rec = load(input, *o);
     if (!rec) return rec.error();
     out.imu = std::move(*rec);
+    if (imu.mag.empty() && io::is_log(input) && !out.imu.has(Sensor::magnetometer)) {
+      // A log's magnetometer is a stream of its own: the one beside the IMU's.
+      auto chosen = io::choose_stream(input, *o);
+      const io::LogStream* mag = chosen ? io::magnetometer_beside(chosen->contents, chosen->stream) : nullptr;
+      if (mag) {
+        InputFlags mag_in = in;
+        mag_in.stream = mag->name;
+        mag_in.instance = -1;
+        auto m = load_options(mag_in, Sensor::magnetometer, {Sensor::magnetometer});
+        if (!m) return m.error();
+        m->only_required = true;
+        auto mag_rec = load(input, *m);
+        if (!mag_rec) return mag_rec.error();
+        out.magnetometer = std::move(*mag_rec);
+        out.magnetometer_stream = mag->name;
+      }
+    }
   }
   if (!imu.mag.empty()) {
     auto mag = one(imu.mag, Sensor::magnetometer);
@@ -134,6 +152,14 @@ int calibrate_imu_command(const ImuRequest& r) {
   if (!loaded) return fail(loaded.error());
   const io::Recording& rec = loaded->imu;
   auto cal = calibrate_imu(rec, *o, loaded->magnetometer ? &*loaded->magnetometer : nullptr);
+  if (!cal && !loaded->magnetometer_stream.empty() && cal.error().message.rfind("magnetometer: ", 0) == 0) {
+    // The log's magnetometer was taken unasked: the IMU is calibrated without it, and the user told why.
+    warn(fmt::format("{}: the magnetometer stream {} left out: {}", r.input, loaded->magnetometer_stream,
+                     cal.error().message));
+    loaded->magnetometer.reset();
+    loaded->magnetometer_stream.clear();
+    cal = calibrate_imu(rec, *o, nullptr);
+  }
   if (!cal) return fail(cal.error());
 
   io::CalibrationFile file;
@@ -149,12 +175,17 @@ int calibrate_imu_command(const ImuRequest& r) {
   file[Sensor::gyroscope] = cal->gyroscope;
   if (cal->magnetometer) {
     cal->magnetometer->options["input"] = r.imu.mag.empty() ? r.input : r.imu.mag;
+    if (!loaded->magnetometer_stream.empty()) cal->magnetometer->options["stream"] = loaded->magnetometer_stream;
     if (!r.field_source.empty()) cal->magnetometer->options["field_source"] = r.field_source;
     file[Sensor::magnetometer] = *cal->magnetometer;
   }
   // The units and device ids the log states, or as given.
   ExportRecording recording;
-  recording.in = r.in;
+  recording.in.fill(r.in);
+  if (!loaded->magnetometer_stream.empty()) {
+    recording.in[static_cast<int>(Sensor::magnetometer)].stream = loaded->magnetometer_stream;
+    recording.in[static_cast<int>(Sensor::magnetometer)].instance = -1;
+  }
   for (Sensor s : kAllSensors) {
     auto& c = file[s];
     if (!c || (s == Sensor::magnetometer && !cal->magnetometer)) continue;
@@ -164,7 +195,7 @@ int calibrate_imu_command(const ImuRequest& r) {
                                                           : r.imu.gyro;
     recording.paths[static_cast<int>(s)] = path;
     c->input_unit = r.exported.raw_units[static_cast<int>(s)];
-    if (c->input_unit.empty()) record_log_sensor(path, r.in, s, *c);
+    if (c->input_unit.empty()) record_log_sensor(path, recording.in[static_cast<int>(s)], s, *c);
   }
   io::ImuSummary summary = imu_summary(rec, *cal);
   file.imu = summary;

@@ -33,7 +33,7 @@ Command add_export_command(CLI::App& root) {
             auto file = io::read_calibration(f->calibration);
             if (!file) return fail(file.error());
             ExportRecording recording;
-            recording.in = f->in;
+            recording.in.fill(f->in);
             if (!f->recording.empty()) recording.paths.fill(f->recording);
             return run_export(*file, f->exported, recording, f->calibration);
           }};

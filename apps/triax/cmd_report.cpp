@@ -162,7 +162,7 @@ Command add_report_command(CLI::App& root) {
           if (!options) return options.error();
           auto one = load(f->input, *options);
           if (!one) return one.error();
-          return ImuRecording{std::move(*one), std::nullopt};
+          return ImuRecording{std::move(*one), std::nullopt, {}};
         }();
         if (!loaded) return fail(loaded.error());
         const io::Recording& rec = loaded->imu;

@@ -38,7 +38,7 @@ int run_export(const io::CalibrationFile& file, const ExportFlags& flags, const 
       errors.push_back(io::error_over_orientations(s));
       continue;
     }
-    auto load = load_options(recording.in, s.sensor, {s.sensor});
+    auto load = load_options(recording.in[static_cast<int>(s.sensor)], s.sensor, {s.sensor});
     if (!load) return fail(load.error());
     load->only_required = true;
     load->read_time = false;

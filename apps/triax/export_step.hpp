@@ -25,7 +25,7 @@ void add_export_flags(CLI::App* app, ExportFlags& flags, const std::string& inst
 // orientations instead).
 struct ExportRecording {
   std::array<std::string, 3> paths;
-  InputFlags in;
+  std::array<InputFlags, 3> in;  // how each is read (a log's stream)
 };
 
 // Writes the target's file and prints, per sensor, what it drops and the error.

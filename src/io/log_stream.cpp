@@ -81,4 +81,14 @@ const LogStream* find_stream(const LogContents& contents, const StreamRequest& r
   return best;
 }
 
+const LogStream* magnetometer_beside(const LogContents& contents, const LogStream& imu) {
+  const auto calibrated = [](const LogStream& s) { return s.note.rfind("calibrated", 0) == 0; };
+  const LogStream* best = nullptr;
+  for (const LogStream& s : contents.streams) {
+    if (!s.has(Sensor::magnetometer) || s.count < 2 || calibrated(s) != calibrated(imu)) continue;
+    if (!best || s.rate_hz > best->rate_hz) best = &s;
+  }
+  return best;
+}
+
 }  // namespace triax::io

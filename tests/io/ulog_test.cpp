@@ -258,3 +258,29 @@ TEST(Ulog, AFormatDefinedAgainLeavesTheSubscriptionsLayout) {
 
 }  // namespace
 }  // namespace triax::io
+
+namespace triax::io {
+namespace {
+
+// calibrate imu takes a log's magnetometer from the stream beside the IMU's: calibrated by PX4
+// as the IMU stream is (sensor_combined with vehicle_magnetometer), or raw with raw.
+TEST(Ulog, TheMagnetometerBesideAnImuStreamIsCalibratedAsItIs) {
+  auto c = inspect_ulog(std::string(TRIAX_TEST_DATA) + "/logs/sample_log_small.ulg");
+  ASSERT_TRUE(c) << c.error().message;
+  const LogStream* combined = nullptr;
+  const LogStream* raw_accel = nullptr;
+  for (const LogStream& s : c->streams) {
+    if (s.topic == "sensor_combined") combined = &s;
+    if (s.name == "sensor_accel[0]") raw_accel = &s;
+  }
+  ASSERT_TRUE(combined && raw_accel);
+  const LogStream* beside = magnetometer_beside(*c, *combined);
+  ASSERT_TRUE(beside);
+  EXPECT_EQ(beside->name, "vehicle_magnetometer[0]");
+  beside = magnetometer_beside(*c, *raw_accel);
+  ASSERT_TRUE(beside);
+  EXPECT_EQ(beside->topic, "sensor_mag");
+}
+
+}  // namespace
+}  // namespace triax::io

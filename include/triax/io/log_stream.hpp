@@ -68,4 +68,9 @@ struct StreamRequest {
 };
 const LogStream* find_stream(const LogContents& contents, const StreamRequest& request, std::string* why);
 
+// The magnetometer stream beside an IMU stream: one calibrated by the firmware, or not, as
+// `imu` is (PX4's sensor_combined goes with vehicle_magnetometer, sensor_accel with
+// sensor_mag), the fastest of those; nothing where the log has none.
+const LogStream* magnetometer_beside(const LogContents& contents, const LogStream& imu);
+
 }  // namespace triax::io
