@@ -218,5 +218,11 @@ def test_flight_logs_are_read_as_the_cli_reads_them(tmp):
     with pytest.raises(ValueError, match=r"no stream sensor_accel\[5\]"):
         triax.read(os.path.join(LOGS, "robologs_test.ulg"), stream="sensor_accel[5]")
     dataflash = triax.inspect(os.path.join(LOGS, "backend_log_80k.bin"))
-    assert [s["name"] for s in dataflash["streams"]] == ["IMU[0]", "IMU[1]", "MAG[0]", "MAG[1]"]
+    assert [s["name"] for s in dataflash["streams"]] == ["IMU[0]", "IMU[1]", "ISB_GYR[0]", "MAG[0]", "MAG[1]"]
     assert "81918" in dataflash["warnings"][0]
+    # ROS 2: a rosbag2 folder and an MCAP file of the same Razor messages read alike.
+    bag = triax.read(os.path.join(LOGS, "sparkfun_razor_ros2"), stream="/imu/data_raw")
+    mcap = triax.read(os.path.join(LOGS, "sparkfun_razor_uncompressed.mcap"), stream="/imu/data_raw")
+    assert bag.accel.shape == (2144, 3) and np.array_equal(bag.accel, mcap.accel) and np.array_equal(bag.t, mcap.t)
+    temperature = triax.read(os.path.join(LOGS, "inorbit_hardcoded_mag_temp"), stream="/my_temperature")
+    assert temperature.temperature.shape == (17,) and temperature.accel is None

@@ -231,6 +231,19 @@ class Parser {
   std::map<std::string, std::size_t> parameters_;  // index in contents.parameters
   std::map<std::pair<std::string, int>, StreamCollector> streams_;
   bool compass_without_parameters_ = false;
+  // The batch sampler: ISBH announces a batch (sensor, instance, multiplier, first sample's
+  // time, rate), its ISBD packets carry 32 samples a packet.
+  struct Batch {
+    bool gyroscope = false;
+    int instance = 0;
+    double multiplier = 0, rate_hz = 0;
+    double first_us = 0;
+  };
+  void batch_header(const Format& f, const std::uint8_t* m);
+  void batch_data(const Format& f, const std::uint8_t* m);
+  StreamCollector& collector(const std::string& topic, int instance, const std::vector<Sensor>& sensors,
+                             bool temperature, const std::string& note);
+  std::map<int, Batch> batches_;  // by ISBH.N
 };
 
 bool Parser::resync(std::uint64_t from) {
@@ -374,9 +387,84 @@ void Parser::handle(const Format& f, const std::uint8_t* m) {
     }
     return;
   }
+  if (f.name == "ISBH") return batch_header(f, m);
+  if (f.name == "ISBD") return batch_data(f, m);
   auto kind = kinds_.find(m[2]);
   if (kind == kinds_.end() || !kind->second) return;
   sample(f, *kind->second, m);
+}
+
+// AP_InertialSensor::BatchSampler (libraries/AP_InertialSensor/LogStructure.h: ISBH type 0
+// accelerometer, 1 gyroscope; ISBD x, y, z as int16[32], the value raw / mul). Its samples are
+// taken after the backend's _rotate_and_correct_*: calibrated, unfiltered, at the sensor's rate.
+void Parser::batch_header(const Format& f, const std::uint8_t* m) {
+  const Column *n = f.find("N"), *type = f.find("type"), *instance = f.find("instance"), *mul = f.find("mul"),
+               *first = f.find("SampleUS"), *rate = f.find("smp_rate");
+  if (!n || !type || !mul || !first || !rate) return;
+  Batch b;
+  b.gyroscope = number(m, *type).value_or(-1) == 1;
+  const bool accelerometer = number(m, *type).value_or(-1) == 0;
+  b.instance = instance ? static_cast<int>(number(m, *instance).value_or(0)) : 0;
+  b.multiplier = number(m, *mul).value_or(0);
+  b.first_us = number(m, *first).value_or(-1);
+  b.rate_hz = number(m, *rate).value_or(0);
+  const int key = static_cast<int>(number(m, *n).value_or(-1));
+  // A batch that cannot be timed or scaled is no batch: its packets are left.
+  if ((!b.gyroscope && !accelerometer) || !(b.multiplier > 0) || !(b.rate_hz > 0) || !(b.first_us >= 0)) {
+    batches_.erase(key);
+    return;
+  }
+  batches_[key] = b;
+}
+
+void Parser::batch_data(const Format& f, const std::uint8_t* m) {
+  const Column *n = f.find("N"), *seqno = f.find("seqno");
+  const std::array<const Column*, 3> axes{f.find("x"), f.find("y"), f.find("z")};
+  if (!n || !seqno || !axes[0] || !axes[1] || !axes[2]) return;
+  for (const Column* a : axes) {
+    if (a->type != 'a') return;
+  }
+  auto it = batches_.find(static_cast<int>(number(m, *n).value_or(-1)));
+  if (it == batches_.end()) return;
+  const Batch& b = it->second;
+  const Sensor sensor = b.gyroscope ? Sensor::gyroscope : Sensor::accelerometer;
+  StreamCollector& c = collector(b.gyroscope ? "ISB_GYR" : "ISB_ACC", b.instance, {sensor}, false,
+                                 "calibrated by ArduPilot before logging (INS offsets applied), unfiltered at the "
+                                 "sensor's rate: the batch sampler (ISBH/ISBD)");
+  if (wanted && !c.wanted()) return;
+  const double first_sample = 32.0 * number(m, *seqno).value_or(0);
+  std::array<Eigen::Vector3d, 3> v;
+  for (int k = 0; k < 32; ++k) {
+    for (int a = 0; a < 3; ++a) {
+      v[static_cast<int>(sensor)][a] =
+          little<std::int16_t>(m + 3 + axes[static_cast<std::size_t>(a)]->offset + 2 * k) / b.multiplier;
+    }
+    const double t_ns = b.first_us * 1e3 + (first_sample + k) * 1e9 / b.rate_hz;
+    if (!(t_ns < 4.5e18)) {
+      c.skip();
+      continue;
+    }
+    c.add(static_cast<std::int64_t>(std::llround(t_ns)), v, std::nullopt, sink);
+  }
+}
+
+StreamCollector& Parser::collector(const std::string& topic, int instance, const std::vector<Sensor>& sensors,
+                                   bool temperature, const std::string& note) {
+  auto key = std::make_pair(topic, instance);
+  auto it = streams_.find(key);
+  if (it == streams_.end()) {
+    LogStream s;
+    s.topic = topic;
+    s.instance = instance;
+    s.name = fmt::format("{}[{}]", topic, instance);
+    s.sensors = sensors;
+    s.units = {"m/s^2", "rad/s", "mGauss"};
+    s.temperature = temperature;
+    s.note = note;
+    const bool chosen = wanted && wanted->topic == s.topic && wanted->instance == s.instance;
+    it = streams_.emplace(key, StreamCollector(std::move(s), chosen)).first;
+  }
+  return it->second;
 }
 
 // ArduPilot logs MAG as AP_Compass_Backend::correct_field leaves it, in milligauss:
@@ -429,29 +517,12 @@ Eigen::Vector3d Parser::raw_field(const Kind& k, int instance, const std::uint8_
 void Parser::sample(const Format& f, const Kind& k, const std::uint8_t* m) {
   int instance = k.fixed_instance;
   if (k.instance) instance = static_cast<int>(number(m, *k.instance).value_or(0.0));
-  auto key = std::make_pair(k.topic, instance);
-  auto it = streams_.find(key);
-  if (it == streams_.end()) {
-    LogStream s;
-    s.topic = k.topic;
-    s.instance = instance;
-    s.name = fmt::format("{}[{}]", k.topic, instance);
-    s.sensors = k.sensors;
-    s.units = {"m/s^2", "rad/s", "mGauss"};
-    s.temperature = k.temperature != nullptr;
-    if (k.compass) {
-      s.note =
-          "logged with ArduPilot's calibration applied (AP_Compass_Backend::correct_field); given back raw "
-          "(rotated to the body frame) with the log's COMPASS_* parameters";
-    } else if (k.topic == "IMU") {
-      s.note = "calibrated and filtered by ArduPilot before logging (INS_ACCOFFS/ACCSCAL/GYROFFS applied)";
-    } else {
-      s.note = "the sensor's readings before ArduPilot's calibration (raw IMU logging)";
-    }
-    const bool chosen = wanted && wanted->topic == s.topic && wanted->instance == s.instance;
-    it = streams_.emplace(key, StreamCollector(std::move(s), chosen)).first;
-  }
-  StreamCollector& c = it->second;
+  const std::string note =
+      k.compass ? "logged with ArduPilot's calibration applied (AP_Compass_Backend::correct_field); given back raw "
+                  "(rotated to the body frame) with the log's COMPASS_* parameters"
+      : k.topic == "IMU" ? "calibrated and filtered by ArduPilot before logging (INS_ACCOFFS/ACCSCAL/GYROFFS applied)"
+                         : "the sensor's readings before ArduPilot's calibration (raw IMU logging)";
+  StreamCollector& c = collector(k.topic, instance, k.sensors, k.temperature != nullptr, note);
   if (wanted && !c.wanted()) return;
   (void)f;
   const auto stamp = number(m, *k.time);

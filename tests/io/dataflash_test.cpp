@@ -196,6 +196,35 @@ TEST(Dataflash, CommandsChooseTheFastestStream) {
   ASSERT_TRUE(rec) << rec.error().message;
   EXPECT_EQ(rec->size(), 10u);
   EXPECT_EQ(rec->temperature.size(), 10u);
+  // The gyroscope alone: the batch sampler's 2 kHz stream.
+  o.required = {Sensor::gyroscope};
+  o.only_required = true;
+  auto gyro = load_recording(kLog, o);
+  ASSERT_TRUE(gyro) << gyro.error().message;
+  EXPECT_EQ(gyro->size(), 576u);
+}
+
+// The batch sampler (ISBH/ISBD): the README's 576 of 1024 samples (the log is cut), timed from
+// SampleUS at smp_rate, each raw / mul in rad/s.
+TEST(Dataflash, BatchSamplerGivesTheSensorsRateStream) {
+  auto c = inspect_dataflash(kLog);
+  ASSERT_TRUE(c) << c.error().message;
+  const LogStream* batch = nullptr;
+  for (const LogStream& s : c->streams) {
+    if (s.name == "ISB_GYR[0]") batch = &s;
+  }
+  ASSERT_TRUE(batch);
+  EXPECT_EQ(batch->count, 576u);
+  EXPECT_EQ(batch->first_ns, 140184099000);
+  // The README prints smp_rate to 3 decimals: 575 samples at it are known to 0.0005/2000 of 0.29 s.
+  EXPECT_NEAR(static_cast<double>(batch->last_ns), 140184099000 + 575 * 1e9 / 2000.315, 100);
+  EXPECT_NEAR(batch->rate_hz, 2000.315, 0.01);
+  EXPECT_EQ(batch->sensors, std::vector<Sensor>{Sensor::gyroscope});
+  EXPECT_EQ(batch->note.rfind("calibrated by ArduPilot", 0), 0u);
+  const auto m = read_means(kLog, *batch);
+  EXPECT_NEAR(m.mean[1][0], 0.004281, 6e-7);
+  EXPECT_NEAR(m.mean[1][1], -0.002134, 6e-7);
+  EXPECT_NEAR(m.mean[1][2], -0.000139, 6e-7);
 }
 
 }  // namespace
