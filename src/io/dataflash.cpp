@@ -242,8 +242,15 @@ class Parser {
   void batch_header(const Format& f, const std::uint8_t* m);
   void batch_data(const Format& f, const std::uint8_t* m);
   StreamCollector& collector(const std::string& topic, int instance, const std::vector<Sensor>& sensors,
-                             bool temperature, const std::string& note);
+                             bool temperature, const std::string& note,
+                             const std::array<std::string, 3>& units = {"m/s^2", "rad/s", "mGauss"});
   std::map<int, Batch> batches_;  // by ISBH.N
+  // FMTU/UNIT/MULT: each format's columns' unit and multiplier ids, and what the ids mean.
+  void units_message(const Format& f, const std::uint8_t* m);
+  std::array<std::string, 3> stream_units(std::uint8_t type, const Format& f, const Kind& k) const;
+  std::map<std::uint8_t, std::pair<std::string, std::string>> column_units_;  // by format type
+  std::map<char, std::string> unit_labels_;
+  std::map<char, double> multipliers_;
 };
 
 bool Parser::resync(std::uint64_t from) {
@@ -387,11 +394,58 @@ void Parser::handle(const Format& f, const std::uint8_t* m) {
     }
     return;
   }
+  if (f.name == "FMTU" || f.name == "UNIT" || f.name == "MULT") return units_message(f, m);
   if (f.name == "ISBH") return batch_header(f, m);
   if (f.name == "ISBD") return batch_data(f, m);
   auto kind = kinds_.find(m[2]);
   if (kind == kinds_.end() || !kind->second) return;
   sample(f, *kind->second, m);
+}
+
+// libraries/AP_Logger/LogStructure.h: FMTU gives, per format, a unit id and a multiplier id
+// per column (UnitIds, MultIds); UNIT and MULT say what the ids are ("m/s/s", 1e-3). The
+// multipliers describe the scaling the format characters already apply (c, C, e, E) or the
+// one the value is in (MAG's int16 milligauss: Gauss x 1e-3): they name the unit, and are
+// never applied a second time.
+void Parser::units_message(const Format& f, const std::uint8_t* m) {
+  if (f.name == "FMTU") {
+    const Column *type = f.find("FmtType"), *units = f.find("UnitIds"), *mults = f.find("MultIds");
+    if (type && units && mults) {
+      column_units_[static_cast<std::uint8_t>(number(m, *type).value_or(0))] = {text(m, *units), text(m, *mults)};
+    }
+  } else if (f.name == "UNIT") {
+    const Column *id = f.find("Id"), *label = f.find("Label");
+    if (id && label) unit_labels_[static_cast<char>(number(m, *id).value_or(0))] = text(m, *label);
+  } else {
+    const Column *id = f.find("Id"), *mult = f.find("Mult");
+    if (id && mult) multipliers_[static_cast<char>(number(m, *id).value_or(0))] = number(m, *mult).value_or(0);
+  }
+}
+
+std::array<std::string, 3> Parser::stream_units(std::uint8_t type, const Format& f, const Kind& k) const {
+  std::array<std::string, 3> units{"m/s^2", "rad/s", "mGauss"};
+  auto ids = column_units_.find(type);
+  if (ids == column_units_.end()) return units;  // an older log: the units ArduPilot has always used
+  for (Sensor s : k.sensors) {
+    const Column* column = k.value[static_cast<int>(s)][0];
+    const auto index = static_cast<std::size_t>(column - f.columns.data());
+    if (index >= ids->second.first.size() || index >= ids->second.second.size()) continue;
+    auto label = unit_labels_.find(ids->second.first[index]);
+    auto mult = multipliers_.find(ids->second.second[index]);
+    if (label == unit_labels_.end()) continue;
+    std::string name = label->second == "m/s/s" ? "m/s^2" : label->second == "Gauss" ? "gauss" : label->second;
+    // The format character's own scaling is the multiplier's: only MAG's int16 milligauss is left.
+    const bool scaled_by_type = std::string("cCeEL").find(column->type) != std::string::npos;
+    if (mult != multipliers_.end() && !scaled_by_type && mult->second != 1 && mult->second != 0) {
+      if (std::abs(mult->second - 1e-3) < 1e-12) {
+        name = name == "gauss" ? "mGauss" : "m" + name;
+      } else {
+        name = fmt::format("{} x {}", name, mult->second);
+      }
+    }
+    units[static_cast<int>(s)] = name;
+  }
+  return units;
 }
 
 // AP_InertialSensor::BatchSampler (libraries/AP_InertialSensor/LogStructure.h: ISBH type 0
@@ -449,7 +503,7 @@ void Parser::batch_data(const Format& f, const std::uint8_t* m) {
 }
 
 StreamCollector& Parser::collector(const std::string& topic, int instance, const std::vector<Sensor>& sensors,
-                                   bool temperature, const std::string& note) {
+                                   bool temperature, const std::string& note, const std::array<std::string, 3>& units) {
   auto key = std::make_pair(topic, instance);
   auto it = streams_.find(key);
   if (it == streams_.end()) {
@@ -458,7 +512,7 @@ StreamCollector& Parser::collector(const std::string& topic, int instance, const
     s.instance = instance;
     s.name = fmt::format("{}[{}]", topic, instance);
     s.sensors = sensors;
-    s.units = {"m/s^2", "rad/s", "mGauss"};
+    s.units = units;
     s.temperature = temperature;
     s.note = note;
     const bool chosen = wanted && wanted->topic == s.topic && wanted->instance == s.instance;
@@ -522,7 +576,8 @@ void Parser::sample(const Format& f, const Kind& k, const std::uint8_t* m) {
                   "(rotated to the body frame) with the log's COMPASS_* parameters"
       : k.topic == "IMU" ? "calibrated and filtered by ArduPilot before logging (INS_ACCOFFS/ACCSCAL/GYROFFS applied)"
                          : "the sensor's readings before ArduPilot's calibration (raw IMU logging)";
-  StreamCollector& c = collector(k.topic, instance, k.sensors, k.temperature != nullptr, note);
+  StreamCollector& c =
+      collector(k.topic, instance, k.sensors, k.temperature != nullptr, note, stream_units(m[2], f, k));
   if (wanted && !c.wanted()) return;
   (void)f;
   const auto stamp = number(m, *k.time);

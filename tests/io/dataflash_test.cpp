@@ -204,6 +204,43 @@ TEST(Dataflash, CommandsChooseTheFastestStream) {
   EXPECT_EQ(gyro->size(), 576u);
 }
 
+// The units come from FMTU, UNIT and MULT where the log has them: MAG's int16 with Gauss x
+// 1e-3 is milligauss; an IMU whose FMTU says g would say so (and export would convert it).
+TEST(Dataflash, UnitsAreTheOnesTheLogStates) {
+  test::TempDir dir;
+  DataflashBytes log;
+  log.format(40, 76, "UNIT", "QbZ", "TimeUS,Id,Label")
+      .format(41, 20, "MULT", "Qbd", "TimeUS,Id,Mult")
+      .format(42, 44, "FMTU", "QBNN", "TimeUS,FmtType,UnitIds,MultIds")
+      .format(43, 32, "ACC", "QBQfff", "TimeUS,I,SampleUS,AccX,AccY,AccZ");
+  const auto unit = [&](char id, const std::string& label) {
+    log.message(40, DataflashBytes::raw<std::uint64_t>(1) + DataflashBytes::raw(static_cast<std::int8_t>(id)) +
+                        DataflashBytes::padded(label, 64));
+  };
+  unit('s', "s");
+  unit('#', "instance");
+  unit('k', "km/s/s");
+  log.message(41, DataflashBytes::raw<std::uint64_t>(1) + DataflashBytes::raw(static_cast<std::int8_t>('C')) +
+                      DataflashBytes::raw(1e-3));
+  log.message(41, DataflashBytes::raw<std::uint64_t>(1) + DataflashBytes::raw(static_cast<std::int8_t>('-')) +
+                      DataflashBytes::raw(0.0));
+  log.message(42, DataflashBytes::raw<std::uint64_t>(1) + DataflashBytes::raw<std::uint8_t>(43) +
+                      DataflashBytes::padded("s#skkk", 16) + DataflashBytes::padded("C--CCC", 16));
+  for (int k = 0; k < 5; ++k) {
+    log.message(43, DataflashBytes::raw<std::uint64_t>(1000 * k) + DataflashBytes::raw<std::uint8_t>(0) +
+                        DataflashBytes::raw<std::uint64_t>(1000 * k) + DataflashBytes::raw(0.5f) +
+                        DataflashBytes::raw(0.25f) + DataflashBytes::raw(9.8f));
+  }
+  auto c = inspect_dataflash(dir.write("units.bin", log.bytes()));
+  ASSERT_TRUE(c) << c.error().message;
+  // km/s/s x 1e-3 (a made-up unit: said as it is, with the prefix).
+  EXPECT_EQ(stream(*c, "ACC[0]").units[0], "mkm/s/s");
+  auto backend = inspect_dataflash(kLog);
+  ASSERT_TRUE(backend);
+  EXPECT_EQ(stream(*backend, "MAG[0]").units[2], "mGauss");
+  EXPECT_EQ(stream(*backend, "IMU[0]").units[0], "m/s^2");
+}
+
 // The batch sampler (ISBH/ISBD): the README's 576 of 1024 samples (the log is cut), timed from
 // SampleUS at smp_rate, each raw / mul in rad/s.
 TEST(Dataflash, BatchSamplerGivesTheSensorsRateStream) {
