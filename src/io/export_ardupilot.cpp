@@ -48,14 +48,10 @@ Status ardupilot_hold(TargetSensor& s, const ExportOptions& options) {
         return Error{
             "the accelerometer's offset is exactly zero, which ArduPilot reads as \"not calibrated\": fit the offset"};
       }
-      s.target_A = s.A.diagonal().asDiagonal();
-      s.target_b = s.b;
-      if (!s.A.isDiagonal(0)) s.dropped.push_back("the cross-axis terms of A (ArduPilot holds one scale per axis)");
+      hold_per_axis(s, "ArduPilot");
       break;
     case Sensor::gyroscope:
-      s.target_A = Eigen::Matrix3d::Identity();
-      s.target_b = s.b;
-      if (!s.A.isIdentity(0)) s.dropped.push_back("the scale and misalignment A (ArduPilot holds the offset alone)");
+      hold_offset(s, "ArduPilot");
       break;
     case Sensor::magnetometer:
       return hold_symmetric(s, "ArduPilot");

@@ -43,15 +43,10 @@ Status px4_hold(TargetSensor& s, const ExportOptions& options) {
   }
   switch (s.sensor) {
     case Sensor::accelerometer:
-      s.target_A = s.A.diagonal().asDiagonal();
-      s.target_b = s.b;
-      if (!s.A.isDiagonal(0)) s.dropped.push_back("the cross-axis terms of A (PX4 holds one scale per axis)");
+      hold_per_axis(s, "PX4");
       break;
     case Sensor::gyroscope:
-      s.target_A = Eigen::Matrix3d::Identity();
-      s.target_b = s.b;
-      if (!s.A.isIdentity(0))
-        s.dropped.push_back("the scale and misalignment A (PX4 holds the gyroscope's offset alone)");
+      hold_offset(s, "PX4");
       break;
     case Sensor::magnetometer:
       return hold_symmetric(s, "PX4");

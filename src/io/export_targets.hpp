@@ -39,6 +39,10 @@ struct LowerRotation {
   Eigen::Matrix3d L, Q;
 };
 std::optional<LowerRotation> lower_times_rotation(const Eigen::Matrix3d& M);
+// An offset and a scale per axis (the autopilots' accelerometers): A's cross-axis terms dropped.
+void hold_per_axis(TargetSensor& s, const char* target);
+// An offset alone (the autopilots' gyroscopes): A dropped.
+void hold_offset(TargetSensor& s, const char* target);
 // The magnetometer as a symmetric matrix and an offset (ArduPilot, PX4): A's rotation is
 // dropped, or, for a magnetometer fitted alone, moved into s.frame as the fit's convention.
 Status hold_symmetric(TargetSensor& s, const char* target);

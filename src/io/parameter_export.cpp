@@ -229,6 +229,23 @@ std::optional<LowerRotation> lower_times_rotation(const Eigen::Matrix3d& M) {
   return out;
 }
 
+void hold_per_axis(TargetSensor& s, const char* target) {
+  s.target_A = s.A.diagonal().asDiagonal();
+  s.target_b = s.b;
+  if (!s.A.isDiagonal(0)) {
+    s.dropped.push_back(fmt::format("the cross-axis terms of A ({} holds one scale per axis)", target));
+  }
+}
+
+void hold_offset(TargetSensor& s, const char* target) {
+  s.target_A = Eigen::Matrix3d::Identity();
+  s.target_b = s.b;
+  if (!s.A.isIdentity(0)) {
+    s.dropped.push_back(
+        fmt::format("the scale and misalignment A ({} holds the {}'s offset alone)", target, to_string(s.sensor)));
+  }
+}
+
 Status hold_symmetric(TargetSensor& s, const char* target) {
   const auto p = polar(s.A);
   if (!p) {

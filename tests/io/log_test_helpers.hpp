@@ -43,6 +43,11 @@ inline Means read_means(const std::string& path, const LogStream& s) {
   return m;
 }
 
+// A mean against the README's, which prints 6 significant decimals.
+inline void expect_mean(const Eigen::Vector3d& got, const Eigen::Vector3d& readme, double scale = 1.0) {
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], readme[k], 6e-7 * scale) << k;
+}
+
 // Every sample of a stream, to compare one container with another to the last bit.
 struct Samples {
   std::vector<std::int64_t> t_ns;

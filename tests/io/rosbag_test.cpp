@@ -14,15 +14,11 @@
 namespace triax::io {
 namespace {
 
+using log_test::expect_mean;
 using log_test::read_means;
 using log_test::stream_named;
 
 const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
-
-void expect_mean(const Eigen::Vector3d& got, const Eigen::Vector3d& readme, double scale = 1.0) {
-  // The README prints 6 significant decimals.
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], readme[k], 6e-7 * scale) << k;
-}
 
 // The facts of ../shared/data/logs/README.md (counts and stamps as rosbag reads them).
 TEST(Rosbag, PhidgetsBagHasTheFactsOfItsReadme) {
