@@ -32,6 +32,7 @@ add_library(triax_readers STATIC
   ${root}/src/io/log_stream.cpp
   ${root}/src/io/log_file.cpp
   ${root}/src/io/ulog.cpp
+  ${root}/src/io/px4_calibration.cpp
   ${root}/src/io/dataflash.cpp
   ${root}/src/io/rosbag.cpp
   ${root}/src/io/rosbag2.cpp

@@ -13,6 +13,7 @@ add_library(triax
   io/log_stream.cpp
   io/log_file.cpp
   io/ulog.cpp
+  io/px4_calibration.cpp
   io/dataflash.cpp
   io/rosbag.cpp
   io/rosbag2.cpp

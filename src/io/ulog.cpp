@@ -12,6 +12,7 @@
 
 #include "byte_source.hpp"
 #include "log_parse.hpp"
+#include "px4_calibration.hpp"
 #include "stream_collector.hpp"
 
 namespace triax::io {
@@ -83,6 +84,7 @@ struct Layout {
   std::optional<Field> device_id;
   std::array<std::string, 3> units;
   std::string note;
+  bool px4_mag = false;  // vehicle_magnetometer: PX4's correction undone with the parameters
 };
 
 const Field* field(const Format& f, const std::string& name) {
@@ -139,6 +141,7 @@ std::optional<Layout> layout_of(const Format& f) {
     if (!array3(Sensor::magnetometer, "magnetometer_ga")) return std::nullopt;
     l.device_id = copy_of(field(f, "device_id"));
     l.note = calibrated;
+    l.px4_mag = true;
   } else {
     return std::nullopt;
   }
@@ -152,6 +155,10 @@ struct Subscription {
   int instance = 0;
   std::optional<Layout> layout;
   std::optional<detail::StreamCollector> collector;  // for the topics of interest
+  // vehicle_magnetometer: the correction to undo, found at the first sample (and again when a
+  // CAL_MAG or SENS_BOARD parameter changes).
+  bool correction_found = false;
+  std::optional<detail::Px4MagCorrection> correction;
 };
 
 class Parser {
@@ -171,6 +178,8 @@ class Parser {
   void format(std::span<const std::uint8_t> body);
   void info(std::span<const std::uint8_t> body);
   void parameter(std::span<const std::uint8_t> body);
+  std::optional<double> parameter_value(const std::string& name) const;
+  void find_correction(Subscription& s);
   Status flags(std::span<const std::uint8_t> body, std::uint64_t at);
   void subscribe(std::span<const std::uint8_t> body);
   void data(std::span<const std::uint8_t> body);
@@ -185,6 +194,7 @@ class Parser {
   std::map<std::uint16_t, std::shared_ptr<Subscription>> by_id_;
   std::vector<std::shared_ptr<Subscription>> subscriptions_;
   std::vector<std::uint64_t> appended_;  // offsets where appended data starts
+  int release_ = 0;                      // 100 major + minor, from ver_sw_release (0: not known)
   std::size_t dropouts_ = 0;
   std::uint64_t dropout_ms_ = 0;
 };
@@ -386,6 +396,7 @@ void Parser::info(std::span<const std::uint8_t> body) {
     const auto v = little<std::uint32_t>(reinterpret_cast<const std::uint8_t*>(value.data()));
     contents.description.push_back(
         fmt::format("ver_sw_release: v{}.{}.{}", v >> 24, (v >> 16) & 0xFF, (v >> 8) & 0xFF));
+    release_ = static_cast<int>((v >> 24) * 100 + ((v >> 16) & 0xFF));
   }
 }
 
@@ -409,6 +420,46 @@ void Parser::parameter(std::span<const std::uint8_t> body) {
     contents.parameters.push_back({name, v});
   } else {
     contents.parameters[it->second].value = v;
+  }
+  if (name.rfind("CAL_MAG", 0) == 0 || name.rfind("SENS_BOARD", 0) == 0) {
+    for (auto& sub : subscriptions_) sub->correction_found = false;
+  }
+}
+
+std::optional<double> Parser::parameter_value(const std::string& name) const {
+  auto it = parameter_index_.find(name);
+  if (it == parameter_index_.end()) return std::nullopt;
+  return contents.parameters[it->second].value;
+}
+
+// vehicle_magnetometer given back raw: the correction PX4 applied, undone with the parameters as
+// they stand; where it cannot be, the stream stays calibrated and its note says why.
+void Parser::find_correction(Subscription& s) {
+  s.correction_found = true;
+  std::string why;
+  const auto before = s.correction.has_value();
+  if (release_ >= 112) {
+    s.correction = detail::px4_mag_correction([this](const std::string& n) { return parameter_value(n); },
+                                              s.collector->stream().device_id, &why);
+  } else {
+    // Before v1.12 the magnetometer drivers applied CAL_MAG* (sensor_mag equals
+    // vehicle_magnetometer in the v1.11 sample log): what the reading was before is not known
+    // to have been this formula, so nothing is undone.
+    s.correction.reset();
+    why = release_ == 0 ? "the log does not say its PX4 version" : "PX4 before v1.12";
+  }
+  LogStream& st = s.collector->stream();
+  if (s.correction) {
+    if (!st.device_id) st.device_id = s.correction->device_id;  // v1.11: the CAL_MAG_PRIME device
+    st.note = fmt::format(
+        "logged calibrated by PX4; given back raw with the log's CAL_MAG{}_* and its rotation (the in-flight bias "
+        "estimate PX4 v1.12 on subtracts is not a parameter, and not undone)",
+        s.correction->slot);
+  } else if (before) {
+    contents.warnings.push_back(fmt::format(
+        "{}: {}: PX4's correction can no longer be undone ({}): its later samples left out", path_, st.name, why));
+  } else {
+    st.note = fmt::format("{} (not undone: {})", s.layout->note, why);
   }
 }
 
@@ -436,6 +487,9 @@ void Parser::subscribe(std::span<const std::uint8_t> body) {
     st.units = s->layout->units;
     st.temperature = s->layout->temperature.has_value();
     st.note = s->layout->note;
+    if (s->topic == "sensor_mag" && release_ > 0 && release_ < 112) {
+      st.note = "calibrated by PX4's driver before logging (before v1.12 the magnetometer drivers apply CAL_MAG*)";
+    }
     const bool chosen = wanted && wanted->topic == st.topic && wanted->instance == st.instance;
     s->collector.emplace(std::move(st), chosen);
   }
@@ -469,6 +523,17 @@ void Parser::data(std::span<const std::uint8_t> body) {
     for (int a = 0; a < 3; ++a) {
       const auto value = number_at(payload, l.value[k][a], l.index[k][a]);
       v[k][a] = value ? *value : std::nan("");
+    }
+  }
+  if (l.px4_mag) {
+    const bool had = s.correction.has_value();
+    if (!s.correction_found) find_correction(s);
+    auto& mag = v[static_cast<int>(Sensor::magnetometer)];
+    if (s.correction) {
+      mag = s.correction->raw(mag);
+    } else if (had) {
+      c.skip();
+      return;
     }
   }
   std::optional<double> temperature;

@@ -2,12 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
 
+#include "io/px4_calibration.hpp"
 #include "log_test_helpers.hpp"
 #include "test_helpers.hpp"
 #include "triax/io/log_file.hpp"
+#include "triax/sim/random.hpp"
 
 namespace triax::io {
 namespace {
@@ -90,7 +93,20 @@ TEST(Ulog, RobologsLayoutsAreBuiltFromTheLogsFormats) {
   const LogStream& vm1 = stream(*c, "vehicle_magnetometer[1]");
   EXPECT_EQ(vm1.count, 19u);
   EXPECT_EQ(vm1.device_id, 396809u);
-  expect_mean(read_means(path, vm1).mean[2], -0.098088, 0.295121, 0.377304);
+  // Given back raw (v1.12): PX4's correction applied again gives the README's logged mean.
+  std::string why;
+  const auto correction = detail::px4_mag_correction(
+      [&](const std::string& name) -> std::optional<double> {
+        for (const auto& p : c->parameters) {
+          if (p.name == name) return p.value;
+        }
+        return std::nullopt;
+      },
+      vm1.device_id, &why);
+  ASSERT_TRUE(correction) << why;
+  const Eigen::Vector3d raw_mean = read_means(path, vm1).mean[2];
+  const Eigen::Vector3d logged = correction->rotation * (correction->scale * (raw_mean - correction->offset));
+  EXPECT_LT((logged - Eigen::Vector3d(-0.098088, 0.295121, 0.377304)).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(c->parameters.size(), 867u);
 }
 
@@ -263,23 +279,132 @@ namespace triax::io {
 namespace {
 
 // calibrate imu takes a log's magnetometer from the stream beside the IMU's: calibrated by PX4
-// as the IMU stream is (sensor_combined with vehicle_magnetometer), or raw with raw.
+// as the IMU stream is, or raw with raw. v1.11 (sample_log_small): sensor_combined with
+// vehicle_magnetometer, and no raw magnetometer (the drivers calibrate it); v1.12 (robologs):
+// sensor_accel with vehicle_magnetometer given back raw (2 Hz, where sensor_mag is 1 Hz), and no
+// calibrated one for sensor_combined.
 TEST(Ulog, TheMagnetometerBesideAnImuStreamIsCalibratedAsItIs) {
-  auto c = inspect_ulog(std::string(TRIAX_TEST_DATA) + "/logs/sample_log_small.ulg");
-  ASSERT_TRUE(c) << c.error().message;
-  const LogStream* combined = nullptr;
-  const LogStream* raw_accel = nullptr;
-  for (const LogStream& s : c->streams) {
-    if (s.topic == "sensor_combined") combined = &s;
-    if (s.name == "sensor_accel[0]") raw_accel = &s;
+  const auto beside = [](const std::string& log, const std::string& imu) -> std::string {
+    auto c = inspect_ulog(std::string(TRIAX_TEST_DATA) + "/logs/" + log);
+    EXPECT_TRUE(c) << c.error().message;
+    if (!c) return "";
+    for (const LogStream& s : c->streams) {
+      if (s.name == imu) {
+        const LogStream* m = magnetometer_beside(*c, s);
+        return m ? m->name : "none";
+      }
+    }
+    return "no " + imu;
+  };
+  EXPECT_EQ(beside("sample_log_small.ulg", "sensor_combined[0]"), "vehicle_magnetometer[0]");
+  EXPECT_EQ(beside("sample_log_small.ulg", "sensor_accel[0]"), "none");
+  EXPECT_EQ(beside("robologs_test.ulg", "sensor_accel[0]").rfind("vehicle_magnetometer[", 0), 0u);
+  EXPECT_EQ(beside("robologs_test.ulg", "sensor_combined[0]"), "none");
+}
+
+}  // namespace
+}  // namespace triax::io
+
+namespace triax::io {
+namespace {
+
+using log_test::stream_named;
+
+// ver_sw_release: v1.12.3, the release from which vehicle_magnetometer is given back raw.
+std::string release_message() {
+  const std::string key = "uint32_t ver_sw_release";
+  return std::string(1, static_cast<char>(key.size())) + key + UlogBytes::raw<std::uint32_t>(0x010C0300);
+}
+
+std::string parameter_message(const std::string& type, const std::string& name, float value) {
+  const std::string key = type + " " + name;
+  std::string body = std::string(1, static_cast<char>(key.size())) + key;
+  if (type == "float") return body + UlogBytes::raw(value);
+  return body + UlogBytes::raw(static_cast<std::int32_t>(value));
+}
+
+// PX4's Magnetometer::Correct (src/lib/sensor_calibration/Magnetometer.hpp) applied to raw d:
+// R (S (d - offset)); vehicle_magnetometer read back gives d again.
+TEST(Ulog, VehicleMagnetometerIsGivenBackRawWithTheLogsCalibration) {
+  test::TempDir dir;
+  const Eigen::Vector3d offset(0.12, -0.31, 0.05), diag(0.97, 1.03, 1.01), off(0.02, -0.015, 0.01);
+  Eigen::Matrix3d S;
+  S << diag[0], off[0], off[1], off[0], diag[1], off[2], off[1], off[2], diag[2];
+  for (const int rot : {-1, 8}) {  // internal (the board's yaw 180), external (roll 180)
+    UlogBytes log;
+    log.message('I', release_message());
+    const auto p = [&](const std::string& type, const std::string& name, double v) {
+      log.message('P', parameter_message(type, name, static_cast<float>(v)));
+    };
+    p("int32_t", "CAL_MAG0_ID", 1000);
+    p("int32_t", "CAL_MAG1_ID", 396825);
+    p("int32_t", "CAL_MAG1_ROT", rot);
+    p("int32_t", "SENS_BOARD_ROT", 4);
+    p("float", "SENS_BOARD_X_OFF", 1.5);
+    p("float", "SENS_BOARD_Y_OFF", -2.0);
+    for (int a = 0; a < 3; ++a) {
+      const std::string axis(1, "XYZ"[a]);
+      p("float", "CAL_MAG1_" + axis + "OFF", offset[a]);
+      p("float", "CAL_MAG1_" + axis + "SCALE", diag[a]);
+      p("float", "CAL_MAG1_" + axis + "ODIAG", off[a]);
+    }
+    log.message('F',
+                "vehicle_magnetometer:uint64_t timestamp;uint64_t timestamp_sample;uint32_t device_id;"
+                "float[3] magnetometer_ga;")
+        .message('A', std::string("\x00\x00\x00", 3) + "vehicle_magnetometer");
+    // The parameters as float32, as the log holds them.
+    const auto f = [](const Eigen::Vector3d& v) { return v.cast<float>().cast<double>(); };
+    Eigen::Matrix3d Sf = S.cast<float>().cast<double>();
+    const Eigen::Matrix3d board = *detail::px4_rotation(rot >= 0 ? rot : 4);
+    const double k = M_PI / 180;
+    const Eigen::Matrix3d level = (Eigen::AngleAxisd(0, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::AngleAxisd(static_cast<float>(-2.0) * k, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(static_cast<float>(1.5) * k, Eigen::Vector3d::UnitX()))
+                                      .toRotationMatrix();
+    sim::Random rng(21);
+    std::vector<Eigen::Vector3d> raws;
+    for (int i = 1; i <= 30; ++i) {
+      const Eigen::Vector3d d(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6));
+      const Eigen::Vector3d y = level * board * (Sf * (d - f(offset)));
+      std::string body = std::string(2, '\0') + UlogBytes::raw<std::uint64_t>(20000 * i) +
+                         UlogBytes::raw<std::uint64_t>(20000 * i) + UlogBytes::raw<std::uint32_t>(396825);
+      for (int a = 0; a < 3; ++a) body += UlogBytes::raw(static_cast<float>(y[a]));
+      log.message('D', body);
+      raws.push_back(d);
+    }
+    const std::string path = dir.write("mag.ulg", log.bytes());
+    auto c = inspect_ulog(path);
+    ASSERT_TRUE(c) << c.error().message;
+    const LogStream& s = stream_named(*c, "vehicle_magnetometer[0]");
+    EXPECT_EQ(s.note.rfind("logged calibrated by PX4; given back raw with the log's CAL_MAG1_*", 0), 0u) << s.note;
+    std::size_t row = 0;
+    ASSERT_TRUE(read_ulog(path, s, [&](const LogBlock& b) {
+      for (Eigen::Index i = 0; i < b.sensors[2]->cols(); ++i, ++row) {
+        // float32 values of about 1 gauss: 1e-6 gauss.
+        EXPECT_LT((b.sensors[2]->col(i) - raws[row]).norm(), 1e-6) << rot << " " << row;
+      }
+    }));
+    EXPECT_EQ(row, 30u);
   }
-  ASSERT_TRUE(combined && raw_accel);
-  const LogStream* beside = magnetometer_beside(*c, *combined);
-  ASSERT_TRUE(beside);
-  EXPECT_EQ(beside->name, "vehicle_magnetometer[0]");
-  beside = magnetometer_beside(*c, *raw_accel);
-  ASSERT_TRUE(beside);
-  EXPECT_EQ(beside->topic, "sensor_mag");
+}
+
+// A device no slot holds stays calibrated, and its note says why.
+TEST(Ulog, AMagnetometerWithoutItsSlotStaysCalibrated) {
+  test::TempDir dir;
+  UlogBytes log;
+  log.message('I', release_message());
+  log.message('P', parameter_message("int32_t", "CAL_MAG0_ID", 5));
+  log.message('F', "vehicle_magnetometer:uint64_t timestamp;uint32_t device_id;float[3] magnetometer_ga;")
+      .message('A', std::string("\x00\x00\x00", 3) + "vehicle_magnetometer");
+  for (int i = 1; i <= 3; ++i) {
+    log.message('D', std::string(2, '\0') + UlogBytes::raw<std::uint64_t>(1000 * i) + UlogBytes::raw<std::uint32_t>(7) +
+                         UlogBytes::raw(0.1f) + UlogBytes::raw(0.2f) + UlogBytes::raw(0.3f));
+  }
+  auto c = inspect_ulog(dir.write("mag.ulg", log.bytes()));
+  ASSERT_TRUE(c) << c.error().message;
+  const LogStream& s = stream_named(*c, "vehicle_magnetometer[0]");
+  EXPECT_EQ(s.note.rfind("calibrated by PX4", 0), 0u) << s.note;
+  EXPECT_NE(s.note.find("not undone: no CAL_MAGn_ID holds device 7"), std::string::npos) << s.note;
 }
 
 }  // namespace
