@@ -55,4 +55,7 @@ add_executable(triax_cli
 set_target_properties(triax_cli PROPERTIES OUTPUT_NAME triax RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(triax_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/triax)
 target_link_libraries(triax_cli PRIVATE triax::triax CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json triax_warnings)
+# Every command includes CLI11, nlohmann/json, fmt and Eigen: compiled once, not per command
+# (they were three quarters of each command's compile time).
+target_precompile_headers(triax_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Core>)
 install(TARGETS triax_cli)

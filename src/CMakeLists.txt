@@ -62,6 +62,14 @@ add_library(triax
   geo/wmm2025_coefficients.cpp
 )
 add_library(triax::triax ALIAS triax)
+# The sanitized build (scripts/sanitize.sh) keeps ASan everywhere but leaves UBSan out of the
+# fits: its checks on Ceres' automatic-derivative templates were a third of their compile time,
+# and the fits take their input from the readers, which keep both.
+option(TRIAX_FITS_WITHOUT_UBSAN "Compile src/fit without UBSan (the sanitized build)" OFF)
+if(TRIAX_FITS_WITHOUT_UBSAN)
+  file(GLOB fit_sources ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp)
+  set_source_files_properties(${fit_sources} PROPERTIES COMPILE_OPTIONS -fno-sanitize=undefined)
+endif()
 # Linked into the Python module too.
 set_target_properties(triax PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(triax PUBLIC

@@ -45,6 +45,8 @@ add_executable(triax_tests
   cli/export_cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main ${TRIAX_LOG_LIBRARIES} triax_warnings)
+# gtest, Eigen and fmt in every test: compiled once.
+target_precompile_headers(triax_tests PRIVATE <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>)
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(triax_tests PRIVATE
   TRIAX_BINARY="$<TARGET_FILE:triax_cli>"

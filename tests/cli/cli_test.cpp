@@ -24,8 +24,17 @@ const std::string kTriax = TRIAX_BINARY;
 nlohmann::json report_data(const std::string& html) {
   const std::string page = test::read_text(html), open = "<script id=\"triax-data\" type=\"application/json\">";
   const std::size_t begin = page.find(open) + open.size();
-  std::string text = page.substr(begin, page.find("</script>", begin) - begin);
-  for (std::size_t pos = 0; (pos = text.find("<\\/", pos)) != std::string::npos;) text.replace(pos, 3, "</");
+  const std::string escaped = page.substr(begin, page.find("</script>", begin) - begin);
+  // The page writes "</" as "<\/" inside the script.
+  std::string text;
+  for (std::size_t i = 0; i < escaped.size(); ++i) {
+    if (escaped.compare(i, 3, "<\\/") == 0) {
+      text += "</";
+      i += 2;
+    } else {
+      text += escaped[i];
+    }
+  }
   return nlohmann::json::parse(text);
 }
 
