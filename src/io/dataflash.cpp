@@ -521,11 +521,7 @@ StreamCollector& Parser::collector(const std::string& topic, int instance, const
   return it->second;
 }
 
-// ArduPilot logs MAG as AP_Compass_Backend::correct_field leaves it, in milligauss:
-//   field = M (s (raw + OFS)) + motor,  M = [[DIA_X ODI_X ODI_Y] [ODI_X DIA_Y ODI_Z] [ODI_Y ODI_Z DIA_Z]],
-// s = COMPASS_SCALE where 1/1.5 <= s <= 1.5 (else 1), M the identity where DIA is zero. The raw
-// (rotated) field is M^-1 (field - motor) / s - OFS, with the parameters as they stand when the
-// sample is logged.
+// (s M)^-1 and OFS of a compass, as raw_field below uses them.
 const Parser::Correction& Parser::correction(int instance) {
   auto it = corrections_.find(instance);
   if (it != corrections_.end()) return it->second;
@@ -579,7 +575,6 @@ void Parser::sample(const Format& f, const Kind& k, const std::uint8_t* m) {
   StreamCollector& c =
       collector(k.topic, instance, k.sensors, k.temperature != nullptr, note, stream_units(m[2], f, k));
   if (wanted && !c.wanted()) return;
-  (void)f;
   const auto stamp = number(m, *k.time);
   if (!stamp || !(*stamp >= 0) || *stamp > 4.5e18 / k.time_to_ns) {
     c.skip();

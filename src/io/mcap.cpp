@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -295,7 +296,10 @@ Status read_into(const std::string& path, const LogStream* wanted, const LogSink
   contents.format = "MCAP";
   detail::RosTopics topics(wanted, sink);
   detail::FileProgress file_progress{progress, 0, 0};
-  if (auto size = detail::ByteSource::open(path); size) file_progress.total = size->size();
+  // A file that cannot be opened is read_mcap_file's error to give.
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  file_progress.total = ec ? 0 : size;
   if (auto s = detail::read_mcap_file(path, topics, contents.warnings, contents.description, file_progress); !s) {
     return s;
   }

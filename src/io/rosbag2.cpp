@@ -101,13 +101,16 @@ Status read_db3_file(const std::string& path, bool compressed_messages, RosTopic
   auto rows = prepare(db.get(), path, "SELECT id, topic_id, timestamp, data FROM messages");
   if (!rows) return rows.error();
   std::vector<std::uint8_t> decompressed;
+  std::error_code size_error;
+  const auto bytes = fs::file_size(path, size_error);
+  const double file_size = size_error ? 0.0 : static_cast<double>(bytes);
   std::size_t read = 0;
   sqlite3_stmt* s = rows->get();
   while ((step = sqlite3_step(s)) == SQLITE_ROW) {
     ++read;
     if (read % 65536 == 0 && last_id > 0) {
       const double part = static_cast<double>(sqlite3_column_int64(s, 0)) / static_cast<double>(last_id);
-      progress(static_cast<std::uint64_t>(std::clamp(part, 0.0, 1.0) * static_cast<double>(fs::file_size(path))));
+      progress(static_cast<std::uint64_t>(std::clamp(part, 0.0, 1.0) * file_size));
     }
     auto handle = handles.find(sqlite3_column_int64(s, 1));
     if (handle == handles.end() || !topics.needed(handle->second)) continue;
@@ -128,7 +131,7 @@ Status read_db3_file(const std::string& path, bool compressed_messages, RosTopic
     warnings.push_back(fmt::format("{}: the database is damaged after {} messages ({}): read up to there", path, read,
                                    sqlite3_errmsg(db.get())));
   }
-  progress(fs::file_size(path));
+  progress(static_cast<std::uint64_t>(file_size));
   return Ok{};
 }
 
@@ -269,13 +272,15 @@ Status read_into(const std::string& path, const LogStream* wanted, const LogSink
   contents.warnings = bag->warnings;
   RosTopics topics(wanted, sink);
   FileProgress file_progress{progress, 0, 0};
+  std::vector<std::uint64_t> sizes;
   for (const auto& f : bag->files) {
     std::error_code ec;
-    const auto size = fs::file_size(f, ec);
+    sizes.push_back(fs::file_size(f, ec));
     if (ec) return Error{fmt::format("{}: a file of the bag that cannot be read: {}", f, ec.message())};
-    file_progress.total += size;
+    file_progress.total += sizes.back();
   }
-  for (const auto& listed : bag->files) {
+  for (std::size_t k = 0; k < bag->files.size(); ++k) {
+    const std::string& listed = bag->files[k];
     Decompressed copy;
     std::string file = listed;
     if (bag->compressed_files) {
@@ -286,7 +291,7 @@ Status read_into(const std::string& path, const LogStream* wanted, const LogSink
                    ? detail::read_mcap_file(file, topics, contents.warnings, contents.description, file_progress)
                    : detail::read_db3_file(file, bag->compressed_messages, topics, contents.warnings, file_progress);
     if (!s) return s;
-    file_progress.done_before += fs::file_size(listed);
+    file_progress.done_before += sizes[k];
   }
   topics.finish(contents);
   return Ok{};
