@@ -1,5 +1,6 @@
 add_library(triax
   core/sensor.cpp
+  core/thermal.cpp
   io/text_table.cpp
   io/recording.cpp
   io/recording_writer.cpp
@@ -47,6 +48,7 @@ add_library(triax
   fit/mag_calibrator.cpp
   fit/gyro_bias.cpp
   fit/calibrate.cpp
+  fit/thermal_fit.cpp
   quality/residuals.cpp
   quality/evaluate.cpp
   quality/coverage.cpp
@@ -58,6 +60,7 @@ add_library(triax
   noise/noise_sim.cpp
   noise/noise_fit.cpp
   sim/simulator.cpp
+  sim/thermal_simulator.cpp
   geo/wmm.cpp
   geo/wmm2025_coefficients.cpp
 )

@@ -80,6 +80,7 @@ struct Calibration {
   std::string unit;                        // unit of x_hat, e.g. "g", "m/s^2", "uT", "input"
   std::string input_unit;                  // unit of x_m, where the input states it (a log: "m/s^2", "gauss")
   std::optional<std::uint32_t> device_id;  // the sensor's id in the log (PX4's device_id)
+  std::optional<double> temperature;       // mean deg C of the recording fitted, where it has one
   std::size_t samples = 0;                 // samples the fit used
   std::size_t intervals = 0;               // static intervals the fit used (0: all samples)
   FitStatistics stats;
