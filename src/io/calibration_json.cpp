@@ -240,6 +240,7 @@ json calibration_json(const Calibration& c) {
   j["unit"] = c.unit;
   if (!c.input_unit.empty()) j["input_unit"] = c.input_unit;
   if (c.device_id) j["device_id"] = *c.device_id;
+  if (c.temperature) j["temperature"] = *c.temperature;
   j["samples"] = c.samples;
   j["intervals"] = c.intervals;
   json stats;
@@ -253,6 +254,41 @@ json calibration_json(const Calibration& c) {
   j["options"] = c.options;
   j["warnings"] = c.warnings;
   if (c.magnetometer) j["quality"] = quality_json(*c.magnetometer);
+  return j;
+}
+
+json thermal_json(const ThermalCalibration& t) {
+  json j;
+  j["convention"] = "bias(T) = sum_k c_k (clamp(T, T_min, T_max) - T_ref)^k, subtracted from x_m before b";
+  j["T_ref"] = t.T_ref;
+  j["T_min"] = t.T_min;
+  j["T_max"] = t.T_max;
+  j["order"] = t.order;
+  j["order_reason"] = t.order_reason;
+  json coefficients = json::array(), stds = json::array(), covariance = json::array();
+  for (std::size_t a = 0; a < 3; ++a) {
+    coefficients.push_back(t.coefficients[a]);
+    stds.push_back(t.coefficients_std[a]);
+    json rows = json::array();
+    for (Eigen::Index r = 0; r < t.covariance[a].rows(); ++r) {
+      json row = json::array();
+      for (Eigen::Index c = 0; c < t.covariance[a].cols(); ++c) row.push_back(t.covariance[a](r, c));
+      rows.push_back(row);
+    }
+    covariance.push_back(rows);
+  }
+  j["coefficients"] = coefficients;
+  j["coefficients_std"] = stds;
+  j["covariance"] = covariance;
+  j["constant_is_bias"] = t.constant_is_bias;
+  if (!t.unit.empty()) j["unit"] = t.unit;
+  j["residual_rms"] = vector_json(t.residual_rms);
+  j["noise_inflation"] = t.noise_inflation;
+  if (t.hysteresis) j["hysteresis"] = vector_json(*t.hysteresis);
+  if (t.hysteresis_std) j["hysteresis_std"] = vector_json(*t.hysteresis_std);
+  j["samples"] = t.samples;
+  j["left_out"] = t.left_out;
+  j["warnings"] = t.warnings;
   return j;
 }
 
@@ -324,6 +360,7 @@ struct Reader {
     c.unit = typed.get(j, name, "unit", std::string());
     c.input_unit = typed.get(j, name, "input_unit", std::string());
     if (j.contains("device_id")) c.device_id = typed.get(j, name, "device_id", std::uint32_t{0});
+    if (j.contains("temperature")) c.temperature = typed.get(j, name, "temperature", 0.0);
     c.samples = typed.get(j, name, "samples", std::size_t{0});
     c.intervals = typed.get(j, name, "intervals", std::size_t{0});
     if (j.contains("statistics") && j["statistics"].is_object()) {
@@ -348,6 +385,108 @@ struct Reader {
     if (typed.error()) return *typed.error();
     return c;
   }
+
+  // Per axis a list of `count` finite numbers.
+  Expected<std::array<std::vector<double>, 3>> axis_lists(const json& j, const std::string& where,
+                                                          std::size_t count) const {
+    if (!j.is_array() || j.size() != 3) return error(where, "expected 3 lists, one per axis");
+    std::array<std::vector<double>, 3> out;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const json& list = j[a];
+      if (!list.is_array() || list.size() != count) {
+        return error(where, fmt::format("axis {}: expected {} numbers (c0..c_order)", "xyz"[a], count));
+      }
+      for (std::size_t k = 0; k < count; ++k) {
+        if (!list[k].is_number() || !std::isfinite(list[k].get<double>())) {
+          return error(where, fmt::format("axis {} element {}: found {}, expected a finite number", "xyz"[a], k + 1,
+                                          list[k].dump()));
+        }
+        out[a].push_back(list[k].get<double>());
+      }
+    }
+    return out;
+  }
+
+  Expected<ThermalCalibration> thermal(const json& j, Sensor sensor) const {
+    const std::string name = fmt::format("thermal.{}", to_string(sensor));
+    if (!j.is_object()) return error(name, "expected an object with T_ref, T_min, T_max, order and coefficients");
+    for (const char* key : {"T_ref", "T_min", "T_max", "order", "coefficients"}) {
+      if (!j.contains(key)) return error(name, fmt::format("expected \"{}\"", key));
+    }
+    TypedFields typed(path);
+    ThermalCalibration t;
+    t.sensor = sensor;
+    t.T_ref = typed.get(j, name, "T_ref", 0.0);
+    t.T_min = typed.get(j, name, "T_min", 0.0);
+    t.T_max = typed.get(j, name, "T_max", 0.0);
+    t.order = typed.get(j, name, "order", 0);
+    if (typed.error()) return *typed.error();
+    if (!(t.T_min < t.T_max)) {
+      return error(name, fmt::format("T_min {} and T_max {}: expected T_min < T_max", t.T_min, t.T_max));
+    }
+    if (t.order < 1 || t.order > 3) return error(name + ".order", fmt::format("found {}, expected 1, 2 or 3", t.order));
+    const auto count = static_cast<std::size_t>(t.order + 1);
+    auto c = axis_lists(j["coefficients"], name + ".coefficients", count);
+    if (!c) return c.error();
+    t.coefficients = *c;
+    if (j.contains("coefficients_std")) {
+      auto s = axis_lists(j["coefficients_std"], name + ".coefficients_std", count);
+      if (!s) return s.error();
+      t.coefficients_std = *s;
+    }
+    if (j.contains("covariance")) {
+      if (!j["covariance"].is_array() || j["covariance"].size() != 3) {
+        return error(name + ".covariance", "expected 3 matrices, one per axis");
+      }
+      for (std::size_t a = 0; a < 3; ++a) {
+        // The covariance of one axis is count x count: read as rows.
+        const json& m = j["covariance"][a];
+        if (!m.is_array() || m.size() != count) {
+          return error(fmt::format("{}.covariance", name), fmt::format("axis {}: expected {} rows", "xyz"[a], count));
+        }
+        Eigen::MatrixXd cov(count, count);
+        for (std::size_t r = 0; r < count; ++r) {
+          if (!m[r].is_array() || m[r].size() != count) {
+            return error(fmt::format("{}.covariance", name),
+                         fmt::format("axis {} row {}: expected {} numbers", "xyz"[a], r + 1, count));
+          }
+          for (std::size_t k = 0; k < count; ++k) {
+            if (!m[r][k].is_number() || !std::isfinite(m[r][k].get<double>())) {
+              return error(
+                  fmt::format("{}.covariance", name),
+                  fmt::format("axis {} row {}: found {}, expected a finite number", "xyz"[a], r + 1, m[r][k].dump()));
+            }
+            cov(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = m[r][k].get<double>();
+          }
+        }
+        t.covariance[a] = cov;
+      }
+    }
+    t.order_reason = typed.get(j, name, "order_reason", std::string());
+    t.constant_is_bias = typed.get(j, name, "constant_is_bias", sensor == Sensor::gyroscope);
+    t.unit = typed.get(j, name, "unit", std::string());
+    t.noise_inflation = typed.get(j, name, "noise_inflation", 1.0);
+    t.samples = typed.get(j, name, "samples", std::size_t{0});
+    t.left_out = typed.get(j, name, "left_out", std::size_t{0});
+    if (j.contains("residual_rms")) {
+      auto v = vector(j["residual_rms"], name + ".residual_rms");
+      if (!v) return v.error();
+      t.residual_rms = *v;
+    }
+    for (const char* key : {"hysteresis", "hysteresis_std"}) {
+      if (!j.contains(key)) continue;
+      auto v = vector(j[key], fmt::format("{}.{}", name, key));
+      if (!v) return v.error();
+      (std::string_view(key) == "hysteresis" ? t.hysteresis : t.hysteresis_std) = *v;
+    }
+    if (j.contains("warnings") && j["warnings"].is_array()) {
+      for (const auto& w : j["warnings"]) {
+        if (w.is_string()) t.warnings.push_back(w.get<std::string>());
+      }
+    }
+    if (typed.error()) return *typed.error();
+    return t;
+  }
 };
 
 }  // namespace
@@ -358,6 +497,11 @@ std::string to_json(const CalibrationFile& file, int indent) {
   j["convention"] = kConvention;
   for (Sensor s : kAllSensors) {
     if (file[s]) j[std::string(to_string(s))] = calibration_json(*file[s]);
+  }
+  for (Sensor s : kAllSensors) {
+    if (file.thermal[static_cast<int>(s)]) {
+      j["thermal"][std::string(to_string(s))] = thermal_json(*file.thermal[static_cast<int>(s)]);
+    }
   }
   if (file.imu) j["imu"] = imu_json(*file.imu);
   return j.dump(indent) + "\n";
@@ -401,8 +545,20 @@ Expected<CalibrationFile> calibration_from_json(const std::string& text, const s
     file[s] = std::move(*c);
     any = true;
   }
+  if (j.contains("thermal")) {
+    if (!j["thermal"].is_object()) return Error{fmt::format("{}: thermal: expected an object of sensors", path)};
+    for (Sensor s : kAllSensors) {
+      const std::string name(to_string(s));
+      if (!j["thermal"].contains(name)) continue;
+      auto t = reader.thermal(j["thermal"][name], s);
+      if (!t) return t.error();
+      file.thermal[static_cast<int>(s)] = std::move(*t);
+      any = true;
+    }
+  }
   if (!any) {
-    return Error{fmt::format("{}: found no \"accelerometer\", \"gyroscope\" or \"magnetometer\" entry", path)};
+    return Error{
+        fmt::format("{}: found no \"accelerometer\", \"gyroscope\", \"magnetometer\" or \"thermal\" entry", path)};
   }
   if (j.contains("imu") && j["imu"].is_object()) {
     TypedFields typed(path);

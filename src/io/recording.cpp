@@ -47,6 +47,9 @@ const std::vector<std::string>& stems(Sensor s) {
 }
 
 const std::vector<std::string> kTimeNames = {"t", "time", "timestamp", "ts", "times", "sec", "seconds"};
+// Normalised: "temp_c" is "tempc", "IMU temp [C]" is "imutemp".
+const std::vector<std::string> kTemperatureNames = {"temp",    "temperature", "tempc",   "temperaturec", "timu",
+                                                    "imutemp", "tempimu",     "dietemp", "sensortemp"};
 
 std::optional<int> find_name(const std::vector<std::string>& normalised, const std::string& wanted) {
   for (std::size_t c = 0; c < normalised.size(); ++c) {
@@ -110,6 +113,10 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
       map.time = *column;
       continue;
     }
+    if (key == "temp" || key == "temperature") {
+      map.temperature = *column;
+      continue;
+    }
     bool known = false;
     if (key.size() == 2 && key[1] >= 'x' && key[1] <= 'z') {
       for (Sensor s : kAllSensors) {
@@ -120,7 +127,8 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
       }
     }
     if (!known) {
-      return Error{fmt::format("--columns: unknown key \"{}\", expected t, ax, ay, az, gx, gy, gz, mx, my or mz", key)};
+      return Error{
+          fmt::format("--columns: unknown key \"{}\", expected t, ax, ay, az, gx, gy, gz, mx, my, mz or temp", key)};
     }
   }
   for (Sensor s : kAllSensors) {
@@ -154,6 +162,12 @@ Expected<ColumnMap> resolve_columns(const TextFormat& format, const std::string&
   for (const auto& name : kTimeNames) {
     if (auto c = find_name(normalised, name)) {
       map.time = *c;
+      break;
+    }
+  }
+  for (const auto& name : kTemperatureNames) {
+    if (auto c = find_name(normalised, name)) {
+      map.temperature = *c;
       break;
     }
   }
@@ -194,6 +208,7 @@ class RecordingBuilder {
       return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), column) - columns.begin());
     };
     if (map.time) time_slot_ = static_cast<int>(slot(*map.time));
+    if (map.temperature) temperature_slot_ = static_cast<int>(slot(*map.temperature));
     for (Sensor s : kAllSensors) {
       if (!map[s]) continue;
       const auto& cols = *map[s];
@@ -208,6 +223,7 @@ class RecordingBuilder {
     if (rows <= capacity_) return;
     capacity_ = std::max({rows, expected_rows, 2 * capacity_});
     if (time_slot_ >= 0) rec_.t_ns.resize(capacity_);
+    if (temperature_slot_ >= 0) rec_.temperature.resize(capacity_);
     for (const auto& entry : sensors_) {
       Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(entry.first)];
       const auto old_cols = static_cast<std::size_t>(x.cols());
@@ -221,6 +237,11 @@ class RecordingBuilder {
     if (time_slot_ >= 0) {
       const std::vector<double>& t = block[static_cast<std::size_t>(time_slot_)];
       for (std::size_t i = 0; i < rows; ++i) rec_.t_ns[offset + i] = std::llround(t[i] * to_ns_);
+    }
+    if (temperature_slot_ >= 0) {
+      const std::vector<double>& T = block[static_cast<std::size_t>(temperature_slot_)];
+      std::copy(T.begin(), T.begin() + static_cast<std::ptrdiff_t>(rows),
+                rec_.temperature.begin() + static_cast<std::ptrdiff_t>(offset));
     }
     for (const auto& [sensor, slots] : sensors_) {
       Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(sensor)];
@@ -238,6 +259,7 @@ class RecordingBuilder {
 
   void finish() {
     if (time_slot_ >= 0) rec_.t_ns.resize(size_);
+    if (temperature_slot_ >= 0) rec_.temperature.resize(size_);
     for (const auto& entry : sensors_) {
       rec_.sensors[static_cast<int>(entry.first)]->conservativeResize(3, static_cast<Eigen::Index>(size_));
     }
@@ -246,6 +268,7 @@ class RecordingBuilder {
   Recording& rec_;
   double to_ns_;
   int time_slot_ = -1;
+  int temperature_slot_ = -1;
   std::vector<std::pair<Sensor, std::array<std::size_t, 3>>> sensors_;
   std::size_t size_ = 0;
   std::size_t capacity_ = 0;
@@ -309,6 +332,7 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
     }
   }
   if (!options.read_time) map->time.reset();
+  if (!options.read_temperature) map->temperature.reset();
   ReadOptions read;
   read.threads = options.threads;
   read.progress = options.progress;
@@ -321,6 +345,10 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
     for (int c : *(*map)[s]) {
       if (std::find(read.columns.begin(), read.columns.end(), c) == read.columns.end()) read.columns.push_back(c);
     }
+  }
+  if (map->temperature &&
+      std::find(read.columns.begin(), read.columns.end(), *map->temperature) == read.columns.end()) {
+    read.columns.push_back(*map->temperature);
   }
   Recording rec;
   rec.path = path;

@@ -52,9 +52,65 @@ TEST(CalibrationJson, ErrorsNameTheFileAndWhere) {
                 .message,
             "c.json: gyroscope.b: element 2: found \"x\", expected a finite number");
   EXPECT_EQ(calibration_from_json("{\"other\": 1}", "c.json").error().message,
-            "c.json: found no \"accelerometer\", \"gyroscope\" or \"magnetometer\" entry");
+            "c.json: found no \"accelerometer\", \"gyroscope\", \"magnetometer\" or \"thermal\" entry");
   EXPECT_EQ(read_calibration("/nonexistent/c.json").error().message,
             "/nonexistent/c.json: cannot open: No such file or directory");
+}
+
+TEST(CalibrationJson, RoundTripsAThermalSection) {
+  CalibrationFile file;
+  ThermalCalibration t;
+  t.sensor = Sensor::gyroscope;
+  t.T_ref = 40.5;
+  t.T_min = 15.25;
+  t.T_max = 64.75;
+  t.order = 2;
+  t.order_reason = "asked for";
+  for (std::size_t a = 0; a < 3; ++a) {
+    t.coefficients[a] = {0.01 * static_cast<double>(a), 1e-4, -3e-6};
+    t.coefficients_std[a] = {1e-6, 1e-7, 1e-9};
+    t.covariance[a] = Eigen::Matrix3d::Identity() * 1e-12;
+    t.covariance[a](0, 1) = t.covariance[a](1, 0) = 2e-13;
+  }
+  t.unit = "rad/s";
+  t.residual_rms = {1e-5, 2e-5, 3e-5};
+  t.noise_inflation = 1.25;
+  t.hysteresis = Eigen::Vector3d(1e-5, 2e-5, 3e-5);
+  t.hysteresis_std = Eigen::Vector3d(4e-6, 5e-6, 6e-6);
+  t.samples = 360000;
+  t.left_out = 12;
+  t.warnings = {"w"};
+  file.thermal[static_cast<int>(Sensor::gyroscope)] = t;
+  auto back = calibration_from_json(to_json(file), "c.json");
+  ASSERT_TRUE(back) << back.error().message;
+  ASSERT_TRUE(back->thermal[static_cast<int>(Sensor::gyroscope)]);
+  const ThermalCalibration& r = *back->thermal[static_cast<int>(Sensor::gyroscope)];
+  EXPECT_EQ(r.T_ref, t.T_ref);
+  EXPECT_EQ(r.T_min, t.T_min);
+  EXPECT_EQ(r.T_max, t.T_max);
+  EXPECT_EQ(r.order, 2);
+  EXPECT_EQ(r.coefficients, t.coefficients);
+  EXPECT_EQ(r.coefficients_std, t.coefficients_std);
+  for (std::size_t a = 0; a < 3; ++a) EXPECT_EQ(r.covariance[a], t.covariance[a]);
+  EXPECT_TRUE(r.constant_is_bias);
+  EXPECT_EQ(r.unit, "rad/s");
+  EXPECT_EQ(r.residual_rms, t.residual_rms);
+  EXPECT_EQ(r.noise_inflation, 1.25);
+  EXPECT_EQ(*r.hysteresis, *t.hysteresis);
+  EXPECT_EQ(*r.hysteresis_std, *t.hysteresis_std);
+  EXPECT_EQ(r.samples, 360000u);
+  EXPECT_EQ(r.left_out, 12u);
+  EXPECT_EQ(r.warnings, t.warnings);
+  EXPECT_EQ(r.bias(50.0), t.bias(50.0));
+
+  const std::string wrong = R"({"thermal": {"gyroscope": {"T_ref": 40, "T_min": 20, "T_max": 60, "order": 2,
+      "coefficients": [[0, 1e-4, 1e-6], [0, 1e-4], [0, 0, 0]]}}})";
+  EXPECT_EQ(calibration_from_json(wrong, "c.json").error().message,
+            "c.json: thermal.gyroscope.coefficients: axis y: expected 3 numbers (c0..c_order)");
+  const std::string range = R"({"thermal": {"accelerometer": {"T_ref": 40, "T_min": 60, "T_max": 20, "order": 1,
+      "coefficients": [[0, 1], [0, 1], [0, 1]]}}})";
+  EXPECT_EQ(calibration_from_json(range, "c.json").error().message,
+            "c.json: thermal.accelerometer: T_min 60 and T_max 20: expected T_min < T_max");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "triax/io/recording.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "test_helpers.hpp"
@@ -22,6 +23,25 @@ TEST(Recording, FindsColumnsByHeaderNameAnyCase) {
   EXPECT_EQ((*rec)[Sensor::gyroscope](0, 1), 4.0);
   EXPECT_EQ((*rec)[Sensor::magnetometer](2, 0), 9.0);
   EXPECT_NEAR(rec->rate_hz, 100.0, 1e-9);
+}
+
+TEST(Recording, ReadsATemperatureColumnByNameOrNumber) {
+  TempDir dir;
+  for (const char* name : {"temp", "Temperature [C]", "temp_c", "IMU_temp", "t_imu"}) {
+    const auto p = dir.write("r.csv", fmt::format("t,gx,gy,gz,{}\n0,1,2,3,25.5\n0.01,1,2,3,26\n", name));
+    auto rec = load_recording(p, {});
+    ASSERT_TRUE(rec) << rec.error().message;
+    EXPECT_EQ(rec->temperature, (std::vector<double>{25.5, 26})) << name;
+  }
+  const auto p = dir.write("r.csv", "t,gx,gy,gz,board\n0,1,2,3,25.5\n0.01,1,2,3,26\n");
+  EXPECT_TRUE(load_recording(p, {})->temperature.empty());
+  LoadOptions o;
+  o.columns = "temp=5";
+  EXPECT_EQ(load_recording(p, o)->temperature, (std::vector<double>{25.5, 26}));
+  o.columns = "temp=board";
+  EXPECT_EQ(load_recording(p, o)->temperature, (std::vector<double>{25.5, 26}));
+  o.read_temperature = false;
+  EXPECT_TRUE(load_recording(p, o)->temperature.empty());
 }
 
 TEST(Recording, ShortNamesAndExplicitColumns) {

@@ -2,9 +2,10 @@
 //
 //   { "triax_version": "0.1.0", "convention": "x_hat = A (x_m - b)",
 //     "accelerometer": { "A": [[...],[...],[...]], "b": [...], "method": ..., ... },
-//     "gyroscope": {...}, "magnetometer": {...} }
+//     "gyroscope": {...}, "magnetometer": {...},
+//     "thermal": { "gyroscope": { "T_ref": 40, "coefficients": [[c0, c1, ...], [...], [...]], ... } } }
 //
-// A is stored row by row. Only the sensors calibrated are present.
+// A is stored row by row, the thermal coefficients axis by axis. Only what was calibrated is present.
 #pragma once
 
 #include <array>
@@ -15,6 +16,7 @@
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/thermal.hpp"
 
 namespace triax::io {
 
@@ -36,7 +38,8 @@ struct ImuSummary {
 };
 
 struct CalibrationFile {
-  std::array<std::optional<Calibration>, 3> sensors;  // indexed by Sensor
+  std::array<std::optional<Calibration>, 3> sensors;         // indexed by Sensor
+  std::array<std::optional<ThermalCalibration>, 3> thermal;  // "thermal": { "gyroscope": ... }
   std::optional<ImuSummary> imu;
   std::optional<Calibration>& operator[](Sensor s) { return sensors[static_cast<int>(s)]; }
   const std::optional<Calibration>& operator[](Sensor s) const { return sensors[static_cast<int>(s)]; }

@@ -20,6 +20,7 @@ namespace triax::io {
 // 0-based column indices of the time and of each sensor's x, y, z.
 struct ColumnMap {
   std::optional<int> time;
+  std::optional<int> temperature;
   std::array<std::optional<std::array<int, 3>>, 3> sensors;  // indexed by Sensor
 
   std::optional<std::array<int, 3>>& operator[](Sensor s) { return sensors[static_cast<int>(s)]; }
@@ -27,8 +28,9 @@ struct ColumnMap {
 };
 
 // Finds columns by header name, case-insensitively and ignoring '_', '.', '-' and a
-// bracketed unit: t/time/timestamp; ax, acc_x, accel_x; gx, gyr_x, gyro_x; mx, mag_x.
-// `explicit_spec` ("ax=2,ay=3,az=4,t=1", 1-based numbers or header names) overrides.
+// bracketed unit: t/time/timestamp; ax, acc_x, accel_x; gx, gyr_x, gyro_x; mx, mag_x;
+// temp/temperature/temp_c/imu_temp/t_imu (deg C).
+// `explicit_spec` ("ax=2,ay=3,az=4,t=1,temp=5", 1-based numbers or header names) overrides.
 // Generic x, y, z columns (a headerless 3- or 4-column file) are given to
 // `primary`, the sensor the command is about.
 Expected<ColumnMap> resolve_columns(const TextFormat& format, const std::string& explicit_spec,
@@ -56,8 +58,9 @@ struct LoadOptions {
   std::size_t skip_lines = 0;
   std::string columns;            // explicit column spec, see resolve_columns
   std::vector<Sensor> required;   // error if any of these is not in the file
-  bool only_required = false;     // read just the required sensors (and the time)
+  bool only_required = false;     // read just the required sensors (and the time and temperature)
   bool read_time = true;          // false: ignore the time column (no rate needed)
+  bool read_temperature = true;   // a temperature column, where the file has one
   std::optional<Sensor> primary;  // gets generic x, y, z columns
   double rate_hz = 0.0;           // used when there is no time column
   TimeUnit time_unit = TimeUnit::s;
