@@ -39,6 +39,7 @@ add_executable(triax_cli
   triax/export_step.cpp
   triax/cmd_calibrate.cpp
   triax/cmd_calibrate_imu.cpp
+  triax/cmd_calibrate_thermal.cpp
   triax/mag_flags.cpp
   triax/field_angle_check.cpp
   triax/cmd_apply.cpp

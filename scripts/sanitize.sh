@@ -19,5 +19,5 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # single-seed siblings run the same code here); under the sanitizers they took 320 s of 425.
 statistical="ImuCalibration.StandardErrorsAreHonest|ImuCalibration.ErrorsCoverPoseErrorsTheModelLacks"
 statistical+="|NoiseFit.RecoveredCoefficientsLieInTheirOwnIntervals|NoiseFit.WhiteNoiseHoldsBeyondTheSensorsFilter"
-statistical+="|MagCalibrator.FullSphereNoWorseThanLi"
+statistical+="|MagCalibrator.FullSphereNoWorseThanLi|ThermalFit.StandardErrorsAreHonest|ThermalFit.ALineIsSeldomMistakenForMore"
 ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_report|python_tests|$statistical"

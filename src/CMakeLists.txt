@@ -5,6 +5,7 @@ add_library(triax
   io/recording.cpp
   io/recording_writer.cpp
   io/apply_file.cpp
+  io/sensor_correction.cpp
   io/atomic_file.cpp
   io/calibration_json.cpp
   io/npy.cpp

@@ -44,6 +44,7 @@ add_executable(triax_tests
   cli/hostile_input_test.cpp
   cli/log_cli_test.cpp
   cli/export_cli_test.cpp
+  cli/thermal_cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main ${TRIAX_LOG_LIBRARIES} triax_warnings)
 # gtest, Eigen and fmt in every test: compiled once.

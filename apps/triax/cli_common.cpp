@@ -89,6 +89,19 @@ Expected<io::Recording> load_for(const std::string& path, const InputFlags& flag
   return load(path, *options);
 }
 
+std::optional<double> mean_temperature(const io::Recording& rec) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (double T : rec.temperature) {
+    if (std::isfinite(T)) {
+      sum += T;
+      ++n;
+    }
+  }
+  if (n == 0) return std::nullopt;
+  return sum / static_cast<double>(n);
+}
+
 void add_static_flags(CLI::App* app, StaticOptions& o) {
   app->add_option("--min-static", o.min_static_s, "Shortest still interval kept, in seconds")->capture_default_str();
   app->add_option("--static-window", o.window_s, "Moving-variance window, in seconds")->capture_default_str();

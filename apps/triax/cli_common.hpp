@@ -62,6 +62,10 @@ Expected<io::Recording> load_for(const std::string& path, const InputFlags& flag
 
 void add_static_flags(CLI::App* app, StaticOptions& options);
 
+// The mean of a recording's finite temperatures, if it has any: the temperature a static
+// calibration holds for (a thermal correction refers to it).
+std::optional<double> mean_temperature(const io::Recording& rec);
+
 // Prints "triax: error: ..." to stderr and returns kExitInput.
 int fail(const Error& error);
 void warn(const std::string& message);

@@ -35,8 +35,14 @@ Command add_apply_command(CLI::App& root) {
             if (!options) return fail(options.error());
             auto result = io::apply_to_file(*cal, f->input, f->output, *options);
             if (!result) return fail(result.error());
+            for (const auto& w : result->warnings) warn(w);
             std::string names;
-            for (Sensor s : result->applied) names += (names.empty() ? "" : ", ") + std::string(to_string(s));
+            for (Sensor s : result->applied) {
+              const bool thermal =
+                  std::find(result->thermal.begin(), result->thermal.end(), s) != result->thermal.end();
+              names += fmt::format("{}{}{}", names.empty() ? "" : ", ", to_string(s),
+                                   thermal ? " (and its temperature)" : "");
+            }
             fmt::print("{}: calibrated {} in {} rows, written to {}\n", f->input, names, result->rows, f->output);
             return kExitOk;
           }};

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "calibrate_imu.hpp"
+#include "calibrate_thermal.hpp"
 #include "cli_common.hpp"
 #include "export_step.hpp"
 #include "field_angle_check.hpp"
@@ -142,6 +143,7 @@ Command add_calibrate_command(CLI::App& root) {
     StaticOptions still;
     MagFlags mag;
     ImuFlags imu;
+    ThermalFlags thermal;
     ExportFlags exported;
   };
   auto f = std::make_shared<Flags>();
@@ -152,8 +154,11 @@ Command add_calibrate_command(CLI::App& root) {
       "Example: triax calibrate accel six.csv -o cal.json --gravity 9.80665\n"
       "         triax calibrate imu --accel acc.txt --gyro gyro.txt --gravity 9.81744 -o cal.json\n"
       "         triax calibrate mag tumble.csv -o cal.json --update\n"
+      "         triax calibrate thermal warmup.csv -o cal.json --update\n"
       "         triax calibrate mag flight.ulg --stream sensor_mag -o cal.json --export px4 --export-file mag.params");
-  app->add_option("SENSOR", f->sensor, "accel, gyro, mag, or imu (all three from one multi-pose recording)")
+  app->add_option("SENSOR", f->sensor,
+                  "accel, gyro, mag, imu (all three from one multi-pose recording) or thermal (bias against "
+                  "temperature from a still warm-up)")
       ->required();
   app->add_option("FILE", f->input, "Recording (CSV, TSV or whitespace-separated; .npy for mag)");
   app->add_option("-o,--output", f->output, "Write the calibration here (default: print JSON)");
@@ -175,6 +180,7 @@ Command add_calibrate_command(CLI::App& root) {
   add_static_flags(app, f->still);
   add_mag_flags(app, f->mag);
   add_imu_flags(app, f->imu);
+  add_thermal_flags(app, f->thermal);
   app->add_option("--export", f->exported.target,
                   "Also write the calibration for ardupilot, px4, kalibr or ros (see triax export)");
   app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");
@@ -182,8 +188,15 @@ Command add_calibrate_command(CLI::App& root) {
   return {app, [f]() -> int {
             const bool imu = f->sensor == "imu";
             const auto sensor = sensor_from_string(f->sensor);
+            if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
+            if (f->sensor == "thermal") {
+              if (!f->exported.target.empty()) {
+                return fail(Error{"calibrate thermal --export: export the CAL.json with triax export"});
+              }
+              return calibrate_thermal_command({f->input, f->in, f->still, f->thermal, f->output, f->update});
+            }
             if (!sensor && !imu) {
-              return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro, mag or imu", f->sensor)});
+              return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro, mag, imu or thermal", f->sensor)});
             }
             if (!imu && f->input.empty()) return fail(Error{"calibrate: FILE is required"});
             const auto method = method_from_string(f->method);
@@ -199,7 +212,6 @@ Command add_calibrate_command(CLI::App& root) {
             if (f->field < 0 || !std::isfinite(f->field)) {
               return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
             }
-            if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
             std::string field_source;
             if (!f->wmm.empty()) {
               if (f->field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
@@ -253,7 +265,9 @@ Command add_calibrate_command(CLI::App& root) {
               if (trusted_mag) return calibrate_mag_streamed(f->input, f->in, f->mag, co.fit);
               auto rec = load_for(f->input, f->in, *sensor);
               if (!rec) return rec.error();
-              return calibrate(*rec, *sensor, co);
+              auto done = calibrate(*rec, *sensor, co);
+              if (done) done->calibration.temperature = mean_temperature(*rec);
+              return done;
             }();
             if (!run) return fail(run.error());
             Calibration& cal = run->calibration;

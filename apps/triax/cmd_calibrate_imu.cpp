@@ -171,6 +171,7 @@ int calibrate_imu_command(const ImuRequest& r) {
   const std::string source = r.input.empty() ? r.imu.accel + " + " + r.imu.gyro : r.input;
   cal->accelerometer.options["input"] = source;
   cal->gyroscope.options["input"] = source;
+  cal->accelerometer.temperature = cal->gyroscope.temperature = mean_temperature(rec);
   file[Sensor::accelerometer] = cal->accelerometer;
   file[Sensor::gyroscope] = cal->gyroscope;
   if (cal->magnetometer) {

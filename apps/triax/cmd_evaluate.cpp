@@ -31,17 +31,19 @@ Command add_evaluate_command(CLI::App& root) {
             if (!f->sensor.empty()) {
               const auto only = sensor_from_string(f->sensor);
               if (!only) return fail(Error{fmt::format("--sensor {}: expected accel, gyro or mag", f->sensor)});
-              if (!(*cal)[*only]) {
+              if (!(*cal)[*only] && !cal->thermal[static_cast<int>(*only)]) {
                 return fail(Error{fmt::format("{}: has no {} calibration", f->calibration, to_string(*only))});
               }
               for (Sensor s : kAllSensors) {
-                if (s != *only) (*cal)[s].reset();
+                if (s == *only) continue;
+                (*cal)[s].reset();
+                cal->thermal[static_cast<int>(s)].reset();
               }
             }
             std::optional<Sensor> primary;
             int count = 0;
             for (Sensor s : kAllSensors) {
-              if ((*cal)[s]) {
+              if ((*cal)[s] || cal->thermal[static_cast<int>(s)]) {
                 primary = s;
                 ++count;
               }
@@ -61,6 +63,18 @@ Command add_evaluate_command(CLI::App& root) {
                 e["samples"] = s.samples;
                 e["reference"] = s.reference;
                 e["six_position"] = s.six_position;
+                if (s.drift) {
+                  const ThermalDrift& d = *s.drift;
+                  e["thermal_drift"] = {{"T_min", d.T_min},
+                                        {"T_max", d.T_max},
+                                        {"minutes", d.minutes},
+                                        {"before", {d.before[0], d.before[1], d.before[2]}},
+                                        {"after", {d.after[0], d.after[1], d.after[2]}}};
+                }
+                if (s.thermal_only) {
+                  j[std::string(to_string(s.sensor))] = e;
+                  continue;
+                }
                 if (s.sensor == Sensor::gyroscope) {
                   e["before"]["still_rms"] = {s.before.still_rms[0], s.before.still_rms[1], s.before.still_rms[2]};
                   e["after"]["still_rms"] = {s.after.still_rms[0], s.after.still_rms[1], s.after.still_rms[2]};
@@ -74,6 +88,14 @@ Command add_evaluate_command(CLI::App& root) {
               return kExitOk;
             }
             for (const auto& s : ev->sensors) {
+              if (s.drift) {
+                const ThermalDrift& d = *s.drift;
+                fmt::print(
+                    "{}, drift with temperature ({:.1f} to {:.1f} deg C; RMS of {} one-minute still means about their "
+                    "interval's): before {}, after {}\n",
+                    to_string(s.sensor), d.T_min, d.T_max, d.minutes, vector_text(d.before), vector_text(d.after));
+              }
+              if (s.thermal_only) continue;
               if (s.sensor == Sensor::gyroscope) {
                 fmt::print("gyroscope, RMS over {} still samples: before {}, after {}\n", s.samples,
                            vector_text(s.before.still_rms), vector_text(s.after.still_rms));

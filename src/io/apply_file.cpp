@@ -8,6 +8,7 @@
 
 #include "line_fields.hpp"
 #include "triax/io/atomic_file.hpp"
+#include "triax/io/sensor_correction.hpp"
 
 namespace triax::io {
 
@@ -19,7 +20,7 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
   std::optional<Sensor> primary = options.primary;
   int calibrated = 0;
   for (Sensor s : kAllSensors) {
-    if (calibration[s]) {
+    if (calibration[s] || calibration.thermal[static_cast<int>(s)]) {
       ++calibrated;
       if (!primary) primary = s;
     }
@@ -28,9 +29,23 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
   auto map = resolve_columns(*format, options.columns, primary);
   if (!map) return map.error();
   ApplyResult result;
+  std::array<std::optional<SensorCorrection>, 3> corrections;
   for (Sensor s : kAllSensors) {
-    if (calibration[s] && (*map)[s]) result.applied.push_back(s);
+    if (!(*map)[s]) continue;
+    const SensorCorrection correction(calibration, s);
+    if (correction.has_thermal() && !map->temperature) {
+      result.warnings.push_back(fmt::format(
+          "{}: the {}'s thermal calibration is left out: the file has no temperature column (name it temp, or "
+          "--columns temp=N)",
+          input, to_string(s)));
+      if (!correction.has_static()) continue;
+    }
+    if (correction.empty()) continue;
+    result.applied.push_back(s);
+    if (correction.has_thermal() && map->temperature) result.thermal.push_back(s);
+    corrections[static_cast<int>(s)] = correction;
   }
+  if (result.applied.empty() && !result.warnings.empty()) return Error{result.warnings.front()};
   if (result.applied.empty()) {
     return Error{
         fmt::format("{}: none of the calibrated sensors has columns in this file (columns: {}); "
@@ -63,6 +78,20 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
       return Error{fmt::format("{}:{}:{}: found {} fields, expected {}", input, line_no, line.size() + 1, fields.size(),
                                format->names.size())};
     }
+    std::optional<double> temperature;
+    if (!result.thermal.empty()) {
+      const int c = *map->temperature;
+      const detail::Field f = fields[static_cast<std::size_t>(c)];
+      double value = 0.0;
+      const auto status = detail::parse_number(line.data() + f.begin, line.data() + f.end, value);
+      if (status != detail::NumberStatus::ok) {
+        return Error{fmt::format("{}:{}:{}: found {} in column {} ({}), expected a temperature in deg C", input,
+                                 line_no, f.begin + 1,
+                                 detail::describe_token(std::string_view(line).substr(f.begin, f.end - f.begin)), c + 1,
+                                 format->names[static_cast<std::size_t>(c)])};
+      }
+      temperature = value;
+    }
     // Replacement text per field, applied left to right.
     std::vector<std::pair<std::size_t, std::string>> replace;
     for (Sensor s : result.applied) {
@@ -79,7 +108,7 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
                                    status == detail::NumberStatus::not_finite ? "a finite number" : "a number")};
         }
       }
-      const Eigen::Vector3d value = calibration[s]->apply(raw);
+      const Eigen::Vector3d value = (*corrections[static_cast<int>(s)])(raw, temperature);
       for (int k = 0; k < 3; ++k) replace.emplace_back(cols[static_cast<std::size_t>(k)], fmt::format("{}", value[k]));
     }
     std::sort(replace.begin(), replace.end());

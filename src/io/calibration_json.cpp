@@ -278,10 +278,12 @@ json thermal_json(const ThermalCalibration& t) {
     covariance.push_back(rows);
   }
   j["coefficients"] = coefficients;
-  j["coefficients_std"] = stds;
-  j["covariance"] = covariance;
+  // A truth or a hand-written polynomial has no errors.
+  if (!t.coefficients_std[0].empty()) j["coefficients_std"] = stds;
+  if (t.covariance[0].rows() > 0) j["covariance"] = covariance;
   j["constant_is_bias"] = t.constant_is_bias;
   if (!t.unit.empty()) j["unit"] = t.unit;
+  if (t.device_id) j["device_id"] = *t.device_id;
   j["residual_rms"] = vector_json(t.residual_rms);
   j["noise_inflation"] = t.noise_inflation;
   if (t.hysteresis) j["hysteresis"] = vector_json(*t.hysteresis);
@@ -465,6 +467,7 @@ struct Reader {
     t.order_reason = typed.get(j, name, "order_reason", std::string());
     t.constant_is_bias = typed.get(j, name, "constant_is_bias", sensor == Sensor::gyroscope);
     t.unit = typed.get(j, name, "unit", std::string());
+    if (j.contains("device_id")) t.device_id = typed.get(j, name, "device_id", std::uint32_t{0});
     t.noise_inflation = typed.get(j, name, "noise_inflation", 1.0);
     t.samples = typed.get(j, name, "samples", std::size_t{0});
     t.left_out = typed.get(j, name, "left_out", std::size_t{0});

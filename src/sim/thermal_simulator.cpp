@@ -69,10 +69,12 @@ Expected<ThermalSimulation> simulate_thermal(const ThermalSimulationOptions& o) 
   ThermalSimulation sim;
   // Truth first, in a fixed order.
   sim.accel_truth.sensor = Sensor::accelerometer;
+  sim.accel_truth.method = std::string("truth");
   sim.accel_truth.unit = std::string("g");
   sim.accel_truth.reference = 1.0;
   for (int k = 0; k < 3; ++k) sim.accel_truth.b[k] = rng.uniform(-0.05, 0.05);
   sim.gyro_truth.sensor = Sensor::gyroscope;
+  sim.gyro_truth.method = std::string("truth");
   sim.gyro_truth.unit = std::string("rad/s");
   for (int k = 0; k < 3; ++k) sim.gyro_truth.b[k] = rng.uniform(-0.02, 0.02);
   sim.accel_thermal = true_polynomial(rng, Sensor::accelerometer, o, o.accel_drift);

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,7 @@ struct ThermalCalibration {
   // false: c0 holds gravity or the field in the recording's one orientation, not a bias.
   bool constant_is_bias = true;
   std::string unit;                                        // the input unit, where known
+  std::optional<std::uint32_t> device_id;                  // the sensor's id in the log (PX4's TC_*_ID)
   Eigen::Vector3d residual_rms = Eigen::Vector3d::Zero();  // per sample, input units
   double noise_inflation = 1.0;                            // the errors' factor over white noise (model error, drift)
   // Warm-up against cool-down: the largest |bias_warm(T) - bias_cool(T)| per axis over the range

@@ -28,26 +28,41 @@ struct Figures {
   Eigen::Vector3d still_rms = Eigen::Vector3d::Zero();  // gyroscope
 };
 
+// Drift with temperature: the RMS, per axis, of the one-minute means of the still samples about
+// their still interval's mean, without and with the thermal correction (both through A and b
+// where the file has them), over the recording's temperatures.
+struct ThermalDrift {
+  double T_min = 0.0, T_max = 0.0;
+  std::size_t minutes = 0;  // one-minute means
+  Eigen::Vector3d before = Eigen::Vector3d::Zero();
+  Eigen::Vector3d after = Eigen::Vector3d::Zero();
+};
+
 struct SensorEvaluation {
   Sensor sensor;
   std::size_t samples = 0;
   double reference = 0.0;
   bool six_position = false;
-  Figures before;  // raw readings taken as calibrated (A = I, b = 0)
+  bool thermal_only = false;  // the file has only a thermal calibration: just the drift
+  Figures before;             // raw readings taken as calibrated (A = I, b = 0)
   Figures after;
+  std::optional<ThermalDrift> drift;  // where the file has a thermal calibration and the recording temperatures
 };
 
 // Figures of `cal` on the samples of one sensor; `still` is needed for the
 // accelerometer and gyroscope (their still intervals), ignored for the magnetometer.
+// `corrected`, where given, is the sensor's readings corrected for temperature: "after" is
+// `cal` on them.
 SensorEvaluation evaluate_sensor(const io::Recording& rec, const Calibration& cal,
-                                 const std::vector<StaticInterval>& still);
+                                 const std::vector<StaticInterval>& still, const Eigen::Matrix3Xd* corrected = nullptr);
 
 struct Evaluation {
   std::vector<SensorEvaluation> sensors;
   std::optional<StaticDetection> detection;
 };
 
-// Every sensor present in both the recording and the file.
+// Every sensor present in both the recording and the file (a thermal calibration applied where
+// the recording has temperatures).
 Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFile& file, const StaticOptions& still);
 
 // `triax compare`: every method, with and without mean removal, on one recording.
