@@ -14,6 +14,7 @@ struct ThermalFlags {
   std::string sensors;  // accel,gyro,mag; empty: each the file has
   std::string order = "auto";
   std::optional<double> reference_temperature;
+  std::string temperature_stream;  // a log's temperature stream beside the sensor's (ROS)
 };
 void add_thermal_flags(CLI::App* app, ThermalFlags& f);
 

@@ -7,6 +7,8 @@
 #include "export_step.hpp"
 #include "triax/fit/thermal_fit.hpp"
 #include "triax/io/calibration_json.hpp"
+#include "triax/io/log_file.hpp"
+#include "triax/io/recording_merge.hpp"
 
 namespace triax::cli {
 
@@ -19,6 +21,10 @@ void add_thermal_flags(CLI::App* app, ThermalFlags& f) {
       ->group(group);
   app->add_option("--reference-temperature", f.reference_temperature,
                   "T_ref, deg C (default: the middle of the range recorded)")
+      ->group(group);
+  app->add_option("--temperature-stream", f.temperature_stream,
+                  "A log's temperature stream (ROS: a sensor_msgs/Temperature topic), interpolated to the samples' "
+                  "stamps; by default the log's only one, where the sensor's stream has none")
       ->group(group);
 }
 
@@ -43,6 +49,53 @@ Expected<std::vector<Sensor>> thermal_sensors(const std::string& list, const io:
     if (std::find(sensors.begin(), sensors.end(), *s) == sensors.end()) sensors.push_back(*s);
   }
   return sensors;
+}
+
+// A log's stream without temperatures: the ones that have them, to choose from.
+Error no_temperature_in_log(const std::string& path, const io::LoadOptions& options) {
+  std::string with;
+  if (auto contents = io::inspect_log(path)) {
+    for (const auto& stream : contents->streams) {
+      if (!stream.temperature) continue;
+      std::string sensors;
+      for (Sensor s : stream.sensors) sensors += fmt::format("{}{}", sensors.empty() ? "" : " + ", to_string(s));
+      with += fmt::format("{}{} ({})", with.empty() ? "" : ", ", stream.name, sensors);
+    }
+  }
+  auto chosen = io::choose_stream(path, options);
+  const std::string name = chosen ? chosen->stream.name : options.stream;
+  if (with.empty()) return Error{fmt::format("{}: no stream of this log has a temperature", path)};
+  return Error{
+      fmt::format("{}: the stream {} has no temperature; these have one: {}: give --stream NAME (one "
+                  "sensor's stream at a time, with --update to gather them in one CAL.json)",
+                  path, name, with)};
+}
+
+// The log's temperature stream beside the sensor's: the one asked for, else the only stream
+// of temperatures alone.
+Expected<std::pair<io::Recording, std::string>> temperature_beside(const std::string& path,
+                                                                   const io::LoadOptions& options,
+                                                                   const std::string& asked) {
+  std::string name = asked;
+  if (name.empty()) {
+    auto contents = io::inspect_log(path);
+    if (!contents) return contents.error();
+    std::vector<std::string> alone;
+    for (const auto& stream : contents->streams) {
+      if (stream.temperature && stream.sensors.empty()) alone.push_back(stream.name);
+    }
+    if (alone.size() != 1) return no_temperature_in_log(path, options);
+    name = alone.front();
+  }
+  io::LoadOptions o = options;
+  o.stream = name;
+  o.instance = -1;
+  auto rec = io::load_recording(path, o);
+  if (!rec) return rec.error();
+  if (rec->temperature.size() < 2 || rec->t_ns.size() != rec->temperature.size()) {
+    return Error{fmt::format("{}: the stream {} has no temperatures with stamps", path, name)};
+  }
+  return std::pair(std::move(*rec), name);
 }
 
 void print_thermal(const ThermalCalibration& t) {
@@ -97,6 +150,15 @@ int calibrate_thermal_command(const ThermalRequest& r) {
   if (!load_opts) return fail(load_opts.error());
   auto rec = load(r.input, *load_opts);
   if (!rec) return fail(rec.error());
+  if (io::is_log(r.input) && (rec->temperature.empty() || !r.thermal.temperature_stream.empty())) {
+    auto beside = temperature_beside(r.input, *load_opts, r.thermal.temperature_stream);
+    if (!beside) return fail(beside.error());
+    auto merged = io::merge_by_time(*rec, {std::move(beside->first)});
+    if (!merged) return fail(merged.error());
+    warn(fmt::format("{}: temperatures from the stream {}, interpolated to the samples' stamps", r.input,
+                     beside->second));
+    rec = std::move(merged);
+  }
   auto sensors = thermal_sensors(r.thermal.sensors, *rec);
   if (!sensors) return fail(sensors.error());
   if (sensors->empty())

@@ -130,5 +130,23 @@ TEST(ThermalCli, RefusalsSayWhy) {
   EXPECT_NE(out.find("thermal calibration is left out: the file has no temperature column"), std::string::npos) << out;
 }
 
+// A ROS bag logs temperatures on a topic of their own: taken beside the sensor's, by their stamps.
+TEST(ThermalCli, ARosTemperatureTopicIsTakenBesideTheSensor) {
+  TempDir dir;
+  std::string out;
+  const std::string bag = std::string(TRIAX_TEST_DATA) + "/logs/inorbit_hardcoded_mag_temp";
+  EXPECT_EQ(run(kTriax + " calibrate thermal " + bag + " --stream /my_magnetic_field -o " + dir.file("c.json"), &out),
+            2);
+  EXPECT_NE(out.find("temperatures from the stream /my_temperature, interpolated"), std::string::npos) << out;
+  // 16 s of 1 Hz: one bin, refused for what it is.
+  EXPECT_NE(out.find("1 still bins of 10 s with a temperature, expected at least 16"), std::string::npos) << out;
+  // A PX4 log's default stream has no temperature: the ones that do are named.
+  const std::string ulog = std::string(TRIAX_TEST_DATA) + "/logs/robologs_test.ulg";
+  EXPECT_EQ(run(kTriax + " calibrate thermal " + ulog + " -o " + dir.file("c.json"), &out), 2);
+  EXPECT_NE(out.find("the stream sensor_combined[0] has no temperature; these have one: sensor_accel[0]"),
+            std::string::npos)
+      << out;
+}
+
 }  // namespace
 }  // namespace triax

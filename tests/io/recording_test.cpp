@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "test_helpers.hpp"
+#include "triax/io/recording_merge.hpp"
 
 namespace triax::io {
 namespace {
@@ -42,6 +43,24 @@ TEST(Recording, ReadsATemperatureColumnByNameOrNumber) {
   EXPECT_EQ(load_recording(p, o)->temperature, (std::vector<double>{25.5, 26}));
   o.read_temperature = false;
   EXPECT_TRUE(load_recording(p, o)->temperature.empty());
+}
+
+// A temperature logged apart (a ROS Temperature topic) is interpolated onto the sensor's stamps.
+TEST(Recording, MergeByTimeInterpolatesATemperatureStream) {
+  Recording gyro;
+  gyro.path = "gyro";
+  gyro.t_ns = {0, 250'000'000, 500'000'000, 750'000'000, 1'000'000'000};
+  gyro.sensors[static_cast<int>(Sensor::gyroscope)] = Eigen::Matrix3Xd::Zero(3, 5);
+  Recording temperature;
+  temperature.path = "temp";
+  temperature.t_ns = {0, 1'000'000'000};
+  temperature.temperature = {20.0, 24.0};
+  auto merged = merge_by_time(gyro, {temperature});
+  ASSERT_TRUE(merged) << merged.error().message;
+  EXPECT_EQ(merged->temperature, (std::vector<double>{20, 21, 22, 23, 24}));
+  // The base's own temperature wins.
+  gyro.temperature = {1, 2, 3, 4, 5};
+  EXPECT_EQ(merge_by_time(gyro, {temperature})->temperature, gyro.temperature);
 }
 
 TEST(Recording, ShortNamesAndExplicitColumns) {

@@ -12,7 +12,8 @@
 namespace triax::io {
 
 // `base` and each of `others` need a time column. The sensors of `others` must not be in
-// `base` already.
+// `base` already. The temperature is the base's, else the first of `others` that has one
+// (a temperature stream alone, as ROS logs it, is such a recording).
 Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recording>& others);
 
 // The accelerometer's and the gyroscope's files on the gyroscope's time base. Its readings
