@@ -27,6 +27,7 @@ add_library(triax
   io/export_px4.cpp
   io/export_kalibr.cpp
   io/export_ros.cpp
+  io/export_thermal.cpp
   io/stream_collector.cpp
   io/recording_merge.cpp
   model/ellipsoid.cpp

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "export_step.hpp"
 #include "triax/static/static_detector.hpp"
 
 namespace triax::cli {
@@ -25,6 +26,7 @@ struct ThermalRequest {
   ThermalFlags thermal;
   std::string output;
   bool update = false;
+  ExportFlags exported;  // --export, when asked
 };
 int calibrate_thermal_command(const ThermalRequest& request);
 

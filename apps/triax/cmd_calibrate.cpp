@@ -185,137 +185,135 @@ Command add_calibrate_command(CLI::App& root) {
                   "Also write the calibration for ardupilot, px4, kalibr or ros (see triax export)");
   app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");
   add_export_flags(app, f->exported, "--export-instance");
-  return {app, [f]() -> int {
-            const bool imu = f->sensor == "imu";
-            const auto sensor = sensor_from_string(f->sensor);
-            if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
-            if (f->sensor == "thermal") {
-              if (!f->exported.target.empty()) {
-                return fail(Error{"calibrate thermal --export: export the CAL.json with triax export"});
-              }
-              return calibrate_thermal_command({f->input, f->in, f->still, f->thermal, f->output, f->update});
-            }
-            if (!sensor && !imu) {
-              return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro, mag, imu or thermal", f->sensor)});
-            }
-            if (!imu && f->input.empty()) return fail(Error{"calibrate: FILE is required"});
-            const auto method = method_from_string(f->method);
-            if (!method) {
-              return fail(
-                  Error{fmt::format("--method {}: expected one of auto, bias, six-position, norm, li, merayo, "
-                                    "frosio, ml",
-                                    f->method)});
-            }
-            if (!(f->gravity > 0) || !std::isfinite(f->gravity)) {
-              return fail(Error{fmt::format("--gravity {}: expected a value > 0", f->gravity)});
-            }
-            if (f->field < 0 || !std::isfinite(f->field)) {
-              return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
-            }
-            std::string field_source;
-            if (!f->wmm.empty()) {
-              if (f->field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
-              auto field = field_from_wmm(f->wmm, f->field_unit.empty() ? "uT" : f->field_unit);
-              if (!field) return fail(field.error());
-              f->field = field->first;
-              if (f->field_unit.empty()) f->field_unit = "uT";
-              field_source = field->second;
-            }
-            const std::string field_unit = !f->field_unit.empty() ? f->field_unit
-                                           : f->field > 0         ? "units of --field"
-                                                                  : "input units";
-            if (imu) {
-              ImuRequest r;
-              r.input = f->input;
-              r.in = f->in;
-              r.still = f->still;
-              r.gravity = f->gravity;
-              r.mag_fit.reference = f->field;
-              r.mag_fit.unit = field_unit;
-              r.mag_fit.max_iterations = f->max_iterations;
-              r.mag = f->mag;
-              r.imu = f->imu;
-              r.output = f->output;
-              r.update = f->update;
-              r.field_source = field_source;
-              r.exported = f->exported;
-              return calibrate_imu_command(r);
-            }
-            CalibrateOptions co;
-            co.method = *method;
-            co.still = f->still;
-            co.fit.center = !f->no_center;
-            co.fit.max_iterations = f->max_iterations;
-            switch (*sensor) {
-              case Sensor::accelerometer:
-                co.fit.reference = f->gravity;
-                co.fit.unit = accel_unit(f->gravity);
-                break;
-              case Sensor::magnetometer:
-                co.fit.reference = f->field;
-                co.fit.unit = field_unit;
-                break;
-              case Sensor::gyroscope:
-                co.fit.unit = f->gyro_unit;
-                break;
-            }
-            const bool trusted_mag =
-                *sensor == Sensor::magnetometer && (*method == Method::automatic || *method == Method::ml);
-            auto run = [&]() -> Expected<CalibrationRun> {
-              if (trusted_mag) return calibrate_mag_streamed(f->input, f->in, f->mag, co.fit);
-              auto rec = load_for(f->input, f->in, *sensor);
-              if (!rec) return rec.error();
-              auto done = calibrate(*rec, *sensor, co);
-              if (done) done->calibration.temperature = mean_temperature(*rec);
-              return done;
-            }();
-            if (!run) return fail(run.error());
-            Calibration& cal = run->calibration;
-            cal.options["input"] = f->input;
-            cal.input_unit = f->exported.raw_units[static_cast<int>(*sensor)];
-            if (cal.input_unit.empty()) record_log_sensor(f->input, f->in, *sensor, cal);
-            cal.options["method_requested"] = f->method;
-            if (!field_source.empty()) cal.options["field_source"] = field_source;
-            if (run->detection) {
-              cal.options["min_static_s"] = fmt::format("{}", f->still.min_static_s);
-              cal.options["static_threshold"] = fmt::format("{}", f->still.threshold_factor);
-            }
+  return {
+      app, [f]() -> int {
+        const bool imu = f->sensor == "imu";
+        const auto sensor = sensor_from_string(f->sensor);
+        if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
+        if (f->sensor == "thermal") {
+          return calibrate_thermal_command({f->input, f->in, f->still, f->thermal, f->output, f->update, f->exported});
+        }
+        if (!sensor && !imu) {
+          return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro, mag, imu or thermal", f->sensor)});
+        }
+        if (!imu && f->input.empty()) return fail(Error{"calibrate: FILE is required"});
+        const auto method = method_from_string(f->method);
+        if (!method) {
+          return fail(
+              Error{fmt::format("--method {}: expected one of auto, bias, six-position, norm, li, merayo, "
+                                "frosio, ml",
+                                f->method)});
+        }
+        if (!(f->gravity > 0) || !std::isfinite(f->gravity)) {
+          return fail(Error{fmt::format("--gravity {}: expected a value > 0", f->gravity)});
+        }
+        if (f->field < 0 || !std::isfinite(f->field)) {
+          return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
+        }
+        std::string field_source;
+        if (!f->wmm.empty()) {
+          if (f->field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
+          auto field = field_from_wmm(f->wmm, f->field_unit.empty() ? "uT" : f->field_unit);
+          if (!field) return fail(field.error());
+          f->field = field->first;
+          if (f->field_unit.empty()) f->field_unit = "uT";
+          field_source = field->second;
+        }
+        const std::string field_unit = !f->field_unit.empty() ? f->field_unit
+                                       : f->field > 0         ? "units of --field"
+                                                              : "input units";
+        if (imu) {
+          ImuRequest r;
+          r.input = f->input;
+          r.in = f->in;
+          r.still = f->still;
+          r.gravity = f->gravity;
+          r.mag_fit.reference = f->field;
+          r.mag_fit.unit = field_unit;
+          r.mag_fit.max_iterations = f->max_iterations;
+          r.mag = f->mag;
+          r.imu = f->imu;
+          r.output = f->output;
+          r.update = f->update;
+          r.field_source = field_source;
+          r.exported = f->exported;
+          return calibrate_imu_command(r);
+        }
+        CalibrateOptions co;
+        co.method = *method;
+        co.still = f->still;
+        co.fit.center = !f->no_center;
+        co.fit.max_iterations = f->max_iterations;
+        switch (*sensor) {
+          case Sensor::accelerometer:
+            co.fit.reference = f->gravity;
+            co.fit.unit = accel_unit(f->gravity);
+            break;
+          case Sensor::magnetometer:
+            co.fit.reference = f->field;
+            co.fit.unit = field_unit;
+            break;
+          case Sensor::gyroscope:
+            co.fit.unit = f->gyro_unit;
+            break;
+        }
+        const bool trusted_mag =
+            *sensor == Sensor::magnetometer && (*method == Method::automatic || *method == Method::ml);
+        auto run = [&]() -> Expected<CalibrationRun> {
+          if (trusted_mag) return calibrate_mag_streamed(f->input, f->in, f->mag, co.fit);
+          auto rec = load_for(f->input, f->in, *sensor);
+          if (!rec) return rec.error();
+          auto done = calibrate(*rec, *sensor, co);
+          if (done) done->calibration.temperature = mean_temperature(*rec);
+          return done;
+        }();
+        if (!run) return fail(run.error());
+        Calibration& cal = run->calibration;
+        cal.options["input"] = f->input;
+        cal.input_unit = f->exported.raw_units[static_cast<int>(*sensor)];
+        if (cal.input_unit.empty()) record_log_sensor(f->input, f->in, *sensor, cal);
+        cal.options["method_requested"] = f->method;
+        if (!field_source.empty()) cal.options["field_source"] = field_source;
+        if (run->detection) {
+          cal.options["min_static_s"] = fmt::format("{}", f->still.min_static_s);
+          cal.options["static_threshold"] = fmt::format("{}", f->still.threshold_factor);
+        }
 
-            io::CalibrationFile file;
-            if (f->update && std::filesystem::exists(f->output)) {
-              auto existing = io::read_calibration(f->output);
-              if (!existing) return fail(existing.error());
-              file = std::move(*existing);
+        io::CalibrationFile file;
+        if (f->update && std::filesystem::exists(f->output)) {
+          auto existing = io::read_calibration(f->output);
+          if (!existing) return fail(existing.error());
+          file = std::move(*existing);
+        }
+        if (*sensor == Sensor::magnetometer) {
+          // The accelerometer beside it, when the file has one, checks the fit independently.
+          auto both = load_options(f->in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
+          if (both && !io::is_npy_path(f->input)) {
+            both->only_required = true;
+            both->read_time = false;
+            if (auto rec = io::load_recording(f->input, *both)) {
+              const auto& accel = file[Sensor::accelerometer];
+              add_gravity_field_angle(*rec, cal, accel ? &*accel : nullptr);
             }
-            if (*sensor == Sensor::magnetometer) {
-              // The accelerometer beside it, when the file has one, checks the fit independently.
-              auto both = load_options(f->in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
-              if (both && !io::is_npy_path(f->input)) {
-                both->only_required = true;
-                both->read_time = false;
-                if (auto rec = io::load_recording(f->input, *both)) {
-                  const auto& accel = file[Sensor::accelerometer];
-                  add_gravity_field_angle(*rec, cal, accel ? &*accel : nullptr);
-                }
-              }
-            }
-            file[*sensor] = cal;
-            ExportRecording recording;
-            recording.in.fill(f->in);
-            recording.paths[static_cast<int>(*sensor)] = f->input;
-            if (f->output.empty()) {
-              for (const auto& w : cal.warnings) warn(w);
-              if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->input);
-              fmt::print("{}", io::to_json(file));
-              return kExitOk;
-            }
-            if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
-            print_summary(*run, f->input);
-            if (!field_source.empty()) fmt::print("  field from {}\n", field_source);
-            fmt::print("  written to {}\n", f->output);
-            if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->output);
-            return kExitOk;
-          }};
+          }
+        }
+        file[*sensor] = cal;
+        ExportRecording recording;
+        recording.in.fill(f->in);
+        recording.paths[static_cast<int>(*sensor)] = f->input;
+        if (f->output.empty()) {
+          for (const auto& w : cal.warnings) warn(w);
+          if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->input);
+          fmt::print("{}", io::to_json(file));
+          return kExitOk;
+        }
+        if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
+        print_summary(*run, f->input);
+        if (!field_source.empty()) fmt::print("  field from {}\n", field_source);
+        fmt::print("  written to {}\n", f->output);
+        if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->output);
+        return kExitOk;
+      }};
 }
 
 }  // namespace triax::cli

@@ -175,7 +175,8 @@ int calibrate_thermal_command(const ThermalRequest& r) {
   for (ThermalCalibration& t : fit->sensors) {
     Calibration stated;  // what a log says of the stream: its unit and device id
     record_log_sensor(r.input, r.in, t.sensor, stated);
-    t.unit = stated.input_unit;
+    const std::string& given = r.exported.raw_units[static_cast<int>(t.sensor)];
+    t.unit = given.empty() ? stated.input_unit : given;
     t.device_id = stated.device_id;
     file.thermal[static_cast<int>(t.sensor)] = t;
   }
@@ -183,6 +184,7 @@ int calibrate_thermal_command(const ThermalRequest& r) {
     for (const auto& t : fit->sensors) {
       for (const auto& w : t.warnings) warn(w);
     }
+    if (!r.exported.target.empty()) return run_export(file, r.exported, {}, r.input);
     fmt::print("{}", io::to_json(file));
     return kExitOk;
   }
@@ -194,6 +196,7 @@ int calibrate_thermal_command(const ThermalRequest& r) {
       r.input, fit->still_samples, fit->intervals, fit->intervals == 1 ? "" : "s", share, fit->T_min, fit->T_max);
   for (const auto& t : fit->sensors) print_thermal(t);
   fmt::print("  written to {}\n", r.output);
+  if (!r.exported.target.empty()) return run_export(file, r.exported, {}, r.output);
   return kExitOk;
 }
 

@@ -61,7 +61,9 @@ int run_export(const io::CalibrationFile& file, const ExportFlags& flags, const 
     const io::TargetSensor& s = (*sensors)[i];
     std::string line = fmt::format("{} {}: ", flags.target, to_string(s.sensor));
     for (const auto& n : s.notes) line += n + "; ";
-    if (s.dropped.empty()) {
+    if (!s.static_held) {
+      line += "no static calibration in the file: the target's own stays";
+    } else if (s.dropped.empty()) {
       line += fmt::format("everything else held (error RMS {:.4g} {} {})", errors[i].rms, s.unit, errors[i].basis);
     } else {
       for (std::size_t k = 0; k < s.dropped.size(); ++k) line += (k ? "; " : "not held: ") + s.dropped[k];

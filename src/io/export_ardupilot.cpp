@@ -5,7 +5,8 @@
 //   magnetometer   AP_Compass_Backend::correct_field: m = M (s (d + COMPASS_OFS)), mGauss, M
 //                  symmetric from COMPASS_DIA (diagonal) and COMPASS_ODI (xy, xz, yz), s the
 //                  COMPASS_SCALE, used only within [1/1.5, 1.5] (Compass::have_scale_factor),
-//                  in the frame after the compass's rotation (rotate_field).
+//                  in the frame after the compass's rotation (rotate_field);
+//   thermal        INS_TCALn_* and INS_ACCn_CALTEMP, INS_GYRn_CALTEMP: export_thermal.cpp.
 // An accelerometer offset of exactly zero reads as "not calibrated" (the pre-arm check), so
 // it is never written.
 #include <Eigen/LU>
@@ -64,7 +65,7 @@ std::string ardupilot_file(const std::vector<TargetSensor>& sensors, const std::
   std::string out = header_lines("#", ExportTarget::ardupilot, source);
   out +=
       "# Load with Mission Planner (Config > Full Parameter List > Load from file) or MAVProxy\n"
-      "# (param load FILE). Not written: INS_TCAL* (no thermal calibration yet), COMPASS_MOT*.\n";
+      "# (param load FILE). Not written: COMPASS_MOT*; INS_TCAL* only from a thermal calibration.\n";
   const int k = options.instance;
   const auto axes = [&](Sensor sensor, const char* what, const Eigen::Vector3d& v) {
     std::string lines;
@@ -75,6 +76,7 @@ std::string ardupilot_file(const std::vector<TargetSensor>& sensors, const std::
     const TargetSensor& s = sensors[i];
     out += "\n";
     out += dropped_lines("#", s, errors[i]);
+    if (!s.static_held) continue;  // its thermal calibration alone, below
     switch (s.sensor) {
       case Sensor::accelerometer:
         out += "# a = diag(INS_ACCSCAL) (d - INS_ACCOFFS), m/s^2\n";
@@ -100,6 +102,7 @@ std::string ardupilot_file(const std::vector<TargetSensor>& sensors, const std::
       }
     }
   }
+  out += ardupilot_thermal_lines(sensors, options);
   return out;
 }
 

@@ -9,7 +9,7 @@
 // as sensor_accel, sensor_gyro and sensor_mag log it. A calibration slot belongs to the
 // device whose id CAL_*n_ID holds (calibration::FindCurrentCalibrationIndex).
 // The file is QGroundControl's parameter file: "vehicle component name value type", tabs,
-// type 9 a float, 6 an int32 (MAV_PARAM_TYPE).
+// type 9 a float, 6 an int32 (MAV_PARAM_TYPE). Thermal: TC_*, export_thermal.cpp.
 #include <cmath>
 
 #include "export_targets.hpp"
@@ -59,12 +59,14 @@ std::string px4_file(const std::vector<TargetSensor>& sensors, const std::vector
   std::string out = header_lines("#", ExportTarget::px4, source);
   out +=
       "# Load with QGroundControl (Vehicle Setup > Parameters > Tools > Load from file).\n"
-      "# Not written: TC_* (no thermal calibration yet), CAL_MAGn_COMP, CAL_*n_PRIO, CAL_*n_ROT.\n"
+      "# Not written: CAL_MAGn_COMP, CAL_*n_PRIO, CAL_*n_ROT; TC_* only from a thermal calibration.\n"
       "#\n# Vehicle-Id\tComponent-Id\tName\tValue\tType\n";
   for (std::size_t i = 0; i < sensors.size(); ++i) {
     const TargetSensor& s = sensors[i];
     const std::string p = prefix(s.sensor, options.instance);
     out += dropped_lines("#", s, errors[i]);
+    if (s.thermal) out += px4_thermal_lines(s, options);
+    if (!s.static_held) continue;
     if (s.device_id) {
       out += fmt::format("1\t1\t{}ID\t{}\t6\n", p, *s.device_id);
     } else {

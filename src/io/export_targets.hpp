@@ -28,6 +28,18 @@ std::string kalibr_file(const std::vector<TargetSensor>& sensors, const std::vec
 std::string ros_file(const std::vector<TargetSensor>& sensors, const std::vector<DroppedError>& errors,
                      const ExportOptions& options, const std::string& source);
 
+// The thermal calibration as the target takes it (export_thermal.cpp): notes of what it holds
+// and drops, with the error; an error where the target cannot take it (PX4 without a device
+// id, ArduPilot with its middle temperature at or below 0 deg C, where it ignores the set).
+Status thermal_hold(TargetSensor& s, ExportTarget target, const ExportOptions& options);
+// sum_k>=1 c_k (T - T_ref)^k re-expanded about T0: a_0..a_K of sum_j a_j (T - T0)^j.
+std::vector<double> shifted_polynomial(const std::vector<double>& c, double T_ref, double T0);
+// ArduPilot's INS_TCALn_* for the accelerometer and gyroscope among `sensors` (one set per IMU),
+// and INS_ACCn_CALTEMP / INS_GYRn_CALTEMP where the static calibration goes too.
+std::string ardupilot_thermal_lines(const std::vector<TargetSensor>& sensors, const ExportOptions& options);
+// PX4's TC_{A,G,M}n_* of one sensor, and TC_{A,G,M}_ENABLE.
+std::string px4_thermal_lines(const TargetSensor& s, const ExportOptions& options);
+
 // A = Q P: the rotation and the symmetric positive factor (nothing where det A <= 0).
 struct Polar {
   Eigen::Matrix3d Q, P;

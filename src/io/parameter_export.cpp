@@ -117,21 +117,25 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
   std::vector<TargetSensor> out;
   for (Sensor sensor : kAllSensors) {
     const auto& cal = file[sensor];
-    if (!cal) continue;
+    const auto& thermal = file.thermal[static_cast<int>(sensor)];
+    if (!cal && !thermal) continue;
     if (target == ExportTarget::kalibr && sensor == Sensor::magnetometer) continue;  // no magnetometer model
     const bool autopilot = target == ExportTarget::ardupilot || target == ExportTarget::px4;
-    if (auto calibrated = cal->options.find("input_calibrated"); autopilot && calibrated != cal->options.end()) {
-      return Error{fmt::format(
-          "the {} was fitted to readings the firmware had calibrated already ({}): its parameters apply to the raw "
-          "readings, so fit the raw stream instead (PX4: sensor_accel, sensor_gyro, sensor_mag; ArduPilot: ACC, GYR, "
-          "MAG)",
-          to_string(sensor), calibrated->second)};
+    if (cal) {
+      if (auto calibrated = cal->options.find("input_calibrated"); autopilot && calibrated != cal->options.end()) {
+        return Error{fmt::format(
+            "the {} was fitted to readings the firmware had calibrated already ({}): its parameters apply to the "
+            "raw readings, so fit the raw stream instead (PX4: sensor_accel, sensor_gyro, sensor_mag; ArduPilot: "
+            "ACC, GYR, MAG)",
+            to_string(sensor), calibrated->second)};
+      }
     }
     TargetSensor s;
     s.sensor = sensor;
     s.unit = target_unit(target, sensor);
     const std::string given = options.raw_units[static_cast<int>(sensor)];
-    const std::string raw_name = given.empty() ? cal->input_unit : given;
+    const std::string recorded = cal ? cal->input_unit : thermal->unit;
+    const std::string raw_name = given.empty() ? recorded : given;
     if (raw_name.empty()) {
       return Error{fmt::format(
           "the {}'s raw unit is not known (the calibration does not record it): give {} ({}), the unit of the "
@@ -142,6 +146,27 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
     if (!raw) {
       return Error{fmt::format("{} {}: expected one of {}", unit_flag(sensor), raw_name, known_units(sensor))};
     }
+    const double unit = *si_per_unit(sensor, s.unit);
+    s.raw_to_unit = *raw / unit;
+    if (thermal) {
+      s.thermal = *thermal;
+      for (std::size_t a = 0; a < 3; ++a) {
+        for (double& c : s.thermal->coefficients[a]) c *= s.raw_to_unit;
+        for (double& c : s.thermal->coefficients_std[a]) c *= s.raw_to_unit;
+      }
+      s.thermal->unit = s.unit;
+    }
+    if (!cal && !autopilot) continue;  // Kalibr and ROS hold no thermal calibration
+    if (!cal) {
+      // The thermal part alone: the target's static parameters stay as they are.
+      s.static_held = false;
+      s.A = s.target_A = Eigen::Matrix3d::Identity();
+      s.b = s.target_b = Eigen::Vector3d::Zero();
+      s.device_id = thermal->device_id;
+      if (auto held = detail::thermal_hold(s, target, options); !held) return held.error();
+      out.push_back(std::move(s));
+      continue;
+    }
     // The calibrated unit: named, or the raw one where the fit kept the input's scale.
     const bool kept_input = cal->unit.empty() || cal->unit == "input units" || cal->unit == "input";
     const auto calibrated = kept_input ? raw : si_per_unit(sensor, cal->unit);
@@ -149,10 +174,9 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
       return Error{fmt::format("the {}'s calibrated unit \"{}\" is not one triax converts ({})", to_string(sensor),
                                cal->unit, known_units(sensor))};
     }
-    const double unit = *si_per_unit(sensor, s.unit);
     // y_unit = A (x_m - b) * calibrated / unit with x_m = d * unit / raw.
-    s.raw_to_unit = *raw / unit;
-    s.device_id = cal->device_id;
+    s.device_id = cal->device_id ? cal->device_id : thermal ? thermal->device_id : std::nullopt;
+    s.calibration_temperature = cal->temperature;
     s.frame_free = sensor == Sensor::magnetometer && !cal->options.count("dip_deg");
     s.A = cal->A * (*calibrated / *raw);
     s.b = cal->b * s.raw_to_unit;
@@ -179,6 +203,9 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
         break;
     }
     if (!held) return held.error();
+    if (s.thermal) {
+      if (auto t = detail::thermal_hold(s, target, options); !t) return t.error();
+    }
     out.push_back(std::move(s));
   }
   if (out.empty()) return Error{fmt::format("the calibration holds no sensor {} takes", to_string(target))};
@@ -287,6 +314,7 @@ std::string header_lines(std::string_view mark, ExportTarget target, const std::
 std::string dropped_lines(std::string_view mark, const TargetSensor& s, const DroppedError& e) {
   std::string notes;
   for (const auto& n : s.notes) notes += fmt::format("{} {}: {}.\n", mark, to_string(s.sensor), n);
+  if (!s.static_held) return notes;  // its thermal calibration alone
   if (s.dropped.empty()) {
     return notes + fmt::format("{} {}: everything triax fitted is held (error {} {} {}).\n", mark, to_string(s.sensor),
                                number(e.rms), s.unit, e.basis);

@@ -64,6 +64,26 @@ TEST(ThermalCli, CalibrateApplyAndEvaluate) {
   }
 }
 
+// Straight to ArduPilot's INS_TCAL; PX4 needs the device id a log states, and says so.
+TEST(ThermalCli, CalibrateAndExport) {
+  TempDir dir;
+  const std::string rec = simulate(dir);
+  std::string out;
+  ASSERT_EQ(
+      run(kTriax + " calibrate thermal " + rec + " -o " + dir.file("cal.json") + " --export ardupilot --export-file " +
+              dir.file("t.param") + " --accel-raw-unit g --gyro-raw-unit rad/s",
+          &out),
+      0)
+      << out;
+  EXPECT_NE(out.find("held exactly as INS_TCAL1"), std::string::npos) << out;
+  const std::string params = test::read_text(dir.file("t.param"));
+  EXPECT_NE(params.find("\nINS_TCAL1_ENABLE,1\n"), std::string::npos) << params;
+  EXPECT_NE(params.find("\nINS_TCAL1_GYR3_Z,"), std::string::npos) << params;
+  EXPECT_EQ(params.find("INS_ACCOFFS"), std::string::npos) << params;
+  EXPECT_EQ(run(kTriax + " export px4 " + dir.file("cal.json") + " --accel-raw-unit g --gyro-raw-unit rad/s", &out), 2);
+  EXPECT_NE(out.find("device id is not known"), std::string::npos) << out;
+}
+
 TEST(ThermalCli, UpdateKeepsTheStaticCalibrationAndApplyRefersToItsTemperature) {
   TempDir dir;
   const std::string rec = simulate(dir);

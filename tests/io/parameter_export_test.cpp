@@ -9,9 +9,12 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
+#include "triax/io/sensor_correction.hpp"
 #include "triax/sim/random.hpp"
 
 namespace triax::io {
@@ -193,6 +196,127 @@ TEST(ParameterExport, Px4ReproducesWhatItHolds) {
       expect_relative(scale * (x / 100 - vec(p, m, "OFF")), file[Sensor::magnetometer]->apply(x) / 100);
     }
   }
+}
+
+// A random cubic bias against temperature over [T_min, T_max], in the sensor's raw unit.
+ThermalCalibration thermal(sim::Random& rng, Sensor sensor, double size, const std::string& unit) {
+  ThermalCalibration t;
+  t.sensor = sensor;
+  t.T_min = rng.uniform(5, 20);
+  t.T_max = t.T_min + rng.uniform(20, 50);
+  t.T_ref = rng.uniform(t.T_min, t.T_max);  // not the middle: the targets' own references differ
+  t.order = 3;
+  t.constant_is_bias = sensor == Sensor::gyroscope;
+  t.unit = unit;
+  t.device_id = 3932170;
+  const double half = 0.5 * (t.T_max - t.T_min);
+  for (auto& c : t.coefficients) {
+    c = {rng.uniform(-size, size)};
+    for (int k = 1; k <= 3; ++k) c.push_back(rng.uniform(-size, size) / std::pow(half, k));
+  }
+  return t;
+}
+
+// ArduPilot, AP_InertialSensor_tempcal.cpp, correct_sensor: T and CALTEMP clamped to
+// [TMIN, TMAX]; v -= p(T - tmid) - p(CALTEMP - tmid), p(x) = (c1 + (c2 + c3 x) x) x * 1e-6,
+// tmid = (TMIN + TMAX) / 2; before the offsets (and scales) of _rotate_and_correct_*.
+Eigen::Vector3d ardupilot_thermal(const std::map<std::string, double>& p, const char* what, const std::string& caltemp,
+                                  double T, const Eigen::Vector3d& d) {
+  const double lo = p.at("INS_TCAL1_TMIN"), hi = p.at("INS_TCAL1_TMAX"), tmid = (lo + hi) / 2;
+  const auto poly = [&](double x) {
+    Eigen::Vector3d c[3];
+    for (int k = 0; k < 3; ++k) c[k] = vec(p, fmt::format("INS_TCAL1_{}{}_", what, k + 1), "");
+    return Eigen::Vector3d((c[0] + (c[1] + c[2] * x) * x) * x * 1e-6);
+  };
+  return d - poly(std::clamp(T, lo, hi) - tmid) + poly(std::clamp(p.at(caltemp), lo, hi) - tmid);
+}
+
+// PX4, TemperatureCompensation::calc_thermal_offsets_3D: dT = clamp(T, TMIN, TMAX) - TREF,
+// offset = X0 + X1 dT + X2 dT^2 + X3 dT^3, subtracted before CAL_*_OFF (Accelerometer::Correct).
+Eigen::Vector3d px4_thermal_offset(const std::map<std::string, double>& p, const std::string& tc, double T) {
+  const double dT = std::clamp(T, p.at(tc + "TMIN"), p.at(tc + "TMAX")) - p.at(tc + "TREF");
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  for (int k = 0; k <= 3; ++k) {
+    for (int a = 0; a < 3; ++a) offset[a] += p.at(fmt::format("{}X{}_{}", tc, k, a)) * std::pow(dT, k);
+  }
+  return offset;
+}
+
+// The thermal calibration to both autopilots: their formulas reproduce triax's correction,
+// with the static calibration at its own temperature, over and beyond the range (clamped).
+TEST(ParameterExport, ThermalCalibrationReproducedByBothAutopilots) {
+  sim::Random rng(21);
+  for (int trial = 0; trial < 10; ++trial) {
+    CalibrationFile file;
+    // The accelerometer read in g, calibrated in g; the gyroscope in rad/s.
+    file[Sensor::accelerometer] = calibration(Sensor::accelerometer, near_identity(rng, 0.03).diagonal().asDiagonal(),
+                                              random_vector(rng, 0.05), 1.0, "g", "g");
+    file[Sensor::gyroscope] = calibration(Sensor::gyroscope, Eigen::Matrix3d::Identity(), random_vector(rng, 0.02), 0.0,
+                                          "input units", "rad/s");
+    file[Sensor::accelerometer]->temperature = rng.uniform(10, 40);
+    file[Sensor::gyroscope]->temperature = file[Sensor::accelerometer]->temperature;
+    file[Sensor::accelerometer]->device_id = 3932170;
+    file[Sensor::gyroscope]->device_id = 3932170;
+    ThermalCalibration at = thermal(rng, Sensor::accelerometer, 0.01, "g");
+    ThermalCalibration gt = thermal(rng, Sensor::gyroscope, 0.005, "rad/s");
+    gt.T_min = at.T_min;  // one IMU, one range (ArduPilot's TMIN/TMAX are shared)
+    gt.T_max = at.T_max;
+    gt.T_ref = std::clamp(gt.T_ref, gt.T_min, gt.T_max);
+    file.thermal[static_cast<int>(Sensor::accelerometer)] = at;
+    file.thermal[static_cast<int>(Sensor::gyroscope)] = gt;
+    const SensorCorrection accel(file, Sensor::accelerometer), gyro(file, Sensor::gyroscope);
+    const auto ap = ardupilot_params(exported(file, ExportTarget::ardupilot));
+    const auto px = px4_params(exported(file, ExportTarget::px4));
+    EXPECT_EQ(px.at("TC_A_ENABLE"), 1);
+    EXPECT_EQ(px.at("TC_A0_ID"), 3932170);
+    EXPECT_EQ(ap.at("INS_TCAL1_ENABLE"), 1);
+    for (int i = 0; i < 100; ++i) {
+      const double T = rng.uniform(at.T_min - 5, at.T_max + 5);
+      const Eigen::Vector3d x = random_vector(rng, 1.0);  // g
+      const Eigen::Vector3d d = x * 9.80665;              // m/s^2
+      const Eigen::Vector3d want = accel(x, T) * 9.80665;
+      const Eigen::Vector3d scale = vec(ap, "INS_ACCSCAL_", "");
+      expect_relative(
+          (ardupilot_thermal(ap, "ACC", "INS_ACC1_CALTEMP", T, d) - vec(ap, "INS_ACCOFFS_", "")).cwiseProduct(scale),
+          want);
+      expect_relative((d - px4_thermal_offset(px, "TC_A0_", T) - vec(px, "CAL_ACC0_", "OFF"))
+                          .cwiseProduct(vec(px, "CAL_ACC0_", "SCALE")),
+                      want);
+      const Eigen::Vector3d w = random_vector(rng, 0.5);
+      const Eigen::Vector3d want_w = gyro(w, T);
+      expect_relative(ardupilot_thermal(ap, "GYR", "INS_GYR1_CALTEMP", T, w) - vec(ap, "INS_GYROFFS_", ""), want_w);
+      expect_relative(w - px4_thermal_offset(px, "TC_G0_", T) - vec(px, "CAL_GYRO0_", "OFF"), want_w);
+    }
+  }
+}
+
+// A thermal calibration alone: ArduPilot keeps its own offsets at their CALTEMP, PX4 takes the
+// gyroscope's whole bias in X0; Kalibr and ROS have no place for it and say what that costs.
+TEST(ParameterExport, ThermalCalibrationAlone) {
+  sim::Random rng(22);
+  CalibrationFile file;
+  file.thermal[static_cast<int>(Sensor::gyroscope)] = thermal(rng, Sensor::gyroscope, 0.005, "rad/s");
+  const ThermalCalibration& t = *file.thermal[static_cast<int>(Sensor::gyroscope)];
+  const std::string ap_text = exported(file, ExportTarget::ardupilot);
+  const auto ap = ardupilot_params(ap_text);
+  EXPECT_EQ(ap.count("INS_GYR1_CALTEMP"), 0u) << ap_text;
+  EXPECT_EQ(ap.count("INS_GYROFFS_X"), 0u) << ap_text;
+  const auto px = px4_params(exported(file, ExportTarget::px4));
+  EXPECT_EQ(px.count("CAL_GYRO0_XOFF"), 0u);
+  for (double T : {t.T_min, t.T_ref, t.T_max, t.T_max + 10}) {
+    expect_relative(px4_thermal_offset(px, "TC_G0_", T), t.bias(T));
+  }
+  EXPECT_FALSE(target_sensors(file, ExportTarget::kalibr, {}));  // nothing Kalibr takes
+  file[Sensor::gyroscope] = calibration(Sensor::gyroscope, Eigen::Matrix3d::Identity(), random_vector(rng, 0.02), 0.0,
+                                        "input units", "rad/s");
+  const std::string ros = exported(file, ExportTarget::ros);
+  EXPECT_NE(ros.find("the thermal calibration has no place here: leaving it out errs by up to"), std::string::npos)
+      << ros;
+  // No device id: PX4 could not tell which gyroscope the polynomial is for.
+  file.thermal[static_cast<int>(Sensor::gyroscope)]->device_id.reset();
+  auto refused = target_sensors(file, ExportTarget::px4, {});
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("TC_G0_ID"), std::string::npos) << refused.error().message;
 }
 
 // Kalibr, kalibr_imu_camera_calibration/IccSensors.py (IccScaledMisalignedImu): the accelerometer

@@ -6,7 +6,9 @@
 //
 // Every target applies y = target_A (d - target_b) to a reading d in its own unit (m/s^2,
 // rad/s; gauss for PX4, milligauss for ArduPilot, tesla for ROS). triax's calibration, moved
-// into those units, is y = A (d - b); what the target drops is the difference.
+// into those units, is y = A (d - b); what the target drops is the difference. A thermal
+// calibration goes to ArduPilot's INS_TCAL* and PX4's TC_* exactly (a polynomial moved to the
+// target's reference temperature); Kalibr and ROS have no place for it, and say so.
 #pragma once
 
 #include <Eigen/Core>
@@ -50,6 +52,11 @@ struct TargetSensor {
   bool frame_free = false;
   // The target's frame where it differs from triax's (Kalibr): y_target = frame * y.
   Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+  // The thermal calibration, its coefficients in `unit` per deg C^k, where the file has one;
+  // the temperature the static calibration was fitted at; and whether there is one at all.
+  std::optional<ThermalCalibration> thermal;
+  std::optional<double> calibration_temperature;
+  bool static_held = true;  // false: the file has only this sensor's thermal calibration
 
   // The error of the target's output against triax's for a reading d: y_target - y, where the
   // target's frame is the same (a difference of frames is stated, not counted as an error).
