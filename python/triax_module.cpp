@@ -12,6 +12,7 @@
 #include "triax/core/version.hpp"
 #include "triax/fit/calibrate.hpp"
 #include "triax/fit/imu_calibration.hpp"
+#include "triax/fit/thermal_fit.hpp"
 #include "triax/io/calibration_json.hpp"
 #include "triax/io/log_file.hpp"
 #include "triax/io/recording.hpp"
@@ -224,6 +225,52 @@ PYBIND11_MODULE(_triax, m) {
                            c.b[0], c.b[1], c.b[2]);
       });
 
+  py::class_<ThermalCalibration>(m, "ThermalCalibration",
+                                 "A sensor's bias against temperature: bias(T) = sum_k c_k (clamp(T) - T_ref)^k, "
+                                 "subtracted from x_m before b.")
+      .def_property_readonly("sensor", [](const ThermalCalibration& t) { return std::string(to_string(t.sensor)); })
+      .def_readonly("T_ref", &ThermalCalibration::T_ref)
+      .def_readonly("T_min", &ThermalCalibration::T_min)
+      .def_readonly("T_max", &ThermalCalibration::T_max)
+      .def_readonly("order", &ThermalCalibration::order)
+      .def_readonly("order_reason", &ThermalCalibration::order_reason)
+      .def_property_readonly(
+          "coefficients", [](const ThermalCalibration& t) { return py::cast(t.coefficients); },
+          "per axis [c0, c1, ...], input units per deg C^k")
+      .def_property_readonly("coefficients_std",
+                             [](const ThermalCalibration& t) { return py::cast(t.coefficients_std); })
+      .def_readonly("constant_is_bias", &ThermalCalibration::constant_is_bias,
+                    "False: c0 holds gravity or the field of the recording's orientation")
+      .def_property_readonly("residual_rms",
+                             [](const ThermalCalibration& t) { return Eigen::Vector3d(t.residual_rms); })
+      .def_readonly("noise_inflation", &ThermalCalibration::noise_inflation)
+      .def_property_readonly("hysteresis",
+                             [](const ThermalCalibration& t) -> std::optional<Eigen::Vector3d> { return t.hysteresis; })
+      .def_readonly("samples", &ThermalCalibration::samples)
+      .def_readonly("left_out", &ThermalCalibration::left_out)
+      .def_readonly("warnings", &ThermalCalibration::warnings)
+      .def(
+          "bias_change",
+          [](const ThermalCalibration& t, const py::array_t<double, py::array::forcecast>& T) {
+            const auto n = static_cast<Eigen::Index>(T.size());
+            Eigen::Matrix3Xd out(3, n);
+            for (Eigen::Index i = 0; i < n; ++i) out.col(i) = t.bias_change(T.data()[i]);
+            return to_array(out);
+          },
+          py::arg("T"), "bias(T) - bias(T_ref) at each temperature: an (N, 3) array")
+      .def(
+          "to_json",
+          [](const ThermalCalibration& t) {
+            io::CalibrationFile f;
+            f.thermal[static_cast<int>(t.sensor)] = t;
+            return io::to_json(f);
+          },
+          "The CAL.json text with this thermal calibration.")
+      .def("__repr__", [](const ThermalCalibration& t) {
+        return fmt::format("<triax.ThermalCalibration {} order={} T={:.1f}..{:.1f} deg C>", to_string(t.sensor),
+                           t.order, t.T_min, t.T_max);
+      });
+
   py::class_<io::Recording>(m, "Recording", "Sensors read from a file, in the file's units.")
       .def_readonly("path", &io::Recording::path)
       .def_readonly("rate", &io::Recording::rate_hz)
@@ -318,7 +365,8 @@ PYBIND11_MODULE(_triax, m) {
         return d;
       },
       py::arg("path"),
-      "The streams, parameters and warnings of a flight log (ULog, DataFlash, ROS 1 bag, ROS 2 bag, MCAP), as triax inspect.");
+      "The streams, parameters and warnings of a flight log (ULog, DataFlash, ROS 1 bag, ROS 2 bag, MCAP), as triax "
+      "inspect.");
 
   m.def(
       "static_intervals",
@@ -453,6 +501,55 @@ PYBIND11_MODULE(_triax, m) {
       "a dict with accel, gyro, mag (Calibration or None), threshold_factor, poses, dip_deg, warnings. mag_rate: "
       "the magnetometer's own rate when it was sampled apart (its rows then need not match; both start at t = 0), "
       "as `calibrate imu --mag`.");
+
+  m.def(
+      "calibrate_thermal",
+      [](const py::array_t<double, py::array::forcecast>& temperature, double rate, const py::handle& acc,
+         const py::handle& gyro, const py::handle& mag, const std::string& order,
+         std::optional<double> reference_temperature, double min_static) {
+        std::optional<SampleArray> a, g, h;
+        if (!acc.is_none()) a.emplace(acc, "acc");
+        if (!gyro.is_none()) g.emplace(gyro, "gyro");
+        if (!mag.is_none()) h.emplace(mag, "mag");
+        io::Recording rec = recording_of({{Sensor::accelerometer, a ? &*a : nullptr},
+                                          {Sensor::gyroscope, g ? &*g : nullptr},
+                                          {Sensor::magnetometer, h ? &*h : nullptr}},
+                                         rate);
+        if (rec.size() == 0) throw py::value_error("give acc, gyro or mag: (N, 3) arrays");
+        if (static_cast<std::size_t>(temperature.size()) != rec.size()) {
+          throw py::value_error(fmt::format("temperature: {} values for {} rows", temperature.size(), rec.size()));
+        }
+        rec.temperature.assign(temperature.data(), temperature.data() + temperature.size());
+        ThermalOptions o;
+        o.still.min_static_s = min_static;
+        o.reference_temperature = reference_temperature;
+        if (order != "auto") {
+          if (order.size() != 1 || order[0] < '1' || order[0] > '3') {
+            throw py::value_error(fmt::format("order {}: expected auto, 1, 2 or 3", order));
+          }
+          o.order = order[0] - '0';
+        }
+        std::vector<Sensor> sensors;
+        for (Sensor s : kAllSensors) {
+          if (rec.has(s)) sensors.push_back(s);
+        }
+        const ThermalFit fit = unwrap(without_gil([&] { return fit_thermal(rec, sensors, o); }));
+        py::dict out;
+        out["accel"] = py::none();
+        out["gyro"] = py::none();
+        out["mag"] = py::none();
+        for (const ThermalCalibration& t : fit.sensors) {
+          out[t.sensor == Sensor::accelerometer ? "accel" : t.sensor == Sensor::gyroscope ? "gyro" : "mag"] = t;
+        }
+        out["still_samples"] = fit.still_samples;
+        out["moving_samples"] = fit.moving_samples;
+        return out;
+      },
+      py::arg("temperature"), py::arg("rate"), py::arg("acc") = py::none(), py::arg("gyro") = py::none(),
+      py::arg("mag") = py::none(), py::arg("order") = "auto", py::arg("reference_temperature") = py::none(),
+      py::arg("min_static") = 1.0,
+      "Bias against temperature from a still warm-up or cool-down, as `triax calibrate thermal`: a dict with "
+      "accel, gyro, mag (ThermalCalibration or None), still_samples, moving_samples. temperature: deg C per row.");
 
   m.def(
       "allan",

@@ -91,6 +91,11 @@ std::vector<std::string> figure_ids(const nlohmann::json& data) {
     if (sensor.contains("norm_error")) ids.push_back(name + "-norm-error");
     if (sensor.contains("coverage") || sensor.contains("turn_coverage")) ids.push_back(name + "-coverage");
   }
+  if (data.contains("thermal")) {
+    for (const auto& [name, t] : data["thermal"].items()) {
+      for (const char* axis : {"x", "y", "z"}) ids.push_back(name + "-thermal-" + axis);
+    }
+  }
   if (data.contains("allan")) ids.push_back("allan");
   return ids;
 }

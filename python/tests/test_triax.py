@@ -226,3 +226,27 @@ def test_flight_logs_are_read_as_the_cli_reads_them(tmp):
     assert bag.accel.shape == (2144, 3) and np.array_equal(bag.accel, mcap.accel) and np.array_equal(bag.t, mcap.t)
     temperature = triax.read(os.path.join(LOGS, "inorbit_hardcoded_mag_temp"), stream="/my_temperature")
     assert temperature.temperature.shape == (17,) and temperature.accel is None
+
+
+def test_thermal_matches_the_cli(tmp):
+    rec_path, cal_path = os.path.join(tmp, "warm.csv"), os.path.join(tmp, "thermal.json")
+    run("simulate", "thermal", "--seed", "6", "--rate", "50", "--duration", "900", "-o", rec_path)
+    run("calibrate", "thermal", rec_path, "-o", cal_path)
+    with open(cal_path) as f:
+        cli = json.load(f)["thermal"]
+    rec = triax.read(rec_path)
+    out = triax.calibrate_thermal(rec.temperature, rec.rate, acc=rec.accel, gyro=rec.gyro)
+    assert out["mag"] is None
+    for key, name in (("accel", "accelerometer"), ("gyro", "gyroscope")):
+        t = out[key]
+        assert t.order == cli[name]["order"]
+        assert t.T_ref == pytest.approx(cli[name]["T_ref"], rel=1e-12)
+        np.testing.assert_allclose(t.coefficients, cli[name]["coefficients"], rtol=1e-9, atol=1e-15)
+        change = t.bias_change(np.array([t.T_min, t.T_ref, t.T_max]))
+        assert change.shape == (3, 3)
+        np.testing.assert_allclose(change[1], 0, atol=1e-15)
+    assert not out["accel"].constant_is_bias and out["gyro"].constant_is_bias
+    with pytest.raises(ValueError, match="expected at least 10 deg C"):
+        triax.calibrate_thermal(np.full(len(rec.temperature), 25.0), rec.rate, gyro=rec.gyro)
+    with pytest.raises(ValueError, match="temperature: 3 values"):
+        triax.calibrate_thermal([1, 2, 3], rec.rate, gyro=rec.gyro)

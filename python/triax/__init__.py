@@ -9,8 +9,9 @@ float64 C-order arrays are used in place. Errors are ValueError with the CLI's m
     h = cal.apply(rec.mag)
     print(cal.A, cal.b, cal.norm_rms_after)
 """
-from ._triax import (CONVENTION, Calibration, Recording, __version__, allan, calibrate_accel, calibrate_gyro,
-                     calibrate_imu, calibrate_mag, inspect, read, static_intervals)
+from ._triax import (CONVENTION, Calibration, Recording, ThermalCalibration, __version__, allan, calibrate_accel,
+                     calibrate_gyro, calibrate_imu, calibrate_mag, calibrate_thermal, inspect, read, static_intervals)
 
-__all__ = ["CONVENTION", "Calibration", "Recording", "__version__", "allan", "calibrate_accel", "calibrate_gyro",
-           "calibrate_imu", "calibrate_mag", "inspect", "read", "static_intervals"]
+__all__ = ["CONVENTION", "Calibration", "Recording", "ThermalCalibration", "__version__", "allan", "calibrate_accel",
+           "calibrate_gyro", "calibrate_imu", "calibrate_mag", "calibrate_thermal", "inspect", "read",
+           "static_intervals"]

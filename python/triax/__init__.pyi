@@ -39,6 +39,31 @@ class Calibration:
     @staticmethod
     def from_json(path: str, sensor: Optional[str] = None) -> "Calibration": ...
 
+class ThermalCalibration:
+    """A sensor's bias against temperature: bias(T) = sum_k c_k (clamp(T) - T_ref)^k."""
+    @property
+    def sensor(self) -> str: ...
+    T_ref: float
+    T_min: float
+    T_max: float
+    order: int
+    order_reason: str
+    @property
+    def coefficients(self) -> list[list[float]]: ...
+    @property
+    def coefficients_std(self) -> list[list[float]]: ...
+    constant_is_bias: bool
+    @property
+    def residual_rms(self) -> npt.NDArray[np.float64]: ...
+    noise_inflation: float
+    @property
+    def hysteresis(self) -> Optional[npt.NDArray[np.float64]]: ...
+    samples: int
+    left_out: int
+    warnings: list[str]
+    def bias_change(self, T: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+    def to_json(self) -> str: ...
+
 class Recording:
     path: str
     rate: float
@@ -73,4 +98,7 @@ def calibrate_imu(
     field: float = 0.0,
     init_static: float = 0.0,
 ) -> dict[str, Any]: ...
+def calibrate_thermal(temperature: npt.ArrayLike, rate: float, acc: Optional[ArrayN3] = None,
+                      gyro: Optional[ArrayN3] = None, mag: Optional[ArrayN3] = None, order: str = "auto",
+                      reference_temperature: Optional[float] = None, min_static: float = 1.0) -> dict[str, Any]: ...
 def allan(x: ArrayN3, rate: float, per_decade: int = 10, max_factor: int = 0) -> dict[str, Any]: ...

@@ -55,6 +55,11 @@ TEST(ThermalCli, CalibrateApplyAndEvaluate) {
   ASSERT_EQ(run("(" + kTriax + " evaluate " + rec + " " + dir.file("cal.json") + " --json 2>/dev/null)", &out), 0)
       << out;
   const auto j = nlohmann::json::parse(out);
+  // The report draws the bias against temperature, per axis.
+  ASSERT_EQ(run(kTriax + " report " + rec + " " + dir.file("cal.json") + " -o " + dir.file("r.html"), &out), 0) << out;
+  const std::string html = test::read_text(dir.file("r.html"));
+  EXPECT_NE(html.find("\"thermal\":{\"accelerometer\""), std::string::npos);
+  EXPECT_NE(html.find("-thermal-"), std::string::npos);
   for (const char* s : {"accelerometer", "gyroscope"}) {
     const auto& d = j[s]["thermal_drift"];
     for (int k = 0; k < 3; ++k) {

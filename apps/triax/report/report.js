@@ -297,6 +297,20 @@
         tc.heading, [{ label: "samples", values: tc.counts }], { fromZero: true });
     }
   }
+  if (data.thermal) {
+    for (const [name, th] of Object.entries(data.thermal)) {
+      for (const [axis, a] of Object.entries(th.axes)) {
+        linePlot(name + "-thermal-" + axis,
+          name + " " + axis + ": bias against temperature (one-minute still means), fit of order " + th.order + " with its 2-sigma band",
+          "temperature (deg C)", "bias - bias(" + th.T_ref.toFixed(1) + " deg C) (" + th.unit + ")", th.T, [
+            { label: "one-minute means", values: a.points, points: true, colour: colours[0] },
+            { label: "fit", values: a.fit, colour: colours[1] },
+            { label: "-2 sigma", values: a.lo, colour: colours[1], dash: [4, 4] },
+            { label: "+2 sigma", values: a.hi, colour: colours[1], dash: [4, 4] },
+          ]);
+      }
+    }
+  }
   if (data.allan) {
     const a = data.allan;
     const series = [];

@@ -281,6 +281,53 @@ std::vector<StaticInterval> intervals_of(const io::Recording& rec, const io::Imu
 
 }  // namespace
 
+// Bias against temperature: one-minute means of the still samples, less the constant c0, and
+// the fit's change from T_ref with its two-sigma band, at the means' temperatures (sorted: the
+// plot's x). The still intervals are those the page shows.
+json thermal_json(const io::Recording& rec, const ThermalCalibration& t, const std::vector<StaticInterval>& still) {
+  const Eigen::Matrix3Xd& x = rec[t.sensor];
+  const auto minute = static_cast<std::size_t>(std::max(1.0, std::round(60.0 * (rec.rate_hz > 0 ? rec.rate_hz : 1))));
+  std::vector<std::pair<double, Eigen::Vector3d>> means;
+  for (const auto& iv : still) {
+    for (std::size_t begin = iv.begin; begin + minute <= iv.end; begin += minute) {
+      double T = 0;
+      std::size_t n = 0;
+      for (std::size_t i = begin; i < begin + minute; ++i) {
+        if (std::isfinite(rec.temperature[i])) {
+          T += rec.temperature[i];
+          ++n;
+        }
+      }
+      if (n == 0) continue;
+      const Eigen::Vector3d m =
+          x.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(minute)).rowwise().mean();
+      means.emplace_back(T / static_cast<double>(n), m - t.bias(t.T_ref));
+    }
+  }
+  std::sort(means.begin(), means.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  json T = json::array();
+  std::array<json, 3> points, fit, lo, hi;
+  for (auto& a : {&points, &fit, &lo, &hi}) a->fill(json::array());
+  for (const auto& [temperature, m] : means) {
+    T.push_back(shown(temperature));
+    const Eigen::Vector3d change = t.bias_change(temperature);
+    const Eigen::Vector3d sd = t.bias_change_std(temperature);
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto k = static_cast<Eigen::Index>(a);
+      points[a].push_back(shown(m[k]));
+      fit[a].push_back(shown(change[k]));
+      lo[a].push_back(shown(change[k] - 2 * sd[k]));
+      hi[a].push_back(shown(change[k] + 2 * sd[k]));
+    }
+  }
+  json axes = json::object();
+  for (std::size_t a = 0; a < 3; ++a) {
+    axes[std::string(1, "xyz"[a])] = {{"points", points[a]}, {"fit", fit[a]}, {"lo", lo[a]}, {"hi", hi[a]}};
+  }
+  return {{"T", T},           {"axes", axes},     {"unit", t.unit.empty() ? "input units" : t.unit},
+          {"T_ref", t.T_ref}, {"order", t.order}, {"order_reason", t.order_reason}};
+}
+
 json report_data(const ReportInput& in) {
   const io::Recording& rec = *in.recording;
   json j;
@@ -356,6 +403,17 @@ json report_data(const ReportInput& in) {
   }
   j["summary"] = summary;
   j["sensors"] = sensors;
+  // The thermal calibrations, where the recording has the temperatures to show them against.
+  json thermal = json::object();
+  for (Sensor s : kAllSensors) {
+    const auto& t = in.calibrations.thermal[static_cast<int>(s)];
+    const io::Recording& r = source(s);
+    if (!t || !r.has(s) || r.temperature.size() != r.size()) continue;
+    std::vector<StaticInterval> still = detection && &r == &rec ? detection->intervals : std::vector<StaticInterval>{};
+    if (still.empty()) still.push_back({0, r.size(), {}});
+    thermal[std::string(to_string(s))] = thermal_json(r, *t, still);
+  }
+  if (!thermal.empty()) j["thermal"] = thermal;
   if (const auto& imu = in.calibrations.imu) {
     json sweep = json::array();
     for (const auto& t : imu->sweep) sweep.push_back({t.factor, t.poses, t.residual});
