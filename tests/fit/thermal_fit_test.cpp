@@ -129,40 +129,39 @@ TEST(ThermalFit, BumpsAreLeftOut) {
   EXPECT_LT(compare(of(fit, Sensor::gyroscope), sim->gyro_thermal).worst, 6e-5 * std::sqrt(2.0));
 }
 
+// Why fit_thermal refuses a simulation ("not refused" where it does not).
+std::string refusal(const sim::ThermalSimulationOptions& o, const std::vector<Sensor>& sensors) {
+  auto sim = sim::simulate_thermal(o);
+  if (!sim) return "the simulation failed: " + sim.error().message;
+  auto fit = fit_thermal(sim->recording, sensors, {});
+  return fit ? "not refused" : fit.error().message;
+}
+
 TEST(ThermalFit, RefusesTooNarrowARange) {
   sim::ThermalSimulationOptions o;
   o.T_peak = 22.0;
   o.duration_s = 600;
-  auto sim = sim::simulate_thermal(o);
-  ASSERT_TRUE(sim);
-  auto fit = fit_thermal(sim->recording, {Sensor::gyroscope}, {});
-  ASSERT_FALSE(fit);
-  EXPECT_NE(fit.error().message.find("the still samples span 6."), std::string::npos) << fit.error().message;
-  EXPECT_NE(fit.error().message.find("at least 10 deg C"), std::string::npos) << fit.error().message;
+  const std::string why = refusal(o, {Sensor::gyroscope});
+  EXPECT_NE(why.find("the still samples span 6."), std::string::npos) << why;
+  EXPECT_NE(why.find("at least 10 deg C"), std::string::npos) << why;
 }
 
 TEST(ThermalFit, RefusesARecordingThatMovedThroughout) {
   sim::ThermalSimulationOptions o;
   o.moving = true;
   o.duration_s = 600;
-  auto sim = sim::simulate_thermal(o);
-  ASSERT_TRUE(sim);
-  auto fit = fit_thermal(sim->recording, {Sensor::accelerometer, Sensor::gyroscope}, {});
-  ASSERT_FALSE(fit);
-  EXPECT_NE(fit.error().message.find("moved throughout"), std::string::npos) << fit.error().message;
+  const std::string why = refusal(o, {Sensor::accelerometer, Sensor::gyroscope});
+  EXPECT_NE(why.find("moved throughout"), std::string::npos) << why;
 }
 
 TEST(ThermalFit, RefusesATurnToAnotherOrientation) {
   sim::ThermalSimulationOptions o;
   o.duration_s = 1200;
   o.turn_at_s = 500.0;
-  auto sim = sim::simulate_thermal(o);
-  ASSERT_TRUE(sim);
-  auto fit = fit_thermal(sim->recording, {Sensor::accelerometer}, {});
-  ASSERT_FALSE(fit);
-  EXPECT_NE(fit.error().message.find("turned or shifted"), std::string::npos) << fit.error().message;
+  const std::string why = refusal(o, {Sensor::accelerometer});
+  EXPECT_NE(why.find("turned or shifted"), std::string::npos) << why;
   // The gyroscope's bias does not depend on the orientation.
-  EXPECT_TRUE(fit_thermal(sim->recording, {Sensor::gyroscope}, {}));
+  EXPECT_EQ(refusal(o, {Sensor::gyroscope}), "not refused");
 }
 
 TEST(ThermalFit, RefusesARecordingWithoutTemperatures) {
