@@ -73,8 +73,13 @@ add_library(triax::triax ALIAS triax)
 option(TRIAX_FITS_WITHOUT_UBSAN "Compile src/fit without UBSan (the sanitized build)" OFF)
 if(TRIAX_FITS_WITHOUT_UBSAN)
   file(GLOB fit_sources ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp)
-  set_source_files_properties(${fit_sources} PROPERTIES COMPILE_OPTIONS -fno-sanitize=undefined)
+  # Flags of their own: the library's precompiled header (below) is not theirs to use.
+  set_source_files_properties(${fit_sources} PROPERTIES COMPILE_OPTIONS -fno-sanitize=undefined
+                                                        SKIP_PRECOMPILE_HEADERS ON)
 endif()
+# Eigen and fmt in nearly every file: parsed once.
+target_precompile_headers(triax PRIVATE <Eigen/Dense> <fmt/format.h> <algorithm> <array> <cmath> <optional> <string>
+                          <vector>)
 # Linked into the Python module too.
 set_target_properties(triax PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(triax PUBLIC

@@ -256,9 +256,9 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
   std::vector<Bin> bins = make_bins(rec, intervals, per_bin);
   if (bins.size() < static_cast<std::size_t>(4 * (kMaxOrder + 1))) {
     return Error{fmt::format(
-        "{}: {} still bins of {} s with a temperature, expected at least {}: record longer, still, while the "
-        "temperature changes",
-        rec.path, bins.size(), options.bin_s, 4 * (kMaxOrder + 1))};
+        "{}: {} still bins of {} s with a temperature ({} still samples of {}, {:.0f} s recorded), expected at least "
+        "{}: record longer, still, while the temperature changes",
+        rec.path, bins.size(), options.bin_s, result.still_samples, n, rec.time_s(n - 1), 4 * (kMaxOrder + 1))};
   }
   // The still detection's noise level comes from the quietest tenth of the recording: where all
   // of it moved, that is the motion's own level, and gravity's direction tells.

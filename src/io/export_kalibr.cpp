@@ -38,7 +38,8 @@ Status kalibr_hold(TargetSensor& s, const ExportOptions&) {
   if (s.sensor == Sensor::accelerometer) s.frame = lq->Q;
   s.target_A = s.frame * s.A;
   s.target_b = Eigen::Vector3d::Zero();
-  s.dropped.push_back("the offset b (Kalibr estimates the bias as a random walk; b is in the comments)");
+  s.dropped.emplace_back(
+      std::string_view("the offset b (Kalibr estimates the bias as a random walk; b is in the comments)"));
   return Ok{};
 }
 

@@ -32,14 +32,15 @@ Status ros_hold(TargetSensor& s, const ExportOptions&) {
     case Sensor::gyroscope:
       s.target_A = Eigen::Matrix3d::Identity();
       s.target_b = Eigen::Vector3d::Zero();
-      s.dropped.push_back(
+      s.dropped.emplace_back(std::string_view(
           "all of it (imu_calib estimates the gyroscope's bias at start-up, imu_filter_madgwick its drift); A and b "
-          "are under triax");
+          "are under triax"));
       break;
     case Sensor::magnetometer:
       s.target_A = Eigen::Matrix3d::Identity();
       s.target_b = s.b;
-      if (!s.A.isIdentity(0)) s.dropped.push_back("the soft iron A (imu_filter_madgwick holds the hard iron alone)");
+      if (!s.A.isIdentity(0))
+        s.dropped.emplace_back(std::string_view("the soft iron A (imu_filter_madgwick holds the hard iron alone)"));
       break;
   }
   return Ok{};

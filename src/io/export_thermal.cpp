@@ -100,9 +100,9 @@ Status thermal_hold(TargetSensor& s, ExportTarget target, const ExportOptions& o
                       "the middle of {})",
                       options.instance + 1, range));
       if (!s.static_held) {
-        s.notes.push_back(
-            "INS_*_CALTEMP not written: ArduPilot's own offsets hold for the temperature it stored "
-            "with them");
+        s.notes.emplace_back(
+            std::string_view("INS_*_CALTEMP not written: ArduPilot's own offsets hold for the temperature it stored "
+                             "with them"));
       } else if (!s.calibration_temperature) {
         s.notes.push_back(
             fmt::format("the static calibration's temperature is not known: CALTEMP set to T_ref "
@@ -110,7 +110,8 @@ Status thermal_hold(TargetSensor& s, ExportTarget target, const ExportOptions& o
                         t.T_ref));
       }
       if (s.sensor == Sensor::gyroscope && !s.static_held) {
-        s.notes.push_back("the gyroscope's bias itself (c0) is for ArduPilot's gyro calibration at boot to set");
+        s.notes.emplace_back(
+            std::string_view("the gyroscope's bias itself (c0) is for ArduPilot's gyro calibration at boot to set"));
       }
       return Ok{};
     }
@@ -135,9 +136,9 @@ Status thermal_hold(TargetSensor& s, ExportTarget target, const ExportOptions& o
                       "only after the temperature has changed by 1 deg C, which errs by up to {}",
                       px4_letter(s.sensor), options.instance, vector_words(step, s.unit)));
       if (!s.static_held && s.sensor == Sensor::gyroscope) {
-        s.notes.push_back(
-            "TC_G*_X0 holds the whole bias at TREF: set CAL_GYRO*_*OFF to 0, as PX4's gyro "
-            "calibration does with thermal compensation on");
+        s.notes.emplace_back(
+            std::string_view("TC_G*_X0 holds the whole bias at TREF: set CAL_GYRO*_*OFF to 0, as PX4's gyro "
+                             "calibration does with thermal compensation on"));
       } else if (!s.static_held) {
         s.notes.push_back(
             fmt::format("TC_{}{}_X0 is 0: the offset at TREF stays in CAL_*_OFF, as calibrated at "

@@ -163,8 +163,11 @@ TEST(ThermalCli, ARosTemperatureTopicIsTakenBesideTheSensor) {
   EXPECT_EQ(run(kTriax + " calibrate thermal " + bag + " --stream /my_magnetic_field -o " + dir.file("c.json"), &out),
             2);
   EXPECT_NE(out.find("temperatures from the stream /my_temperature, interpolated"), std::string::npos) << out;
-  // 16 s of 1 Hz: one bin, refused for what it is.
-  EXPECT_NE(out.find("1 still bins of 10 s with a temperature, expected at least 16"), std::string::npos) << out;
+  // 16 s of 1 Hz, 15 s of them within the temperatures' stamps: one bin, refused for what it is.
+  EXPECT_NE(
+      out.find("1 still bins of 10 s with a temperature (16 still samples of 16, 15 s recorded), expected at least 16"),
+      std::string::npos)
+      << out;
   // A PX4 log's default stream has no temperature: the ones that do are named.
   const std::string ulog = std::string(TRIAX_TEST_DATA) + "/logs/robologs_test.ulg";
   EXPECT_EQ(run(kTriax + " calibrate thermal " + ulog + " -o " + dir.file("c.json"), &out), 2);
