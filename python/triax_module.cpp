@@ -32,7 +32,7 @@ T unwrap(Expected<T> e) {
   return std::move(*e);
 }
 
-// An (N, 3) array seen as samples: float64 C-order is used in place, anything else
+// An (N, 3) array seen as samples: float64 C-order is viewed in place, anything else
 // (float32, Fortran order, a list) is converted once.
 class SampleArray {
  public:

@@ -1,7 +1,9 @@
 """triax: calibrate accelerometers, gyroscopes and magnetometers without extra equipment.
 
 Convention: x_hat = A (x_m - b). Arrays are (N, 3), float32 or float64, C or Fortran order;
-float64 C-order arrays are used in place. Errors are ValueError with the CLI's messages.
+float64 C-order arrays are read in place by calibrate_mag and Calibration.apply (the calls that
+assemble a recording from several arrays copy them once). Errors are ValueError with the CLI's
+messages.
 
     import numpy as np, triax
     rec = triax.read("tumble.csv")

@@ -89,14 +89,6 @@ double cost_of(const std::vector<TurnResidual>& residuals, const double* A) {
 
 }  // namespace
 
-Eigen::Matrix3d integrate_rotation(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s, std::size_t first,
-                                   std::size_t last, const Eigen::Matrix3d& A, const Eigen::Vector3d& b) {
-  double a[9], q[4];
-  for (int k = 0; k < 9; ++k) a[k] = A(k / 3, k % 3);
-  integrate(gyro, t_s, first, last, a, b, q);
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
-}
-
 Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,
                                          const std::vector<PoseTurn>& turns, const GyroRotationOptions& options) {
   if (turns.size() < 6) {

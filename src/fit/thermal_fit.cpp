@@ -418,14 +418,16 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
           for (int p = 0; p < 2; ++p) {
             const auto m = static_cast<Eigen::Index>(phase[p].size());
             Eigen::VectorXd pu(m), py(m), pw(m);
+            std::vector<Bin> phase_bins;  // the phase's own, for the correlation of neighbours
             for (Eigen::Index i = 0; i < m; ++i) {
               const std::size_t b = phase[p][static_cast<std::size_t>(i)];
               pu[i] = u[static_cast<Eigen::Index>(b)];
               py[i] = bins[b].mean[si][axis];
               pw[i] = weights[static_cast<std::size_t>(axis)][static_cast<Eigen::Index>(b)];
+              phase_bins.push_back(bins[b]);
             }
             part[static_cast<std::size_t>(p)] = fit_axis(pu, py, pw, chosen);
-            part[static_cast<std::size_t>(p)].cov *= inflation(part[static_cast<std::size_t>(p)], pw, bins);
+            part[static_cast<std::size_t>(p)].cov *= inflation(part[static_cast<std::size_t>(p)], pw, phase_bins);
           }
           for (int g = 0; g <= 50; ++g) {
             const double T = o_lo + (o_hi - o_lo) * g / 50.0;

@@ -165,7 +165,15 @@ std::string ardupilot_thermal_lines(const std::vector<TargetSensor>& sensors, co
   const double T_max = std::min(accel ? accel->thermal->T_max : 1e9, gyro ? gyro->thermal->T_max : 1e9);
   const double tmid = 0.5 * (T_min + T_max);
   const std::string p = fmt::format("INS_TCAL{}_", options.instance + 1);
-  std::string out = fmt::format(
+  std::string out;
+  if (accel && gyro &&
+      (accel->thermal->T_min != gyro->thermal->T_min || accel->thermal->T_max != gyro->thermal->T_max)) {
+    out += fmt::format(
+        "\n# The accelerometer's ({:.2f} to {:.2f} deg C) and the gyroscope's ({:.2f} to {:.2f}) ranges differ:\n"
+        "# ArduPilot's one TMIN..TMAX is where both hold; beyond it, each is clamped sooner than triax clamps it.\n",
+        accel->thermal->T_min, accel->thermal->T_max, gyro->thermal->T_min, gyro->thermal->T_max);
+  }
+  out += fmt::format(
       "\n# thermal: v -= p(T - tmid) - p(CALTEMP - tmid), p(x) = (c1 + (c2 + c3 x) x) x * 1e-6, tmid = "
       "(TMIN + TMAX) / 2 = {}\n",
       number(tmid));

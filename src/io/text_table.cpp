@@ -365,20 +365,6 @@ Expected<FilePtr> open_file(const std::string& path) {
 
 }  // namespace
 
-std::string_view delimiter_name(Delimiter delimiter) {
-  switch (delimiter) {
-    case Delimiter::comma:
-      return "comma";
-    case Delimiter::semicolon:
-      return "semicolon";
-    case Delimiter::tab:
-      return "tab";
-    case Delimiter::whitespace:
-      return "whitespace";
-  }
-  return "?";
-}
-
 Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_lines) {
   auto file = open_file(path);
   if (!file) return file.error();

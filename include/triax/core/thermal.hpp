@@ -40,7 +40,7 @@ struct ThermalCalibration {
   bool constant_is_bias = true;
   std::string unit;                                        // the input unit, where known
   std::optional<std::uint32_t> device_id;                  // the sensor's id in the log (PX4's TC_*_ID)
-  Eigen::Vector3d residual_rms = Eigen::Vector3d::Zero();  // per sample, input units
+  Eigen::Vector3d residual_rms = Eigen::Vector3d::Zero();  // of the bins' means about the fit, input units
   double noise_inflation = 1.0;                            // the errors' factor over white noise (model error, drift)
   // Warm-up against cool-down: the largest |bias_warm(T) - bias_cool(T)| per axis over the range
   // both cover, where the recording has both.

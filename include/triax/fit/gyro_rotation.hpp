@@ -35,9 +35,4 @@ struct GyroRotationOptions {
 Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,
                                          const std::vector<PoseTurn>& turns, const GyroRotationOptions& options);
 
-// The rotation Delta (body frame at `first` to body frame at `last`) that the calibrated
-// rate A (w - b) integrates to; shared with the tests.
-Eigen::Matrix3d integrate_rotation(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s, std::size_t first,
-                                   std::size_t last, const Eigen::Matrix3d& A, const Eigen::Vector3d& b);
-
 }  // namespace triax

@@ -6,8 +6,10 @@
 // an orthogonal decomposition (column-pivoting Householder QR). Then A = beta(1:3)^T
 // and b = A^-1 b*. The samples are centred first (a - mu); as the model has an
 // intercept this changes only the conditioning: b = mu + A^-1 b*_centred.
-// Each interval is assigned to the +-axis nearest to its mean, measured from the
-// per-axis midrange of all interval means (raw counts may be offset far from zero).
+// Each interval is assigned to the +-axis nearest to its mean, measured from the centre of
+// a sphere through all interval means (raw counts may be offset far from zero; the sphere
+// stays right when a direction is missing), or their per-axis midrange where the means do
+// not span 3-D.
 #pragma once
 
 #include <Eigen/Core>

@@ -66,6 +66,4 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
 
 Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& options);
 
-std::string_view delimiter_name(Delimiter delimiter);
-
 }  // namespace triax::io
