@@ -229,6 +229,17 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
   for (Sensor s : sensors) {
     if (!rec.has(s)) return Error{fmt::format("{}: the recording has no {}", rec.path, to_string(s))};
   }
+  // A sensor's temperature in deg C lies well inside this; kelvin, Fahrenheit or raw counts do not.
+  constexpr double kColdest = -100.0, kHottest = 200.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double T = rec.temperature[i];
+    if (std::isfinite(T) && (T < kColdest || T > kHottest)) {
+      return Error{fmt::format(
+          "{}: sample {} (at {:.3f} s) has a temperature of {:g}, expected deg C within {:g} to {:g}: convert it first "
+          "(kelvin - 273.15; a raw count by the sensor's datasheet)",
+          rec.path, i + 1, rec.time_s(i), T, kColdest, kHottest)};
+    }
+  }
   if (!(rec.rate_hz > 0)) return Error{fmt::format("{}: no time column and no sample rate: give --rate HZ", rec.path)};
 
   // 1. The still samples: movement is left out.

@@ -427,10 +427,24 @@ struct Reader {
       return error(name, fmt::format("T_min {} and T_max {}: expected T_min < T_max", t.T_min, t.T_max));
     }
     if (t.order < 1 || t.order > 3) return error(name + ".order", fmt::format("found {}, expected 1, 2 or 3", t.order));
+    for (const double T : {t.T_ref, t.T_min, t.T_max}) {
+      if (T < -100 || T > 200) {
+        return error(name, fmt::format("temperature {}: expected deg C within -100 to 200", T));
+      }
+    }
     const auto count = static_cast<std::size_t>(t.order + 1);
     auto c = axis_lists(j["coefficients"], name + ".coefficients", count);
     if (!c) return c.error();
     t.coefficients = *c;
+    // The correction it makes stays a number over the range (it is clamped to it).
+    for (int g = 0; g <= 16; ++g) {
+      const double largest = t.bias(t.T_min + (t.T_max - t.T_min) * g / 16.0).cwiseAbs().maxCoeff();
+      if (!(largest < 1e300)) {
+        return error(name + ".coefficients", fmt::format("the polynomial reaches {} within {} to {} deg C, expected "
+                                                         "a bias a double holds",
+                                                         largest, t.T_min, t.T_max));
+      }
+    }
     if (j.contains("coefficients_std")) {
       auto s = axis_lists(j["coefficients_std"], name + ".coefficients_std", count);
       if (!s) return s.error();

@@ -175,6 +175,20 @@ TEST(ThermalFit, RefusesARecordingWithoutTemperatures) {
   EXPECT_NE(fit.error().message.find("found no temperature column"), std::string::npos) << fit.error().message;
 }
 
+// Kelvin or raw counts are not deg C: refused, naming the sample, before any fit.
+TEST(ThermalFit, RefusesTemperaturesThatAreNotDegreesCelsius) {
+  sim::ThermalSimulationOptions o;
+  o.duration_s = 300;
+  auto sim = sim::simulate_thermal(o);
+  ASSERT_TRUE(sim);
+  for (double& T : sim->recording.temperature) T += 273.15;
+  auto fit = fit_thermal(sim->recording, {Sensor::gyroscope}, {});
+  ASSERT_FALSE(fit);
+  EXPECT_NE(fit.error().message.find("sample 1 (at 0.000 s) has a temperature of 288.1"), std::string::npos)
+      << fit.error().message;
+  EXPECT_NE(fit.error().message.find("kelvin - 273.15"), std::string::npos) << fit.error().message;
+}
+
 TEST(ThermalFit, CorrectionFollowsTheStaticCalibrationsTemperature) {
   ThermalCalibration t;
   t.sensor = Sensor::accelerometer;

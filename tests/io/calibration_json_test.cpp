@@ -111,6 +111,17 @@ TEST(CalibrationJson, RoundTripsAThermalSection) {
       "coefficients": [[0, 1], [0, 1], [0, 1]]}}})";
   EXPECT_EQ(calibration_from_json(range, "c.json").error().message,
             "c.json: thermal.accelerometer: T_min 60 and T_max 20: expected T_min < T_max");
+  const std::string kelvin = R"({"thermal": {"gyroscope": {"T_ref": 313, "T_min": 293, "T_max": 333, "order": 1,
+      "coefficients": [[0, 1], [0, 1], [0, 1]]}}})";
+  EXPECT_EQ(calibration_from_json(kelvin, "c.json").error().message,
+            "c.json: thermal.gyroscope: temperature 313: expected deg C within -100 to 200");
+  const std::string huge = R"({"thermal": {"gyroscope": {"T_ref": 40, "T_min": 20, "T_max": 60, "order": 3,
+      "coefficients": [[0, 0, 0, 1e300], [0, 1, 0, 0], [0, 1, 0, 0]]}}})";
+  EXPECT_NE(
+      calibration_from_json(huge, "c.json")
+          .error()
+          .message.find("c.json: thermal.gyroscope.coefficients: the polynomial reaches 8e+303 within 20 to 60 deg C"),
+      std::string::npos);
 }
 
 }  // namespace
