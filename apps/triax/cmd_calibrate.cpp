@@ -186,8 +186,13 @@ Command add_calibrate_command(CLI::App& root) {
   app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");
   add_export_flags(app, f->exported, "--export-instance");
   return {
-      app, [f]() -> int {
+      app, [f, app]() -> int {
         const bool imu = f->sensor == "imu";
+        if (f->sensor != "thermal") {
+          for (const char* flag : {"--sensor", "--order", "--reference-temperature", "--temperature-stream"}) {
+            if (app->count(flag) > 0) return fail(Error{fmt::format("{} applies to calibrate thermal", flag)});
+          }
+        }
         const auto sensor = sensor_from_string(f->sensor);
         if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
         if (f->sensor == "thermal") {

@@ -145,6 +145,8 @@ TEST(ThermalCli, RefusalsSayWhy) {
   // Bad flags.
   EXPECT_EQ(run(kTriax + " calibrate thermal " + moving + " --order 4", &out), 2);
   EXPECT_NE(out.find("--order 4: expected auto, 1, 2 or 3"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate gyro " + moving + " --order 2", &out), 2);
+  EXPECT_NE(out.find("--order applies to calibrate thermal"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " calibrate thermal " + moving + " --sensor mag", &out), 2);
   EXPECT_NE(out.find("the recording has no magnetometer"), std::string::npos) << out;
   // A thermal calibration on a file without temperatures is left out, with the reason.
