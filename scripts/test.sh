@@ -7,8 +7,8 @@ bash scripts/install-deps.sh
 npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
 bash scripts/build.sh -DTRIAX_BUILD_TESTS=ON -DTRIAX_BUILD_BENCHMARKS=ON
 # Hostile input stays fixed: the unit and CLI tests under ASan + UBSan (a build of their own,
-# 14 of the whole run's 31 minutes here, its tests 3.5), then each reader's libFuzzer harness on
-# its seed corpus (2.8 minutes with their build).
+# 10 of the whole run's 22 minutes here, its tests 2.3), then each reader's libFuzzer harness on
+# its seed corpus (about 2.5 minutes with their build).
 bash scripts/sanitize.sh
 bash scripts/fuzz.sh
 # Last, so that its summary closes the run.
