@@ -22,6 +22,7 @@ set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_library(triax_readers STATIC
   ${root}/src/core/sensor.cpp
+  ${root}/src/core/thermal.cpp
   ${root}/src/io/text_table.cpp
   ${root}/src/io/recording.cpp
   ${root}/src/io/atomic_file.cpp
