@@ -27,6 +27,7 @@ add_executable(triax_tests
   fit/accel_norm_test.cpp
   fit/accel_real_data_test.cpp
   fit/gyro_bias_test.cpp
+  fit/mag_alignment_test.cpp
   fit/thermal_fit_test.cpp
   fit/mag_ml_test.cpp
   fit/mag_calibrator_test.cpp

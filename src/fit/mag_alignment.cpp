@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <cmath>
 
 #include "upper_triangular_fit.hpp"
@@ -48,7 +49,6 @@ Expected<MagAlignment> align_magnetometer(const std::vector<Eigen::Vector3d>& up
   }
   double best_cost = INFINITY;
   double best_aa[3] = {0, 0, 0}, best_c = 0;
-  std::vector<double> best_cov;
   for (const Eigen::Matrix3d& R0 : axis_rotations()) {
     const Eigen::AngleAxisd start(R0);
     double aa[3] = {start.angle() * start.axis()[0], start.angle() * start.axis()[1], start.angle() * start.axis()[2]};
@@ -67,17 +67,6 @@ Expected<MagAlignment> align_magnetometer(const std::vector<Eigen::Vector3d>& up
     best_cost = summary.final_cost;
     std::copy(aa, aa + 3, best_aa);
     best_c = c;
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    ceres::Covariance covariance(co);
-    const std::vector<std::pair<const double*, const double*>> blocks = {{aa, aa}, {&c, &c}};
-    best_cov.clear();
-    if (covariance.Compute(blocks, &problem)) {
-      double ca[9], cc;
-      covariance.GetCovarianceBlock(aa, aa, ca);
-      covariance.GetCovarianceBlock(&c, &c, &cc);
-      best_cov = {ca[0], ca[4], ca[8], cc};
-    }
   }
   if (!std::isfinite(best_cost)) return Error{"aligning the magnetometer: the solver found no rotation"};
   MagAlignment a;
@@ -88,9 +77,21 @@ Expected<MagAlignment> align_magnetometer(const std::vector<Eigen::Vector3d>& up
   const double c = std::clamp(best_c, -1.0, 1.0);
   a.dip_deg = std::asin(-c) * deg;
   a.residual_rms_deg = std::sqrt(2 * best_cost / n) / std::sqrt(std::max(1e-12, 1 - c * c)) * deg;
-  if (best_cov.size() == 4) {
-    for (int k = 0; k < 3; ++k) a.rotation_std_deg[k] = std::sqrt(std::max(0.0, sigma2 * best_cov[k])) * deg;
-    a.dip_std_deg = std::sqrt(std::max(0.0, sigma2 * best_cov[3])) / std::sqrt(std::max(1e-12, 1 - c * c)) * deg;
+  // The covariance of (e, c) for R = exp([e]x) R^ (angles about the accelerometer's axes,
+  // the frame the IMU's A is rotated in): r_k = g_k . (e x R^ h_k) + ..., so the row is
+  // (R^ h_k x g_k, -1). Not through the angle-axis parameters: near half a turn their
+  // covariance misstates the rotation's (0.7 of the variance measured).
+  Eigen::Matrix4d information = Eigen::Matrix4d::Zero();
+  for (std::size_t k = 0; k < up.size(); ++k) {
+    Eigen::Vector4d row;
+    row << (a.R * field[k].normalized()).cross(up[k].normalized()), -1.0;
+    information += row * row.transpose();
+  }
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(information);
+  if (lu.isInvertible()) {
+    const Eigen::Matrix4d cov = sigma2 * lu.inverse();
+    for (int k = 0; k < 3; ++k) a.rotation_std_deg[k] = std::sqrt(std::max(0.0, cov(k, k))) * deg;
+    a.dip_std_deg = std::sqrt(std::max(0.0, cov(3, 3))) / std::sqrt(std::max(1e-12, 1 - c * c)) * deg;
   }
   return a;
 }

@@ -5,7 +5,8 @@
 // over the rotation R (angle-axis) and c = -sin(dip), with g_k and h_k the unit
 // calibrated gravity ("up", what the accelerometer reads at rest) and field directions.
 // Solved by Ceres from the 24 axis-permuting rotations (the best is kept); standard errors
-// of the three rotation angles and of the dip from the covariance scaled by the residual.
+// of the three rotation angles (about the accelerometer's axes) and of the dip from the
+// covariance scaled by the residual.
 #pragma once
 
 #include <Eigen/Core>
