@@ -87,6 +87,47 @@ double cost_of(const std::vector<TurnResidual>& residuals, const double* A) {
   return sum;
 }
 
+// Each turn's bias-free rate integrated over runs of kStartChunk samples (trapezoid, raw
+// units): the start's grid composes them as single rotations, s theta each, instead of
+// integrating every sample at every scale. Within a run a turn barely changes its axis,
+// so this is the fine integration to far better than the grid's 25 % steps need.
+constexpr std::size_t kStartChunk = 8;
+
+std::vector<std::vector<Eigen::Vector3d>> coarse_increments(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t,
+                                                            const std::vector<PoseTurn>& turns,
+                                                            const Eigen::Vector3d& b) {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (const PoseTurn& turn : turns) {
+    std::vector<Eigen::Vector3d> runs;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t i = turn.first; i < turn.last; ++i) {
+      const auto col = [&](std::size_t j) { return gyro.col(static_cast<Eigen::Index>(j)) - b; };
+      sum += 0.5 * (t[i + 1] - t[i]) * (col(i) + col(i + 1));
+      if ((i - turn.first + 1) % kStartChunk == 0 || i + 1 == turn.last) {
+        runs.push_back(sum);
+        sum.setZero();
+      }
+    }
+    out.push_back(std::move(runs));
+  }
+  return out;
+}
+
+// The cost of A = s I with the turns' coarse increments: as cost_of, composed run by run.
+double coarse_cost(const std::vector<std::vector<Eigen::Vector3d>>& increments, const std::vector<PoseTurn>& turns,
+                   double s) {
+  double sum = 0;
+  for (std::size_t k = 0; k < turns.size(); ++k) {
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    for (const Eigen::Vector3d& theta : increments[k]) {
+      const double angle = s * theta.norm();
+      if (angle > 0) q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, theta / theta.norm()));
+    }
+    sum += (turns[k].g_to - q.conjugate() * turns[k].g_from).squaredNorm();
+  }
+  return sum;
+}
+
 }  // namespace
 
 Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,
@@ -102,9 +143,9 @@ Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std
   // The start: the best of a grid of scales s I over 12 decades (raw counts or rad/s).
   double A[9] = {0};
   double best = INFINITY, best_scale = 1;
+  const auto increments = coarse_increments(gyro, t_s, turns, options.bias);
   for (double s = 1e-8; s < 1e4; s *= 1.25) {
-    const double trial[9] = {s, 0, 0, 0, s, 0, 0, 0, s};
-    const double c = cost_of(residuals, trial);
+    const double c = coarse_cost(increments, turns, s);
     if (c < best) best = c, best_scale = s;
   }
   A[0] = A[4] = A[8] = best_scale;

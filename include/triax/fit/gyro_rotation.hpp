@@ -8,7 +8,8 @@
 // calibrated gravity direction of the first pose into that of the second:
 //   r = g_to - Delta^T g_from   (3 components, 2 independent: both are unit vectors).
 // b is the mean of the initial still period (known to far better than the turns tell).
-// Ceres minimises sum |r|^2 over A from the best of a grid of scales s I; the standard
+// Ceres minimises sum |r|^2 over A from the best of a grid of scales s I (the grid composes
+// runs of 8 samples as single rotations: a start needs no more); the standard
 // errors are the covariance scaled by |r|^2 / (2 K - 9).
 #pragma once
 
