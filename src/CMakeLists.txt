@@ -44,6 +44,7 @@ add_library(triax
   fit/gyro_rotation.cpp
   fit/mag_alignment.cpp
   fit/imu_calibration.cpp
+  fit/dense_lm.cpp
   fit/mag_ml.cpp
   fit/mag_planar.cpp
   fit/mag_bounds.cpp

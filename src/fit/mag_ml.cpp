@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "dense_lm.hpp"
 #include "robust_sigma.hpp"
 #include "sandwich_covariance.hpp"
 #include "triax/model/ellipsoid.hpp"
@@ -77,9 +78,38 @@ struct ModelResidual {
   }
 };
 
-template <int K>
-ceres::CostFunction* model_cost(const Eigen::Vector3d& h, double H, MagModel model) {
-  return new ceres::AutoDiffCostFunction<ModelResidual, 1, K, 3>(new ModelResidual{{h, H}, model});
+// GeometricResidual for every sample over q = (the model's matrix parameters, b), and its
+// gradient as J's rows. With x = h - b, y = U x:
+//   r = |x| (1 - H / |y|),   dr/dU_jk = H |x| y_j x_k / |y|^3,
+//   dr/db = -(x / |x|) (1 - H / |y|) - H |x| U^T y / |y|^3.
+void geometric_rows(const Samples& h, double H, MagModel model, const Eigen::VectorXd& q, Eigen::VectorXd& r,
+                    Eigen::MatrixXd* J) {
+  const int m = matrix_parameters(model);
+  double upper[6];
+  expand(model, q.data(), upper);
+  const Eigen::Vector3d b = q.segment<3>(m);
+  Eigen::Matrix3d U;
+  U << upper[0], upper[1], upper[2], 0, upper[3], upper[4], 0, 0, upper[5];
+  for (Eigen::Index i = 0; i < h.cols(); ++i) {
+    const Eigen::Vector3d x = h.col(i) - b;
+    const Eigen::Vector3d y = U * x;
+    const double nx = x.norm(), ny = y.norm();
+    r[i] = nx * (1 - H / ny);
+    if (!J) continue;
+    const double c = H * nx / (ny * ny * ny);
+    const Eigen::Vector3d cy = c * y;
+    const double dU[6] = {cy[0] * x[0], cy[0] * x[1], cy[0] * x[2], cy[1] * x[1], cy[1] * x[2], cy[2] * x[2]};
+    auto row = J->row(i);
+    if (model == MagModel::full) {
+      for (int k = 0; k < 6; ++k) row[k] = dU[k];
+    } else if (model == MagModel::diagonal) {
+      row[0] = dU[0], row[1] = dU[3], row[2] = dU[5];
+    } else {
+      row[0] = dU[0] + dU[3] + dU[5];
+    }
+    const double along = nx > 0 ? -(1 - H / ny) / nx : 0.0;
+    row.segment<3>(m) = along * x - U.transpose() * cy;
+  }
 }
 
 std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale) {
@@ -135,21 +165,20 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
     if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * (x.colwise() - start.b).colwise().norm().mean();
   }
   const auto loss = make_loss(options.loss, fit.loss_scale);
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  for (Eigen::Index i = 0; i < x.cols(); ++i) {
-    ceres::CostFunction* cost = m == 1   ? model_cost<1>(x.col(i), H, options.model)
-                                : m == 3 ? model_cost<3>(x.col(i), H, options.model)
-                                         : model_cost<6>(x.col(i), H, options.model);
-    problem.AddResidualBlock(cost, loss.get(), p, b);
-  }
-  ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 1);
+  Eigen::VectorXd parameters(np);
+  for (int k = 0; k < m; ++k) parameters[k] = p[k];
+  for (int k = 0; k < 3; ++k) parameters[m + k] = b[k];
+  const auto evaluate = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+    geometric_rows(x, H, options.model, q, r, J);
+  };
+  detail::DenseLmOptions solver;
+  solver.max_iterations = options.max_iterations;
   solver.function_tolerance = options.tolerance;
   solver.parameter_tolerance = options.tolerance;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  if (!summary.IsSolutionUsable()) return Error{"ml: the solver found no usable solution: " + summary.message};
+  const detail::DenseLmSummary summary = detail::solve_dense_lm(evaluate, x.cols(), parameters, loss.get(), solver);
+  if (!summary.usable) return Error{"ml: the solver found no usable solution: " + summary.message};
+  for (int k = 0; k < m; ++k) p[k] = parameters[k];
+  for (int k = 0; k < 3; ++k) b[k] = parameters[m + k];
 
   double upper[6];
   expand(options.model, p, upper);
@@ -160,13 +189,13 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   cal.b = Eigen::Vector3d(b[0], b[1], b[2]);
   cal.A_std.reset();
   cal.b_std.reset();
-  cal.stats.iterations = static_cast<int>(summary.iterations.size());
-  cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
+  cal.stats.iterations = summary.iterations;
+  cal.stats.converged = summary.converged;
   cal.stats.norm_rms_after = norm_rms(x, cal);
   cal.options["loss"] = std::string(to_string(options.loss));
   cal.options["model"] = std::string(to_string(options.model));
   if (!cal.stats.converged) cal.warnings.push_back("ml: the solver stopped before converging: " + summary.message);
-  fit.cost = summary.final_cost;
+  fit.cost = summary.cost;
 
   // The sandwich covariance from each residual's value and gradient (Jets).
   using Jet = ceres::Jet<double, 9>;

@@ -1,10 +1,12 @@
 #include "triax/fit/mag_ml.hpp"
 
 #include <ceres/jet.h>
+#include <ceres/loss_function.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
 #include <cmath>
+#include <memory>
 
 #include "test_helpers.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
@@ -181,6 +183,70 @@ TEST(MagMl, OneStepJackknifeMatchesRefits) {
   for (int k = 0; k < 3; ++k) {
     ASSERT_GT(refit_std[k], 2 * white[k]) << "the disturbance should dominate the noise";
     EXPECT_NEAR((*fit->calibration.b_std)[k] / refit_std[k], 1.0, 0.1) << "axis " << k;
+  }
+}
+
+// The solver stops at the minimum of the stated cost C = 1/2 sum rho(r^2) with r the
+// geometric residual, for every model and loss, on a soft-iron ellipsoid with outliers:
+// the score (C's gradient, by Jets through GeometricResidual, apart from the solver's own
+// derivatives) is within its noise's sd times sqrt(tolerance N) of zero, 3x, the most a
+// last step that lowered C by under `tolerance` of it leaves (z^2 / 2 of the noise
+// variance against tolerance N / 2 of it).
+TEST(MagMl, StopsAtTheMinimumOfTheCost) {
+  sim::Random rng(11);
+  const double H = 48;
+  const Eigen::Vector3d b_true(30, -12, 55);
+  Eigen::Matrix3d T;
+  T << 1.1, 0.05, -0.02, 0.05, 0.92, 0.03, -0.02, 0.03, 1.04;
+  const int n = 5000;
+  Eigen::Matrix3Xd x(3, n);
+  for (int i = 0; i < n; ++i) x.col(i) = T * (H * rng.unit_vector()) + b_true + rng.normal3(0.3);
+  for (int i = 0; i < n; i += 97) x.col(i) += rng.normal3(20);
+  FitOptions fo;
+  fo.reference = H;
+  auto start = fit_li(Sensor::magnetometer, x, fo);
+  ASSERT_TRUE(start) << start.error().message;
+  for (MagModel model : {MagModel::hard, MagModel::diagonal, MagModel::full}) {
+    for (RobustLoss loss : {RobustLoss::none, RobustLoss::huber, RobustLoss::cauchy}) {
+      MlOptions mo;
+      mo.model = model;
+      mo.loss = loss;
+      auto fit = fit_ml(x, *start, mo);
+      ASSERT_TRUE(fit) << fit.error().message;
+      const Eigen::Matrix3d& A = fit->calibration.A;
+      using Jet = ceres::Jet<double, 9>;
+      Jet upper[6], b[3];
+      const double entries[6] = {A(0, 0), A(0, 1), A(0, 2), A(1, 1), A(1, 2), A(2, 2)};
+      for (int k = 0; k < 6; ++k) upper[k] = Jet(entries[k], k);
+      for (int k = 0; k < 3; ++k) b[k] = Jet(fit->calibration.b[k], 6 + k);
+      std::unique_ptr<ceres::LossFunction> rho;
+      if (loss == RobustLoss::huber) rho = std::make_unique<ceres::HuberLoss>(fit->loss_scale);
+      if (loss == RobustLoss::cauchy) rho = std::make_unique<ceres::CauchyLoss>(fit->loss_scale);
+      Eigen::Matrix<double, 9, 1> score = Eigen::Matrix<double, 9, 1>::Zero(), spread = score;
+      for (int i = 0; i < n; ++i) {
+        Jet r;
+        GeometricResidual{x.col(i), fit->calibration.reference}(upper, b, &r);
+        double d[3] = {r.a * r.a, 1, 0};
+        if (rho) rho->Evaluate(r.a * r.a, d);
+        const Eigen::Matrix<double, 9, 1> psi_g = d[1] * r.a * r.v;
+        score += psi_g;
+        spread += psi_g.cwiseAbs2();
+      }
+      // The model's own parameters: the diagonal entries (one scale for hard) and b.
+      std::vector<std::pair<double, double>> components;
+      if (model == MagModel::full) {
+        for (int k = 0; k < 6; ++k) components.push_back({score[k], spread[k]});
+      } else if (model == MagModel::diagonal) {
+        for (int k : {0, 3, 5}) components.push_back({score[k], spread[k]});
+      } else {
+        components.push_back({score[0] + score[3] + score[5], spread[0] + spread[3] + spread[5]});
+      }
+      for (int k = 6; k < 9; ++k) components.push_back({score[k], spread[k]});
+      for (const auto& [value, variance] : components) {
+        EXPECT_LT(std::abs(value), 3 * std::sqrt(mo.tolerance * n * variance))
+            << to_string(model) << " " << to_string(loss);
+      }
+    }
   }
 }
 
