@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <map>
-#include <mutex>
 
 #include "triax/io/log_file.hpp"
 
@@ -112,25 +110,14 @@ Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& 
     read.increasing_limit = time_limit(options.time_unit);
   }
   const double to_ns = nanoseconds_per(options.time_unit);
-  // Blocks arrive from two threads; hand them on in row order.
-  std::mutex mutex;
-  std::size_t next = 0;
-  std::map<std::size_t, Block> waiting;
+  // Blocks arrive in row order, one at a time.
   read.sink.reserve = [](std::size_t, std::size_t) {};
-  read.sink.store = [&](const std::vector<std::vector<double>>& values, std::size_t rows, std::size_t offset) {
-    Block b = to_block(values, rows, timed, to_ns);
-    std::lock_guard<std::mutex> lock(mutex);
-    waiting.emplace(offset, std::move(b));
-    while (!waiting.empty() && waiting.begin()->first == next) {
-      const Block& ready = waiting.begin()->second;
-      next += static_cast<std::size_t>(ready.x.cols());
-      sink({ready.x, ready.t_ns});
-      waiting.erase(waiting.begin());
-    }
+  read.sink.store = [&](const std::vector<std::vector<double>>& values, std::size_t rows, std::size_t) {
+    const Block b = to_block(values, rows, timed, to_ns);
+    sink({b.x, b.t_ns});
   };
   auto table = read_text_table(*format, read);
   if (!table) return table.error();
-  if (!waiting.empty()) return Error{fmt::format("{}: internal error: rows after {} were not delivered", path, next)};
   return Ok{};
 }
 

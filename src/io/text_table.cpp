@@ -1,14 +1,19 @@
 #include "triax/io/text_table.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cerrno>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <thread>
 
 #include "huge_pages.hpp"
@@ -63,12 +68,16 @@ std::string binary_error(const std::string& path, std::uint64_t line, std::uint3
 }
 
 // One worker's share of a block: whole lines only.
+// Bytes every block buffer has beyond its capacity (room for word-wide reads past the end).
+constexpr std::size_t kPadding = 64;
+
 struct BlockResult {
-  std::vector<std::vector<double>> values;
+  std::vector<std::vector<double>> values;  // the first `rows` of each hold the block's (kept sized between blocks)
   std::size_t rows = 0;
   std::uint64_t lines = 0;           // lines consumed, for the next block's numbering
   std::uint64_t bytes = 0;           // bytes parsed
   std::uint64_t first_row_line = 0;  // relative line of the first data row (1-based), 0: none
+  std::string_view first_row;        // its text, in the block's buffer
   bool failed = false;
   std::uint64_t error_line = 0;  // relative, 1-based
   std::string error_text;        // message without the location prefix
@@ -97,10 +106,10 @@ class BlockParser {
   void parse(const char* begin, const char* end, BlockResult& out) const {
     const std::size_t slots = options_.columns.size();
     out.values.resize(slots);
-    for (auto& v : out.values) v.clear();
     out.rows = 0;
     out.lines = 0;
     out.first_row_line = 0;
+    out.failed = false;
     out.bytes = static_cast<std::uint64_t>(end - begin);
     // One vectorisable pass decides whether the careful path must check every byte.
     const bool binary = has_binary_byte(begin, end);
@@ -143,8 +152,12 @@ class BlockParser {
         previous = value;
         have_previous = true;
       }
-      for (std::size_t k = 0; k < slots; ++k) out.values[k].push_back(row[k]);
-      if (out.rows == 0) out.first_row_line = line_no;
+      // One size check a row, not one a value.
+      if (slots > 0 && out.rows == out.values[0].size()) {
+        for (auto& v : out.values) v.resize(std::max<std::size_t>(1024, 2 * out.rows));
+      }
+      for (std::size_t k = 0; k < slots; ++k) out.values[k][out.rows] = row[k];
+      if (out.rows == 0) out.first_row_line = line_no, out.first_row = line;
       ++out.rows;
     }
     out.lines = line_no;
@@ -497,28 +510,22 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   const BlockParser parser(format, options, expected_fields);
   const int threads = options.threads > 0 ? options.threads : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
 
+  // The file in blocks of block_bytes: each holds the lines that start in its bytes. A
+  // worker reads its block itself (from one byte before, to see whether a line starts at
+  // its first, to the end of the line its last byte is in), parses it, and takes it up
+  // when the blocks before it have been (the errors, the time order, the rows' place all
+  // in file order). Blocks small enough that a file of a few MB still feeds both cores; a
+  // small file is read, parsed and taken up on this thread.
   constexpr std::size_t kBlock = 4u << 20;
   constexpr std::size_t kParallelMin = 1u << 20;
-  // Two buffers: while one is parsed, the worker reads the next block into the other.
-  // A small file needs no 4 MiB (one more byte than the file tells the end at the first read).
-  std::size_t capacity = static_cast<std::size_t>(std::clamp<std::uint64_t>(total_bytes + 1, 4096, kBlock));
-  std::unique_ptr<char[]> storage[2] = {std::unique_ptr<char[]>(new char[capacity]),
-                                        std::unique_ptr<char[]>(new char[capacity])};  // not zeroed
-  for (auto& b : storage) detail::advise_huge_pages(b.get(), capacity);
-  int cur = 0;
-  std::size_t filled = 0;  // bytes in storage[cur]
-  bool eof = false;
-  bool read_failed = false;
-  auto read_into = [&](char* dest, std::size_t room) {
-    const std::size_t got = std::fread(dest, 1, room, file);
-    if (got == 0 && std::ferror(file)) read_failed = true;
-    if (got < room) eof = true;
-    return got;
-  };
-  std::uint64_t lines_done = 0;
-  std::uint64_t bytes_done = 0;
+  const int workers = threads > 1 && total_bytes >= kParallelMin ? threads : 1;
+  const std::size_t block_bytes =
+      workers > 1 ? static_cast<std::size_t>(std::clamp<std::uint64_t>(
+                        total_bytes / (8 * static_cast<std::uint64_t>(workers)), 256u << 10, kBlock))
+                  : kBlock;
+  std::uint64_t lines_done = 0;  // before the block to be taken up next
   // The preamble (and the header with the comments above it) is passed over once.
-  std::size_t lines_to_skip = format.has_header ? format.header_line : format.skip_lines;
+  const std::size_t preamble_lines = format.has_header ? format.header_line : format.skip_lines;
   double last_increasing = 0.0;
   std::size_t expected_rows = 0;
   bool have_last_increasing = false;
@@ -541,113 +548,179 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
     }
     const int slot = parser.increasing_slot();
     if (slot >= 0) {
-      const double first_time = part.values[static_cast<std::size_t>(slot)].front();
+      const double first_time = part.values[static_cast<std::size_t>(slot)][0];
       if (have_last_increasing && !(first_time > last_increasing)) {
+        // Worded and placed as within a block.
+        std::vector<Field> fields;
+        detail::split_fields(part.first_row, format.delimiter, fields);
+        const Field f = fields[static_cast<std::size_t>(options.increasing_column)];
         return Error{fmt::format("{}: found time {} after {}, expected strictly increasing timestamps",
-                                 location(format.path, line_offset + part.first_row_line, 1), first_time,
+                                 location(format.path, line_offset + part.first_row_line, f.begin + 1),
+                                 detail::describe_token(part.first_row.substr(f.begin, f.end - f.begin)),
                                  last_increasing)};
       }
-      last_increasing = part.values[static_cast<std::size_t>(slot)].back();
+      last_increasing = part.values[static_cast<std::size_t>(slot)][part.rows - 1];
       have_last_increasing = true;
     }
     return Ok{};
   };
   auto append = [&](const BlockResult& part) {
     for (std::size_t k = 0; k < part.values.size(); ++k) {
-      table.values[k].insert(table.values[k].end(), part.values[k].begin(), part.values[k].end());
+      const auto& v = part.values[k];
+      table.values[k].insert(table.values[k].end(), v.begin(), v.begin() + static_cast<std::ptrdiff_t>(part.rows));
     }
   };
 
-  BlockResult first, second;  // per worker, reused
-  filled = read_into(storage[cur].get(), capacity);
-  bytes_done += filled;
-  while (true) {
-    if (read_failed) return Error{fmt::format("{}: read error: {}", format.path, std::strerror(errno))};
-    char* buffer = storage[cur].get();
-    // The parse covers whole lines; at the end of the file the last line may lack its '\n'.
-    std::size_t usable = filled;
-    if (!eof) {
-      while (usable > 0 && buffer[usable - 1] != '\n') --usable;
-      if (usable == 0) {  // one line longer than the buffer: grow both
-        capacity *= 2;
-        for (int k = 0; k < 2; ++k) {
-          std::unique_ptr<char[]> bigger(new char[capacity]);
-          if (k == cur) std::memcpy(bigger.get(), buffer, filled);
-          storage[k] = std::move(bigger);
-        }
-        const std::size_t got = read_into(storage[cur].get() + filled, capacity - filled);
-        filled += got;
-        bytes_done += got;
+  // One block read into `buffer` (kPadding bytes more than its size): the bytes of its
+  // lines are [begin, end); false with `error` set when the file cannot be read.
+  struct Block {
+    std::vector<char> buffer;
+    std::size_t begin = 0, end = 0;
+    std::uint64_t end_offset = 0;  // in the file, for the progress
+    std::string error;
+  };
+  const int fd = fileno(file);
+  // Bytes [from, from + n) of the file into buffer[at..]; how many there were (fewer at the end).
+  auto read_at = [&](Block& b, std::uint64_t from, std::size_t n, std::size_t at) -> std::optional<std::size_t> {
+    if (b.buffer.size() < at + n + kPadding) b.buffer.resize(at + n + kPadding);
+    std::size_t got = 0;
+    while (got < n) {
+      const ssize_t r = ::pread(fd, b.buffer.data() + at + got, n - got, static_cast<off_t>(from + got));
+      if (r < 0 && errno == EINTR) continue;
+      if (r < 0) {
+        b.error = fmt::format("{}: read error: {}", format.path, std::strerror(errno));
+        return std::nullopt;
+      }
+      if (r == 0) break;
+      got += static_cast<std::size_t>(r);
+    }
+    return got;
+  };
+  // Where the rows begin: past a UTF-8 byte order mark (inspect_text drops it too) and the
+  // preamble and header lines.
+  std::uint64_t data_start = 0;
+  {
+    Block head;
+    std::size_t size = 0;
+    std::size_t at = 0;
+    bool ended = false;
+    auto more = [&] {
+      const auto got = read_at(head, size, std::max<std::size_t>(size, 64u << 10), size);
+      if (!got) return false;
+      ended = *got == 0;
+      size += *got;
+      return true;
+    };
+    if (!more()) return Error{head.error};
+    if (size >= 3 && std::memcmp(head.buffer.data(), "\xEF\xBB\xBF", 3) == 0) at = 3;
+    while (lines_done < preamble_lines && !ended) {
+      const void* nl = std::memchr(head.buffer.data() + at, '\n', size - at);
+      if (!nl) {
+        if (!more()) return Error{head.error};
+        if (ended) at = size;
         continue;
       }
-    }
-    const char* begin = buffer;
-    const char* end = buffer + usable;
-    // A UTF-8 byte order mark before the first line (inspect_text drops it too).
-    if (lines_done == 0 && bytes_done == filled && usable >= 3 && std::memcmp(begin, "\xEF\xBB\xBF", 3) == 0) {
-      begin += 3;
-    }
-    // Skip the preamble and header lines, once.
-    while (lines_to_skip > 0 && begin < end) {
-      const char* nl = static_cast<const char*>(std::memchr(begin, '\n', static_cast<std::size_t>(end - begin)));
-      begin = nl ? nl + 1 : end;
+      at = static_cast<std::size_t>(static_cast<const char*>(nl) - head.buffer.data()) + 1;
       ++lines_done;
-      --lines_to_skip;
     }
-    // The unfinished last line starts the next buffer, which the worker then fills.
-    const bool more = !eof;
-    char* next = storage[1 - cur].get();
-    const std::size_t carried = filled - usable;
-    if (carried > 0) std::memcpy(next, buffer + usable, carried);
-    std::size_t next_got = 0;
-    auto read_next = [&] {
-      if (more) next_got = read_into(next + carried, capacity - carried);
-    };
-    if (threads > 1 && static_cast<std::size_t>(end - begin) >= kParallelMin) {
-      const char* middle = begin + (end - begin) / 2;
-      const char* split = static_cast<const char*>(std::memchr(middle, '\n', static_cast<std::size_t>(end - middle)));
-      split = split ? split + 1 : end;
-      std::thread worker([&] {
-        parser.parse(split, end, second);
-        read_next();
-      });
-      parser.parse(begin, split, first);
-      worker.join();
-      if (auto s = check(first, lines_done); !s) return s.error();
-      if (auto s = check(second, lines_done + first.lines); !s) return s.error();
-      lines_done += first.lines + second.lines;
-      const std::size_t offset = table.rows;
-      table.rows += first.rows + second.rows;
-      if (options.sink) {
-        // Both halves stored at once: first touches of new memory are costly, share them.
-        options.sink.reserve(table.rows, std::max(expected_rows, table.rows));
-        std::thread storer([&] { options.sink.store(second.values, second.rows, offset + first.rows); });
-        options.sink.store(first.values, first.rows, offset);
-        storer.join();
-      } else {
-        append(first);
-        append(second);
-      }
-    } else {
-      parser.parse(begin, end, first);
-      if (auto s = check(first, lines_done); !s) return s.error();
-      lines_done += first.lines;
-      const std::size_t offset = table.rows;
-      table.rows += first.rows;
-      if (options.sink) {
-        options.sink.reserve(table.rows, std::max(expected_rows, table.rows));
-        options.sink.store(first.values, first.rows, offset);
-      } else {
-        append(first);
-      }
-      read_next();
-    }
-    if (options.progress) options.progress(bytes_done, total_bytes);
-    if (!more) break;
-    bytes_done += next_got;
-    filled = carried + next_got;
-    cur = 1 - cur;
+    data_start = at;
   }
+  const std::uint64_t blocks =
+      std::max<std::uint64_t>(1, (std::max(total_bytes, data_start) - data_start + block_bytes - 1) / block_bytes);
+
+  auto read_block = [&](std::uint64_t k, Block& b) -> bool {
+    b.begin = b.end = 0;
+    const std::uint64_t first = data_start + k * block_bytes;
+    const bool last_block = k + 1 == blocks;
+    // From the byte before, where the block's first byte may not start a line.
+    const std::uint64_t from = first > data_start ? first - 1 : first;
+    const auto last = static_cast<std::size_t>(first - from) + block_bytes - 1;  // the block's last byte
+    std::size_t size = 0;
+    std::size_t want = last + 1 + (64u << 10);
+    // A small file needs no large buffer: one byte more than it has tells its end.
+    if (total_bytes > from) want = static_cast<std::size_t>(std::min<std::uint64_t>(want, total_bytes - from + 1));
+    while (true) {
+      const auto got = read_at(b, from + size, want, size);
+      if (!got) return false;
+      size += *got;
+      if (*got < want) break;  // the end of the file (the last block reads to it, however it grew)
+      if (!last_block && size > last && std::memchr(b.buffer.data() + last, '\n', size - last)) break;
+      want = size;  // a long line: read as much again
+    }
+    const char* data = b.buffer.data();
+    // The first line starting in the block: at its first byte, or after a '\n'.
+    std::size_t begin = 0;
+    if (first > data_start) {
+      const void* nl = std::memchr(data, '\n', size);
+      if (!nl) return true;  // inside one long line that started before: none of its own
+      begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+      if (begin > last) return true;
+    }
+    // To the end of the line its last byte is in (the file's end for the last block).
+    std::size_t end = size;
+    if (!last_block && last < size) {
+      if (const void* nl = std::memchr(data + last, '\n', size - last)) {
+        end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+      }
+    }
+    b.begin = begin;
+    b.end = std::max(begin, end);
+    b.end_offset = from + end;
+    return true;
+  };
+
+  // Taking up one parsed block, in file order; false once the file is known to be bad.
+  std::optional<Error> failure;
+  auto take_up = [&](const Block& block, const BlockResult& part) {
+    if (!block.error.empty()) {
+      failure = Error{block.error};
+      return false;
+    }
+    if (auto s = check(part, lines_done); !s) {
+      failure = s.error();
+      return false;
+    }
+    lines_done += part.lines;
+    const std::size_t offset = table.rows;
+    table.rows += part.rows;
+    if (options.sink) {
+      options.sink.reserve(table.rows, std::max(expected_rows, table.rows));
+      options.sink.store(part.values, part.rows, offset);
+    } else {
+      append(part);
+    }
+    if (options.progress) options.progress(block.end_offset, total_bytes);
+    return true;
+  };
+
+  std::atomic<std::uint64_t> next_block{0};
+  std::mutex turn_mutex;
+  std::condition_variable turn_changed;
+  std::uint64_t next_turn = 0;  // the block to be taken up next
+  bool stop = false;            // under turn_mutex: a block was bad, the rest is not needed
+  auto worker = [&] {
+    Block block;
+    BlockResult part;
+    while (true) {
+      const std::uint64_t k = next_block.fetch_add(1);
+      if (k >= blocks) return;
+      // A block that cannot be read, or holds no line of its own, is parsed as empty.
+      if (!read_block(k, block)) block.begin = block.end = 0;
+      parser.parse(block.buffer.data() + block.begin, block.buffer.data() + block.end, part);
+      std::unique_lock turn(turn_mutex);
+      turn_changed.wait(turn, [&] { return next_turn == k || stop; });
+      if (stop) return;
+      if (!take_up(block, part)) stop = true;
+      ++next_turn;
+      turn.unlock();
+      turn_changed.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < workers; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) return *failure;
   if (table.rows == 0) {
     if (format.has_header) {
       return Error{fmt::format("{}:{}: found a header but no data rows, expected rows of numbers below it", format.path,

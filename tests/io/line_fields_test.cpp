@@ -41,6 +41,29 @@ TEST(LineFields, SimpleDecimalMatchesFastFloatBitForBit) {
   EXPECT_GT(fast, 100000) << "the fast path covers the common forms";
 }
 
+// Digits are read eight at a time where the line has eight bytes left: a number followed by
+// more of the line (a separator, another field, spaces, a line end) must stop where it ends.
+TEST(LineFields, SimpleDecimalStopsAtTheNumbersEndWithinALine) {
+  sim::Random rng(23);
+  const char* tails[] = {",1.25e3,7", " 12345678", "\t-0.5", ";9", "\r\n123456789", ",", "\n", " "};
+  for (int i = 0; i < 100000; ++i) {
+    // At most 15 significant digits, so every one is within the fast path's exact range.
+    const double v = (rng.uniform() < 0.5 ? -1 : 1) * std::pow(10.0, rng.uniform(-8, 5)) * rng.uniform();
+    const int digits = 1 + static_cast<int>(rng.uniform() * 12);
+    const std::string number = i % 2 ? fmt::format("{:.{}g}", v, digits) : fmt::format("{:.{}f}", v, digits % 10);
+    const std::string tail = tails[i % 8];
+    const std::string text = number + tail;
+    const char* b = text.data();
+    double ours = 0, reference = 0;
+    const auto ref = fast_float::from_chars(b, b + number.size(), reference);
+    ASSERT_EQ(ref.ptr, b + number.size()) << number;
+    const char* end = parse_simple_decimal(b, b + text.size(), ours);
+    ASSERT_NE(end, nullptr) << "[" << text << "]";
+    ASSERT_EQ(end, b + number.size()) << text;
+    ASSERT_EQ(bits(ours), bits(reference)) << text;
+  }
+}
+
 TEST(LineFields, SimpleDecimalDeclinesWhatItCannotDoExactly) {
   double v;
   for (const char* text : {"1e23", "12345678901234567890", "9007199254740993", "nan", "inf", ".", "-", "1e", "e5"}) {

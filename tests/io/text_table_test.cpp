@@ -1,9 +1,13 @@
 #include "triax/io/text_table.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "test_helpers.hpp"
 #include "triax/io/recording.hpp"
+#include "triax/sim/random.hpp"
 
 namespace triax::io {
 namespace {
@@ -133,6 +137,11 @@ TEST(TextTable, EmptyFileAndHeaderOnly) {
   EXPECT_EQ(read_error(comments), comments + ": found only comments and blank lines, expected rows of numbers");
   const auto header = dir.write("h.csv", "t,ax,ay,az\n");
   EXPECT_EQ(read_error(header), header + ":1: found a header but no data rows, expected rows of numbers below it");
+  // Through a recording's layout too (the reader hands it blocks without rows).
+  const auto sensors = dir.write("s.csv", "t;ax;ay;az\n");
+  auto rec = load_recording(sensors, {});
+  ASSERT_FALSE(rec);
+  EXPECT_EQ(rec.error().message, sensors + ":1: found a header but no data rows, expected rows of numbers below it");
 }
 
 TEST(TextTable, BinaryJunkIsRejected) {
@@ -214,6 +223,85 @@ TEST(TextTable, ParallelBlocksGiveTheSameRowsAndLines) {
     auto table = read_text_table(*f2, options);
     ASSERT_FALSE(table);
     EXPECT_EQ(table.error().message, bad + ":200002:10: found \"x\" in column 3 (ay), expected a number");
+  }
+}
+
+// Each thread reads its own blocks (256 KiB for a file of a few MB) and takes the lines that
+// start in them: lines across the blocks' edges, comment lines longer than a block, a
+// preamble and a file without its last line end must give the rows one thread gives, and
+// errors their exact lines, wherever they fall.
+TEST(TextTable, BlocksOwnTheLinesThatStartInThem) {
+  TempDir dir;
+  std::string text = "# made by a test\nt,x,y\n";
+  std::vector<double> expected_t;
+  sim::Random rng(5);
+  int line = 2;
+  std::vector<int> line_of_row;
+  for (int i = 0; i < 60000; ++i) {
+    if (i % 9000 == 4500) {
+      text.push_back('#');
+      text.append(static_cast<std::size_t>(300000 + i), 'c');  // longer than a block
+      text.push_back('\n');
+      ++line;
+    }
+    // Rows of varied length, so their ends fall on every offset of a block's edge.
+    const int pad = static_cast<int>(rng.uniform() * 40);
+    text += fmt::format("{},{:>{}}{:.{}f},{}\n", i, "", pad % 3, rng.uniform(), pad, i % 11);
+    ++line;
+    expected_t.push_back(i);
+    line_of_row.push_back(line);
+  }
+  text.pop_back();  // no line end after the last row
+  const auto good = dir.write("edges.csv", text);
+  ASSERT_GT(text.size(), 3u << 20);
+  auto format = inspect_text(good);
+  ASSERT_TRUE(format) << format.error().message;
+  std::vector<std::vector<double>> by_threads;
+  for (int threads : {1, 2}) {
+    ReadOptions options;
+    options.columns = {0, 1, 2};
+    options.increasing_column = 0;
+    options.threads = threads;
+    auto table = read_text_table(*format, options);
+    ASSERT_TRUE(table) << table.error().message;
+    ASSERT_EQ(table->rows, expected_t.size());
+    EXPECT_EQ(table->values[0], expected_t);
+    by_threads.push_back(table->values[1]);
+  }
+  EXPECT_EQ(by_threads[0], by_threads[1]);
+  // A time out of order in the first row of a block, where the order is checked across
+  // blocks, and in the middle of one: the same message and line as one thread gives. The
+  // blocks as read_text_table cuts them for two threads: a sixteenth of the file, within
+  // 256 KiB .. 4 MiB, from the first data row.
+  const std::size_t block = std::clamp<std::size_t>(text.size() / 16, 256u << 10, 4u << 20);
+  const std::size_t data_start = text.find('\n', text.find('\n') + 1) + 1;
+  for (int k = 1; k < 10; ++k) {
+    const std::size_t edge = data_start + static_cast<std::size_t>(k) * block;
+    std::size_t row_start = text.find('\n', edge - 1) + 1;
+    if (k % 2 == 0) row_start = text.find('\n', row_start) + 1;  // and one row after
+    if (text[row_start] == '#') continue;                        // a long comment there
+    const std::size_t comma = text.find(',', row_start);
+    const int row = std::stoi(text.substr(row_start, comma - row_start));
+    std::string earlier = std::to_string(row - 2);
+    earlier.insert(0, comma - row_start - earlier.size(), ' ');  // the same length: the edges stay
+    std::string broken = text;
+    broken.replace(row_start, comma - row_start, earlier);
+    const auto path = dir.write("broken.csv", broken);
+    for (int threads : {1, 2}) {
+      auto f = inspect_text(path);
+      ASSERT_TRUE(f);
+      ReadOptions options;
+      options.columns = {0, 1, 2};
+      options.increasing_column = 0;
+      options.threads = threads;
+      auto table = read_text_table(*f, options);
+      ASSERT_FALSE(table);
+      EXPECT_EQ(table.error().message,
+                fmt::format("{}:{}:{}: found time \"{}\" after {}, expected strictly increasing timestamps", path,
+                            line_of_row[static_cast<std::size_t>(row)],
+                            1 + earlier.size() - std::to_string(row - 2).size(), std::to_string(row - 2), row - 1))
+          << threads << " threads, row " << row;
+    }
   }
 }
 

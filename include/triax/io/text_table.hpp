@@ -33,11 +33,11 @@ struct TextFormat {
 using ProgressCallback = std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)>;
 
 // Receives the values block by block instead of Table::values (which then stays
-// empty), so the caller builds its own layout without a second copy. For each block,
-// `reserve` is called first, on one thread, with the rows stored so far plus the
-// block's and an estimate of the whole file's; then `store` writes rows
-// [offset, offset + rows) (block[k] holds column columns[k]), possibly on two threads at
-// once for disjoint ranges.
+// empty), so the caller builds its own layout without a second copy. The blocks come in
+// file order, one at a time (from whichever reading thread parsed them): `reserve` with
+// the rows stored so far plus the block's and an estimate of the whole file's, then
+// `store` writes rows [offset, offset + rows) (block[k] holds column columns[k]; only its
+// first `rows` values are the block's).
 struct BlockSink {
   std::function<void(std::size_t rows_needed, std::size_t expected_rows)> reserve;
   std::function<void(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset)> store;
