@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "calibrate_imu.hpp"
 #include "calibrate_thermal.hpp"
@@ -16,6 +17,7 @@
 #include "triax/fit/calibrate.hpp"
 #include "triax/geo/wmm.hpp"
 #include "triax/io/calibration_json.hpp"
+#include "triax/io/log_file.hpp"
 #include "triax/io/npy.hpp"
 #include "triax/io/sensor_stream.hpp"
 
@@ -72,12 +74,36 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
   for (const auto& w : c.warnings) warn(w);
 }
 
-// The trusted magnetometer calibration, streamed from the file: bounded memory for any
-// length, with the share of the sphere covered in the progress line.
+Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::string& path, const FitOptions& fit);
+
+// A text recording's magnetometer and accelerometer in one read, when it has both: the
+// check of the angle between gravity and the field needs them together, and one read of
+// the file costs half of two. Otherwise nothing (the magnetometer is then streamed).
+std::optional<io::Recording> read_mag_with_accel(const std::string& path, const InputFlags& in) {
+  if (io::is_npy_path(path) || io::is_log(path)) return std::nullopt;
+  auto both = load_options(in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
+  if (!both) return std::nullopt;
+  both->only_required = true;
+  both->read_time = false;
+  ProgressLine progress(path);
+  both->progress = progress.callback();
+  auto rec = io::load_recording(path, *both);
+  if (!rec) return std::nullopt;  // the streamed read says what is wrong with the magnetometer's columns
+  return std::move(*rec);
+}
+
+// The trusted magnetometer calibration: from `loaded` when the file was read already, else
+// streamed from the file (bounded memory for any length, with the share of the sphere
+// covered in the progress line).
 Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const InputFlags& in, const MagFlags& m,
-                                                const FitOptions& fit) {
+                                                const FitOptions& fit, const io::Recording* loaded) {
   auto options = mag_options(m, fit);
   if (!options) return options.error();
+  if (loaded) {
+    MagCalibrator calibrator(*options);
+    calibrator.add((*loaded)[Sensor::magnetometer]);
+    return finish_mag(calibrator, path, fit);
+  }
   auto load = load_options(in, Sensor::magnetometer, {Sensor::magnetometer});
   if (!load) return load.error();
   load->read_time = false;
@@ -111,6 +137,10 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
   });
   if (shown) std::fprintf(stderr, stderr_is_terminal() ? "\r\033[K" : "\n");
   if (!s) return s.error();
+  return finish_mag(calibrator, path, fit);
+}
+
+Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::string& path, const FitOptions& fit) {
   auto cal = calibrator.finish();
   if (!cal) return Error{fmt::format("{}: {}", path, cal.error().message)};
   cal->reference_estimated = !(fit.reference > 0);
@@ -264,8 +294,12 @@ Command add_calibrate_command(CLI::App& root) {
         }
         const bool trusted_mag =
             *sensor == Sensor::magnetometer && (*method == Method::automatic || *method == Method::ml);
+        std::optional<io::Recording> with_accel;  // the magnetometer's file, read with its accelerometer
+        if (trusted_mag) with_accel = read_mag_with_accel(f->input, f->in);
         auto run = [&]() -> Expected<CalibrationRun> {
-          if (trusted_mag) return calibrate_mag_streamed(f->input, f->in, f->mag, co.fit);
+          if (trusted_mag) {
+            return calibrate_mag_streamed(f->input, f->in, f->mag, co.fit, with_accel ? &*with_accel : nullptr);
+          }
           auto rec = load_for(f->input, f->in, *sensor);
           if (!rec) return rec.error();
           auto done = calibrate(*rec, *sensor, co);
@@ -290,7 +324,10 @@ Command add_calibrate_command(CLI::App& root) {
           if (!existing) return fail(existing.error());
           file = std::move(*existing);
         }
-        if (*sensor == Sensor::magnetometer) {
+        if (*sensor == Sensor::magnetometer && with_accel) {
+          const auto& accel = file[Sensor::accelerometer];
+          add_gravity_field_angle(*with_accel, cal, accel ? &*accel : nullptr);
+        } else if (*sensor == Sensor::magnetometer) {
           // The accelerometer beside it, when the file has one, checks the fit independently.
           auto both = load_options(f->in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
           if (both && !io::is_npy_path(f->input)) {

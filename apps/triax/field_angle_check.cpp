@@ -13,10 +13,11 @@ bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const C
   FitOptions fo;
   fo.reference = mag.reference;
   const auto li = fit_li(Sensor::magnetometer, h, fo);
-  const auto ours = gravity_field_angle(a, h, mag, accel);
-  if (!li || !ours) return false;
-  const auto theirs = gravity_field_angle(a, h, *li, accel);
-  if (!theirs) return false;
+  if (!li) return false;
+  const auto angles = gravity_field_angles(a, h, {&mag, &*li}, accel);
+  if (!angles) return false;
+  const GravityFieldAngle* ours = &(*angles)[0];
+  const GravityFieldAngle* theirs = &(*angles)[1];
   MagnetometerQuality& q = *mag.magnetometer;
   q.angle_samples = ours->samples;
   q.angle_mean_deg = ours->mean_deg;

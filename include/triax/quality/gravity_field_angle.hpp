@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
@@ -33,5 +34,12 @@ struct GravityFieldAngle {
 // samples.
 Expected<GravityFieldAngle> gravity_field_angle(const Samples& acc, const Samples& mag, const Calibration& mag_cal,
                                                 const Calibration* accel = nullptr, double still_tolerance = 0.02);
+
+// The same for several magnetometer calibrations of the same samples (one finding of the
+// still samples for all), in their order.
+Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc, const Samples& mag,
+                                                              const std::vector<const Calibration*>& mag_cals,
+                                                              const Calibration* accel = nullptr,
+                                                              double still_tolerance = 0.02);
 
 }  // namespace triax
