@@ -5,6 +5,8 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <thread>
 
 #include "triax/fit/accel_norm.hpp"
 #include "triax/fit/gyro_rotation.hpp"
@@ -81,6 +83,19 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
         fmt::format("the accelerometer reaches its limit on axis {} ({:g}): poses at the limit are "
                     "biased; jerky handling?",
                     "xyz"[axis], value));
+  }
+
+  // The magnetometer's own fit needs nothing of the rest until its alignment (step 4): on
+  // the other core meanwhile. (A jthread: joined on every way out.)
+  const io::Recording* mag_rec = magnetometer ? magnetometer : rec.has(Sensor::magnetometer) ? &rec : nullptr;
+  std::optional<Expected<Calibration>> mag_fit;
+  std::jthread mag_thread;
+  if (mag_rec) {
+    mag_thread = std::jthread([&] {
+      MagCalibrator calibrator(o.magnetometer);
+      calibrator.add((*mag_rec)[Sensor::magnetometer]);
+      mag_fit = calibrator.finish();
+    });
   }
 
   // 1. The initial still period.
@@ -233,12 +248,10 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
   // 4. The magnetometer, rotated into the accelerometer's frame. Recorded apart, it is
   // fitted on its own samples (interpolated ones would overstate their number and
   // understate their noise) and averaged over each pose's time.
-  const io::Recording* mag_rec = magnetometer ? magnetometer : rec.has(Sensor::magnetometer) ? &rec : nullptr;
   if (mag_rec) {
     const Eigen::Matrix3Xd& mag = (*mag_rec)[Sensor::magnetometer];
-    MagCalibrator calibrator(o.magnetometer);
-    calibrator.add(mag);
-    auto cal = calibrator.finish();
+    mag_thread.join();
+    auto& cal = *mag_fit;
     if (!cal) return Error{"magnetometer: " + cal.error().message};
     const auto pose_samples = [&](const StaticInterval& p) -> std::pair<std::size_t, std::size_t> {
       if (mag_rec == &rec) return {p.begin, p.end};
