@@ -46,15 +46,24 @@ constexpr double kMinBoundingEdf = 10.0;
 }  // namespace
 
 double chi_square_quantile(double p, double k) {
-  // Bisection on the CDF P(k/2, x/2): monotone, and plenty fast for a handful of calls.
+  // Newton's method on the CDF P(k/2, x/2) from the mean, within a bracket that each step
+  // narrows (a bisection where Newton would leave it). Each CDF costs O(sqrt k) for the
+  // large degrees of freedom of short averaging times: bisection alone took ~60 of them.
   double lo = 0.0, hi = std::max(1.0, k);
-  while (gamma_p(k / 2, hi / 2) < p) hi *= 2;
+  while (gamma_p(k / 2, hi / 2) < p) lo = hi, hi *= 2;
+  const double log_norm = std::lgamma(k / 2) + (k / 2) * std::log(2.0);
+  double x = std::clamp(k, lo, hi);
   for (int i = 0; i < 200; ++i) {
-    const double mid = (lo + hi) / 2;
-    (gamma_p(k / 2, mid / 2) < p ? lo : hi) = mid;
-    if (hi - lo < 1e-12 * hi) break;
+    const double f = gamma_p(k / 2, x / 2) - p;
+    (f < 0 ? lo : hi) = x;
+    const double density = std::exp((k / 2 - 1) * std::log(x) - x / 2 - log_norm);
+    double next = x - f / density;
+    if (!(next > lo && next < hi)) next = (lo + hi) / 2;
+    const bool done = std::abs(next - x) < 1e-13 * x || hi - lo < 1e-13 * hi;
+    x = next;
+    if (done) break;
   }
-  return (lo + hi) / 2;
+  return x;
 }
 
 double allan_edf(NoiseTerm term, std::size_t samples, std::size_t m_factor) {
