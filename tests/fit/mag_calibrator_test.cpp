@@ -350,6 +350,34 @@ TEST(MagCalibrator, YawOnlyIsRefused) {
   }
 }
 
+// A sensor that stood still: its noise about one point fits a "sphere" of the noise's size
+// (|x_hat| spreading 40 %), which must be refused, not returned (the peers' static benchmark
+// log gave an offset 580x the "field" with a warning only). A field disturbed throughout
+// (samples along a random walk far larger than the noise, off any ellipsoid) is refused too.
+TEST(MagCalibrator, NoEllipsoidIsRefused) {
+  sim::Random rng(9);
+  Eigen::Matrix3Xd still(3, 20000);
+  for (Eigen::Index i = 0; i < still.cols(); ++i) still.col(i) = Eigen::Vector3d(22, 3, -41) + rng.normal3(0.05);
+  MagCalibrator c{MagCalibratorOptions{}};
+  c.add(still);
+  auto cal = c.finish();
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("do not lie on an ellipsoid"), std::string::npos) << cal.error().message;
+  EXPECT_NE(cal.error().message.find("was not turned"), std::string::npos) << cal.error().message;
+
+  Eigen::Matrix3Xd wander(3, 20000);
+  Eigen::Vector3d h(30, 0, 0);
+  for (Eigen::Index i = 0; i < wander.cols(); ++i) {
+    h += rng.normal3(0.5);
+    wander.col(i) = h + rng.normal3(0.05);
+  }
+  MagCalibrator d{MagCalibratorOptions{}};
+  d.add(wander);
+  auto disturbed = d.finish();
+  ASSERT_FALSE(disturbed);
+  EXPECT_NE(disturbed.error().message.find("disturbed throughout"), std::string::npos) << disturbed.error().message;
+}
+
 // Beyond the sanity bounds: kept with a warning naming the figure and the limit by default,
 // refused with the strict bounds, unchecked with the bounds off.
 TEST(MagCalibrator, SanityBounds) {

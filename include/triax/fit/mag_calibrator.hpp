@@ -99,6 +99,10 @@ class MagCalibrator {
   // The samples' smallest and largest norm: all alike, they are directions, not a field.
   double norm_min_ = INFINITY;
   double norm_max_ = 0.0;
+  // Neighbouring samples' differences, for the noise between them: the samples of a sensor
+  // never turned spread no more than that.
+  Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
+  double difference_squares_ = 0.0;
   // Per cell, the kept indices as a max-heap on priority: the top goes first.
   std::array<std::vector<std::size_t>, model::SphereGrid::kCells> cells_;
   std::array<bool, model::SphereGrid::kCells> seen_cells_{};  // by the running fit
