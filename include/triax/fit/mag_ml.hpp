@@ -14,7 +14,9 @@
 //                                     and y lies in its x-y plane (only A^T A is observable)
 // with H fixed (the given field, or the start's estimate: A and H are not separable).
 // rho is the square, or a Huber or Cauchy loss whose scale comes from the start's raw
-// residual spread. Solved by Ceres from the algebraic fit. The covariance is the
+// residual spread. Solved from the algebraic fit by Levenberg-Marquardt over one dense
+// Jacobian with analytic rows (fit/dense_lm.hpp: Ceres' algorithm, without its residual
+// block per sample). The covariance is the
 // M-estimator's sandwich B^-1 M B^-1 (B = sum psi'(r) g g^T, M = sum psi(r)^2 g g^T with g
 // the residual's gradient): honest for the square and the robust losses alike, while the
 // residuals are independent. Given each sample's time block, the covariance reported is the
