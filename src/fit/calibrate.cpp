@@ -8,6 +8,7 @@
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/frosio.hpp"
 #include "triax/fit/gyro_bias.hpp"
+#include "triax/fit/mag_bounds.hpp"
 #include "triax/fit/merayo.hpp"
 #include "triax/fit/six_position.hpp"
 #include "triax/quality/residuals.hpp"
@@ -154,6 +155,7 @@ Expected<Calibration> calibrate_magnetometer(const Samples& x, Method method, co
   if (!cal) return cal;
   cal->reference_estimated = !(options.reference > 0);
   if (auto s = check_finite(*cal); !s) return s.error();
+  if (auto s = check_fits_an_ellipsoid(x, *cal); !s) return s.error();
   return cal;
 }
 

@@ -61,4 +61,31 @@ Status apply_mag_bounds(Calibration& cal, const MagBounds& bounds) {
   return Ok{};
 }
 
+Status check_fits_an_ellipsoid(double norm_rms_after, double spread, double neighbour_noise) {
+  if (!(norm_rms_after > 0.2)) return Ok{};
+  const std::string why =
+      spread < 5 * neighbour_noise
+          ? fmt::format(
+                "the samples spread {:.3g} per axis about their mean, no more than neighbouring samples "
+                "differ ({:.3g}): a sensor that was not turned, whose noise is all there is (a still "
+                "recording?), or samples in no order; turn it through all orientations",
+                spread, neighbour_noise)
+          : std::string(
+                "the field was disturbed throughout (a motor, a current, iron moving with the sensor?), or these are "
+                "not a magnetometer's readings");
+  return Error{fmt::format(
+      "the samples do not lie on an ellipsoid: |x_hat| still spreads {:.0f} % after the fit (a calibration leaves "
+      "the noise, a few %); {}",
+      100 * norm_rms_after, why)};
+}
+
+Status check_fits_an_ellipsoid(const Samples& x, const Calibration& cal) {
+  if (!(cal.stats.norm_rms_after > 0.2) || x.cols() < 2) return Ok{};
+  const Eigen::Vector3d mean = x.rowwise().mean();
+  const double spread = std::sqrt((x.colwise() - mean).squaredNorm() / (3.0 * static_cast<double>(x.cols())));
+  const auto n = x.cols() - 1;
+  const double noise = std::sqrt((x.rightCols(n) - x.leftCols(n)).squaredNorm() / (2.0 * 3.0 * static_cast<double>(n)));
+  return check_fits_an_ellipsoid(cal.stats.norm_rms_after, spread, noise);
+}
+
 }  // namespace triax

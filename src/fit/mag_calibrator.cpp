@@ -409,27 +409,10 @@ Expected<Calibration> MagCalibrator::finish() const {
   cal.reference_estimated = !(options_.fit.reference > 0);
   cal.stats.norm_rms_before = norm_rms(all, cal.reference);
   cal.stats.norm_rms_after = norm_rms(all, cal);
-  // No ellipsoid at all: |x_hat| spreads by a fifth or more after the fit (a turned sensor
-  // leaves its noise, a few %). Where the samples spread no more than the noise between
-  // neighbours, the sensor stood still and the "ellipsoid" is its noise.
-  if (cal.stats.norm_rms_after > 0.2) {
-    const double spread = std::sqrt(scatter_.covariance().trace() / 3);
-    const double noise =
-        std::sqrt(difference_squares_ / (2.0 * 3.0 * static_cast<double>(std::max<std::size_t>(seen(), 2) - 1)));
-    const std::string why =
-        spread < 5 * noise
-            ? fmt::format(
-                  "the samples spread {:.3g} per axis about their mean, no more than neighbouring samples "
-                  "differ ({:.3g}): a sensor that was not turned, whose noise is all there is (a still "
-                  "recording?), or samples in no order; turn it through all orientations",
-                  spread, noise)
-            : "the field was disturbed throughout (a motor, a current, iron moving with the sensor?), or these are not "
-              "a magnetometer's readings";
-    return Error{
-        fmt::format("the samples do not lie on an ellipsoid: |x_hat| still spreads {:.0f} % after the fit "
-                    "(a calibration leaves the noise, a few %); {}",
-                    100 * cal.stats.norm_rms_after, why)};
-  }
+  const double spread = std::sqrt(scatter_.covariance().trace() / 3);
+  const double noise =
+      std::sqrt(difference_squares_ / (2.0 * 3.0 * static_cast<double>(std::max<std::size_t>(seen(), 2) - 1)));
+  if (auto s = check_fits_an_ellipsoid(cal.stats.norm_rms_after, spread, noise); !s) return s.error();
   if (auto s = apply_mag_bounds(cal, options_.bounds); !s) return s.error();
   const Coverage cov = coverage(all, cal);
   MagnetometerQuality q;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "test_helpers.hpp"
+#include "triax/fit/calibrate.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/model/ellipsoid.hpp"
 #include "triax/sim/simulator.hpp"
@@ -364,6 +365,14 @@ TEST(MagCalibrator, NoEllipsoidIsRefused) {
   ASSERT_FALSE(cal);
   EXPECT_NE(cal.error().message.find("do not lie on an ellipsoid"), std::string::npos) << cal.error().message;
   EXPECT_NE(cal.error().message.find("was not turned"), std::string::npos) << cal.error().message;
+  // And by the paper's methods too: li (which fits the noise as readily) with the same
+  // reason, merayo and frosio already by their own (no ellipsoid, no convergence).
+  auto li = calibrate_magnetometer(still, Method::li, FitOptions{});
+  ASSERT_FALSE(li);
+  EXPECT_NE(li.error().message.find("was not turned"), std::string::npos) << li.error().message;
+  for (Method method : {Method::merayo, Method::frosio}) {
+    EXPECT_FALSE(calibrate_magnetometer(still, method, FitOptions{})) << to_string(method);
+  }
 
   Eigen::Matrix3Xd wander(3, 20000);
   Eigen::Vector3d h(30, 0, 0);

@@ -13,6 +13,7 @@
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/samples.hpp"
 
 namespace triax {
 
@@ -35,5 +36,16 @@ std::vector<std::string> mag_bound_violations(const Calibration& cal, const MagB
 // An Error naming the first limit broken when the bounds are strict; else the violations
 // go into the calibration's warnings.
 Status apply_mag_bounds(Calibration& cal, const MagBounds& bounds);
+
+// No calibration at all, whatever the bounds: |x_hat| still spreading by a fifth or more
+// about the field after the fit (`norm_rms_after`; a turned sensor leaves its noise, a few
+// %). The cause from the samples' `spread` (RMS per axis about their mean) against
+// `neighbour_noise` (RMS per axis of neighbouring samples' differences over sqrt 2): no more
+// than it, the sensor never turned and its noise is all there is; more, the field was
+// disturbed throughout.
+Status check_fits_an_ellipsoid(double norm_rms_after, double spread, double neighbour_noise);
+
+// The same from the samples themselves, in recording order.
+Status check_fits_an_ellipsoid(const Samples& x, const Calibration& cal);
 
 }  // namespace triax
