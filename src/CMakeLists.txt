@@ -58,6 +58,8 @@ add_library(triax
   quality/heading_error.cpp
   quality/gravity_field_angle.cpp
   noise/allan.cpp
+  noise/second_difference_sum.cpp
+  noise/allan_long_factors.cpp
   noise/allan_curve.cpp
   noise/noise_model.cpp
   noise/noise_sim.cpp

@@ -14,10 +14,6 @@
 namespace triax::io {
 namespace {
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
 std::string dict_value(const std::string& dict, const std::string& key) {
   const auto k = dict.find("'" + key + "'");
   if (k == std::string::npos) return {};
@@ -111,18 +107,24 @@ Expected<NpyHeader> inspect_npy(const std::string& path) {
   return h;
 }
 
-Status read_npy_columns(const NpyHeader& h, const std::vector<int>& columns, const NpySink& sink,
-                        const ProgressCallback& progress) {
+Expected<NpyColumnReader> NpyColumnReader::open(const NpyHeader& header, std::vector<int> columns) {
   for (int c : columns) {
-    if (c < 0 || static_cast<std::size_t>(c) >= h.cols) {
-      return Error{fmt::format("{}: column {} was asked for, but the array has {} columns", h.path, c + 1, h.cols)};
+    if (c < 0 || static_cast<std::size_t>(c) >= header.cols) {
+      return Error{
+          fmt::format("{}: column {} was asked for, but the array has {} columns", header.path, c + 1, header.cols)};
     }
   }
-  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(h.path.c_str(), "rb"));
-  if (!file) return Error{fmt::format("{}: cannot open: {}", h.path, std::strerror(errno))};
-  constexpr std::size_t kRows = 1u << 16;
-  std::vector<std::vector<double>> block(columns.size());
-  std::vector<unsigned char> raw;
+  NpyColumnReader r;
+  r.file_.reset(std::fopen(header.path.c_str(), "rb"));
+  if (!r.file_) return Error{fmt::format("{}: cannot open: {}", header.path, std::strerror(errno))};
+  r.header_ = header;
+  r.columns_ = std::move(columns);
+  return r;
+}
+
+Status NpyColumnReader::read(std::size_t first, std::size_t rows, std::vector<std::vector<double>>& block) {
+  const NpyHeader& h = header_;
+  const auto item = static_cast<std::size_t>(h.item_size);
   auto value_at = [&](const unsigned char* p) {
     if (h.item_size == 8) {
       double v;
@@ -137,39 +139,50 @@ Status read_npy_columns(const NpyHeader& h, const std::vector<int>& columns, con
     if (std::isfinite(v)) return Ok{};
     return Error{fmt::format("{}: row {} column {}: found {}, expected a finite number", h.path, row + 1, col + 1, v)};
   };
+  auto read_at = [&](std::uint64_t offset, std::size_t bytes) -> Status {
+    raw_.resize(bytes);
+    std::FILE* f = file_.get();
+    if (std::fseek(f, static_cast<long>(offset), SEEK_SET) != 0 || std::fread(raw_.data(), 1, bytes, f) != bytes) {
+      return Error{fmt::format("{}: read error at row {}", h.path, first + 1)};
+    }
+    return Ok{};
+  };
+  block.resize(columns_.size());
+  for (auto& b : block) b.resize(rows);
+  if (!h.fortran_order) {
+    if (auto s = read_at(h.data_offset + first * h.cols * item, rows * h.cols * item); !s) return s;
+    for (std::size_t k = 0; k < columns_.size(); ++k) {
+      const auto c = static_cast<std::size_t>(columns_[k]);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const double v = value_at(raw_.data() + (r * h.cols + c) * item);
+        if (auto s = check(v, first + r, columns_[k]); !s) return s;
+        block[k][r] = v;
+      }
+    }
+    return Ok{};
+  }
+  for (std::size_t k = 0; k < columns_.size(); ++k) {
+    const auto c = static_cast<std::uint64_t>(columns_[k]);
+    if (auto s = read_at(h.data_offset + (c * h.rows + first) * item, rows * item); !s) return s;
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double v = value_at(raw_.data() + r * item);
+      if (auto s = check(v, first + r, columns_[k]); !s) return s;
+      block[k][r] = v;
+    }
+  }
+  return Ok{};
+}
+
+Status read_npy_columns(const NpyHeader& h, const std::vector<int>& columns, const NpySink& sink,
+                        const ProgressCallback& progress) {
+  auto reader = NpyColumnReader::open(h, columns);
+  if (!reader) return reader.error();
+  constexpr std::size_t kRows = 1u << 16;
+  std::vector<std::vector<double>> block;
   const std::uint64_t total = static_cast<std::uint64_t>(h.rows) * h.cols * h.item_size;
   for (std::size_t first = 0; first < h.rows; first += kRows) {
     const std::size_t n = std::min(kRows, h.rows - first);
-    for (auto& b : block) b.resize(n);
-    if (!h.fortran_order) {
-      raw.resize(n * h.cols * static_cast<std::size_t>(h.item_size));
-      std::fseek(file.get(), static_cast<long>(h.data_offset + first * h.cols * h.item_size), SEEK_SET);
-      if (std::fread(raw.data(), 1, raw.size(), file.get()) != raw.size()) {
-        return Error{fmt::format("{}: read error at row {}", h.path, first + 1)};
-      }
-      for (std::size_t k = 0; k < columns.size(); ++k) {
-        const auto c = static_cast<std::size_t>(columns[k]);
-        for (std::size_t r = 0; r < n; ++r) {
-          const double v = value_at(raw.data() + (r * h.cols + c) * static_cast<std::size_t>(h.item_size));
-          if (auto s = check(v, first + r, columns[k]); !s) return s;
-          block[k][r] = v;
-        }
-      }
-    } else {
-      raw.resize(n * static_cast<std::size_t>(h.item_size));
-      for (std::size_t k = 0; k < columns.size(); ++k) {
-        const auto c = static_cast<std::uint64_t>(columns[k]);
-        std::fseek(file.get(), static_cast<long>(h.data_offset + (c * h.rows + first) * h.item_size), SEEK_SET);
-        if (std::fread(raw.data(), 1, raw.size(), file.get()) != raw.size()) {
-          return Error{fmt::format("{}: read error at row {}", h.path, first + 1)};
-        }
-        for (std::size_t r = 0; r < n; ++r) {
-          const double v = value_at(raw.data() + r * static_cast<std::size_t>(h.item_size));
-          if (auto s = check(v, first + r, columns[k]); !s) return s;
-          block[k][r] = v;
-        }
-      }
-    }
+    if (auto s = reader->read(first, n, block); !s) return s;
     sink(block, n, first);
     if (progress) {
       progress(static_cast<std::uint64_t>(first + n) * h.cols * h.item_size, total);

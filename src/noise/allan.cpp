@@ -1,9 +1,12 @@
 #include "triax/noise/allan.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <thread>
+
+#include "../io/huge_pages.hpp"
+#include "second_difference_sum.hpp"
 
 namespace triax {
 
@@ -44,11 +47,26 @@ std::vector<std::size_t> averaging_factors(std::size_t n_samples, TauSpacing spa
 
 OverlappingAllan::OverlappingAllan(std::vector<std::size_t> factors, int threads)
     : factors_(std::move(factors)), sums_(factors_.size(), 0.0), next_pair_(factors_.size(), 0), threads_(threads) {
-  blocks_.emplace_back(kBlock, 0.0);  // S_0 = 0
+  blocks_.push_back(new_block());
+  blocks_.front()[0] = 0.0;  // S_0
+  checkpoints_.push_back(0.0);
 }
 
-OverlappingAllan::OverlappingAllan(FactorRule rule, int threads) : rule_(rule), threads_(threads) {
-  blocks_.emplace_back(kBlock, 0.0);
+OverlappingAllan::OverlappingAllan(FactorRule rule, int threads) : OverlappingAllan(std::vector<std::size_t>{}, threads) {
+  rule_ = rule;
+}
+
+OverlappingAllan::Block OverlappingAllan::new_block() {
+  if (!spare_.empty()) {
+    Block b = std::move(spare_.back());
+    spare_.pop_back();
+    return b;
+  }
+  constexpr std::size_t kBytes = kBlock * sizeof(double);
+  auto* p = static_cast<double*>(std::aligned_alloc(std::size_t{2} << 20, kBytes));
+  if (p == nullptr) throw std::bad_alloc();
+  io::detail::advise_huge_pages(p, kBytes);
+  return Block(p);
 }
 
 void OverlappingAllan::add(const double* y, std::size_t count) { add_any(y, count); }
@@ -62,8 +80,8 @@ void OverlappingAllan::add_any(const T* y, std::size_t count) {
   while (k < count) {
     // Up to the next flush or the end of a phase block, in a tight loop.
     const std::size_t j = samples_ + 1;  // index of the next phase value
-    if (j / kBlock - first_block_ == blocks_.size()) blocks_.emplace_back(kBlock);
-    const std::size_t take = std::min({count - k, kBlock - pending_, kBlock - j % kBlock});
+    if (j / kBlock - first_block_ == blocks_.size()) blocks_.push_back(new_block());
+    const std::size_t take = std::min({count - k, kFlush - pending_, kBlock - j % kBlock});
     double* out = phase_at(j);
     double phase = phase_;
     for (std::size_t t = 0; t < take; ++t) {
@@ -71,10 +89,11 @@ void OverlappingAllan::add_any(const T* y, std::size_t count) {
       out[t] = phase;
     }
     phase_ = phase;
+    if (j % kBlock == 0) checkpoints_.push_back(out[0]);
     samples_ += take;
     pending_ += take;
     k += take;
-    if (pending_ == kBlock) flush();
+    if (pending_ == kFlush) flush();
   }
 }
 
@@ -86,11 +105,7 @@ void OverlappingAllan::accumulate(std::size_t k, std::size_t last_i) {
     // A stretch in which none of S_i, S_{i+m}, S_{i+2m} crosses into another block.
     const std::size_t run =
         std::min({last_i - i + 1, kBlock - i % kBlock, kBlock - (i + m) % kBlock, kBlock - (i + 2 * m) % kBlock});
-    using Map = Eigen::Map<const Eigen::ArrayXd>;
-    const Map s0(phase_at(i), static_cast<Eigen::Index>(run));
-    const Map s1(phase_at(i + m), static_cast<Eigen::Index>(run));
-    const Map s2(phase_at(i + 2 * m), static_cast<Eigen::Index>(run));
-    sum += (s2 - 2.0 * s1 + s0).square().sum();
+    sum += second_difference_sum(phase_at(i), phase_at(i + m), phase_at(i + 2 * m), run);
     i += run;
   }
   sums_[k] += sum;
@@ -119,6 +134,7 @@ void OverlappingAllan::release_unneeded() {
     if (capped.size() > factors_.size()) lowest = 0;
   }
   while (blocks_.size() > 1 && (first_block_ + 1) * kBlock <= lowest) {
+    if (spare_.size() < 2) spare_.push_back(std::move(blocks_.front()));
     blocks_.pop_front();
     ++first_block_;
   }

@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <thread>
 
 #include "triax/io/median_step.hpp"
 #include "triax/io/sensor_stream.hpp"
 #include "triax/noise/allan.hpp"
+#include "allan_long_factors.hpp"
 
 namespace triax {
 namespace {
@@ -82,8 +85,21 @@ double power_of_two_above(double largest) {
   return largest > kLargestUnscaled ? std::exp2(std::ceil(std::log2(largest))) : 1.0;
 }
 
-// A whole .npy array, in as many passes over the axes as keep the phase values under 1 GiB;
-// the first pass reads the time column too, if there is one.
+// sqrt(sum / (2 n)) / m, as OverlappingAllan::result gives it.
+double deviation_of(double sum, std::size_t pairs, std::size_t m) {
+  return pairs >= 2 ? std::sqrt(sum / (2.0 * static_cast<double>(pairs))) / static_cast<double>(m) : 0.0;
+}
+
+// The factors whose history (2 m and the blocks about it, for three axes) fits the budget.
+std::size_t held_factors(const std::vector<std::size_t>& factors, const AllanOptions& options) {
+  const std::size_t per_axis = options.history_bytes / (3 * sizeof(double));
+  std::size_t count = 0;
+  while (count < factors.size() && 2 * factors[count] + 3 * OverlappingAllan::kCheckpointEvery <= per_axis) ++count;
+  return count;
+}
+
+// A whole .npy array: one pass for the time column and the factors whose history is held,
+// then the longer factors from cursors over the file.
 Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, const io::ColumnMap& map,
                                   const io::LoadOptions& load, const AllanOptions& options) {
   if (auto s = check_inputs(header.rows, load.rate_hz > 0 || map.time ? 1.0 : 0.0, options); !s) return s.error();
@@ -92,42 +108,65 @@ Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, co
   io::NpyTimeCheck time_check(header.path, io::time_limit(load.time_unit));
   const double to_ns = io::nanoseconds_per(load.time_unit);
   const auto factors = averaging_factors(header.rows, options.spacing, options.per_decade, options.max_factor);
+  const std::size_t held = held_factors(factors, options);
+  const std::vector<std::size_t> short_factors(factors.begin(), factors.begin() + static_cast<std::ptrdiff_t>(held));
+  const std::vector<std::size_t> long_factors(factors.begin() + static_cast<std::ptrdiff_t>(held), factors.end());
   AllanCurve curve = start_curve(sensor, 0.0, header.rows, factors);
-  const std::size_t ring_bytes = (2 * (factors.empty() ? 1 : factors.back()) + (1u << 16)) * sizeof(double);
-  const std::size_t per_pass = std::max<std::size_t>(1, (std::size_t{1} << 30) / ring_bytes);
-  for (std::size_t first = 0; first < 3; first += per_pass) {
-    const std::size_t count = std::min<std::size_t>(per_pass, 3 - first);
-    std::vector<OverlappingAllan> engines;
-    std::vector<int> cols;
-    for (std::size_t k = 0; k < count; ++k) {
-      engines.emplace_back(factors, options.threads);
-      cols.push_back(columns[first + k]);
-    }
-    const bool timed = first == 0 && map.time;
-    if (timed) cols.push_back(*map.time);
-    Status time_status = Ok{};
-    const std::size_t passes = (3 + per_pass - 1) / per_pass;
-    const std::size_t pass = first / per_pass;
-    auto status = io::read_npy_columns(
-        header, cols,
-        [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t first_row) {
+  std::array<OverlappingAllan, 3> engines{OverlappingAllan(short_factors, options.threads),
+                                          OverlappingAllan(short_factors, options.threads),
+                                          OverlappingAllan(short_factors, options.threads)};
+  std::vector<int> cols(columns.begin(), columns.end());
+  if (map.time) cols.push_back(*map.time);
+  // Progress in rows: the pass, then the long factors' pairs.
+  const std::size_t long_pairs = long_factors.empty() ? 0 : header.rows + 1 - 2 * long_factors.front();
+  const std::uint64_t total_rows = header.rows + long_pairs;
+  const std::uint64_t row_bytes = header.cols * static_cast<std::uint64_t>(header.item_size);
+  Status time_status = Ok{};
+  auto status = io::read_npy_columns(
+      header, cols,
+      [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t first_row) {
+        if (!time_status) return;
+        if (map.time) {
+          time_status = time_check.check(block[3], rows, first_row);
           if (!time_status) return;
-          if (timed) {
-            time_status = time_check.check(block[count], rows, first_row);
-            if (!time_status) return;
-            for (std::size_t i = 0; i < rows; ++i) steps.add(std::llround(block[count][i] * to_ns));
-          }
-          for (std::size_t k = 0; k < count; ++k) engines[k].add(block[k].data(), rows);
-        },
-        [&](std::uint64_t done, std::uint64_t total) {
-          if (load.progress) load.progress(pass * total + done, passes * total);
-        });
-    if (!status) return status.error();
-    if (!time_status) return time_status.error();
-    for (std::size_t k = 0; k < count; ++k) {
-      auto r = engines[k].result();
-      curve.adev[first + k] = std::move(r.deviation);
-      curve.pairs = std::move(r.pairs);
+          for (std::size_t i = 0; i < rows; ++i) steps.add(std::llround(block[3][i] * to_ns));
+        }
+        for (std::size_t k = 0; k < 3; ++k) engines[k].add(block[k].data(), rows);
+      },
+      [&](std::uint64_t done, std::uint64_t) {
+        if (load.progress) load.progress(done / row_bytes, total_rows);
+      });
+  if (!status) return status.error();
+  if (!time_status) return time_status.error();
+  for (std::size_t k = 0; k < 3; ++k) {
+    auto r = engines[k].result();
+    curve.adev[k] = std::move(r.deviation);
+    curve.pairs = std::move(r.pairs);
+  }
+  if (!long_factors.empty()) {
+    std::vector<ChannelPhase> channels;
+    for (const auto& e : engines) channels.push_back({e.offset(), e.checkpoints()});
+    const std::vector<int> axes(columns.begin(), columns.end());
+    auto open_rows = [&]() -> Expected<SampleRows> {
+      auto reader = io::NpyColumnReader::open(header, axes);
+      if (!reader) return reader.error();
+      auto shared = std::make_shared<io::NpyColumnReader>(std::move(*reader));
+      return SampleRows([shared](std::size_t first, std::size_t rows, std::vector<std::vector<double>>& out) {
+        return shared->read(first, rows, out);
+      });
+    };
+    LongFactorOptions long_options;
+    long_options.every = OverlappingAllan::kCheckpointEvery;
+    long_options.threads = options.threads > 0 ? options.threads : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
+    if (load.progress) {
+      long_options.progress = [&](std::size_t done, std::size_t) { load.progress(header.rows + done, total_rows); };
+    }
+    auto sums = long_factor_sums(long_factors, header.rows, channels, open_rows, long_options);
+    if (!sums) return sums.error();
+    for (std::size_t j = 0; j < long_factors.size(); ++j) {
+      const std::size_t pairs = header.rows + 1 - 2 * long_factors[j];
+      for (std::size_t k = 0; k < 3; ++k) curve.adev[k].push_back(deviation_of((*sums)[j][k], pairs, long_factors[j]));
+      curve.pairs.push_back(pairs);
     }
   }
   if (map.time) {

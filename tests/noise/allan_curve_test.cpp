@@ -99,6 +99,34 @@ TEST(AllanFile, StreamedTextAndNpyEqualTheLoadedCurve) {
   }
 }
 
+// A .npy whose long factors' history is not held: they come from cursors re-reading the
+// file, the same phase values to the last bit, the sums added in another order (tiles of
+// the cursors instead of the held blocks), so the same curve to rounding.
+TEST(AllanFile, LongFactorsFromReReadingTheNpyEqualTheLoadedCurve) {
+  test::TempDir dir;
+  const StillFiles f = write_still(dir, 300000);
+  const AllanCurve reference = loaded(f.csv);
+  AllanOptions options;
+  options.history_bytes = 3 * sizeof(double) * (3 * OverlappingAllan::kCheckpointEvery + 2000);
+  for (int threads : {1, 2}) {
+    options.threads = threads;
+    auto c = allan_of_file(f.npy, Sensor::gyroscope, gyro_options(), options);
+    ASSERT_TRUE(c) << c.error().message;
+    EXPECT_EQ(c->m, reference.m);
+    EXPECT_EQ(c->pairs, reference.pairs);
+    EXPECT_EQ(c->rate_hz, reference.rate_hz);
+    std::size_t long_factors = 0;
+    for (std::size_t j = 0; j < c->m.size(); ++j) long_factors += c->m[j] > 1000 ? 1 : 0;
+    EXPECT_GE(long_factors, 20u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      ASSERT_EQ(c->adev[k].size(), reference.adev[k].size());
+      for (std::size_t j = 0; j < c->m.size(); ++j) {
+        EXPECT_NEAR(c->adev[k][j], reference.adev[k][j], 1e-12 * reference.adev[k][j]) << "axis " << k << " m " << c->m[j];
+      }
+    }
+  }
+}
+
 // A sample near the largest double would overflow the streamed sums: a second pass scales
 // that axis, as the loaded path does, and the curve is finite and the same.
 TEST(AllanFile, ASampleNearTheLargestDoubleIsScaledAsWhenLoaded) {

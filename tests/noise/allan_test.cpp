@@ -157,12 +157,14 @@ TEST(Allan, ACapBoundsThePhaseHeld) {
   std::vector<double> y(1u << 16, 0.5);
   OverlappingAllan capped(FactorRule{TauSpacing::per_decade, 10, 1000}, 1);
   OverlappingAllan open(FactorRule{TauSpacing::per_decade, 10, 0}, 1);
-  for (int i = 0; i < 20; ++i) {
+  // Ten of the engine's phase blocks: the capped one holds the block its longest factor
+  // reads from and the newest, whatever the length; the open one holds them all.
+  for (int i = 0; i < 40; ++i) {
     capped.add(y.data(), y.size());
     open.add(y.data(), y.size());
   }
-  EXPECT_LE(capped.phase_values_held(), 3u << 16);
-  EXPECT_GE(open.phase_values_held(), 20u << 16);
+  EXPECT_LE(capped.phase_values_held(), 3 * OverlappingAllan::kCheckpointEvery);
+  EXPECT_GE(open.phase_values_held(), 40u << 16);
   EXPECT_EQ(capped.result().factors.back(), 1000u);
 }
 

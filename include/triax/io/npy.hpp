@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,25 @@ struct NpyHeader {
 
 bool is_npy_path(const std::string& path);
 Expected<NpyHeader> inspect_npy(const std::string& path);
+
+// Rows of some columns (0-based) read where asked: a file gone over again, or by parts.
+class NpyColumnReader {
+ public:
+  static Expected<NpyColumnReader> open(const NpyHeader& header, std::vector<int> columns);
+  // block[k][r] = column columns[k] of row first + r, for r < rows (rows within the array);
+  // a value that is not finite is an error naming its row and column.
+  Status read(std::size_t first, std::size_t rows, std::vector<std::vector<double>>& block);
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  NpyColumnReader() = default;
+  NpyHeader header_;
+  std::vector<int> columns_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::vector<unsigned char> raw_;
+};
 
 // Calls `sink(block, rows, first_row)` with block[k] holding column columns[k] (0-based)
 // for consecutive rows, in order.

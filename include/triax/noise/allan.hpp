@@ -8,13 +8,16 @@
 // at tau = m / rate. This is allantools' oadev (frequency2phase then calc_adev_phase
 // with stride 1) term for term; the sample interval cancels, so sigma is in y's unit.
 // A constant taken off y first (its first sample) leaves every term unchanged and keeps
-// S small. Memory: the phase values some factor still needs, kept in blocks of 2^16: the
-// last 2 m_max + 2^16 of them once every factor has started, whatever N is.
+// S small. Memory: the phase values some factor still needs, kept in blocks of 2^18 (2 MiB,
+// on huge pages where the kernel gives them: a fault per block, not per 4 KiB): the last
+// 2 m_max + 2^18 of them or so once every factor has started, whatever N is.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -55,6 +58,13 @@ class OverlappingAllan {
   std::size_t phase_values_held() const { return blocks_.size() * kBlock; }
   const std::vector<std::size_t>& factors() const { return factors_; }
 
+  // What re-creates any phase value exactly from the samples (allan_long_factors.hpp):
+  // S_j for j = 0, kCheckpointEvery, 2 kCheckpointEvery, ... up to samples(), and the
+  // constant taken off every sample. S_{j+1} = S_j + (y_j - offset()).
+  static constexpr std::size_t kCheckpointEvery = std::size_t{1} << 18;
+  const std::vector<double>& checkpoints() const { return checkpoints_; }
+  double offset() const { return offset_; }
+
   struct Result {
     std::vector<std::size_t> factors;
     std::vector<double> deviation;   // 0 where fewer than two pairs were seen
@@ -70,14 +80,23 @@ class OverlappingAllan {
   void accumulate(std::size_t k, std::size_t last_i);  // factor k, pairs up to last_i
   void add_rule_factors();                             // those the samples now reach
   void release_unneeded();                             // blocks of phase no factor reads again
-  double* phase_at(std::size_t j) { return blocks_[j / kBlock - first_block_].data() + j % kBlock; }
+  double* phase_at(std::size_t j) { return blocks_[j / kBlock - first_block_].get() + j % kBlock; }
 
-  static constexpr std::size_t kBlock = std::size_t{1} << 16;
+  struct FreeBlock {
+    void operator()(double* p) const { std::free(p); }
+  };
+  using Block = std::unique_ptr<double[], FreeBlock>;
+  Block new_block();  // a released one again, or fresh memory (not yet touched)
+
+  static constexpr std::size_t kBlock = kCheckpointEvery;
+  static constexpr std::size_t kFlush = std::size_t{1} << 16;  // phase values between sums
   std::vector<std::size_t> factors_;
   std::optional<FactorRule> rule_;
   std::vector<double> sums_;
   std::vector<std::size_t> next_pair_;      // first pair index i not yet summed, per factor
-  std::deque<std::vector<double>> blocks_;  // S_j in block j / kBlock, from first_block_ on
+  std::deque<Block> blocks_;  // S_j in block j / kBlock, from first_block_ on
+  std::vector<Block> spare_;  // released blocks, faulted in already
+  std::vector<double> checkpoints_;
   std::size_t first_block_ = 0;
   std::size_t samples_ = 0;  // y values seen; phase values are samples_ + 1
   std::size_t pending_ = 0;  // phase values written since the last flush

@@ -19,6 +19,9 @@ struct AllanOptions {
   int per_decade = 10;
   std::size_t max_factor = 0;  // 0: up to (N - 1) / 2
   int threads = 0;
+  // A .npy file: the phase history held for all axes together; factors whose 2 m it cannot
+  // hold re-read the file instead (allan_long_factors.hpp), so memory stays flat in N.
+  std::size_t history_bytes = std::size_t{256} << 20;
 };
 
 struct AllanCurve {
@@ -42,9 +45,10 @@ struct TimeWindow {
 
 // A text or .npy file, streamed, equal to the last bit to allan_of_recording of the loaded
 // file. The rate is the median step of the time column (load.rate_hz without one). A .npy
-// without a window: one ring of 2 m_max phase values per axis in flight, axes in as many
-// passes as keep that under 1 GiB. Else one pass, keeping the phase values the factors still
-// need: bounded by options.max_factor, about 24 bytes a sample without it (a recording
+// without a window: one pass for the factors whose history fits options.history_bytes, then
+// the longer ones from cursors re-reading the file: memory flat in N, to the last bit of the
+// phase values (the sums to rounding). Else one pass, keeping the phase values the factors
+// still need: bounded by options.max_factor, about 24 bytes a sample without it (a recording
 // loaded whole takes 40). Samples beyond 1e100 take a second pass, scaled.
 Expected<AllanCurve> allan_of_file(const std::string& path, Sensor sensor, const io::LoadOptions& load,
                                    const AllanOptions& options, TimeWindow window = {});
