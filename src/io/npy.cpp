@@ -11,6 +11,9 @@
 #include <fstream>
 #include <memory>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 namespace triax::io {
 namespace {
 
@@ -107,6 +110,10 @@ Expected<NpyHeader> inspect_npy(const std::string& path) {
   return h;
 }
 
+NpyColumnReader::Fd::~Fd() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
 Expected<NpyColumnReader> NpyColumnReader::open(const NpyHeader& header, std::vector<int> columns) {
   for (int c : columns) {
     if (c < 0 || static_cast<std::size_t>(c) >= header.cols) {
@@ -115,60 +122,67 @@ Expected<NpyColumnReader> NpyColumnReader::open(const NpyHeader& header, std::ve
     }
   }
   NpyColumnReader r;
-  r.file_.reset(std::fopen(header.path.c_str(), "rb"));
-  if (!r.file_) return Error{fmt::format("{}: cannot open: {}", header.path, std::strerror(errno))};
+  r.fd_.reset(::open(header.path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (r.fd_.get() < 0) return Error{fmt::format("{}: cannot open: {}", header.path, std::strerror(errno))};
   r.header_ = header;
   r.columns_ = std::move(columns);
   return r;
 }
 
+namespace {
+
+// Column `column` of `rows` rows `stride` items apart, as doubles; false if any is not finite
+// (the caller then finds which, off the hot loop).
+template <class T>
+bool convert(const unsigned char* raw, std::size_t stride, std::size_t column, std::size_t rows, double* out) {
+  bool finite = true;
+  for (std::size_t r = 0; r < rows; ++r) {
+    T v;
+    std::memcpy(&v, raw + (r * stride + column) * sizeof(T), sizeof(T));
+    out[r] = static_cast<double>(v);
+    finite &= std::isfinite(out[r]);
+  }
+  return finite;
+}
+
+}  // namespace
+
 Status NpyColumnReader::read(std::size_t first, std::size_t rows, std::vector<std::vector<double>>& block) {
   const NpyHeader& h = header_;
   const auto item = static_cast<std::size_t>(h.item_size);
-  auto value_at = [&](const unsigned char* p) {
-    if (h.item_size == 8) {
-      double v;
-      std::memcpy(&v, p, 8);
-      return v;
-    }
-    float v;
-    std::memcpy(&v, p, 4);
-    return static_cast<double>(v);
-  };
-  auto check = [&](double v, std::size_t row, int col) -> Status {
-    if (std::isfinite(v)) return Ok{};
-    return Error{fmt::format("{}: row {} column {}: found {}, expected a finite number", h.path, row + 1, col + 1, v)};
-  };
   auto read_at = [&](std::uint64_t offset, std::size_t bytes) -> Status {
     raw_.resize(bytes);
-    std::FILE* f = file_.get();
-    if (std::fseek(f, static_cast<long>(offset), SEEK_SET) != 0 || std::fread(raw_.data(), 1, bytes, f) != bytes) {
-      return Error{fmt::format("{}: read error at row {}", h.path, first + 1)};
+    std::size_t got = 0;
+    while (got < bytes) {
+      const ssize_t n = ::pread(fd_.get(), raw_.data() + got, bytes - got, static_cast<off_t>(offset + got));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return Error{fmt::format("{}: read error at row {}", h.path, first + 1)};
+      got += static_cast<std::size_t>(n);
     }
     return Ok{};
+  };
+  auto column = [&](std::size_t stride, std::size_t k, std::size_t c) -> Status {
+    double* out = block[k].data();
+    const bool finite = item == 8 ? convert<double>(raw_.data(), stride, c, rows, out)
+                                  : convert<float>(raw_.data(), stride, c, rows, out);
+    if (finite) return Ok{};
+    const std::size_t r = static_cast<std::size_t>(std::find_if(out, out + rows, [](double v) { return !std::isfinite(v); }) - out);
+    return Error{fmt::format("{}: row {} column {}: found {}, expected a finite number", h.path, first + r + 1,
+                             columns_[k] + 1, out[r])};
   };
   block.resize(columns_.size());
   for (auto& b : block) b.resize(rows);
   if (!h.fortran_order) {
     if (auto s = read_at(h.data_offset + first * h.cols * item, rows * h.cols * item); !s) return s;
     for (std::size_t k = 0; k < columns_.size(); ++k) {
-      const auto c = static_cast<std::size_t>(columns_[k]);
-      for (std::size_t r = 0; r < rows; ++r) {
-        const double v = value_at(raw_.data() + (r * h.cols + c) * item);
-        if (auto s = check(v, first + r, columns_[k]); !s) return s;
-        block[k][r] = v;
-      }
+      if (auto s = column(h.cols, k, static_cast<std::size_t>(columns_[k])); !s) return s;
     }
     return Ok{};
   }
   for (std::size_t k = 0; k < columns_.size(); ++k) {
     const auto c = static_cast<std::uint64_t>(columns_[k]);
     if (auto s = read_at(h.data_offset + (c * h.rows + first) * item, rows * item); !s) return s;
-    for (std::size_t r = 0; r < rows; ++r) {
-      const double v = value_at(raw_.data() + r * item);
-      if (auto s = check(v, first + r, columns_[k]); !s) return s;
-      block[k][r] = v;
-    }
+    if (auto s = column(1, k, 0); !s) return s;
   }
   return Ok{};
 }

@@ -1,6 +1,7 @@
 #include "allan_long_factors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <thread>
 
@@ -9,8 +10,8 @@
 namespace triax {
 namespace {
 
-// Pairs summed a tile at a time: three tiles of every channel stay in the first-level caches.
-constexpr std::size_t kTile = 2048;
+// Pairs summed a tile at a time: three tiles of every channel stay in the second-level cache.
+constexpr std::size_t kTile = 8192;
 
 // S_p, S_{p+1}, ... of every channel, re-made from the samples.
 class PhaseCursor {
@@ -31,18 +32,14 @@ class PhaseCursor {
     }
     const std::size_t n = channels_->size();
     out.resize(n);
+    for (auto& o : out) o.resize(count);
+    if (n == 3) {
+      running_sums<3>(readable, y, out);
+    } else {
+      for (std::size_t c = 0; c < n; ++c) running_sum(c, readable, y, out);
+    }
     for (std::size_t c = 0; c < n; ++c) {
-      out[c].resize(count);
-      const double offset = (*channels_)[c].offset;
-      double phase = phase_[c];
-      double* o = out[c].data();
-      const double* v = y[c].data();
-      for (std::size_t t = 0; t < readable; ++t) {
-        o[t] = phase;
-        phase += v[t] - offset;  // as the first pass: S_{j+1} = S_j + (y_j - offset)
-      }
-      for (std::size_t t = readable; t < count; ++t) o[t] = phase;  // S_samples, the last
-      phase_[c] = phase;
+      for (std::size_t t = readable; t < count; ++t) out[c][t] = phase_[c];  // S_samples, the last
     }
     next_ += readable;
     target_ = next_;
@@ -64,6 +61,38 @@ class PhaseCursor {
       next_ += count;
     }
     return Ok{};
+  }
+
+  // As the first pass: S_{j+1} = S_j + (y_j - offset).
+  void running_sum(std::size_t c, std::size_t count, const std::vector<std::vector<double>>& y,
+                   std::vector<std::vector<double>>& out) {
+    const double offset = (*channels_)[c].offset;
+    double phase = phase_[c];
+    for (std::size_t t = 0; t < count; ++t) {
+      out[c][t] = phase;
+      phase += y[c][t] - offset;
+    }
+    phase_[c] = phase;
+  }
+  // The same for N channels side by side: N chains of additions in flight, not one.
+  template <std::size_t N>
+  void running_sums(std::size_t count, const std::vector<std::vector<double>>& y, std::vector<std::vector<double>>& out) {
+    std::array<double, N> phase, offset;
+    std::array<const double*, N> v;
+    std::array<double*, N> o;
+    for (std::size_t c = 0; c < N; ++c) {
+      phase[c] = phase_[c];
+      offset[c] = (*channels_)[c].offset;
+      v[c] = y[c].data();
+      o[c] = out[c].data();
+    }
+    for (std::size_t t = 0; t < count; ++t) {
+      for (std::size_t c = 0; c < N; ++c) {
+        o[c][t] = phase[c];
+        phase[c] += v[c][t] - offset[c];
+      }
+    }
+    for (std::size_t c = 0; c < N; ++c) phase_[c] = phase[c];
   }
 
   const std::vector<ChannelPhase>* channels_;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -59,6 +61,33 @@ TEST(NoiseFit, ChiSquareQuantilesAgreeWithTables) {
   EXPECT_NEAR(chi_square_quantile(0.975, 10), 20.483, 1e-3);
   EXPECT_NEAR(chi_square_quantile(0.025, 10), 3.247, 1e-3);
   EXPECT_NEAR(chi_square_quantile(0.5, 100), 99.334, 1e-2);
+}
+
+// scipy.stats.chi2.ppf to 17 digits, from 1 to 10^7 degrees of freedom (the edf of short
+// averaging times) and from the 5e-5 screen to its mirror. The CDF's log prefix, a ln x - x
+// - lgamma(a), loses about 1e-8 to cancellation at a = 5e6; over the density there that is
+// a few parts in 10^12 of the quantile, hence 1e-10.
+TEST(NoiseFit, ChiSquareQuantilesAgreeWithScipy) {
+  const double p[6] = {5e-5, 0.025, 0.5, 0.975, 0.999, 1 - 5e-5};
+  const std::vector<std::pair<double, std::array<double, 6>>> table = {
+      {1, {3.9269908221276709e-09, 0.00098206911717525552, 0.454936423119572, 5.0238861873148881,
+           10.827566170662733, 16.44811021000821}},
+      {3, {0.0032838703689315649, 0.21579528262389785, 2.3659738843753377, 9.3484036044961485, 16.266236196238129,
+           22.55474907051515}},
+      {10, {0.76604672069413171, 3.2469727802368413, 9.3418177655919692, 20.483177350807388, 29.588298445074422,
+            37.310673612368781}},
+      {1000, {835.34932201335835, 914.25715379925896, 999.33341240338098, 1089.5309127749135, 1143.9170926196791,
+              1183.4919390227101}},
+      {1e5, {98269.490980375354, 99125.373300647349, 99999.333334123468, 100878.41530566558, 101387.69553252945,
+             101749.35788315462}},
+      {1e7, {9982610.1678217947, 9991236.6690538954, 9999999.3333333414, 10008767.119557811, 10013825.638891771,
+             10017408.68111774}},
+  };
+  for (const auto& [k, expected] : table) {
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_NEAR(chi_square_quantile(p[i], k), expected[i], 1e-10 * expected[i]) << "k " << k << " p " << p[i];
+    }
+  }
 }
 
 TEST(NoiseFit, SimulatedFlickerHasThePlateauOfItsCoefficient) {

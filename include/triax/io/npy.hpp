@@ -4,10 +4,9 @@
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <functional>
-#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "triax/core/expected.hpp"
@@ -36,13 +35,30 @@ class NpyColumnReader {
   Status read(std::size_t first, std::size_t rows, std::vector<std::vector<double>>& block);
 
  private:
-  struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
+  // The file, closed with the reader (moved, never copied).
+  class Fd {
+   public:
+    Fd() = default;
+    Fd(Fd&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
+    Fd& operator=(Fd&& other) noexcept {
+      std::swap(fd_, other.fd_);
+      return *this;
+    }
+    ~Fd();
+    void reset(int fd) {
+      Fd next;
+      next.fd_ = fd;
+      std::swap(fd_, next.fd_);
+    }
+    int get() const { return fd_; }
+
+   private:
+    int fd_ = -1;
   };
   NpyColumnReader() = default;
   NpyHeader header_;
   std::vector<int> columns_;
-  std::unique_ptr<std::FILE, FileCloser> file_;
+  Fd fd_;
   std::vector<unsigned char> raw_;
 };
 
