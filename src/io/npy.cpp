@@ -1,6 +1,8 @@
 #include "triax/io/npy.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -9,10 +11,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 namespace triax::io {
 namespace {
@@ -133,15 +133,16 @@ namespace {
 
 // Column `column` of `rows` rows `stride` items apart, as doubles; false if any is not finite
 // (the caller then finds which, off the hot loop).
+// The check runs over the converted column, contiguous, where it vectorises.
 template <class T>
 bool convert(const unsigned char* raw, std::size_t stride, std::size_t column, std::size_t rows, double* out) {
-  bool finite = true;
   for (std::size_t r = 0; r < rows; ++r) {
     T v;
     std::memcpy(&v, raw + (r * stride + column) * sizeof(T), sizeof(T));
     out[r] = static_cast<double>(v);
-    finite &= std::isfinite(out[r]);
   }
+  bool finite = true;
+  for (std::size_t r = 0; r < rows; ++r) finite &= std::abs(out[r]) <= std::numeric_limits<double>::max();
   return finite;
 }
 
@@ -166,7 +167,8 @@ Status NpyColumnReader::read(std::size_t first, std::size_t rows, std::vector<st
     const bool finite = item == 8 ? convert<double>(raw_.data(), stride, c, rows, out)
                                   : convert<float>(raw_.data(), stride, c, rows, out);
     if (finite) return Ok{};
-    const std::size_t r = static_cast<std::size_t>(std::find_if(out, out + rows, [](double v) { return !std::isfinite(v); }) - out);
+    const std::size_t r =
+        static_cast<std::size_t>(std::find_if(out, out + rows, [](double v) { return !std::isfinite(v); }) - out);
     return Error{fmt::format("{}: row {} column {}: found {}, expected a finite number", h.path, first + r + 1,
                              columns_[k] + 1, out[r])};
   };

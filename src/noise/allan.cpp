@@ -52,7 +52,8 @@ OverlappingAllan::OverlappingAllan(std::vector<std::size_t> factors, int threads
   checkpoints_.push_back(0.0);
 }
 
-OverlappingAllan::OverlappingAllan(FactorRule rule, int threads) : OverlappingAllan(std::vector<std::size_t>{}, threads) {
+OverlappingAllan::OverlappingAllan(FactorRule rule, int threads)
+    : OverlappingAllan(std::vector<std::size_t>{}, threads) {
   rule_ = rule;
 }
 

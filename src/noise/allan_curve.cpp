@@ -7,10 +7,10 @@
 #include <memory>
 #include <thread>
 
+#include "allan_long_factors.hpp"
 #include "triax/io/median_step.hpp"
 #include "triax/io/sensor_stream.hpp"
 #include "triax/noise/allan.hpp"
-#include "allan_long_factors.hpp"
 
 namespace triax {
 namespace {

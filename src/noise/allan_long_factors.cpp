@@ -76,7 +76,8 @@ class PhaseCursor {
   }
   // The same for N channels side by side: N chains of additions in flight, not one.
   template <std::size_t N>
-  void running_sums(std::size_t count, const std::vector<std::vector<double>>& y, std::vector<std::vector<double>>& out) {
+  void running_sums(std::size_t count, const std::vector<std::vector<double>>& y,
+                    std::vector<std::vector<double>>& out) {
     std::array<double, N> phase, offset;
     std::array<const double*, N> v;
     std::array<double*, N> o;
@@ -146,8 +147,8 @@ Expected<std::vector<std::vector<double>>> long_factor_sums(const std::vector<st
   std::vector<std::vector<double>> sums(factors.size(), std::vector<double>(channels.size(), 0.0));
   if (factors.empty()) return sums;
   // Factors dealt out in turn, longest first: the groups' work (their pairs) comes out even.
-  const std::size_t n_groups = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)), 1,
-                                                       factors.size());
+  const std::size_t n_groups =
+      std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, options.threads)), 1, factors.size());
   std::vector<std::vector<std::size_t>> groups(n_groups);
   for (std::size_t k = 0; k < factors.size(); ++k) groups[k % n_groups].push_back(k);
   std::size_t total = 0;
@@ -164,7 +165,8 @@ Expected<std::vector<std::vector<double>>> long_factor_sums(const std::vector<st
       status[g] = rows.error();
       return;
     }
-    status[g] = sum_group(factors, groups[g], samples, channels, std::move(*rows), options.every, sums, done, after_tile);
+    status[g] =
+        sum_group(factors, groups[g], samples, channels, std::move(*rows), options.every, sums, done, after_tile);
   };
   {
     std::vector<std::jthread> others;

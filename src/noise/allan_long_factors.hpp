@@ -19,7 +19,8 @@
 namespace triax {
 
 // Samples of every channel for rows [first, first + rows): channels[c][r].
-using SampleRows = std::function<Status(std::size_t first, std::size_t rows, std::vector<std::vector<double>>& channels)>;
+using SampleRows =
+    std::function<Status(std::size_t first, std::size_t rows, std::vector<std::vector<double>>& channels)>;
 
 // How the first pass made a channel's phase: S_{j+1} = S_j + (y_j - offset), and S_j at
 // every multiple of `every`.

@@ -18,7 +18,8 @@ inline void add_terms(Lanes& sum, const double* s0, const double* s1, const doub
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
-double second_difference_sum(const double* s0, const double* s1, const double* s2, std::size_t n) {
+double
+second_difference_sum(const double* s0, const double* s1, const double* s2, std::size_t n) {
   // Four independent accumulators hide the add's latency.
   Lanes a0{}, a1{}, a2{}, a3{};
   std::size_t i = 0;

@@ -121,7 +121,8 @@ TEST(AllanFile, LongFactorsFromReReadingTheNpyEqualTheLoadedCurve) {
     for (std::size_t k = 0; k < 3; ++k) {
       ASSERT_EQ(c->adev[k].size(), reference.adev[k].size());
       for (std::size_t j = 0; j < c->m.size(); ++j) {
-        EXPECT_NEAR(c->adev[k][j], reference.adev[k][j], 1e-12 * reference.adev[k][j]) << "axis " << k << " m " << c->m[j];
+        EXPECT_NEAR(c->adev[k][j], reference.adev[k][j], 1e-12 * reference.adev[k][j])
+            << "axis " << k << " m " << c->m[j];
       }
     }
   }

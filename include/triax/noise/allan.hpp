@@ -93,9 +93,9 @@ class OverlappingAllan {
   std::vector<std::size_t> factors_;
   std::optional<FactorRule> rule_;
   std::vector<double> sums_;
-  std::vector<std::size_t> next_pair_;      // first pair index i not yet summed, per factor
-  std::deque<Block> blocks_;  // S_j in block j / kBlock, from first_block_ on
-  std::vector<Block> spare_;  // released blocks, faulted in already
+  std::vector<std::size_t> next_pair_;  // first pair index i not yet summed, per factor
+  std::deque<Block> blocks_;            // S_j in block j / kBlock, from first_block_ on
+  std::vector<Block> spare_;            // released blocks, faulted in already
   std::vector<double> checkpoints_;
   std::size_t first_block_ = 0;
   std::size_t samples_ = 0;  // y values seen; phase values are samples_ + 1

@@ -21,7 +21,7 @@ struct AllanOptions {
   int threads = 0;
   // A .npy file: the phase history held for all axes together; factors whose 2 m it cannot
   // hold re-read the file instead (allan_long_factors.hpp), so memory stays flat in N.
-  std::size_t history_bytes = std::size_t{256} << 20;
+  std::size_t history_bytes = std::size_t{384} << 20;
 };
 
 struct AllanCurve {
