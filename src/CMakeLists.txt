@@ -50,6 +50,7 @@ add_library(triax
   fit/mag_bounds.cpp
   fit/mag_calibrator.cpp
   fit/gyro_bias.cpp
+  fit/gyro_known_turns.cpp
   fit/calibrate.cpp
   fit/thermal_fit.cpp
   quality/residuals.cpp

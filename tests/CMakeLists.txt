@@ -24,6 +24,7 @@ add_executable(triax_tests
   fit/merayo_test.cpp
   fit/frosio_test.cpp
   fit/six_position_test.cpp
+  fit/gyro_known_turns_test.cpp
   fit/accel_norm_test.cpp
   fit/accel_real_data_test.cpp
   fit/gyro_bias_test.cpp

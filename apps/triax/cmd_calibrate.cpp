@@ -15,6 +15,7 @@
 #include "field_angle_check.hpp"
 #include "mag_flags.hpp"
 #include "triax/fit/calibrate.hpp"
+#include "triax/fit/gyro_known_turns.hpp"
 #include "triax/geo/wmm.hpp"
 #include "triax/io/calibration_json.hpp"
 #include "triax/io/log_file.hpp"
@@ -140,6 +141,34 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
   return finish_mag(calibrator, path, fit);
 }
 
+// The gyroscope's full A from revolutions of a known angle (Ferraris' protocol), with the
+// accelerometer read beside it for the turns' axes.
+Expected<CalibrationRun> calibrate_gyro_turns(const std::string& path, const InputFlags& in, KnownTurnOptions options,
+                                              std::vector<KnownTurn>& turns) {
+  auto load = load_options(in, Sensor::gyroscope, {Sensor::gyroscope, Sensor::accelerometer});
+  if (!load) return load.error();
+  auto rec = io::load_recording(path, *load);
+  if (!rec) return rec.error();
+  auto fit = calibrate_gyro_known_turns(*rec, options);
+  if (!fit) return Error{fmt::format("{}: {}", path, fit.error().message)};
+  CalibrationRun run;
+  run.calibration = std::move(fit->gyroscope);
+  run.detection = std::move(fit->detection);
+  run.method_reason = fmt::format("{} turns of {:g} deg found, the accelerometer's axes {}", fit->turns.size(),
+                                  std::abs(options.angle_deg), fit->accelerometer ? "from its six faces" : "as given");
+  turns = std::move(fit->turns);
+  return run;
+}
+
+void print_turns(const std::vector<KnownTurn>& turns, const Calibration& cal) {
+  for (const auto& t : turns) {
+    fmt::print("  turn {:.1f}-{:.1f} s about ({:+.3f}, {:+.3f}, {:+.3f}), {} step{}: {:+g} deg, fitted {:+.2f}\n",
+               t.begin_s, t.end_s, t.axis.x(), t.axis.y(), t.axis.z(), t.steps, t.steps == 1 ? "" : "s",
+               t.angle_rad * 180 / M_PI, t.fitted_angle_rad * 180 / M_PI);
+  }
+  if (cal.A_std) fmt::print("  A standard error =\n{}", matrix_text(*cal.A_std, 6));
+}
+
 Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::string& path, const FitOptions& fit) {
   auto cal = calibrator.finish();
   if (!cal) return Error{fmt::format("{}: {}", path, cal.error().message)};
@@ -169,6 +198,8 @@ Command add_calibrate_command(CLI::App& root) {
     bool update = false;
     std::vector<std::string> wmm;
     int max_iterations = 100;
+    double turn_angle = 360.0;
+    double turn_angle_std = 1.0;
     InputFlags in;
     StaticOptions still;
     MagFlags mag;
@@ -206,6 +237,12 @@ Command add_calibrate_command(CLI::App& root) {
   app->add_flag("--no-center", f->no_center, "Do not remove the sample mean before fitting (the paper's 'without')");
   app->add_flag("--update", f->update, "Merge into an existing output file instead of replacing it");
   app->add_option("--max-iterations", f->max_iterations, "Iterative methods")->capture_default_str();
+  app->add_option("--turn-angle", f->turn_angle,
+                  "gyro: the angle of each turn about the vertical between still poses (Ferraris' revolutions: "
+                  "360), for the full A in rad/s (--gyro-unit deg/s for deg/s); the sense is read from the data");
+  app->add_option("--turn-angle-std", f->turn_angle_std,
+                  "gyro: how far a turn may end from where it began, degrees (by eye against an edge)")
+      ->capture_default_str();
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
   add_mag_flags(app, f->mag);
@@ -292,6 +329,11 @@ Command add_calibrate_command(CLI::App& root) {
             co.fit.unit = f->gyro_unit;
             break;
         }
+        const bool turns = app->count("--turn-angle") > 0;
+        if ((turns || app->count("--turn-angle-std") > 0) && *sensor != Sensor::gyroscope) {
+          return fail(Error{"--turn-angle applies to calibrate gyro"});
+        }
+        std::vector<KnownTurn> found_turns;
         const bool trusted_mag =
             *sensor == Sensor::magnetometer && (*method == Method::automatic || *method == Method::ml);
         std::optional<io::Recording> with_accel;  // the magnetometer's file, read with its accelerometer
@@ -299,6 +341,15 @@ Command add_calibrate_command(CLI::App& root) {
         auto run = [&]() -> Expected<CalibrationRun> {
           if (trusted_mag) {
             return calibrate_mag_streamed(f->input, f->in, f->mag, co.fit, with_accel ? &*with_accel : nullptr);
+          }
+          if (turns) {
+            KnownTurnOptions k;
+            k.angle_deg = f->turn_angle;
+            k.angle_std_deg = f->turn_angle_std;
+            k.still = f->still;
+            k.unit = app->count("--gyro-unit") > 0 ? f->gyro_unit : "rad/s";
+            k.input_unit = f->exported.raw_units[static_cast<int>(Sensor::gyroscope)];
+            return calibrate_gyro_turns(f->input, f->in, k, found_turns);
           }
           auto rec = load_for(f->input, f->in, *sensor);
           if (!rec) return rec.error();
@@ -351,6 +402,7 @@ Command add_calibrate_command(CLI::App& root) {
         }
         if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
         print_summary(*run, f->input);
+        if (turns) print_turns(found_turns, cal);
         if (!field_source.empty()) fmt::print("  field from {}\n", field_source);
         fmt::print("  written to {}\n", f->output);
         if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->output);

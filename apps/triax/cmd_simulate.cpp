@@ -114,17 +114,20 @@ Command add_simulate_command(CLI::App& root) {
     std::string filter;
     sim::ThermalSimulationOptions thermal;
     double turn_at = 0.0;
+    bool clockwise = false;
   };
   auto f = std::make_shared<Flags>();
   sim::SimulationOptions& defaults = f->o;
   CLI::App* app = root.add_subcommand("simulate", "Write a seeded recording with known calibration truth");
   app->footer(
-      "Scenarios: six-position, multi-position, tumble, imu, noise (a still sensor; .csv or .npy), thermal (a still "
-      "IMU warming up and cooling down, with a temperature column).\n"
+      "Scenarios: six-position, multi-position, tumble, imu, ferraris (six faces and a revolution about each axis, "
+      "in steps with pauses), noise (a still sensor; .csv or .npy), thermal (a still IMU warming up and cooling "
+      "down, with a temperature column).\n"
       "Example: triax simulate tumble --seed 3 --worst-case -o tumble.csv --truth truth.json\n"
       "         triax simulate noise --white 0.001 --rrw 1e-4 --duration 7200 -o still.npy\n"
       "         triax simulate thermal --seed 1 -o warm.csv --truth truth.json");
-  app->add_option("SCENARIO", f->scenario, "six-position, multi-position, tumble, imu, noise or thermal")->required();
+  app->add_option("SCENARIO", f->scenario, "six-position, multi-position, tumble, imu, ferraris, noise or thermal")
+      ->required();
   app->add_option("-o,--output", f->output, "Recording to write (CSV)")->required();
   app->add_option("--truth", f->truth, "Write the true calibration here (CAL.json format)");
   app->add_option("--seed", defaults.seed, "Random seed")->capture_default_str();
@@ -174,60 +177,68 @@ Command add_simulate_command(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--turn-at", f->turn_at, "thermal: turn by 30 deg at this time, s (to be refused)");
   app->add_flag("--moving", f->thermal.moving, "thermal: turn throughout (to be refused)");
-  return {
-      app, [f, app]() -> int {
-        if (f->scenario == "thermal") {
-          sim::ThermalSimulationOptions o = f->thermal;
-          o.seed = f->o.seed;
-          o.rate_hz = f->o.rate_hz;
-          if (app->count("--duration")) o.duration_s = f->o.duration_s;
-          if (app->count("--accel-noise")) o.accel_noise = f->o.accel_noise;
-          if (app->count("--gyro-noise")) o.gyro_noise = f->o.gyro_noise;
-          if (app->count("--turn-at")) o.turn_at_s = f->turn_at;
-          return simulate_thermal_file(o, f->output, f->truth);
-        }
-        if (f->scenario == "noise") return simulate_noise_file(*f, app->count("--duration") ? f->o.duration_s : 3600.0);
-        const auto scenario = sim::scenario_from_string(f->scenario);
-        if (!scenario) {
-          return fail(Error{fmt::format(
-              "scenario \"{}\": expected six-position, multi-position, tumble, imu, noise or thermal", f->scenario)});
-        }
-        sim::SimulationOptions o = f->o;
-        o.scenario = *scenario;
-        o.random_yaw = !f->fixed_yaw;
-        if (f->worst_case) {
-          if (app->count("--hard-iron") == 0) o.hard_iron = 150.0;
-          if (app->count("--soft-iron") == 0) o.soft_iron = 0.25;
-        }
-        if (*scenario == sim::Scenario::imu) {
-          // The full IMU calibration recovers the gyroscope's scale and misalignment too.
-          if (app->count("--init-static") == 0) o.init_static_s = 30.0;
-          if (app->count("--gyro-scale") == 0) o.gyro_scale = 0.03;
-          if (app->count("--gyro-misalignment") == 0) o.gyro_misalignment = 0.01;
-        }
-        for (bool& s : o.sensors) s = false;
-        std::string list = f->sensors + ",";
-        for (std::size_t pos = 0, comma; (comma = list.find(',', pos)) != std::string::npos; pos = comma + 1) {
-          const std::string name = list.substr(pos, comma - pos);
-          if (name.empty()) continue;
-          const auto s = sensor_from_string(name);
-          if (!s) return fail(Error{fmt::format("--sensors: \"{}\" is not accel, gyro or mag", name)});
-          o.sensors[static_cast<int>(*s)] = true;
-        }
-        auto simulation = sim::simulate(o);
-        if (!simulation) return fail(simulation.error());
-        const io::Recording rec = sim::to_recording(*simulation, f->output);
-        if (auto s = io::write_recording_csv(f->output, rec); !s) return fail(s.error());
-        if (!f->truth.empty()) {
-          io::CalibrationFile truth;
-          truth.sensors = simulation->truth;
-          if (auto s = io::write_calibration(f->truth, truth); !s) return fail(s.error());
-        }
-        fmt::print("{}: {} scenario, seed {}, {} samples ({:.1f} s at {:.6g} Hz), {} still poses{}\n", f->output,
-                   f->scenario, o.seed, rec.size(), static_cast<double>(rec.size()) / o.rate_hz, o.rate_hz,
-                   simulation->still.size(), f->truth.empty() ? "" : fmt::format("; truth in {}", f->truth));
-        return kExitOk;
-      }};
+  app->add_flag("--clockwise", f->clockwise, "ferraris: the revolutions clockwise seen from above");
+  app->add_option("--steps", defaults.ferraris_steps, "ferraris: steps of each revolution, with pauses between")
+      ->capture_default_str();
+  app->add_option("--end-error", defaults.ferraris_end_error_deg,
+                  "ferraris: how far each revolution ends from where it started, degrees (standard deviation)")
+      ->capture_default_str();
+  return {app, [f, app]() -> int {
+            if (f->scenario == "thermal") {
+              sim::ThermalSimulationOptions o = f->thermal;
+              o.seed = f->o.seed;
+              o.rate_hz = f->o.rate_hz;
+              if (app->count("--duration")) o.duration_s = f->o.duration_s;
+              if (app->count("--accel-noise")) o.accel_noise = f->o.accel_noise;
+              if (app->count("--gyro-noise")) o.gyro_noise = f->o.gyro_noise;
+              if (app->count("--turn-at")) o.turn_at_s = f->turn_at;
+              return simulate_thermal_file(o, f->output, f->truth);
+            }
+            if (f->scenario == "noise")
+              return simulate_noise_file(*f, app->count("--duration") ? f->o.duration_s : 3600.0);
+            const auto scenario = sim::scenario_from_string(f->scenario);
+            if (!scenario) {
+              return fail(Error{fmt::format(
+                  "scenario \"{}\": expected six-position, multi-position, tumble, imu, ferraris, noise or thermal",
+                  f->scenario)});
+            }
+            sim::SimulationOptions o = f->o;
+            o.scenario = *scenario;
+            o.random_yaw = !f->fixed_yaw;
+            if (f->worst_case) {
+              if (app->count("--hard-iron") == 0) o.hard_iron = 150.0;
+              if (app->count("--soft-iron") == 0) o.soft_iron = 0.25;
+            }
+            o.ferraris_sense = f->clockwise ? -1 : 1;
+            if (*scenario == sim::Scenario::imu || *scenario == sim::Scenario::ferraris) {
+              // The full IMU calibration and the known turns recover the gyroscope's scale and misalignment too.
+              if (app->count("--init-static") == 0) o.init_static_s = 30.0;
+              if (app->count("--gyro-scale") == 0) o.gyro_scale = 0.03;
+              if (app->count("--gyro-misalignment") == 0) o.gyro_misalignment = 0.01;
+            }
+            for (bool& s : o.sensors) s = false;
+            std::string list = f->sensors + ",";
+            for (std::size_t pos = 0, comma; (comma = list.find(',', pos)) != std::string::npos; pos = comma + 1) {
+              const std::string name = list.substr(pos, comma - pos);
+              if (name.empty()) continue;
+              const auto s = sensor_from_string(name);
+              if (!s) return fail(Error{fmt::format("--sensors: \"{}\" is not accel, gyro or mag", name)});
+              o.sensors[static_cast<int>(*s)] = true;
+            }
+            auto simulation = sim::simulate(o);
+            if (!simulation) return fail(simulation.error());
+            const io::Recording rec = sim::to_recording(*simulation, f->output);
+            if (auto s = io::write_recording_csv(f->output, rec); !s) return fail(s.error());
+            if (!f->truth.empty()) {
+              io::CalibrationFile truth;
+              truth.sensors = simulation->truth;
+              if (auto s = io::write_calibration(f->truth, truth); !s) return fail(s.error());
+            }
+            fmt::print("{}: {} scenario, seed {}, {} samples ({:.1f} s at {:.6g} Hz), {} still poses{}\n", f->output,
+                       f->scenario, o.seed, rec.size(), static_cast<double>(rec.size()) / o.rate_hz, o.rate_hz,
+                       simulation->still.size(), f->truth.empty() ? "" : fmt::format("; truth in {}", f->truth));
+            return kExitOk;
+          }};
 }
 
 }  // namespace triax::cli

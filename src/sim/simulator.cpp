@@ -67,6 +67,27 @@ std::vector<Segment> plan_motion(const SimulationOptions& o, Random& rng) {
       add_poses(poses);
       break;
     }
+    case Scenario::ferraris: {
+      // x up, its revolution, x down; then y, then z. Each step turns about the body axis
+      // that points up, so gravity stays where it is.
+      for (int axis = 0; axis < 3; ++axis) {
+        const Eigen::Vector3d up = Eigen::Vector3d::Unit(axis);
+        Eigen::Quaterniond q = pose_with_up(up, rng.uniform(-kPi, kPi));
+        if (!plan.empty()) plan.push_back(move(plan.back().start, q, o.move_s));
+        plan.push_back(hold(q, axis == 0 && o.init_static_s > 0 ? o.init_static_s : o.pose_s));
+        const double total = o.ferraris_sense * 2 * kPi + rng.normal() * o.ferraris_end_error_deg * kPi / 180;
+        for (int step = 0; step < o.ferraris_steps; ++step) {
+          const double angle = total / o.ferraris_steps;
+          plan.push_back({q, up, angle, o.move_s, false});
+          q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, up));
+          plan.push_back(hold(q, o.pose_s));
+        }
+        const Eigen::Quaterniond down = pose_with_up(-up, rng.uniform(-kPi, kPi));
+        plan.push_back(move(q, down, o.move_s));
+        plan.push_back(hold(down, o.pose_s));
+      }
+      break;
+    }
     case Scenario::tumble: {
       Eigen::Quaterniond q = rng.rotation();
       constexpr double kSegment = 1.5;
@@ -119,12 +140,15 @@ std::string_view to_string(Scenario s) {
       return "tumble";
     case Scenario::imu:
       return "imu";
+    case Scenario::ferraris:
+      return "ferraris";
   }
   return "?";
 }
 
 std::optional<Scenario> scenario_from_string(std::string_view name) {
-  for (Scenario s : {Scenario::six_position, Scenario::multi_position, Scenario::tumble, Scenario::imu}) {
+  for (Scenario s :
+       {Scenario::six_position, Scenario::multi_position, Scenario::tumble, Scenario::imu, Scenario::ferraris}) {
     if (name == to_string(s)) return s;
   }
   return std::nullopt;
@@ -149,6 +173,11 @@ Status validate(const SimulationOptions& o) {
     return bad("misalignments must be below 0.2 rad");
   }
   if (!(o.hard_iron >= 0 && std::isfinite(o.hard_iron))) return bad("hard iron must be finite and >= 0");
+  if (o.ferraris_sense != 1 && o.ferraris_sense != -1) return bad("the revolutions' sense must be +1 or -1");
+  if (o.ferraris_steps < 1 || o.ferraris_steps > 36) return bad("a revolution takes 1 to 36 steps");
+  if (!(o.ferraris_end_error_deg >= 0 && o.ferraris_end_error_deg < 45)) {
+    return bad("a revolution's end error must be in [0, 45) degrees");
+  }
   return Ok{};
 }
 

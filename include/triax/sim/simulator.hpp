@@ -24,6 +24,9 @@ enum class Scenario {
   multi_position,  // N random still poses joined by rotations
   tumble,          // smooth random rotation over the sphere, never still
   imu,             // initial still period, then N poses: all three sensors
+  // Ferraris' protocol as imucal's example operator ran it: per axis, that axis up (still),
+  // a revolution about it in `ferraris_steps` steps with pauses, that axis down (still).
+  ferraris,
 };
 std::string_view to_string(Scenario s);
 std::optional<Scenario> scenario_from_string(std::string_view name);
@@ -32,16 +35,16 @@ struct SimulationOptions {
   Scenario scenario = Scenario::six_position;
   std::uint64_t seed = 1;
   double rate_hz = 100.0;
-  int poses = 0;               // 0: the scenario's default (6, 24, -, 36)
+  int poses = 0;               // 0: the scenario's default (6, 24, -, 36; ferraris: the protocol's)
   double pose_s = 3.0;         // still time per pose
   double move_s = 2.0;         // time of each rotation between poses
   double init_static_s = 0.0;  // still time before the first move (imu: 30 s)
   // six-position: a new random yaw at each pose (the turns between poses sweep wide
   // arcs), or one yaw for all (the shortest turns: six clusters joined by quarter turns).
   bool random_yaw = true;
-  double duration_s = 120.0;   // tumble only
-  double gravity = 1.0;        // output unit of the accelerometer truth
-  double field = 47.95;        // field strength, uT
+  double duration_s = 120.0;  // tumble only
+  double gravity = 1.0;       // output unit of the accelerometer truth
+  double field = 47.95;       // field strength, uT
   double dip_deg = 62.0;
   double accel_noise = 0.002;        // per axis, in gravity units
   double gyro_noise = 0.002;         // rad/s
@@ -55,6 +58,12 @@ struct SimulationOptions {
   double hard_iron = 30.0;  // uT, length of the offset
   double soft_iron = 0.10;  // relative semi-axis deviations, uniform in +-
   bool sensors[3] = {true, true, true};
+  // ferraris: the revolutions' sense (+1: counterclockwise seen from above, the gyroscope's
+  // axis reading positive), their steps, and how far each ends from its start (standard
+  // deviation, degrees: a device brought back by eye against an edge).
+  int ferraris_sense = 1;
+  int ferraris_steps = 4;
+  double ferraris_end_error_deg = 0.0;
 };
 
 struct Simulation {

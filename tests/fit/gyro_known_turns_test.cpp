@@ -1,0 +1,120 @@
+#include "triax/fit/gyro_known_turns.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "triax/sim/simulator.hpp"
+
+namespace triax {
+namespace {
+
+// Ferraris' protocol with a real gyroscope's errors: 3 % scale, 0.01 rad misalignment, and
+// each revolution ending a degree (standard deviation) from where it began.
+sim::SimulationOptions ferraris(std::uint64_t seed) {
+  sim::SimulationOptions o;
+  o.scenario = sim::Scenario::ferraris;
+  o.seed = seed;
+  o.init_static_s = 30.0;
+  o.gyro_scale = 0.03;
+  o.gyro_misalignment = 0.01;
+  o.ferraris_end_error_deg = 1.0;
+  return o;
+}
+
+struct SimulatedRun {
+  io::Recording rec;
+  Calibration truth;
+};
+
+SimulatedRun simulate_run(const sim::SimulationOptions& o) {
+  auto s = sim::simulate(o);
+  EXPECT_TRUE(s) << s.error().message;
+  return {sim::to_recording(*s), *s->truth[static_cast<int>(Sensor::gyroscope)]};
+}
+
+// The turns are found without sections: one per axis, of four steps, about the axis that
+// is up; A and b lie within their reported errors over 20 seeds (RMS z near 1: the errors
+// are neither flattering nor padded).
+TEST(GyroKnownTurns, RecoversTheFullAWithinItsErrors) {
+  double z2 = 0.0, bz2 = 0.0;
+  int n = 0, nb = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const SimulatedRun run = simulate_run(ferraris(seed));
+    KnownTurnOptions options;
+    auto cal = calibrate_gyro_known_turns(run.rec, options);
+    ASSERT_TRUE(cal) << cal.error().message;
+    ASSERT_EQ(cal->turns.size(), 3u);
+    for (int k = 0; k < 3; ++k) {
+      const KnownTurn& t = cal->turns[static_cast<std::size_t>(k)];
+      EXPECT_EQ(t.steps, 4u);
+      EXPECT_GT(t.axis[k], 0.999) << "turn " << k;
+      EXPECT_NEAR(t.angle_rad, 2 * M_PI, 1e-12);
+    }
+    EXPECT_TRUE(cal->accelerometer.has_value());
+    const Calibration& g = cal->gyroscope;
+    EXPECT_GT(g.A.determinant(), 0);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const double z = (g.A(i, j) - run.truth.A(i, j)) / (*g.A_std)(i, j);
+        z2 += z * z;
+        ++n;
+      }
+      const double zb = (g.b[i] - run.truth.b[i]) / (*g.b_std)[i];
+      bz2 += zb * zb;
+      ++nb;
+    }
+  }
+  // RMS z of 180 (60) standard normals: within 2.5 standard deviations of 1, sqrt(1/(2n)).
+  const double rms = std::sqrt(z2 / n), rms_b = std::sqrt(bz2 / nb);
+  EXPECT_NEAR(rms, 1.0, 2.5 * std::sqrt(1.0 / (2 * n))) << "A";
+  EXPECT_NEAR(rms_b, 1.0, 2.5 * std::sqrt(1.0 / (2 * nb))) << "b";
+}
+
+// Revolutions run clockwise against a stated +360: said, and never a mirrored A.
+TEST(GyroKnownTurns, TurnsThatRanTheOtherWayAreNamedNotMirrored) {
+  sim::SimulationOptions o = ferraris(3);
+  o.ferraris_sense = -1;
+  const SimulatedRun run = simulate_run(o);
+  auto cal = calibrate_gyro_known_turns(run.rec, {});
+  ASSERT_TRUE(cal) << cal.error().message;
+  EXPECT_GT(cal->gyroscope.A.determinant(), 0);
+  EXPECT_LT(((cal->gyroscope.A - run.truth.A).array() / cal->gyroscope.A_std->array()).abs().maxCoeff(), 5.0);
+  bool said = false;
+  for (const auto& w : cal->gyroscope.warnings) said = said || w.find("ran the other way") != std::string::npos;
+  EXPECT_TRUE(said);
+  for (const auto& t : cal->turns) EXPECT_NEAR(t.angle_rad, -2 * M_PI, 1e-12);
+}
+
+TEST(GyroKnownTurns, WithoutRevolutionsItSaysWhatIsMissing) {
+  sim::SimulationOptions o = ferraris(1);
+  o.scenario = sim::Scenario::six_position;
+  const SimulatedRun run = simulate_run(o);
+  auto cal = calibrate_gyro_known_turns(run.rec, {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("turns about three independent axes"), std::string::npos) << cal.error().message;
+}
+
+// With the input's unit known, a turn far from the stated angle is refused, named.
+TEST(GyroKnownTurns, ATurnFarFromTheStatedAngleIsNamed) {
+  const SimulatedRun run = simulate_run(ferraris(2));
+  KnownTurnOptions options;
+  options.angle_deg = 180.0;
+  options.input_unit = "rad/s";
+  auto cal = calibrate_gyro_known_turns(run.rec, options);
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("integrates to 3"), std::string::npos) << cal.error().message;
+  EXPECT_NE(cal.error().message.find("not 180 deg"), std::string::npos) << cal.error().message;
+}
+
+TEST(GyroKnownTurns, ASaturatedGyroscopeIsRefused) {
+  SimulatedRun run = simulate_run(ferraris(4));
+  auto& w = *run.rec.sensors[static_cast<int>(Sensor::gyroscope)];
+  w = w.cwiseMin(1.0).cwiseMax(-1.0);  // the revolutions peak near 2.4 rad/s
+  auto cal = calibrate_gyro_known_turns(run.rec, {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("saturated"), std::string::npos) << cal.error().message;
+}
+
+}  // namespace
+}  // namespace triax
