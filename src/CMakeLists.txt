@@ -30,6 +30,7 @@ add_library(triax
   io/export_thermal.cpp
   io/stream_collector.cpp
   io/recording_merge.cpp
+  io/sections.cpp
   model/ellipsoid.cpp
   model/sphere_grid.cpp
   static/static_detector.cpp

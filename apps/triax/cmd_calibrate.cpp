@@ -20,6 +20,7 @@
 #include "triax/io/calibration_json.hpp"
 #include "triax/io/log_file.hpp"
 #include "triax/io/npy.hpp"
+#include "triax/io/sections.hpp"
 #include "triax/io/sensor_stream.hpp"
 
 namespace triax::cli {
@@ -143,12 +144,27 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
 
 // The gyroscope's full A from revolutions of a known angle (Ferraris' protocol), with the
 // accelerometer read beside it for the turns' axes.
+// The turns' annotation, where there is one: imucal's section list, or a label column.
+struct TurnSections {
+  std::string json;
+  std::string column;
+};
+
 Expected<CalibrationRun> calibrate_gyro_turns(const std::string& path, const InputFlags& in, KnownTurnOptions options,
-                                              std::vector<KnownTurn>& turns) {
+                                              const TurnSections& sections, std::vector<KnownTurn>& turns) {
   auto load = load_options(in, Sensor::gyroscope, {Sensor::gyroscope, Sensor::accelerometer});
   if (!load) return load.error();
   auto rec = io::load_recording(path, *load);
   if (!rec) return rec.error();
+  if (!sections.json.empty()) {
+    auto list = io::read_sections_json(sections.json);
+    if (!list) return list.error();
+    options.sections = std::move(*list);
+  } else if (!sections.column.empty()) {
+    auto list = io::sections_from_label_column(path, sections.column, rec->size());
+    if (!list) return list.error();
+    options.sections = std::move(*list);
+  }
   auto fit = calibrate_gyro_known_turns(*rec, options);
   if (!fit) return Error{fmt::format("{}: {}", path, fit.error().message)};
   CalibrationRun run;
@@ -200,6 +216,8 @@ Command add_calibrate_command(CLI::App& root) {
     int max_iterations = 100;
     double turn_angle = 360.0;
     double turn_angle_std = 1.0;
+    TurnSections sections;
+    std::string turn_axes = "measured";
     InputFlags in;
     StaticOptions still;
     MagFlags mag;
@@ -243,6 +261,15 @@ Command add_calibrate_command(CLI::App& root) {
   app->add_option("--turn-angle-std", f->turn_angle_std,
                   "gyro: how far a turn may end from where it began, degrees (by eye against an edge)")
       ->capture_default_str();
+  app->add_option("--sections", f->sections.json,
+                  "gyro --turn-angle: imucal's section list, {name: {start, end}} in rows (0-based, end exclusive): "
+                  "x_p ... z_a the still faces, x_rot, y_rot, z_rot the turns");
+  app->add_option("--turn-axes", f->turn_axes,
+                  "gyro --turn-angle: measured (the up direction each face shows: the device turns about the "
+                  "vertical) or ideal (the accelerometer's own axes, as imucal assumes)")
+      ->capture_default_str();
+  app->add_option("--sections-column", f->sections.column,
+                  "gyro --turn-angle: a column of section names (imucal's annotated example: part)");
   add_input_flags(app, f->in);
   add_static_flags(app, f->still);
   add_mag_flags(app, f->mag);
@@ -333,6 +360,12 @@ Command add_calibrate_command(CLI::App& root) {
         if ((turns || app->count("--turn-angle-std") > 0) && *sensor != Sensor::gyroscope) {
           return fail(Error{"--turn-angle applies to calibrate gyro"});
         }
+        if (!turns && (app->count("--sections") > 0 || app->count("--sections-column") > 0)) {
+          return fail(Error{"--sections and --sections-column name the turns of calibrate gyro --turn-angle"});
+        }
+        if (app->count("--sections") > 0 && app->count("--sections-column") > 0) {
+          return fail(Error{"--sections and --sections-column: give one of them"});
+        }
         std::vector<KnownTurn> found_turns;
         const bool trusted_mag =
             *sensor == Sensor::magnetometer && (*method == Method::automatic || *method == Method::ml);
@@ -349,7 +382,11 @@ Command add_calibrate_command(CLI::App& root) {
             k.still = f->still;
             k.unit = app->count("--gyro-unit") > 0 ? f->gyro_unit : "rad/s";
             k.input_unit = f->exported.raw_units[static_cast<int>(Sensor::gyroscope)];
-            return calibrate_gyro_turns(f->input, f->in, k, found_turns);
+            if (f->turn_axes != "measured" && f->turn_axes != "ideal") {
+              return Error{fmt::format("--turn-axes {}: expected measured or ideal", f->turn_axes)};
+            }
+            k.ideal_axes = f->turn_axes == "ideal";
+            return calibrate_gyro_turns(f->input, f->in, k, f->sections, found_turns);
           }
           auto rec = load_for(f->input, f->in, *sensor);
           if (!rec) return rec.error();

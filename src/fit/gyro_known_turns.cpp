@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "triax/fit/calibrate.hpp"
@@ -120,6 +121,64 @@ std::vector<KnownTurn> find_turns(const io::Recording& rec, const std::vector<St
   return turns;
 }
 
+constexpr const char* kFaces[6] = {"x_p", "x_a", "y_p", "y_a", "z_p", "z_a"};
+constexpr const char* kTurns[3] = {"x_rot", "y_rot", "z_rot"};
+
+// The still faces and the turns an annotation names.
+struct Annotated {
+  std::vector<StaticInterval> faces;
+  std::vector<std::pair<int, io::Section>> turns;  // axis, section
+};
+
+Expected<Annotated> read_sections(const io::Recording& rec, const std::vector<io::Section>& sections) {
+  Annotated out;
+  const std::size_t n = rec.size();
+  auto find = [&](const char* name) -> const io::Section* {
+    for (const auto& s : sections) {
+      if (s.name == name) return &s;
+    }
+    return nullptr;
+  };
+  for (const auto& s : sections) {
+    const bool known = std::any_of(std::begin(kFaces), std::end(kFaces), [&](const char* f) { return s.name == f; }) ||
+                       std::any_of(std::begin(kTurns), std::end(kTurns), [&](const char* t) { return s.name == t; });
+    if (!known) {
+      return Error{
+          fmt::format("section \"{}\": expected imucal's names, x_p, x_a, y_p, y_a, z_p, z_a (still faces) "
+                      "and x_rot, y_rot, z_rot (the turns)",
+                      s.name)};
+    }
+    if (s.end > n || s.begin >= s.end) {
+      return Error{
+          fmt::format("section \"{}\" (rows {}-{}) is not within the recording's {} rows", s.name, s.begin, s.end, n)};
+    }
+  }
+  for (const char* face : kFaces) {
+    const io::Section* s = find(face);
+    if (s == nullptr) return Error{fmt::format("no section {}: the six still faces give the bias and the axes", face)};
+    StaticInterval iv;
+    iv.begin = s->begin;
+    iv.end = s->end;
+    for (Sensor sensor : {Sensor::accelerometer, Sensor::gyroscope}) {
+      iv.mean[static_cast<std::size_t>(sensor)] = interval_mean(rec[sensor], iv.begin, iv.end);
+    }
+    out.faces.push_back(iv);
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (const io::Section* s = find(kTurns[axis])) out.turns.emplace_back(axis, *s);
+  }
+  return out;
+}
+
+// The accelerometer's axis nearest a direction, signed.
+Eigen::Vector3d ideal_axis(const Eigen::Vector3d& e) {
+  Eigen::Index k = 0;
+  e.cwiseAbs().maxCoeff(&k);
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  out[k] = e[k] < 0 ? -1.0 : 1.0;
+  return out;
+}
+
 std::string axis_name(const Eigen::Vector3d& e) {
   Eigen::Index k = 0;
   e.cwiseAbs().maxCoeff(&k);
@@ -140,21 +199,53 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
   if (!to_rad) return Error{fmt::format("unit \"{}\": the turns give A in rad/s or deg/s", options.unit)};
   KnownTurnCalibration out;
   std::vector<std::string> warnings;
-  auto detection = detect_static(rec, still_options_for(Sensor::gyroscope, options.still));
-  if (!detection) return detection.error();
-  out.detection = *detection;
-  const auto& still = detection->intervals;
+  std::optional<Annotated> annotated;
+  if (!options.sections.empty()) {
+    auto a = read_sections(rec, options.sections);
+    if (!a) return a.error();
+    annotated = std::move(*a);
+    out.detection.intervals = annotated->faces;
+    out.detection.noise_source = "sections";
+  } else {
+    auto detection = detect_static(rec, still_options_for(Sensor::gyroscope, options.still));
+    if (!detection) return detection.error();
+    out.detection = *detection;
+  }
+  const auto& still = out.detection.intervals;
   auto bias = fit_gyro_bias(rec[Sensor::gyroscope], still, options.unit);
   if (!bias) return bias.error();
   const Calibration accel = accelerometer_for(rec, still, options, out.accelerometer, warnings);
-  std::vector<KnownTurn> found = find_turns(rec, still, accel, bias->b, options.same_pose_deg);
-
-  // Turns, not re-settles: a quarter of the largest at least.
-  double largest = 0;
-  for (const auto& t : found) largest = std::max(largest, t.integral.norm());
   std::vector<KnownTurn> turns;
-  for (const auto& t : found) {
-    if (t.integral.norm() >= 0.25 * largest) turns.push_back(t);
+  if (annotated) {
+    // Each turn whole, about the up axis of its face (x_rot starts and ends on x_p).
+    for (const auto& [axis, section] : annotated->turns) {
+      KnownTurn t;
+      t.begin = section.begin;
+      t.end = section.end;
+      t.steps = 1;
+      t.begin_s = rec.time_s(t.begin);
+      t.end_s = rec.time_s(t.end - 1);
+      const auto& face = annotated->faces[static_cast<std::size_t>(2 * axis)];  // x_p, y_p, z_p
+      t.axis = accel.apply(*face.mean[static_cast<std::size_t>(Sensor::accelerometer)]).normalized();
+      for (std::size_t i = t.begin; i < t.end; ++i) {
+        t.integral += (rec[Sensor::gyroscope].col(static_cast<Eigen::Index>(i)) - bias->b) * sample_seconds(rec, i);
+      }
+      turns.push_back(t);
+    }
+    if (options.ideal_axes) {
+      for (auto& t : turns) t.axis = ideal_axis(t.axis);
+    }
+  } else {
+    // Turns, not re-settles: a quarter of the largest at least.
+    const std::vector<KnownTurn> found = find_turns(rec, still, accel, bias->b, options.same_pose_deg);
+    double largest = 0;
+    for (const auto& t : found) largest = std::max(largest, t.integral.norm());
+    for (const auto& t : found) {
+      if (t.integral.norm() >= 0.25 * largest) turns.push_back(t);
+    }
+    if (options.ideal_axes) {
+      for (auto& t : turns) t.axis = ideal_axis(t.axis);
+    }
   }
   for (const auto& t : turns) {
     if (auto a = saturated_axis(rec[Sensor::gyroscope], t.begin, t.end)) {

@@ -146,6 +146,49 @@ TEST(Cli, StaticListsIntervals) {
 namespace triax {
 namespace {
 
+// Ferraris' protocol end to end: the revolutions found, the full A within its errors of the
+// truth; the same file from imucal's section list; the flags that need --turn-angle refused.
+TEST(Cli, GyroscopeFromRevolutionsOfAKnownAngle) {
+  TempDir dir;
+  const auto rec = dir.file("ferraris.csv"), truth = dir.file("truth.json"), cal = dir.file("cal.json");
+  std::string out;
+  ASSERT_EQ(run(kTriax + " simulate ferraris --seed 7 --end-error 1 -o " + rec + " --truth " + truth, &out), 0) << out;
+  ASSERT_EQ(run(kTriax + " calibrate gyro " + rec + " --turn-angle 360 -o " + cal, &out), 0) << out;
+  EXPECT_NE(out.find("3 turns of 360 deg found"), std::string::npos) << out;
+  const auto t = nlohmann::json::parse(test::read_text(truth))["gyroscope"];
+  const auto c = nlohmann::json::parse(test::read_text(cal))["gyroscope"];
+  EXPECT_EQ(c["method"], "known-turns");
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(c["A"][i][j].get<double>(), t["A"][i][j].get<double>(), 5 * c["A_std"][i][j].get<double>());
+    }
+  }
+  // The same turns from a section list, rows of the simulated protocol at 100 Hz: 30 s on
+  // x_p, four steps of 2 s with 3 s pauses, 2 s to the next face and 3 s on it, ...
+  const auto sections = dir.file("sections.json");
+  {
+    std::ofstream s(sections);
+    s << R"({"x_p": {"start": 100, "end": 2990}, "x_rot": {"start": 2995, "end": 5000}, )"
+      << R"("x_a": {"start": 5220, "end": 5480}, "y_p": {"start": 5720, "end": 5980}, )"
+      << R"("y_rot": {"start": 5995, "end": 8000}, "y_a": {"start": 8220, "end": 8480}, )"
+      << R"("z_p": {"start": 8720, "end": 8980}, "z_rot": {"start": 8995, "end": 11000}, )"
+      << R"("z_a": {"start": 11220, "end": 11480}})";
+  }
+  ASSERT_EQ(run(kTriax + " calibrate gyro " + rec + " --turn-angle 360 --sections " + sections + " -o " + cal, &out), 0)
+      << out;
+  EXPECT_NE(out.find("noise level from the sections"), std::string::npos) << out;
+  const auto s = nlohmann::json::parse(test::read_text(cal))["gyroscope"];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(s["A"][i][j].get<double>(), t["A"][i][j].get<double>(), 5 * s["A_std"][i][j].get<double>());
+    }
+  }
+  EXPECT_EQ(run(kTriax + " calibrate accel " + rec + " --turn-angle 360 -o " + cal, &out), 2);
+  EXPECT_NE(out.find("--turn-angle applies to calibrate gyro"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate gyro " + rec + " --sections " + sections + " -o " + cal, &out), 2);
+  EXPECT_NE(out.find("name the turns of calibrate gyro --turn-angle"), std::string::npos) << out;
+}
+
 TEST(Cli, AllanOfASimulatedStillRecordingWithKalibrOutput) {
   TempDir dir;
   const auto gyro = dir.file("gyro.npy"), acc = dir.file("acc.csv"), truth = dir.file("noise.json");

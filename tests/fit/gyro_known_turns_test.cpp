@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "triax/sim/simulator.hpp"
 
@@ -114,6 +116,58 @@ TEST(GyroKnownTurns, ASaturatedGyroscopeIsRefused) {
   auto cal = calibrate_gyro_known_turns(run.rec, {});
   ASSERT_FALSE(cal);
   EXPECT_NE(cal.error().message.find("saturated"), std::string::npos) << cal.error().message;
+}
+
+// imucal's annotated example (raw counts, 204.8 Hz, cut into sections named in `part`):
+// its turns integrate to +360 deg, so imucal's default -360 gives it a mirrored answer
+// (R_g with diagonal -1, det < 0). Told -360, triax says the turns ran the other way and
+// returns det > 0; with imucal's axes (ideal) it gives imucal's scale and misalignment,
+// (pi / 180) inv(-R_g) inv(K_g), within its standard errors, and imucal's bias exactly (both
+// the mean over the six faces). imucal's model has a g-sensitivity term triax's has not.
+TEST(GyroKnownTurns, ImucalsAnnotatedSessionGivesImucalsGyroscope) {
+  const std::string dir = std::string(TRIAX_TEST_DATA) + "/real/";
+  io::LoadOptions lo;
+  lo.read_time = false;
+  lo.rate_hz = 204.8;
+  auto rec = io::load_recording(dir + "imucal_annotated_session.csv", lo);
+  ASSERT_TRUE(rec) << rec.error().message;
+  auto sections = io::sections_from_label_column(dir + "imucal_annotated_session.csv", "part", rec->size());
+  ASSERT_TRUE(sections) << sections.error().message;
+  EXPECT_EQ(sections->size(), 9u);
+  std::ifstream in(dir + "imucal_reference_result.json");
+  const auto ref = nlohmann::json::parse(in);
+  Eigen::Matrix3d K, R;
+  Eigen::Vector3d b;
+  for (int i = 0; i < 3; ++i) {
+    b[i] = ref["b_g"][i].get<double>();
+    for (int j = 0; j < 3; ++j) {
+      K(i, j) = ref["K_g"][i][j].get<double>();
+      R(i, j) = ref["R_g"][i][j].get<double>();
+    }
+  }
+  EXPECT_LT(R.determinant(), 0);  // imucal's answer is mirrored
+  const Eigen::Matrix3d imucal = M_PI / 180 * (-R).inverse() * K.inverse();
+  KnownTurnOptions options;
+  options.angle_deg = -360.0;
+  options.sections = *sections;
+  options.ideal_axes = true;
+  auto cal = calibrate_gyro_known_turns(*rec, options);
+  ASSERT_TRUE(cal) << cal.error().message;
+  const Calibration& g = cal->gyroscope;
+  bool said = false;
+  for (const auto& w : g.warnings) said = said || w.find("ran the other way") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_GT(g.A.determinant(), 0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(g.b[i], b[i], 1e-9 * std::abs(b[i]));
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(g.A(i, j), imucal(i, j), 3 * (*g.A_std)(i, j)) << i << "," << j;
+  }
+  // The measured axes (the default) keep the scale; the misalignment moves by how far each
+  // face's up lies from the accelerometer's axis (0.3 deg on x_p).
+  options.ideal_axes = false;
+  auto measured = calibrate_gyro_known_turns(*rec, options);
+  ASSERT_TRUE(measured) << measured.error().message;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(measured->gyroscope.A(i, i), imucal(i, i), 3 * (*g.A_std)(i, i));
 }
 
 }  // namespace

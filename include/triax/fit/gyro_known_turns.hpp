@@ -35,6 +35,7 @@
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/io/recording.hpp"
+#include "triax/io/sections.hpp"
 #include "triax/static/static_detector.hpp"
 
 namespace triax {
@@ -48,6 +49,15 @@ struct KnownTurnOptions {
   std::string unit = "rad/s";                // what A maps to: "rad/s" or "deg/s"
   double far_fraction = 0.25;                // a turn off its stated angle by more (input unit known) is refused
   std::optional<Calibration> accelerometer;  // else fitted from the six faces, else the raw directions
+  // imucal's sections instead of finding them: the still faces x_p, x_a, y_p, y_a, z_p, z_a
+  // (_p: that axis up) and the turns x_rot, y_rot, z_rot (about that axis, that axis up),
+  // each integrated whole.
+  std::vector<io::Section> sections;
+  // The turns' axes the accelerometer's own (+x for a turn with x up), as imucal assumes,
+  // instead of the up direction measured on the face: the same where the faces lie square
+  // with the sensor's axes; where a face is tilted the device still turns about the vertical,
+  // which the measured direction follows.
+  bool ideal_axes = false;
 };
 
 struct KnownTurn {
