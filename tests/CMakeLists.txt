@@ -6,6 +6,7 @@ add_executable(triax_tests
   io/text_table_test.cpp
   io/line_fields_test.cpp
   io/npy_test.cpp
+  io/sections_test.cpp
   io/median_step_test.cpp
   io/ulog_test.cpp
   io/dataflash_test.cpp
