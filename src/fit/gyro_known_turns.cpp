@@ -189,11 +189,14 @@ std::string axis_name(const Eigen::Vector3d& e) {
 
 Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& rec, const KnownTurnOptions& options) {
   if (!rec.has(Sensor::gyroscope) || !rec.has(Sensor::accelerometer)) {
-    return Error{fmt::format("{}: the turns of a known angle need the gyroscope and the accelerometer", rec.path)};
+    return Error{"the turns of a known angle need the gyroscope and the accelerometer"};
   }
   if (!(std::abs(options.angle_deg) >= 30.0) || !std::isfinite(options.angle_deg)) {
     return Error{fmt::format("turn angle {:g} deg: expected a known angle of at least 30 deg (a revolution: 360)",
                              options.angle_deg)};
+  }
+  if (!(rec.rate_hz > 0)) {
+    return Error{"the turns are integrated over time: they need a time column or --rate"};
   }
   const auto to_rad = radians_per(options.unit);
   if (!to_rad) return Error{fmt::format("unit \"{}\": the turns give A in rad/s or deg/s", options.unit)};

@@ -109,6 +109,32 @@ TEST(GyroKnownTurns, ATurnFarFromTheStatedAngleIsNamed) {
   EXPECT_NE(cal.error().message.find("not 180 deg"), std::string::npos) << cal.error().message;
 }
 
+TEST(GyroKnownTurns, WithoutTheSampleTimesItSaysSo) {
+  SimulatedRun run = simulate_run(ferraris(5));
+  run.rec.t_ns.clear();
+  run.rec.rate_hz = 0;
+  auto cal = calibrate_gyro_known_turns(run.rec, {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("a time column or --rate"), std::string::npos) << cal.error().message;
+}
+
+TEST(GyroKnownTurns, SectionsThatDoNotFitTheRecordingAreNamed) {
+  const SimulatedRun run = simulate_run(ferraris(6));
+  KnownTurnOptions options;
+  options.sections = {{"x_p", 0, 100}, {"x_up", 100, 200}};
+  auto unknown = calibrate_gyro_known_turns(run.rec, options);
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.error().message.find("section \"x_up\": expected imucal's names"), std::string::npos);
+  options.sections = {{"x_p", 0, 100}, {"x_rot", 100, 99999}};
+  auto outside = calibrate_gyro_known_turns(run.rec, options);
+  ASSERT_FALSE(outside);
+  EXPECT_NE(outside.error().message.find("is not within the recording's"), std::string::npos);
+  options.sections = {{"x_p", 0, 100}, {"x_rot", 100, 200}};
+  auto faces = calibrate_gyro_known_turns(run.rec, options);
+  ASSERT_FALSE(faces);
+  EXPECT_NE(faces.error().message.find("no section x_a"), std::string::npos) << faces.error().message;
+}
+
 TEST(GyroKnownTurns, ASaturatedGyroscopeIsRefused) {
   SimulatedRun run = simulate_run(ferraris(4));
   auto& w = *run.rec.sensors[static_cast<int>(Sensor::gyroscope)];
