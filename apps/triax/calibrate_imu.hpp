@@ -22,6 +22,8 @@ struct ImuFlags {
   std::string accel_loss = "none";
   std::size_t min_poses = 12;
   std::vector<double> thresholds;
+  std::optional<double> turn_angle;  // --turn-angle: revolutions of a known angle inside the poses
+  double turn_angle_std = 1.0;
 };
 void add_imu_flags(CLI::App* app, ImuFlags& f);
 

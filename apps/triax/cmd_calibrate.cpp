@@ -256,7 +256,7 @@ Command add_calibrate_command(CLI::App& root) {
   app->add_flag("--update", f->update, "Merge into an existing output file instead of replacing it");
   app->add_option("--max-iterations", f->max_iterations, "Iterative methods")->capture_default_str();
   app->add_option("--turn-angle", f->turn_angle,
-                  "gyro: the angle of each turn about the vertical between still poses (Ferraris' revolutions: "
+                  "gyro, imu: the angle of each turn about the vertical between still poses (Ferraris' revolutions: "
                   "360), for the full A in rad/s (--gyro-unit deg/s for deg/s); the sense is read from the data");
   app->add_option("--turn-angle-std", f->turn_angle_std,
                   "gyro: how far a turn may end from where it began, degrees (by eye against an edge)")
@@ -322,6 +322,12 @@ Command add_calibrate_command(CLI::App& root) {
                                        : f->field > 0         ? "units of --field"
                                                               : "input units";
         if (imu) {
+          for (const char* flag : {"--sections", "--sections-column", "--turn-axes"}) {
+            if (app->count(flag) > 0)
+              return fail(Error{fmt::format("{} applies to calibrate gyro --turn-angle", flag)});
+          }
+          if (app->count("--turn-angle") > 0) f->imu.turn_angle = f->turn_angle;
+          f->imu.turn_angle_std = f->turn_angle_std;
           ImuRequest r;
           r.input = f->input;
           r.in = f->in;
@@ -357,8 +363,8 @@ Command add_calibrate_command(CLI::App& root) {
             break;
         }
         const bool turns = app->count("--turn-angle") > 0;
-        if ((turns || app->count("--turn-angle-std") > 0) && *sensor != Sensor::gyroscope) {
-          return fail(Error{"--turn-angle applies to calibrate gyro"});
+        if ((turns || app->count("--turn-angle-std") > 0) && !imu && *sensor != Sensor::gyroscope) {
+          return fail(Error{"--turn-angle applies to calibrate gyro and calibrate imu"});
         }
         if (!turns && (app->count("--sections") > 0 || app->count("--sections-column") > 0)) {
           return fail(Error{"--sections and --sections-column name the turns of calibrate gyro --turn-angle"});

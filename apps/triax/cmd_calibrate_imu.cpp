@@ -116,6 +116,8 @@ Expected<ImuOptions> imu_options(const ImuFlags& imu, double gravity, const Stat
     o.threshold_factors = imu.thresholds;
   }
   o.still = still;
+  o.turn_angle_deg = imu.turn_angle;
+  o.turn_angle_std_deg = imu.turn_angle_std;
   if (imu.min_poses < 10) return Error{"--min-poses: expected at least 10 (the accelerometer has 9 parameters)"};
   o.min_poses = imu.min_poses;
   const auto loss = robust_loss_from_string(imu.accel_loss);
@@ -222,9 +224,13 @@ int calibrate_imu_command(const ImuRequest& r) {
     print_sensor(cal->accelerometer, "accelerometer",
                  fmt::format("RMS of 1 - |a|/g over the poses: before {:.5f}, after {:.6f}",
                              cal->accelerometer.stats.norm_rms_before, cal->accelerometer.stats.norm_rms_after));
-    print_sensor(cal->gyroscope, "gyroscope (rad/s, in the accelerometer's frame)",
-                 fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad", cal->gyroscope.intervals,
-                             cal->gyroscope.stats.norm_rms_after));
+    print_sensor(
+        cal->gyroscope, "gyroscope (rad/s, in the accelerometer's frame)",
+        fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad{}", cal->gyroscope.intervals,
+                    cal->gyroscope.stats.norm_rms_after,
+                    cal->gyroscope.options.count("known_turns")
+                        ? fmt::format("; and {} revolutions of a known angle", cal->gyroscope.options.at("known_turns"))
+                        : ""));
     if (cal->magnetometer) {
       print_sensor(
           *cal->magnetometer, "magnetometer (rotated into the accelerometer's frame)",

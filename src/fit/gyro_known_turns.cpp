@@ -91,36 +91,6 @@ std::optional<int> saturated_axis(const Eigen::Matrix3Xd& w, std::size_t begin, 
   return std::nullopt;
 }
 
-// Runs of still intervals in one gravity direction, the moves between them one turn.
-std::vector<KnownTurn> find_turns(const io::Recording& rec, const std::vector<StaticInterval>& still,
-                                  const Calibration& accel, const Eigen::Vector3d& bias, double same_pose_deg) {
-  const Eigen::Matrix3Xd& w = rec[Sensor::gyroscope];
-  std::vector<Eigen::Vector3d> up;
-  for (const auto& iv : still) up.push_back(accel.apply(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]));
-  std::vector<KnownTurn> turns;
-  for (std::size_t first = 0; first < still.size();) {
-    std::size_t last = first;
-    while (last + 1 < still.size() && angle_between_deg(up[first], up[last + 1]) < same_pose_deg) ++last;
-    if (last > first) {
-      KnownTurn t;
-      t.begin = still[first].end;
-      t.end = still[last].begin;
-      t.steps = last - first;
-      t.begin_s = rec.time_s(t.begin);
-      t.end_s = rec.time_s(t.end);
-      Eigen::Vector3d mean_up = Eigen::Vector3d::Zero();
-      for (std::size_t k = first; k <= last; ++k) mean_up += up[k].normalized();
-      t.axis = mean_up.normalized();
-      for (std::size_t i = t.begin; i < t.end; ++i) {
-        t.integral += (w.col(static_cast<Eigen::Index>(i)) - bias) * sample_seconds(rec, i);
-      }
-      turns.push_back(t);
-    }
-    first = last + 1;
-  }
-  return turns;
-}
-
 constexpr const char* kFaces[6] = {"x_p", "x_a", "y_p", "y_a", "z_p", "z_a"};
 constexpr const char* kTurns[3] = {"x_rot", "y_rot", "z_rot"};
 
@@ -187,6 +157,36 @@ std::string axis_name(const Eigen::Vector3d& e) {
 
 }  // namespace
 
+std::vector<KnownTurn> find_vertical_turns(const io::Recording& rec, const std::vector<StaticInterval>& still,
+                                           const Calibration& accel, const Eigen::Vector3d& bias,
+                                           double same_pose_deg) {
+  const Eigen::Matrix3Xd& w = rec[Sensor::gyroscope];
+  std::vector<Eigen::Vector3d> up;
+  for (const auto& iv : still) up.push_back(accel.apply(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]));
+  std::vector<KnownTurn> turns;
+  for (std::size_t first = 0; first < still.size();) {
+    std::size_t last = first;
+    while (last + 1 < still.size() && angle_between_deg(up[first], up[last + 1]) < same_pose_deg) ++last;
+    if (last > first) {
+      KnownTurn t;
+      t.begin = still[first].end;
+      t.end = still[last].begin;
+      t.steps = last - first;
+      t.begin_s = rec.time_s(t.begin);
+      t.end_s = rec.time_s(t.end);
+      Eigen::Vector3d mean_up = Eigen::Vector3d::Zero();
+      for (std::size_t k = first; k <= last; ++k) mean_up += up[k].normalized();
+      t.axis = mean_up.normalized();
+      for (std::size_t i = t.begin; i < t.end; ++i) {
+        t.integral += (w.col(static_cast<Eigen::Index>(i)) - bias) * sample_seconds(rec, i);
+      }
+      turns.push_back(t);
+    }
+    first = last + 1;
+  }
+  return turns;
+}
+
 Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& rec, const KnownTurnOptions& options) {
   if (!rec.has(Sensor::gyroscope) || !rec.has(Sensor::accelerometer)) {
     return Error{"the turns of a known angle need the gyroscope and the accelerometer"};
@@ -240,7 +240,7 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
     }
   } else {
     // Turns, not re-settles: a quarter of the largest at least.
-    const std::vector<KnownTurn> found = find_turns(rec, still, accel, bias->b, options.same_pose_deg);
+    const std::vector<KnownTurn> found = find_vertical_turns(rec, still, accel, bias->b, options.same_pose_deg);
     double largest = 0;
     for (const auto& t : found) largest = std::max(largest, t.integral.norm());
     for (const auto& t : found) {

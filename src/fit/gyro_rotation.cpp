@@ -77,6 +77,21 @@ struct TurnResidual {
   }
 };
 
+// A v - angle axis, scaled: linear in A.
+struct KnownTurnResidual {
+  KnownAngleTurn turn;
+  double weight = 1.0;
+  template <class T>
+  bool operator()(const T* A, T* r) const {
+    for (int i = 0; i < 3; ++i) {
+      T sum = T(0);
+      for (int j = 0; j < 3; ++j) sum += A[3 * i + j] * turn.integral[j];
+      r[i] = weight * (sum - turn.angle_rad * turn.axis[i]);
+    }
+    return true;
+  }
+};
+
 double cost_of(const std::vector<TurnResidual>& residuals, const double* A) {
   double sum = 0;
   for (const auto& f : residuals) {
@@ -149,15 +164,33 @@ Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std
     if (c < best) best = c, best_scale = s;
   }
   A[0] = A[4] = A[8] = best_scale;
-  ceres::Problem problem;
-  for (const auto& f : residuals)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TurnResidual, 3, 9>(new TurnResidual(f)), nullptr, A);
   ceres::Solver::Options solver = detail::precise_solver_options(options.max_iterations, 1);
   solver.function_tolerance = 1e-12;
   solver.parameter_tolerance = 1e-12;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
+  const auto solve = [&](const std::vector<KnownTurnResidual>& known) {
+    ceres::Problem problem;
+    for (const auto& f : residuals)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TurnResidual, 3, 9>(new TurnResidual(f)), nullptr, A);
+    for (const auto& f : known) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<KnownTurnResidual, 3, 9>(new KnownTurnResidual(f)),
+                               nullptr, A);
+    }
+    ceres::Solve(solver, &problem, &summary);
+  };
+  solve({});
   if (!summary.IsSolutionUsable()) return Error{"gyroscope turn fit: no usable solution: " + summary.message};
+  // The known turns in the pose turns' unit: their misfit per component over the turns' end error.
+  std::vector<KnownTurnResidual> known;
+  const double pose_dof = 2.0 * static_cast<double>(turns.size()) - 9;
+  if (!options.known_turns.empty() && pose_dof > 0) {
+    const double sigma_pose = std::sqrt(2 * summary.final_cost / pose_dof);
+    for (const auto& k : options.known_turns) {
+      known.push_back({k, sigma_pose / std::max(k.angle_std_rad, 1e-6)});
+    }
+    solve(known);
+    if (!summary.IsSolutionUsable()) return Error{"gyroscope turn fit: no usable solution: " + summary.message};
+  }
 
   Calibration cal;
   cal.sensor = Sensor::gyroscope;
@@ -169,24 +202,30 @@ Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std
   cal.b = options.bias;
   cal.b_std = options.bias_std;
   cal.intervals = turns.size();
+  if (!known.empty()) cal.options["known_turns"] = fmt::format("{}", known.size());
   cal.stats.iterations = static_cast<int>(summary.iterations.size());
   cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
   const double rss = 2 * summary.final_cost;
   // RMS angle (rad) between the predicted and the measured gravity direction.
-  cal.stats.norm_rms_after = std::sqrt(rss / static_cast<double>(turns.size()));
+  cal.stats.norm_rms_after = std::sqrt(cost_of(residuals, A) / static_cast<double>(turns.size()));
   const double start[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   cal.stats.norm_rms_before = std::sqrt(cost_of(residuals, start) / static_cast<double>(turns.size()));
   // Standard errors: the delete-a-turn jackknife, floored at the covariance at the optimum
   // scaled by the residual variance (2 degrees of freedom a turn: the direction's error).
-  const double dof = 2.0 * static_cast<double>(turns.size()) - 9;
+  const double dof = 2.0 * static_cast<double>(turns.size()) + 3.0 * static_cast<double>(known.size()) - 9;
   if (dof > 0) {
     using Jet = ceres::Jet<double, 9>;
     Jet Aj[9], r[3];
     for (int k = 0; k < 9; ++k) Aj[k] = Jet(A[k], k);
-    detail::SandwichCovariance sandwich(9, nullptr, static_cast<int>(turns.size()));
+    const std::size_t blocks = turns.size() + known.size();
+    detail::SandwichCovariance sandwich(9, nullptr, static_cast<int>(blocks));
     for (std::size_t k = 0; k < residuals.size(); ++k) {
       residuals[k](Aj, r);
       for (const Jet& component : r) sandwich.add(component.a, component.v, static_cast<int>(k));
+    }
+    for (std::size_t k = 0; k < known.size(); ++k) {
+      known[k](Aj, r);
+      for (const Jet& component : r) sandwich.add(component.a, component.v, static_cast<int>(turns.size() + k));
     }
     if (const auto scaled = sandwich.scaled_inverse_information(rss / dof)) {
       const Eigen::MatrixXd& white = *scaled;
@@ -195,9 +234,9 @@ Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std
       Eigen::Matrix3d A_std;
       for (int k = 0; k < 9; ++k) A_std(k / 3, k % 3) = std::sqrt(std::max(0.0, C(k, k)));
       cal.A_std = A_std;
-      cal.options["uncertainty"] =
-          jackknife ? fmt::format("delete-a-turn jackknife over {} turns, white-noise floor", turns.size())
-                    : "white noise only (the jackknife over turns could not be formed)";
+      cal.options["uncertainty"] = jackknife
+                                       ? fmt::format("delete-a-turn jackknife over {} turns, white-noise floor", blocks)
+                                       : "white noise only (the jackknife over turns could not be formed)";
     }
   }
   if (!cal.stats.converged) cal.warnings.push_back("gyroscope turn fit: stopped before converging: " + summary.message);

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "triax/fit/accel_norm.hpp"
+#include "triax/fit/gyro_known_turns.hpp"
 #include "triax/fit/gyro_rotation.hpp"
 
 namespace triax {
@@ -38,6 +39,41 @@ std::vector<double> seconds(const io::Recording& rec) {
 
 Eigen::Vector3d mean_of(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_t end) {
   return x.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)).rowwise().mean();
+}
+
+// The revolutions of the stated angle inside the poses: the moves between gyroscope-still
+// intervals in one gravity direction, each taken when the pose turns' own A makes it the stated
+// angle within a quarter (a re-settle or a yaw of a few degrees is none).
+Expected<std::pair<std::vector<KnownAngleTurn>, std::vector<std::string>>> known_angle_turns(
+    const io::Recording& rec, const ImuOptions& o, const ImuCalibration& out, const GyroRotationOptions& go,
+    const std::vector<double>& t, const std::vector<PoseTurn>& turns) {
+  StaticOptions so = o.still;
+  so.use_gyro = true;
+  so.threshold_factor = out.threshold_factor;
+  auto still = detect_static(rec, so);
+  if (!still) return still.error();
+  auto first = fit_gyro_rotations(rec[Sensor::gyroscope], t, turns, go);
+  if (!first) return first.error();
+  const double stated = std::abs(*o.turn_angle_deg) * M_PI / 180;
+  std::pair<std::vector<KnownAngleTurn>, std::vector<std::string>> found;
+  std::size_t against = 0;
+  for (const KnownTurn& v : find_vertical_turns(rec, still->intervals, out.accelerometer, go.bias, 5.0)) {
+    const double angle = (first->A * v.integral).norm();
+    if (std::abs(angle - stated) > 0.25 * stated) continue;
+    const double sign = v.integral.dot(v.axis) < 0 ? -1.0 : 1.0;
+    against += (sign < 0) != (*o.turn_angle_deg < 0) ? 1 : 0;
+    found.first.push_back({v.integral, v.axis, sign * stated, o.turn_angle_std_deg * M_PI / 180});
+  }
+  if (found.first.empty()) {
+    found.second.push_back(
+        fmt::format("no revolution of {:g} deg about the vertical was found: the gyroscope rests "
+                    "on the turns between poses alone",
+                    std::abs(*o.turn_angle_deg)));
+  } else if (against == found.first.size()) {
+    found.second.push_back(fmt::format("the revolutions ran the other way: {:+g} deg, not {:+g} deg as stated",
+                                       -*o.turn_angle_deg, *o.turn_angle_deg));
+  }
+  return found;
 }
 
 }  // namespace
@@ -224,6 +260,12 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
       return out.accelerometer.apply(mean_of(acc, cores[j].first, cores[j].second)).normalized().eval();
     };
     turns.push_back({cores[k].second - 1, cores[k + 1].first, up(k), up(k + 1)});
+  }
+  if (o.turn_angle_deg) {
+    auto known = known_angle_turns(rec, o, out, go, t, turns);
+    if (!known) return known.error();
+    go.known_turns = std::move(known->first);
+    out.warnings.insert(out.warnings.end(), known->second.begin(), known->second.end());
   }
   auto gyro = fit_gyro_rotations(gyr, t, turns, go);
   if (!gyro) return gyro.error();

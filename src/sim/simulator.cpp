@@ -68,13 +68,20 @@ std::vector<Segment> plan_motion(const SimulationOptions& o, Random& rng) {
       break;
     }
     case Scenario::ferraris: {
+      // `poses` random poses first, where asked (a recording with turns of both kinds); then
       // x up, its revolution, x down; then y, then z. Each step turns about the body axis
       // that points up, so gravity stays where it is.
+      if (o.poses > 0) {
+        std::vector<Eigen::Quaterniond> poses;
+        for (int k = 0; k < o.poses; ++k) poses.push_back(rng.rotation());
+        add_poses(poses);
+      }
       for (int axis = 0; axis < 3; ++axis) {
         const Eigen::Vector3d up = Eigen::Vector3d::Unit(axis);
         Eigen::Quaterniond q = pose_with_up(up, rng.uniform(-kPi, kPi));
-        if (!plan.empty()) plan.push_back(move(plan.back().start, q, o.move_s));
-        plan.push_back(hold(q, axis == 0 && o.init_static_s > 0 ? o.init_static_s : o.pose_s));
+        const bool first = plan.empty();
+        if (!first) plan.push_back(move(plan.back().start, q, o.move_s));
+        plan.push_back(hold(q, first && o.init_static_s > 0 ? o.init_static_s : o.pose_s));
         const double total = o.ferraris_sense * 2 * kPi + rng.normal() * o.ferraris_end_error_deg * kPi / 180;
         for (int step = 0; step < o.ferraris_steps; ++step) {
           const double angle = total / o.ferraris_steps;

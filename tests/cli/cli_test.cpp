@@ -183,6 +183,13 @@ TEST(Cli, GyroscopeFromRevolutionsOfAKnownAngle) {
       EXPECT_NEAR(s["A"][i][j].get<double>(), t["A"][i][j].get<double>(), 5 * s["A_std"][i][j].get<double>());
     }
   }
+  // Turns of both kinds: calibrate imu takes the revolutions beside the pose turns.
+  const auto both = dir.file("both.csv");
+  ASSERT_EQ(run(kTriax + " simulate ferraris --poses 24 --seed 7 --end-error 1 -o " + both, &out), 0) << out;
+  ASSERT_EQ(run(kTriax + " calibrate imu " + both + " --turn-angle 360 -o " + dir.file("imu.json"), &out), 0) << out;
+  EXPECT_NE(out.find("and 3 revolutions of a known angle"), std::string::npos) << out;
+  EXPECT_EQ(run(kTriax + " calibrate imu " + both + " --turn-angle 360 --turn-axes ideal -o " + cal, &out), 2);
+  EXPECT_NE(out.find("--turn-axes applies to calibrate gyro --turn-angle"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " calibrate accel " + rec + " --turn-angle 360 -o " + cal, &out), 2);
   EXPECT_NE(out.find("--turn-angle applies to calibrate gyro"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " calibrate gyro " + rec + " --sections " + sections + " -o " + cal, &out), 2);

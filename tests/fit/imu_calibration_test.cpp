@@ -112,6 +112,44 @@ TEST(ImuCalibration, StandardErrorsAreHonest) {
   }
 }
 
+// A recording with turns of both kinds: 24 random poses, then Ferraris' six faces and a
+// revolution about each axis (four steps with pauses, each ending a degree from where it
+// began). With the angle stated, the three revolutions join the pose turns in one fit: found
+// on every seed, the errors still honest over 10 seeds (RMS z 0.83 for A, 1.06 for b), and
+// the scale no worse determined (slightly better, 1.53e-4 against 1.61e-4: a degree of end
+// error in 360 weighs little beside 29 pose turns).
+TEST(ImuCalibration, RevolutionsOfAKnownAngleJoinThePoseTurns) {
+  ImuZ with, without;
+  const int seeds = 10;
+  double scale_std_with = 0, scale_std_without = 0;
+  for (std::uint64_t seed = 301; seed < 301 + static_cast<std::uint64_t>(seeds); ++seed) {
+    sim::SimulationOptions o = scenario(seed);
+    o.scenario = sim::Scenario::ferraris;
+    o.poses = 24;
+    o.ferraris_end_error_deg = 1.0;
+    auto s = sim::simulate(o);
+    ASSERT_TRUE(s) << s.error().message;
+    ImuOptions options;
+    options.turn_angle_deg = 360.0;
+    auto both = calibrate_imu(sim::to_recording(*s), options);
+    ASSERT_TRUE(both) << both.error().message;
+    ASSERT_EQ(both->gyroscope.options.count("known_turns"), 1u);
+    EXPECT_EQ(both->gyroscope.options.at("known_turns"), "3");
+    with.add(*s, *both);
+    auto poses_only = calibrate_imu(sim::to_recording(*s), {});
+    ASSERT_TRUE(poses_only) << poses_only.error().message;
+    without.add(*s, *poses_only);
+    scale_std_with += both->gyroscope.A_std->diagonal().mean();
+    scale_std_without += poses_only->gyroscope.A_std->diagonal().mean();
+  }
+  for (const auto& [name, sum] : {std::pair{"gyro A", with.gyro_A}, {"gyro b", with.gyro_b}}) {
+    const double rms = std::sqrt(sum / seeds);
+    EXPECT_GT(rms, 0.7) << name;
+    EXPECT_LT(rms, 1.5) << name;
+  }
+  EXPECT_LT(scale_std_with, scale_std_without);
+}
+
 // An error the model lacks: each pose's accelerometer carries its own offset of 3 mg (a
 // mount that flexes, a pose not quite still), which also tilts the gravity directions the
 // gyroscope's turns are fitted to. The reported errors (delete-a-pose and delete-a-turn

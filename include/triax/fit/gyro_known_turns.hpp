@@ -77,6 +77,13 @@ struct KnownTurnCalibration {
   StaticDetection detection;
 };
 
+// The turns about the vertical among still poses (`still` found with the gyroscope still
+// too): runs of poses in one gravity direction, their moves integrated bias-free; no angle
+// assigned yet, re-settles included.
+std::vector<KnownTurn> find_vertical_turns(const io::Recording& recording, const std::vector<StaticInterval>& still,
+                                           const Calibration& accelerometer, const Eigen::Vector3d& bias,
+                                           double same_pose_deg);
+
 // Needs the gyroscope and the accelerometer at the same instants, and the sample times.
 Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& recording,
                                                           const KnownTurnOptions& options);

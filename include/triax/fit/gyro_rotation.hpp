@@ -10,7 +10,8 @@
 // b is the mean of the initial still period (known to far better than the turns tell).
 // Ceres minimises sum |r|^2 over A from the best of a grid of scales s I (the grid composes
 // runs of 8 samples as single rotations: a start needs no more); the standard
-// errors are the covariance scaled by |r|^2 / (2 K - 9).
+// errors are the covariance scaled by |r|^2 / (2 K - 9). Turns of a known angle about the
+// vertical (Ferraris' revolutions), where given, add their residuals to the same problem.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,10 +28,21 @@ struct PoseTurn {
   Eigen::Vector3d g_from, g_to;     // calibrated gravity directions (unit) of the two poses
 };
 
+// A turn of a known angle about the vertical (fit/gyro_known_turns): A v = angle axis.
+struct KnownAngleTurn {
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero();  // sum (w - b) dt, raw units x s
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();     // up, unit, accelerometer frame
+  double angle_rad = 0.0;                              // signed
+  double angle_std_rad = 0.0;                          // how far it may end from where it began
+};
+
 struct GyroRotationOptions {
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
   std::optional<Eigen::Vector3d> bias_std;
   int max_iterations = 100;
+  // Beside the pose turns: each residual (A v - angle axis) weighted by the pose turns' own
+  // misfit (from a fit without them) over angle_std_rad, so both kinds count in one unit.
+  std::vector<KnownAngleTurn> known_turns;
 };
 
 Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,

@@ -7,7 +7,8 @@
 //      the accelerometer to their means; keep the multiple whose fit leaves the smallest
 //      residual among those with enough poses.
 //   3. The accelerometer: 9 parameters on the pose means (fit/accel_poses).
-//   4. The gyroscope: full A in the accelerometer's frame from the turns (fit/gyro_rotation).
+//   4. The gyroscope: full A in the accelerometer's frame from the turns (fit/gyro_rotation),
+//      and from revolutions of a known angle where asked for and found (fit/gyro_known_turns).
 //   5. The magnetometer, when present: the trusted ellipsoid fit on all its samples
 //      (fit/mag_calibrator), then rotated into the accelerometer's frame by the constant
 //      dip (fit/mag_alignment).
@@ -39,6 +40,11 @@ struct ImuOptions {
   std::size_t min_poses = 12;
   RobustLoss accel_loss = RobustLoss::none;
   MagCalibratorOptions magnetometer;  // its fit.reference is the field (0: estimated)
+  // Revolutions of this angle about the vertical inside the poses (Ferraris' protocol), used
+  // beside the turns between poses where found (fit/gyro_known_turns): their scale is what a
+  // turn about the vertical, which leaves gravity alone, tells the gyroscope.
+  std::optional<double> turn_angle_deg;
+  double turn_angle_std_deg = 1.0;
 };
 
 struct ThresholdTrial {

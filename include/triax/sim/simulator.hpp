@@ -35,7 +35,7 @@ struct SimulationOptions {
   Scenario scenario = Scenario::six_position;
   std::uint64_t seed = 1;
   double rate_hz = 100.0;
-  int poses = 0;               // 0: the scenario's default (6, 24, -, 36; ferraris: the protocol's)
+  int poses = 0;               // 0: the scenario's default (6, 24, -, 36); ferraris: random poses before it
   double pose_s = 3.0;         // still time per pose
   double move_s = 2.0;         // time of each rotation between poses
   double init_static_s = 0.0;  // still time before the first move (imu: 30 s)
