@@ -183,6 +183,17 @@ TEST(Cli, GyroscopeFromRevolutionsOfAKnownAngle) {
       EXPECT_NEAR(s["A"][i][j].get<double>(), t["A"][i][j].get<double>(), 5 * s["A_std"][i][j].get<double>());
     }
   }
+  // The report of that calibration says where its A came from.
+  const auto html = dir.file("report.html");
+  ASSERT_EQ(run(kTriax + " report " + rec + " " + cal + " -o " + html, &out), 0) << out;
+  bool named = false;
+  const auto page = report_data(html);
+  for (const auto& item : page["summary"]) {
+    if (item["sensor"] != "gyroscope") continue;
+    for (const auto& why : item["reasons"])
+      named = named || why.get<std::string>().find("3 turns of 360 deg") != std::string::npos;
+  }
+  EXPECT_TRUE(named) << page["summary"].dump();
   // Turns of both kinds: calibrate imu takes the revolutions beside the pose turns.
   const auto both = dir.file("both.csv");
   ASSERT_EQ(run(kTriax + " simulate ferraris --poses 24 --seed 7 --end-error 1 -o " + both, &out), 0) << out;

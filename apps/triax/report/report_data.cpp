@@ -112,9 +112,19 @@ json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
       reasons.push_back("the residual is above 1 % of the reference");
     }
   }
+  const auto option = [&](const char* key) {
+    const auto it = cal->options.find(key);
+    return it == cal->options.end() ? std::string() : it->second;
+  };
   if (s == Sensor::gyroscope && cal->method == "imu") {
-    reasons.push_back(fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad", cal->intervals,
-                                  cal->stats.norm_rms_after));
+    const std::string known = option("known_turns");
+    reasons.push_back(fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad{}", cal->intervals,
+                                  cal->stats.norm_rms_after,
+                                  known.empty() ? "" : fmt::format("; and {} revolutions of a known angle", known)));
+  }
+  if (s == Sensor::gyroscope && cal->method == "known-turns") {
+    reasons.push_back(fmt::format("the full A from {} turns of {} deg about the vertical (Ferraris' protocol)",
+                                  option("turns"), option("turn_angle_deg")));
   }
   if (cal->magnetometer) {
     const auto& q = *cal->magnetometer;
