@@ -250,6 +250,17 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
       for (auto& t : turns) t.axis = ideal_axis(t.axis);
     }
   }
+  // About one axis: the rate's integral along the vertical (the gyroscope's axes near the
+  // accelerometer's, as the sense assumes too).
+  for (const auto& t : turns) {
+    const double off_deg = angle_between_deg(t.integral, t.integral.dot(t.axis) < 0 ? -t.axis : t.axis);
+    if (off_deg > options.max_axis_deg) {
+      return Error{fmt::format(
+          "the turn at {:.1f}-{:.1f} s is not about the vertical: its rotation lies {:.0f} deg from it (at most "
+          "{:g}): a turn that wobbles or tilts, or a gyroscope whose axes are not the accelerometer's",
+          t.begin_s, t.end_s, off_deg, options.max_axis_deg)};
+    }
+  }
   for (const auto& t : turns) {
     if (auto a = saturated_axis(rec[Sensor::gyroscope], t.begin, t.end)) {
       return Error{fmt::format(

@@ -43,7 +43,8 @@ Eigen::Vector3d mean_of(const Eigen::Matrix3Xd& x, std::size_t begin, std::size_
 
 // The revolutions of the stated angle inside the poses: the moves between gyroscope-still
 // intervals in one gravity direction, each taken when the pose turns' own A makes it the stated
-// angle within a quarter (a re-settle or a yaw of a few degrees is none).
+// angle within a quarter (a re-settle or a yaw of a few degrees is none) about the vertical
+// within 20 degrees (a wobble is none).
 Expected<std::pair<std::vector<KnownAngleTurn>, std::vector<std::string>>> known_angle_turns(
     const io::Recording& rec, const ImuOptions& o, const ImuCalibration& out, const GyroRotationOptions& go,
     const std::vector<double>& t, const std::vector<PoseTurn>& turns) {
@@ -58,8 +59,10 @@ Expected<std::pair<std::vector<KnownAngleTurn>, std::vector<std::string>>> known
   std::pair<std::vector<KnownAngleTurn>, std::vector<std::string>> found;
   std::size_t against = 0;
   for (const KnownTurn& v : find_vertical_turns(rec, still->intervals, out.accelerometer, go.bias, 5.0)) {
-    const double angle = (first->A * v.integral).norm();
+    const Eigen::Vector3d rotation = first->A * v.integral;
+    const double angle = rotation.norm();
     if (std::abs(angle - stated) > 0.25 * stated) continue;
+    if (std::abs(rotation.dot(v.axis)) < angle * std::cos(20 * M_PI / 180)) continue;  // not about the vertical
     const double sign = v.integral.dot(v.axis) < 0 ? -1.0 : 1.0;
     against += (sign < 0) != (*o.turn_angle_deg < 0) ? 1 : 0;
     found.first.push_back({v.integral, v.axis, sign * stated, o.turn_angle_std_deg * M_PI / 180});

@@ -135,6 +135,18 @@ TEST(GyroKnownTurns, SectionsThatDoNotFitTheRecordingAreNamed) {
   EXPECT_NE(faces.error().message.find("no section x_a"), std::string::npos) << faces.error().message;
 }
 
+// A turn not about the vertical (here: the gyroscope's x and y wired swapped, so the x
+// revolution reads about y) is refused, named, not fitted.
+TEST(GyroKnownTurns, ATurnNotAboutTheVerticalIsNamed) {
+  SimulatedRun run = simulate_run(ferraris(8));
+  auto& w = *run.rec.sensors[static_cast<int>(Sensor::gyroscope)];
+  w.row(0).swap(w.row(1));
+  auto cal = calibrate_gyro_known_turns(run.rec, {});
+  ASSERT_FALSE(cal);
+  EXPECT_NE(cal.error().message.find("is not about the vertical: its rotation lies 90 deg from it"), std::string::npos)
+      << cal.error().message;
+}
+
 TEST(GyroKnownTurns, ASaturatedGyroscopeIsRefused) {
   SimulatedRun run = simulate_run(ferraris(4));
   auto& w = *run.rec.sensors[static_cast<int>(Sensor::gyroscope)];

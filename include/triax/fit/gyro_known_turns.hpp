@@ -15,7 +15,8 @@
 // `same_pose_deg`) are one pose turned about the vertical, the moves between them steps of
 // one turn (an operator's four quarter turns with pauses sum to the revolution: turns about
 // one axis add). A pose's steps summing to little (a quarter of the largest turn) are a
-// re-settle, not a turn.
+// re-settle, not a turn. A turn whose integrated rate lies more than `max_axis_deg` from the
+// vertical is no turn about one axis: refused.
 //
 // The sense: each turn's sign is the data's (v_k . e_k, the gyroscope's axes near the
 // accelerometer's, as on every IMU), the stated magnitude; a stated sign the data contradict
@@ -48,6 +49,7 @@ struct KnownTurnOptions {
   std::string input_unit;                    // "rad/s" or "deg/s" checks each turn's angle before the fit; empty: raw
   std::string unit = "rad/s";                // what A maps to: "rad/s" or "deg/s"
   double far_fraction = 0.25;                // a turn off its stated angle by more (input unit known) is refused
+  double max_axis_deg = 20.0;                // a turn whose rotation lies further from the vertical is refused
   std::optional<Calibration> accelerometer;  // else fitted from the six faces, else the raw directions
   // imucal's sections instead of finding them: the still faces x_p, x_a, y_p, y_a, z_p, z_a
   // (_p: that axis up) and the turns x_rot, y_rot, z_rot (about that axis, that axis up),
