@@ -74,6 +74,16 @@ double sample_seconds(const io::Recording& rec, std::size_t i) {
   return (before + after) / std::max(both, 1.0) * 1e-9;
 }
 
+// sum (w_i - b) dt_i over samples [begin, end).
+Eigen::Vector3d integrated_rate(const io::Recording& rec, const Eigen::Vector3d& bias, std::size_t begin,
+                                std::size_t end) {
+  const Eigen::Matrix3Xd& w = rec[Sensor::gyroscope];
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t i = begin; i < end; ++i)
+    sum += (w.col(static_cast<Eigen::Index>(i)) - bias) * sample_seconds(rec, i);
+  return sum;
+}
+
 // A reading held at one extreme over several samples in a turn: the gyroscope clipped.
 std::optional<int> saturated_axis(const Eigen::Matrix3Xd& w, std::size_t begin, std::size_t end) {
   for (int a = 0; a < 3; ++a) {
@@ -160,7 +170,6 @@ std::string axis_name(const Eigen::Vector3d& e) {
 std::vector<KnownTurn> find_vertical_turns(const io::Recording& rec, const std::vector<StaticInterval>& still,
                                            const Calibration& accel, const Eigen::Vector3d& bias,
                                            double same_pose_deg) {
-  const Eigen::Matrix3Xd& w = rec[Sensor::gyroscope];
   std::vector<Eigen::Vector3d> up;
   for (const auto& iv : still) up.push_back(accel.apply(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]));
   std::vector<KnownTurn> turns;
@@ -177,9 +186,7 @@ std::vector<KnownTurn> find_vertical_turns(const io::Recording& rec, const std::
       Eigen::Vector3d mean_up = Eigen::Vector3d::Zero();
       for (std::size_t k = first; k <= last; ++k) mean_up += up[k].normalized();
       t.axis = mean_up.normalized();
-      for (std::size_t i = t.begin; i < t.end; ++i) {
-        t.integral += (w.col(static_cast<Eigen::Index>(i)) - bias) * sample_seconds(rec, i);
-      }
+      t.integral = integrated_rate(rec, bias, t.begin, t.end);
       turns.push_back(t);
     }
     first = last + 1;
@@ -230,13 +237,8 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
       t.end_s = rec.time_s(t.end - 1);
       const auto& face = annotated->faces[static_cast<std::size_t>(2 * axis)];  // x_p, y_p, z_p
       t.axis = accel.apply(*face.mean[static_cast<std::size_t>(Sensor::accelerometer)]).normalized();
-      for (std::size_t i = t.begin; i < t.end; ++i) {
-        t.integral += (rec[Sensor::gyroscope].col(static_cast<Eigen::Index>(i)) - bias->b) * sample_seconds(rec, i);
-      }
+      t.integral = integrated_rate(rec, bias->b, t.begin, t.end);
       turns.push_back(t);
-    }
-    if (options.ideal_axes) {
-      for (auto& t : turns) t.axis = ideal_axis(t.axis);
     }
   } else {
     // Turns, not re-settles: a quarter of the largest at least.
@@ -246,9 +248,9 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
     for (const auto& t : found) {
       if (t.integral.norm() >= 0.25 * largest) turns.push_back(t);
     }
-    if (options.ideal_axes) {
-      for (auto& t : turns) t.axis = ideal_axis(t.axis);
-    }
+  }
+  if (options.ideal_axes) {
+    for (auto& t : turns) t.axis = ideal_axis(t.axis);
   }
   // About one axis: the rate's integral along the vertical (the gyroscope's axes near the
   // accelerometer's, as the sense assumes too).

@@ -164,6 +164,10 @@ void OverlappingAllan::flush() {
   release_unneeded();
 }
 
+double OverlappingAllan::deviation(double sum, std::size_t pairs, std::size_t m) {
+  return pairs >= 2 ? std::sqrt(sum / (2.0 * static_cast<double>(pairs))) / static_cast<double>(m) : 0.0;
+}
+
 OverlappingAllan::Result OverlappingAllan::result() {
   flush();
   // A rule's factors: those of averaging_factors(samples_), at least two pairs each.
@@ -175,11 +179,7 @@ OverlappingAllan::Result OverlappingAllan::result() {
   r.factors.assign(factors_.begin(), factors_.begin() + static_cast<std::ptrdiff_t>(count));
   r.pairs.assign(next_pair_.begin(), next_pair_.begin() + static_cast<std::ptrdiff_t>(count));
   r.deviation.assign(count, 0.0);
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::size_t n = next_pair_[k];
-    const double m = static_cast<double>(factors_[k]);
-    if (n >= 2) r.deviation[k] = std::sqrt(sums_[k] / (2.0 * static_cast<double>(n))) / m;
-  }
+  for (std::size_t k = 0; k < count; ++k) r.deviation[k] = deviation(sums_[k], next_pair_[k], factors_[k]);
   return r;
 }
 

@@ -85,11 +85,6 @@ double power_of_two_above(double largest) {
   return largest > kLargestUnscaled ? std::exp2(std::ceil(std::log2(largest))) : 1.0;
 }
 
-// sqrt(sum / (2 n)) / m, as OverlappingAllan::result gives it.
-double deviation_of(double sum, std::size_t pairs, std::size_t m) {
-  return pairs >= 2 ? std::sqrt(sum / (2.0 * static_cast<double>(pairs))) / static_cast<double>(m) : 0.0;
-}
-
 // The factors whose history (2 m and the blocks about it, for three axes) fits the budget.
 std::size_t held_factors(const std::vector<std::size_t>& factors, const AllanOptions& options) {
   const std::size_t per_axis = options.history_bytes / (3 * sizeof(double));
@@ -165,7 +160,8 @@ Expected<AllanCurve> allan_of_npy(const io::NpyHeader& header, Sensor sensor, co
     if (!sums) return sums.error();
     for (std::size_t j = 0; j < long_factors.size(); ++j) {
       const std::size_t pairs = header.rows + 1 - 2 * long_factors[j];
-      for (std::size_t k = 0; k < 3; ++k) curve.adev[k].push_back(deviation_of((*sums)[j][k], pairs, long_factors[j]));
+      for (std::size_t k = 0; k < 3; ++k)
+        curve.adev[k].push_back(OverlappingAllan::deviation((*sums)[j][k], pairs, long_factors[j]));
       curve.pairs.push_back(pairs);
     }
   }

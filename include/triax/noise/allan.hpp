@@ -73,6 +73,9 @@ class OverlappingAllan {
   // Sums what is pending; more samples may follow.
   Result result();
 
+  // sqrt(sum / (2 n)) / m, 0 with fewer than two pairs: a factor's deviation from its sum.
+  static double deviation(double sum, std::size_t pairs, std::size_t m);
+
  private:
   template <class T>
   void add_any(const T* y, std::size_t count);
