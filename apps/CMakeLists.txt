@@ -29,8 +29,11 @@ add_custom_command(
   COMMENT "Embedding the report's assets"
   VERBATIM)
 
-add_executable(triax_cli
-  triax/main.cpp
+# The commands as a library: the executable's main and the Python module's run_command
+# (fleet calibration runs `triax calibrate` in process) share them.
+add_library(triax_commands STATIC
+  triax/run_cli.cpp
+  triax/output_streams.cpp
   triax/cli_common.cpp
   triax/cmd_static.cpp
   triax/cmd_inspect.cpp
@@ -53,10 +56,15 @@ add_executable(triax_cli
   triax/report/html_page.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
 )
-set_target_properties(triax_cli PROPERTIES OUTPUT_NAME triax RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_include_directories(triax_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/triax)
-target_link_libraries(triax_cli PRIVATE triax::triax CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json triax_warnings)
+set_target_properties(triax_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(triax_commands PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/triax)
+target_link_libraries(triax_commands PUBLIC triax::triax CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                      PRIVATE triax_warnings)
 # Every command includes CLI11, nlohmann/json, fmt and Eigen: compiled once, not per command
 # (they were three quarters of each command's compile time).
-target_precompile_headers(triax_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Core>)
+target_precompile_headers(triax_commands PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Core>)
+
+add_executable(triax_cli triax/main.cpp)
+set_target_properties(triax_cli PROPERTIES OUTPUT_NAME triax RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(triax_cli PRIVATE triax_commands triax_warnings)
 install(TARGETS triax_cli)

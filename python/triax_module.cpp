@@ -9,6 +9,8 @@
 #include <cmath>
 #include <optional>
 
+#include "run_cli.hpp"
+#include "output_streams.hpp"
 #include "triax/core/version.hpp"
 #include "triax/fit/calibrate.hpp"
 #include "triax/fit/imu_calibration.hpp"
@@ -600,4 +602,21 @@ PYBIND11_MODULE(_triax, m) {
       },
       py::arg("x"), py::arg("rate"), py::arg("per_decade") = 10, py::arg("max_factor") = 0,
       "Overlapping Allan deviation of each column, with the IEEE 952 noise terms.");
+
+  m.def(
+      "run_command",
+      [](const std::vector<std::string>& args) {
+        std::string out, err;
+        const int status = without_gil([&] {
+          cli::CapturedOutput captured;
+          const int code = cli::run_cli(args);
+          out = captured.out();
+          err = captured.err();
+          return code;
+        });
+        return py::make_tuple(status, out, err);
+      },
+      py::arg("args"),
+      "Runs a triax command in this process, as `triax ARGS...` would: (exit status, what it printed, its messages). "
+      "The same code as the executable, so the same outputs to the last bit; without the GIL.");
 }

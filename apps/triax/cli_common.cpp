@@ -9,11 +9,12 @@
 
 namespace triax::cli {
 
-bool stderr_is_terminal() { return ::isatty(2) == 1; }
+// A captured run's buffer has no descriptor: fileno is -1, never a terminal.
+bool stderr_is_terminal() { return ::isatty(::fileno(err_stream())) == 1; }
 
 namespace {
 std::string& stored_command_line() {
-  static std::string line;
+  thread_local std::string line;  // per thread: commands run in process, one per thread
   return line;
 }
 }  // namespace
@@ -56,7 +57,7 @@ Expected<io::LoadOptions> load_options(const InputFlags& flags, std::optional<Se
 ProgressLine::ProgressLine(std::string path) : path_(std::move(path)), last_(std::chrono::steady_clock::now()) {}
 
 ProgressLine::~ProgressLine() {
-  if (shown_) std::fprintf(stderr, "\r\033[K");
+  if (shown_) std::fprintf(err_stream(), "\r\033[K");
 }
 
 io::ProgressCallback ProgressLine::callback() {
@@ -67,8 +68,8 @@ io::ProgressCallback ProgressLine::callback() {
     last_ = now;
     shown_ = true;
     const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
-    std::fprintf(stderr, "\rreading %s: %5.1f%% (%.0f MB)", path_.c_str(), pct, static_cast<double>(done) / 1e6);
-    std::fflush(stderr);
+    std::fprintf(err_stream(), "\rreading %s: %5.1f%% (%.0f MB)", path_.c_str(), pct, static_cast<double>(done) / 1e6);
+    std::fflush(err_stream());
   };
 }
 
@@ -114,11 +115,11 @@ void add_static_flags(CLI::App* app, StaticOptions& o) {
 }
 
 int fail(const Error& error) {
-  std::fprintf(stderr, "triax: error: %s\n", error.message.c_str());
+  std::fprintf(err_stream(), "triax: error: %s\n", error.message.c_str());
   return kExitInput;
 }
 
-void warn(const std::string& message) { std::fprintf(stderr, "triax: warning: %s\n", message.c_str()); }
+void warn(const std::string& message) { std::fprintf(err_stream(), "triax: warning: %s\n", message.c_str()); }
 
 std::string matrix_text(const Eigen::Matrix3d& m, int indent) {
   std::string out;

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "output_streams.hpp"
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/io/calibration_json.hpp"

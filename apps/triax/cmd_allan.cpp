@@ -29,12 +29,12 @@ Expected<AllanCurve> compute(const std::string& path, const InputFlags& in, Sens
       const int pct = total ? static_cast<int>(100 * done / total) : 100;
       if (pct == last) return;
       last = pct;
-      std::fprintf(stderr, "\r%s: %3d%%", path.c_str(), pct);
-      std::fflush(stderr);
+      std::fprintf(err_stream(), "\r%s: %3d%%", path.c_str(), pct);
+      std::fflush(err_stream());
     };
   }
   auto curve = allan_of_file(path, sensor, *load, options, window);
-  if (tty) std::fprintf(stderr, "\r\033[K");
+  if (tty) std::fprintf(err_stream(), "\r\033[K");
   return curve;
 }
 
@@ -275,11 +275,11 @@ Command add_allan_command(CLI::App& root) {
             }
             const std::string text = j.dump(2) + "\n";
             if (f->output.empty()) {
-              fmt::print("{}", text);
+              fmt::print(out_stream(), "{}", text);
               return kExitOk;
             }
             if (auto s = io::write_file_atomically(f->output, text); !s) return fail(s.error());
-            fmt::print("{}written to {}{}\n", summary, f->output, f->kalibr.empty() ? "" : " and " + f->kalibr);
+            fmt::print(out_stream(), "{}written to {}{}\n", summary, f->output, f->kalibr.empty() ? "" : " and " + f->kalibr);
             return kExitOk;
           }};
 }

@@ -28,47 +28,47 @@ namespace {
 
 void print_summary(const CalibrationRun& run, const std::string& input) {
   const Calibration& c = run.calibration;
-  fmt::print("{} of {}: method {}{}\n", to_string(c.sensor), input, c.method,
+  fmt::print(out_stream(), "{} of {}: method {}{}\n", to_string(c.sensor), input, c.method,
              run.method_reason.empty() ? "" : fmt::format(" ({})", run.method_reason));
   if (run.detection) {
-    fmt::print("  {} still interval{} ({} samples); noise level from the {}\n", run.detection->intervals.size(),
+    fmt::print(out_stream(), "  {} still interval{} ({} samples); noise level from the {}\n", run.detection->intervals.size(),
                run.detection->intervals.size() == 1 ? "" : "s", c.samples, run.detection->noise_source);
   } else {
-    fmt::print("  {} samples\n", c.samples);
+    fmt::print(out_stream(), "  {} samples\n", c.samples);
   }
-  fmt::print("  A =\n{}", matrix_text(c.A, 4));
-  fmt::print("  b = {}\n", vector_text(c.b));
-  if (c.b_std) fmt::print("  b standard error = {}\n", vector_text(*c.b_std));
+  fmt::print(out_stream(), "  A =\n{}", matrix_text(c.A, 4));
+  fmt::print(out_stream(), "  b = {}\n", vector_text(c.b));
+  if (c.b_std) fmt::print(out_stream(), "  b standard error = {}\n", vector_text(*c.b_std));
   if (c.sensor != Sensor::gyroscope) {
-    fmt::print("  reference |x_hat| = {:.6g}{} {}\n", c.reference, c.reference_estimated ? " (estimated)" : "", c.unit);
-    fmt::print("  RMS of 1 - |x_hat|/ref: before {:.5f}, after {:.5f}\n", c.stats.norm_rms_before,
+    fmt::print(out_stream(), "  reference |x_hat| = {:.6g}{} {}\n", c.reference, c.reference_estimated ? " (estimated)" : "", c.unit);
+    fmt::print(out_stream(), "  RMS of 1 - |x_hat|/ref: before {:.5f}, after {:.5f}\n", c.stats.norm_rms_before,
                c.stats.norm_rms_after);
   }
   if (c.stats.axis_rms_after) {
-    fmt::print("  RMS of x_hat - expected per axis: {}\n", vector_text(*c.stats.axis_rms_after));
+    fmt::print(out_stream(), "  RMS of x_hat - expected per axis: {}\n", vector_text(*c.stats.axis_rms_after));
   }
   if (c.magnetometer) {
     const MagnetometerQuality& q = *c.magnetometer;
-    fmt::print("  model {} ({})\n", q.model, q.model_reason);
+    fmt::print(out_stream(), "  model {} ({})\n", q.model, q.model_reason);
     if (q.model == "planar") {
-      fmt::print("  coverage {:.0f} % of the turn ({}/36 sectors of 10 deg){}{}\n", 100 * q.coverage, q.covered_cells,
+      fmt::print(out_stream(), "  coverage {:.0f} % of the turn ({}/36 sectors of 10 deg){}{}\n", 100 * q.coverage, q.covered_cells,
                  q.missing.empty() ? "" : "; none at ", fmt::join(q.missing, ", "));
     } else {
-      fmt::print("  coverage {:.0f} % of the sphere ({}/80 cells){}{}\n", 100 * q.coverage, q.covered_cells,
+      fmt::print(out_stream(), "  coverage {:.0f} % of the sphere ({}/80 cells){}{}\n", 100 * q.coverage, q.covered_cells,
                  q.missing.empty() ? "" : "; none around ", fmt::join(q.missing, ", "));
     }
     fmt::print(
-        "  fitted {} of {} samples ({} thinned in dense regions, {} screened out as outliers); {} "
+        out_stream(), "  fitted {} of {} samples ({} thinned in dense regions, {} screened out as outliers); {} "
         "down-weighted by the {} loss\n",
         q.samples_fitted, q.samples_seen, q.thinned, q.screened, q.downweighted, q.loss);
-    fmt::print("  predicted heading error (worst case, 1 sigma): {:.3g} deg\n", q.heading_error_deg);
+    fmt::print(out_stream(), "  predicted heading error (worst case, 1 sigma): {:.3g} deg\n", q.heading_error_deg);
     if (q.b_std_white) {
-      fmt::print("  standard errors: {}; white-noise figures b {}, heading error {:.3g} deg\n", q.uncertainty_reason,
+      fmt::print(out_stream(), "  standard errors: {}; white-noise figures b {}, heading error {:.3g} deg\n", q.uncertainty_reason,
                  vector_text(*q.b_std_white), q.heading_error_white_deg);
     }
     if (q.angle_samples > 0) {
       fmt::print(
-          "  angle between gravity and the field over {} still samples (accelerometer {}): mean {:.2f} deg, spread "
+          out_stream(), "  angle between gravity and the field over {} still samples (accelerometer {}): mean {:.2f} deg, spread "
           "{:.2f} deg (li: {:.2f} deg)\n",
           q.angle_samples, q.angle_accelerometer, q.angle_mean_deg, q.angle_spread_deg, q.angle_spread_li_deg);
     }
@@ -124,12 +124,12 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
       const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
       // A turn about one axis covers no sphere: its coverage comes with the fit.
       if (options->planar) {
-        std::fprintf(stderr, "\rreading %s: %5.1f%%, %zu samples", path.c_str(), pct, seen.load());
+        std::fprintf(err_stream(), "\rreading %s: %5.1f%%, %zu samples", path.c_str(), pct, seen.load());
       } else {
-        std::fprintf(stderr, "\rreading %s: %5.1f%%, %zu samples, coverage %d/80 cells", path.c_str(), pct, seen.load(),
+        std::fprintf(err_stream(), "\rreading %s: %5.1f%%, %zu samples, coverage %d/80 cells", path.c_str(), pct, seen.load(),
                      covered.load());
       }
-      std::fflush(stderr);
+      std::fflush(err_stream());
     };
   }
   auto s = io::stream_sensor(path, Sensor::magnetometer, *load, [&](const io::SampleBlock& block) {
@@ -137,7 +137,7 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
     covered = calibrator.covered_cells();
     seen = calibrator.seen();
   });
-  if (shown) std::fprintf(stderr, stderr_is_terminal() ? "\r\033[K" : "\n");
+  if (shown) std::fprintf(err_stream(), stderr_is_terminal() ? "\r\033[K" : "\n");
   if (!s) return s.error();
   return finish_mag(calibrator, path, fit);
 }
@@ -178,11 +178,11 @@ Expected<CalibrationRun> calibrate_gyro_turns(const std::string& path, const Inp
 
 void print_turns(const std::vector<KnownTurn>& turns, const Calibration& cal) {
   for (const auto& t : turns) {
-    fmt::print("  turn {:.1f}-{:.1f} s about ({:+.3f}, {:+.3f}, {:+.3f}), {} step{}: {:+g} deg, fitted {:+.2f}\n",
+    fmt::print(out_stream(), "  turn {:.1f}-{:.1f} s about ({:+.3f}, {:+.3f}, {:+.3f}), {} step{}: {:+g} deg, fitted {:+.2f}\n",
                t.begin_s, t.end_s, t.axis.x(), t.axis.y(), t.axis.z(), t.steps, t.steps == 1 ? "" : "s",
                t.angle_rad * 180 / M_PI, t.fitted_angle_rad * 180 / M_PI);
   }
-  if (cal.A_std) fmt::print("  A standard error =\n{}", matrix_text(*cal.A_std, 6));
+  if (cal.A_std) fmt::print(out_stream(), "  A standard error =\n{}", matrix_text(*cal.A_std, 6));
 }
 
 Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::string& path, const FitOptions& fit) {
@@ -440,14 +440,14 @@ Command add_calibrate_command(CLI::App& root) {
         if (f->output.empty()) {
           for (const auto& w : cal.warnings) warn(w);
           if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->input);
-          fmt::print("{}", io::to_json(file));
+          fmt::print(out_stream(), "{}", io::to_json(file));
           return kExitOk;
         }
         if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
         print_summary(*run, f->input);
         if (turns) print_turns(found_turns, cal);
-        if (!field_source.empty()) fmt::print("  field from {}\n", field_source);
-        fmt::print("  written to {}\n", f->output);
+        if (!field_source.empty()) fmt::print(out_stream(), "  field from {}\n", field_source);
+        fmt::print(out_stream(), "  written to {}\n", f->output);
         if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->output);
         return kExitOk;
       }};

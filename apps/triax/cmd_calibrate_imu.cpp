@@ -33,11 +33,11 @@ void add_imu_flags(CLI::App* app, ImuFlags& f) {
 namespace {
 
 void print_sensor(const Calibration& c, const std::string& what, const std::string& residual) {
-  fmt::print("{}:\n  A =\n{}", what, matrix_text(c.A, 4));
-  if (c.A_std) fmt::print("  A standard error =\n{}", matrix_text(*c.A_std, 4));
-  fmt::print("  b = {}\n", vector_text(c.b));
-  if (c.b_std) fmt::print("  b standard error = {}\n", vector_text(*c.b_std));
-  fmt::print("  {}\n", residual);
+  fmt::print(out_stream(), "{}:\n  A =\n{}", what, matrix_text(c.A, 4));
+  if (c.A_std) fmt::print(out_stream(), "  A standard error =\n{}", matrix_text(*c.A_std, 4));
+  fmt::print(out_stream(), "  b = {}\n", vector_text(c.b));
+  if (c.b_std) fmt::print(out_stream(), "  b standard error = {}\n", vector_text(*c.b_std));
+  fmt::print(out_stream(), "  {}\n", residual);
 }
 
 }  // namespace
@@ -208,19 +208,19 @@ int calibrate_imu_command(const ImuRequest& r) {
     return run_export(file, r.exported, recording, source);
   }
   if (r.output.empty()) {
-    fmt::print("{}", io::to_json(file));
+    fmt::print(out_stream(), "{}", io::to_json(file));
   } else {
     if (auto s = io::write_calibration(r.output, file); !s) return fail(s.error());
-    fmt::print("IMU of {}: {} samples, {:.1f} s\n", source, rec.size(), rec.time_s(rec.size() - 1));
-    fmt::print("  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s, summary.initial_end_s,
+    fmt::print(out_stream(), "IMU of {}: {} samples, {:.1f} s\n", source, rec.size(), rec.time_s(rec.size() - 1));
+    fmt::print(out_stream(), "  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s, summary.initial_end_s,
                summary.initial_source);
-    fmt::print("  still threshold {} x the noise variance (sweep: ", cal->threshold_factor);
+    fmt::print(out_stream(), "  still threshold {} x the noise variance (sweep: ", cal->threshold_factor);
     for (std::size_t k = 0; k < cal->sweep.size(); ++k) {
       const auto& t = cal->sweep[k];
-      fmt::print("{}{}: {} poses{}", k ? ", " : "", t.factor, t.poses,
+      fmt::print(out_stream(), "{}{}: {} poses{}", k ? ", " : "", t.factor, t.poses,
                  t.residual > 0 ? fmt::format(" rms {:.2e}", t.residual) : "");
     }
-    fmt::print(")\n  {} still poses used\n", cal->poses.size());
+    fmt::print(out_stream(), ")\n  {} still poses used\n", cal->poses.size());
     print_sensor(cal->accelerometer, "accelerometer",
                  fmt::format("RMS of 1 - |a|/g over the poses: before {:.5f}, after {:.6f}",
                              cal->accelerometer.stats.norm_rms_before, cal->accelerometer.stats.norm_rms_after));
@@ -237,7 +237,7 @@ int calibrate_imu_command(const ImuRequest& r) {
           fmt::format("RMS of 1 - |h|/H: after {:.5f}; dip {:.3f} +- {:.3f} deg",
                       cal->magnetometer->stats.norm_rms_after, cal->alignment->dip_deg, cal->alignment->dip_std_deg));
     }
-    fmt::print("  written to {}\n", r.output);
+    fmt::print(out_stream(), "  written to {}\n", r.output);
   }
   for (const auto& w : cal->warnings) warn(w);
   if (cal->magnetometer) {

@@ -102,15 +102,15 @@ void print_thermal(const ThermalCalibration& t) {
   static const char* powers[] = {"", " u", " u^2", " u^3"};
   std::string terms = "c0";
   for (int k = 1; k <= t.order; ++k) terms += fmt::format(" + c{}{}", k, powers[k]);
-  fmt::print("{}: order {} ({})\n", to_string(t.sensor), t.order, t.order_reason);
-  fmt::print("  bias(T) = {}, u = T - {:.2f} deg C, T clamped to {:.2f}..{:.2f}{}\n", terms, t.T_ref, t.T_min, t.T_max,
+  fmt::print(out_stream(), "{}: order {} ({})\n", to_string(t.sensor), t.order, t.order_reason);
+  fmt::print(out_stream(), "  bias(T) = {}, u = T - {:.2f} deg C, T clamped to {:.2f}..{:.2f}{}\n", terms, t.T_ref, t.T_min, t.T_max,
              t.unit.empty() ? "" : fmt::format("; in {} per deg C^k", t.unit));
   for (int a = 0; a < 3; ++a) {
     const auto& c = t.coefficients[static_cast<std::size_t>(a)];
     const auto& s = t.coefficients_std[static_cast<std::size_t>(a)];
     std::string line;
     for (std::size_t k = 0; k < c.size(); ++k) line += fmt::format("  c{} {:11.4e} +- {:.2e}", k, c[k], s[k]);
-    fmt::print("  {}:{}\n", "xyz"[a], line);
+    fmt::print(out_stream(), "  {}:{}\n", "xyz"[a], line);
   }
   Eigen::Vector3d lo = t.bias_change(t.T_min), hi = lo, worst_std = Eigen::Vector3d::Zero();
   for (int g = 0; g <= 100; ++g) {
@@ -120,13 +120,13 @@ void print_thermal(const ThermalCalibration& t) {
     worst_std = worst_std.cwiseMax(t.bias_change_std(T));
   }
   fmt::print(
-      "  bias change over the range: x {:.3g} to {:.3g}, y {:.3g} to {:.3g}, z {:.3g} to {:.3g} (error at most "
+      out_stream(), "  bias change over the range: x {:.3g} to {:.3g}, y {:.3g} to {:.3g}, z {:.3g} to {:.3g} (error at most "
       "{})\n",
       lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], vector_text(worst_std));
-  fmt::print("  residual RMS of the bin means {}; errors x{:.3g} the white-noise figure\n", vector_text(t.residual_rms),
+  fmt::print(out_stream(), "  residual RMS of the bin means {}; errors x{:.3g} the white-noise figure\n", vector_text(t.residual_rms),
              t.noise_inflation);
   if (t.hysteresis) {
-    fmt::print("  warm-up against cool-down: up to {} (+- {})\n", vector_text(*t.hysteresis),
+    fmt::print(out_stream(), "  warm-up against cool-down: up to {} (+- {})\n", vector_text(*t.hysteresis),
                vector_text(*t.hysteresis_std));
   }
   for (const auto& w : t.warnings) warn(w);
@@ -185,17 +185,17 @@ int calibrate_thermal_command(const ThermalRequest& r) {
       for (const auto& w : t.warnings) warn(w);
     }
     if (!r.exported.target.empty()) return run_export(file, r.exported, {}, r.input);
-    fmt::print("{}", io::to_json(file));
+    fmt::print(out_stream(), "{}", io::to_json(file));
     return kExitOk;
   }
   if (auto s = io::write_calibration(r.output, file); !s) return fail(s.error());
   const double share = 100.0 * static_cast<double>(fit->moving_samples) / static_cast<double>(rec->size());
   fmt::print(
-      "thermal calibration of {}: {} still samples in {} interval{} ({:.1f} % left out as moving), {:.2f} to "
+      out_stream(), "thermal calibration of {}: {} still samples in {} interval{} ({:.1f} % left out as moving), {:.2f} to "
       "{:.2f} deg C\n",
       r.input, fit->still_samples, fit->intervals, fit->intervals == 1 ? "" : "s", share, fit->T_min, fit->T_max);
   for (const auto& t : fit->sensors) print_thermal(t);
-  fmt::print("  written to {}\n", r.output);
+  fmt::print(out_stream(), "  written to {}\n", r.output);
   if (!r.exported.target.empty()) return run_export(file, r.exported, {}, r.output);
   return kExitOk;
 }

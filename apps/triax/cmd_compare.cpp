@@ -141,9 +141,9 @@ Command add_compare_command(CLI::App& root) {
             auto cmp = compare_methods(*rec, *sensor, co);
             if (!cmp) return fail(cmp.error());
             if (f->json) {
-              fmt::print("{}\n", comparison_json(*cmp).dump(2));
+              fmt::print(out_stream(), "{}\n", comparison_json(*cmp).dump(2));
             } else {
-              fmt::print("{}", comparison_text(*cmp));
+              fmt::print(out_stream(), "{}", comparison_text(*cmp));
             }
             return kExitOk;
           }};

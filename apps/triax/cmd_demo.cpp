@@ -44,7 +44,7 @@ Command add_demo_command(CLI::App& root) {
         const io::Recording tumble_rec = sim::to_recording(*tumble_sim, "tumble.csv");
 
         fmt::print(
-            "triax demo (seed {}): simulated IMU, accel noise {} g, gyro noise {} rad/s, mag noise {} uT,\n"
+            out_stream(), "triax demo (seed {}): simulated IMU, accel noise {} g, gyro noise {} rad/s, mag noise {} uT,\n"
             "hard iron {} uT, soft iron +-{:.0f} %, field {} uT\n\n",
             f->seed, six.accel_noise, six.gyro_noise, tumble.mag_noise, tumble.hard_iron, 100 * tumble.soft_iron,
             tumble.field);
@@ -65,9 +65,9 @@ Command add_demo_command(CLI::App& root) {
         co.fit.reference = 0.0;
         auto table2 = compare_methods(tumble_rec, Sensor::magnetometer, co);
         if (!table2) return fail(table2.error());
-        fmt::print("Table 1: accelerometer, six-position recording ({} s)\n{}", six_rec.size() / 100,
+        fmt::print(out_stream(), "Table 1: accelerometer, six-position recording ({} s)\n{}", six_rec.size() / 100,
                    comparison_text(*table1));
-        fmt::print("Table 2: magnetometer, tumble ({} s)\n{}", tumble_rec.size() / 100, comparison_text(*table2));
+        fmt::print(out_stream(), "Table 2: magnetometer, tumble ({} s)\n{}", tumble_rec.size() / 100, comparison_text(*table2));
 
         const auto& ta = *six_sim->truth[0];
         const auto& tg = *six_sim->truth[1];
@@ -75,12 +75,12 @@ Command add_demo_command(CLI::App& root) {
         const auto& ca = *cal[Sensor::accelerometer];
         const auto& cg = *cal[Sensor::gyroscope];
         const auto& cm = *cal[Sensor::magnetometer];
-        fmt::print("Recovered against the truth (method chosen by auto):\n");
-        fmt::print("  accelerometer ({}): max |A - A_true| = {:.2e}, max |b - b_true| = {:.2e} g\n", ca.method,
+        fmt::print(out_stream(), "Recovered against the truth (method chosen by auto):\n");
+        fmt::print(out_stream(), "  accelerometer ({}): max |A - A_true| = {:.2e}, max |b - b_true| = {:.2e} g\n", ca.method,
                    max_abs(ca.A - ta.A), max_abs(ca.b - ta.b));
-        fmt::print("  gyroscope ({}):       max |b - b_true| = {:.2e} rad/s\n", cg.method, max_abs(cg.b - tg.b));
+        fmt::print(out_stream(), "  gyroscope ({}):       max |b - b_true| = {:.2e} rad/s\n", cg.method, max_abs(cg.b - tg.b));
         fmt::print(
-            "  magnetometer ({}): max |A^T A - A_true^T A_true| / H^2 = {:.2e}, max |b - b_true| = {:.3f} uT "
+            out_stream(), "  magnetometer ({}): max |A^T A - A_true^T A_true| / H^2 = {:.2e}, max |b - b_true| = {:.3f} uT "
             "(|b_true| = {:.0f} uT), H = {:.3f} uT (true {})\n",
             cm.method,
             max_abs(cm.A.transpose() * cm.A -
@@ -103,7 +103,7 @@ Command add_demo_command(CLI::App& root) {
                                 io::write_calibration((dir / "truth.json").string(), truth)}) {
             if (!s) return fail(s.error());
           }
-          fmt::print("\nwritten: {0}/six-position.csv {0}/tumble.csv {0}/cal.json {0}/truth.json\n", f->out_dir);
+          fmt::print(out_stream(), "\nwritten: {0}/six-position.csv {0}/tumble.csv {0}/cal.json {0}/truth.json\n", f->out_dir);
         }
         return kExitOk;
       }};

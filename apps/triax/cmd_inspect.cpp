@@ -72,18 +72,18 @@ Command add_inspect_command(CLI::App& root) {
               for (const auto& p : contents->parameters) parameters[p.name] = p.value;
               j["parameters"] = parameters;
               j["warnings"] = contents->warnings;
-              fmt::print("{}\n", j.dump(2));
+              fmt::print(out_stream(), "{}\n", j.dump(2));
               return kExitOk;
             }
-            fmt::print("{}: {}", f->input, contents->format);
-            for (const auto& d : contents->description) fmt::print(", {}", d);
-            fmt::print("\n{} parameters; {} streams triax reads:\n", contents->parameters.size(),
+            fmt::print(out_stream(), "{}: {}", f->input, contents->format);
+            for (const auto& d : contents->description) fmt::print(out_stream(), ", {}", d);
+            fmt::print(out_stream(), "\n{} parameters; {} streams triax reads:\n", contents->parameters.size(),
                        contents->streams.size());
-            fmt::print("  {:<26} {:>8} {:>10} {:>12} {:>12}  {}\n", "stream", "samples", "rate Hz", "first s", "last s",
+            fmt::print(out_stream(), "  {:<26} {:>8} {:>10} {:>12} {:>12}  {}\n", "stream", "samples", "rate Hz", "first s", "last s",
                        "holds");
             for (const auto& s : contents->streams) {
               fmt::print(
-                  "  {:<26} {:>8} {:>10.4g} {:>12.6f} {:>12.6f}  {}{}{}\n", s.name, s.count, s.rate_hz,
+                  out_stream(), "  {:<26} {:>8} {:>10.4g} {:>12.6f} {:>12.6f}  {}{}{}\n", s.name, s.count, s.rate_hz,
                   static_cast<double>(s.first_ns) * 1e-9, static_cast<double>(s.last_ns) * 1e-9, sensors_text(s),
                   s.device_id ? fmt::format(", device id {}", *s.device_id) : "",
                   s.skipped > 0 ? fmt::format(" ({} skipped: not finite, or a stamp not advancing)", s.skipped) : "");
@@ -93,7 +93,7 @@ Command add_inspect_command(CLI::App& root) {
               const std::string line = fmt::format("{}: {}", s.topic, s.note);
               if (!s.note.empty() && std::find(notes.begin(), notes.end(), line) == notes.end()) notes.push_back(line);
             }
-            for (const auto& n : notes) fmt::print("  {}\n", n);
+            for (const auto& n : notes) fmt::print(out_stream(), "  {}\n", n);
             return kExitOk;
           }};
 }

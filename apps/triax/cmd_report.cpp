@@ -229,14 +229,14 @@ Command add_report_command(CLI::App& root) {
         const std::string html = html_page(data);
         if (auto s = io::write_file_atomically(f->output, html); !s) return fail(s.error());
         const auto ids = figure_ids(data);
-        fmt::print("report of {} written to {} ({} figures, {:.2f} MB)\n", source, f->output, ids.size(),
+        fmt::print(out_stream(), "report of {} written to {} ({} figures, {:.2f} MB)\n", source, f->output, ids.size(),
                    static_cast<double>(html.size()) / 1e6);
         for (const auto& item : data["summary"]) {
-          fmt::print("  {}: {}\n", item["sensor"].get<std::string>(), item["status"].get<std::string>());
+          fmt::print(out_stream(), "  {}: {}\n", item["sensor"].get<std::string>(), item["status"].get<std::string>());
         }
         if (!f->png.empty()) {
           if (auto s = write_pngs(f->output, ids, f->png); !s) return fail(s.error());
-          fmt::print("  {} figures written to {}/\n", ids.size(), f->png);
+          fmt::print(out_stream(), "  {} figures written to {}/\n", ids.size(), f->png);
         }
         return kExitOk;
       }};

@@ -52,7 +52,7 @@ int run_export(const io::CalibrationFile& file, const ExportFlags& flags, const 
   const std::string text = io::render_export(*target, *sensors, errors, options, source);
   const bool to_stdout = flags.output.empty() || flags.output == "-";
   if (to_stdout) {
-    fmt::print("{}", text);
+    fmt::print(out_stream(), "{}", text);
   } else if (auto s = io::write_file_atomically(flags.output, text); !s) {
     return fail(s.error());
   }
@@ -70,12 +70,12 @@ int run_export(const io::CalibrationFile& file, const ExportFlags& flags, const 
       line += fmt::format("; error RMS {:.4g} {} {}", errors[i].rms, s.unit, errors[i].basis);
     }
     if (to_stdout) {
-      fmt::print(stderr, "{}\n", line);
+      fmt::print(err_stream(), "{}\n", line);
     } else {
-      fmt::print("{}\n", line);
+      fmt::print(out_stream(), "{}\n", line);
     }
   }
-  if (!to_stdout) fmt::print("written to {}\n", flags.output);
+  if (!to_stdout) fmt::print(out_stream(), "written to {}\n", flags.output);
   return kExitOk;
 }
 

@@ -12,8 +12,9 @@ messages.
     print(cal.A, cal.b, cal.norm_rms_after)
 """
 from ._triax import (CONVENTION, Calibration, Recording, ThermalCalibration, __version__, allan, calibrate_accel,
-                     calibrate_gyro, calibrate_imu, calibrate_mag, calibrate_thermal, inspect, read, static_intervals)
+                     calibrate_gyro, calibrate_imu, calibrate_mag, calibrate_thermal, inspect, read, run_command,
+                     static_intervals)
 
 __all__ = ["CONVENTION", "Calibration", "Recording", "ThermalCalibration", "__version__", "allan", "calibrate_accel",
            "calibrate_gyro", "calibrate_imu", "calibrate_mag", "calibrate_thermal", "inspect", "read",
-           "static_intervals"]
+           "run_command", "static_intervals"]
