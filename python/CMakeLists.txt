@@ -4,7 +4,9 @@ target_link_libraries(_triax PRIVATE triax_commands triax::triax fmt::fmt triax_
 # The package in the build tree: build/python/triax/{__init__.py, __init__.pyi, py.typed, _triax*.so}.
 set(TRIAX_PY_DIR ${PROJECT_BINARY_DIR}/python/triax)
 set_target_properties(_triax PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${TRIAX_PY_DIR})
-foreach(f __init__.py __init__.pyi py.typed)
+set(TRIAX_PY_FILES __init__.py __init__.pyi py.typed fleet/__init__.py fleet/__main__.py fleet/inputs.py
+    fleet/outliers.py fleet/records.py fleet/report.py fleet/fleet.js fleet/run.py fleet/table.py fleet/unit_task.py)
+foreach(f ${TRIAX_PY_FILES})
   configure_file(triax/${f} ${TRIAX_PY_DIR}/${f} COPYONLY)
 endforeach()
 
@@ -16,10 +18,18 @@ if(NOT TRIAX_PYTHON_INSTALL_DIR)
     OUTPUT_VARIABLE TRIAX_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 install(TARGETS _triax LIBRARY DESTINATION ${TRIAX_PYTHON_INSTALL_DIR}/triax)
-install(FILES triax/__init__.py triax/__init__.pyi triax/py.typed DESTINATION ${TRIAX_PYTHON_INSTALL_DIR}/triax)
+foreach(f ${TRIAX_PY_FILES})
+  get_filename_component(sub ${f} DIRECTORY)
+  install(FILES triax/${f} DESTINATION ${TRIAX_PYTHON_INSTALL_DIR}/triax/${sub})
+endforeach()
 
 if(TRIAX_BUILD_TESTS)
   add_test(NAME python_tests COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRIAX_BINARY=$<TARGET_FILE:triax_cli>")
+  # The fleet page (python3 -m triax.fleet report) in the browser test's Chromium.
+  add_test(NAME browser_fleet_report
+    COMMAND ${TRIAX_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/fleet.test.mjs ${Python3_EXECUTABLE}
+            $<TARGET_FILE:triax_cli> ${PROJECT_BINARY_DIR}/test-artifacts)
+  set_tests_properties(browser_fleet_report PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <optional>
 
+#include "report_assets.hpp"
 #include "run_cli.hpp"
 #include "output_streams.hpp"
 #include "triax/core/version.hpp"
@@ -619,4 +620,16 @@ PYBIND11_MODULE(_triax, m) {
       py::arg("args"),
       "Runs a triax command in this process, as `triax ARGS...` would: (exit status, what it printed, its messages). "
       "The same code as the executable, so the same outputs to the last bit; without the GIL.");
+
+  m.def(
+      "report_assets",
+      [] {
+        py::dict a;
+        a["uplot_version"] = cli::assets::kUplotVersion;
+        a["uplot_js"] = cli::assets::kUplotJs;
+        a["uplot_css"] = cli::assets::kUplotCss;
+        a["report_css"] = cli::assets::kReportCss;
+        return a;
+      },
+      "The report's plotting library and style sheet (uPlot, vendored at build time), for pages made in Python.");
 }
