@@ -23,7 +23,7 @@ def _read_results(results: str) -> tuple[dict, list[dict[str, Any]]]:
             raise ValueError(f"{p}: not found (RESULTS is the folder `python3 -m triax.fleet calibrate -o` wrote)")
     with open(summary_path, encoding="utf-8") as f:
         summary = json.load(f)
-    frame = pandas.read_csv(table_path, keep_default_na=False, na_values=[""])
+    frame = pandas.read_csv(table_path, keep_default_na=False, na_values=[""], float_precision="round_trip")
     rows = []
     for r in frame.to_dict("records"):
         rows.append({k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items()})

@@ -92,8 +92,9 @@ def _start_cluster(workers: Optional[int], scheduler: Optional[str]):
 
     if scheduler:
         return Client(scheduler), None
+    # Port 0 for its web server: a second fleet on the machine would otherwise complain of 8787.
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=":0", silence_logs=logging.ERROR)
     return Client(cluster), cluster
 
 
