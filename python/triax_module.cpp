@@ -9,9 +9,9 @@
 #include <cmath>
 #include <optional>
 
+#include "output_streams.hpp"
 #include "report_assets.hpp"
 #include "run_cli.hpp"
-#include "output_streams.hpp"
 #include "triax/core/version.hpp"
 #include "triax/fit/calibrate.hpp"
 #include "triax/fit/imu_calibration.hpp"

@@ -279,7 +279,8 @@ Command add_allan_command(CLI::App& root) {
               return kExitOk;
             }
             if (auto s = io::write_file_atomically(f->output, text); !s) return fail(s.error());
-            fmt::print(out_stream(), "{}written to {}{}\n", summary, f->output, f->kalibr.empty() ? "" : " and " + f->kalibr);
+            fmt::print(out_stream(), "{}written to {}{}\n", summary, f->output,
+                       f->kalibr.empty() ? "" : " and " + f->kalibr);
             return kExitOk;
           }};
 }

@@ -43,7 +43,8 @@ Command add_apply_command(CLI::App& root) {
               names += fmt::format("{}{}{}", names.empty() ? "" : ", ", to_string(s),
                                    thermal ? " (and its temperature)" : "");
             }
-            fmt::print(out_stream(), "{}: calibrated {} in {} rows, written to {}\n", f->input, names, result->rows, f->output);
+            fmt::print(out_stream(), "{}: calibrated {} in {} rows, written to {}\n", f->input, names, result->rows,
+                       f->output);
             return kExitOk;
           }};
 }

@@ -212,8 +212,8 @@ int calibrate_imu_command(const ImuRequest& r) {
   } else {
     if (auto s = io::write_calibration(r.output, file); !s) return fail(s.error());
     fmt::print(out_stream(), "IMU of {}: {} samples, {:.1f} s\n", source, rec.size(), rec.time_s(rec.size() - 1));
-    fmt::print(out_stream(), "  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s, summary.initial_end_s,
-               summary.initial_source);
+    fmt::print(out_stream(), "  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s,
+               summary.initial_end_s, summary.initial_source);
     fmt::print(out_stream(), "  still threshold {} x the noise variance (sweep: ", cal->threshold_factor);
     for (std::size_t k = 0; k < cal->sweep.size(); ++k) {
       const auto& t = cal->sweep[k];

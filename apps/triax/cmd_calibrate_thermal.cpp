@@ -103,8 +103,8 @@ void print_thermal(const ThermalCalibration& t) {
   std::string terms = "c0";
   for (int k = 1; k <= t.order; ++k) terms += fmt::format(" + c{}{}", k, powers[k]);
   fmt::print(out_stream(), "{}: order {} ({})\n", to_string(t.sensor), t.order, t.order_reason);
-  fmt::print(out_stream(), "  bias(T) = {}, u = T - {:.2f} deg C, T clamped to {:.2f}..{:.2f}{}\n", terms, t.T_ref, t.T_min, t.T_max,
-             t.unit.empty() ? "" : fmt::format("; in {} per deg C^k", t.unit));
+  fmt::print(out_stream(), "  bias(T) = {}, u = T - {:.2f} deg C, T clamped to {:.2f}..{:.2f}{}\n", terms, t.T_ref,
+             t.T_min, t.T_max, t.unit.empty() ? "" : fmt::format("; in {} per deg C^k", t.unit));
   for (int a = 0; a < 3; ++a) {
     const auto& c = t.coefficients[static_cast<std::size_t>(a)];
     const auto& s = t.coefficients_std[static_cast<std::size_t>(a)];
@@ -119,12 +119,12 @@ void print_thermal(const ThermalCalibration& t) {
     hi = hi.cwiseMax(t.bias_change(T));
     worst_std = worst_std.cwiseMax(t.bias_change_std(T));
   }
-  fmt::print(
-      out_stream(), "  bias change over the range: x {:.3g} to {:.3g}, y {:.3g} to {:.3g}, z {:.3g} to {:.3g} (error at most "
-      "{})\n",
-      lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], vector_text(worst_std));
-  fmt::print(out_stream(), "  residual RMS of the bin means {}; errors x{:.3g} the white-noise figure\n", vector_text(t.residual_rms),
-             t.noise_inflation);
+  fmt::print(out_stream(),
+             "  bias change over the range: x {:.3g} to {:.3g}, y {:.3g} to {:.3g}, z {:.3g} to {:.3g} (error at most "
+             "{})\n",
+             lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], vector_text(worst_std));
+  fmt::print(out_stream(), "  residual RMS of the bin means {}; errors x{:.3g} the white-noise figure\n",
+             vector_text(t.residual_rms), t.noise_inflation);
   if (t.hysteresis) {
     fmt::print(out_stream(), "  warm-up against cool-down: up to {} (+- {})\n", vector_text(*t.hysteresis),
                vector_text(*t.hysteresis_std));
@@ -190,10 +190,11 @@ int calibrate_thermal_command(const ThermalRequest& r) {
   }
   if (auto s = io::write_calibration(r.output, file); !s) return fail(s.error());
   const double share = 100.0 * static_cast<double>(fit->moving_samples) / static_cast<double>(rec->size());
-  fmt::print(
-      out_stream(), "thermal calibration of {}: {} still samples in {} interval{} ({:.1f} % left out as moving), {:.2f} to "
-      "{:.2f} deg C\n",
-      r.input, fit->still_samples, fit->intervals, fit->intervals == 1 ? "" : "s", share, fit->T_min, fit->T_max);
+  fmt::print(out_stream(),
+             "thermal calibration of {}: {} still samples in {} interval{} ({:.1f} % left out as moving), {:.2f} to "
+             "{:.2f} deg C\n",
+             r.input, fit->still_samples, fit->intervals, fit->intervals == 1 ? "" : "s", share, fit->T_min,
+             fit->T_max);
   for (const auto& t : fit->sensors) print_thermal(t);
   fmt::print(out_stream(), "  written to {}\n", r.output);
   if (!r.exported.target.empty()) return run_export(file, r.exported, {}, r.output);

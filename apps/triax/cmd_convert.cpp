@@ -32,7 +32,8 @@ Command add_convert_command(CLI::App& root) {
             if (!rec) return fail(rec.error());
             if (auto s = io::write_recording_csv(f->output, *rec); !s) return fail(s.error());
             if (f->output != "-") {
-              fmt::print(out_stream(), "{}: {} samples at {:.6g} Hz written to {}\n", f->input, rec->size(), rec->rate_hz, f->output);
+              fmt::print(out_stream(), "{}: {} samples at {:.6g} Hz written to {}\n", f->input, rec->size(),
+                         rec->rate_hz, f->output);
             }
             return kExitOk;
           }};

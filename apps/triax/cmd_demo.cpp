@@ -43,11 +43,11 @@ Command add_demo_command(CLI::App& root) {
         const io::Recording six_rec = sim::to_recording(*six_sim, "six-position.csv");
         const io::Recording tumble_rec = sim::to_recording(*tumble_sim, "tumble.csv");
 
-        fmt::print(
-            out_stream(), "triax demo (seed {}): simulated IMU, accel noise {} g, gyro noise {} rad/s, mag noise {} uT,\n"
-            "hard iron {} uT, soft iron +-{:.0f} %, field {} uT\n\n",
-            f->seed, six.accel_noise, six.gyro_noise, tumble.mag_noise, tumble.hard_iron, 100 * tumble.soft_iron,
-            tumble.field);
+        fmt::print(out_stream(),
+                   "triax demo (seed {}): simulated IMU, accel noise {} g, gyro noise {} rad/s, mag noise {} uT,\n"
+                   "hard iron {} uT, soft iron +-{:.0f} %, field {} uT\n\n",
+                   f->seed, six.accel_noise, six.gyro_noise, tumble.mag_noise, tumble.hard_iron, 100 * tumble.soft_iron,
+                   tumble.field);
 
         CalibrateOptions co;
         io::CalibrationFile cal;
@@ -67,7 +67,8 @@ Command add_demo_command(CLI::App& root) {
         if (!table2) return fail(table2.error());
         fmt::print(out_stream(), "Table 1: accelerometer, six-position recording ({} s)\n{}", six_rec.size() / 100,
                    comparison_text(*table1));
-        fmt::print(out_stream(), "Table 2: magnetometer, tumble ({} s)\n{}", tumble_rec.size() / 100, comparison_text(*table2));
+        fmt::print(out_stream(), "Table 2: magnetometer, tumble ({} s)\n{}", tumble_rec.size() / 100,
+                   comparison_text(*table2));
 
         const auto& ta = *six_sim->truth[0];
         const auto& tg = *six_sim->truth[1];
@@ -76,17 +77,18 @@ Command add_demo_command(CLI::App& root) {
         const auto& cg = *cal[Sensor::gyroscope];
         const auto& cm = *cal[Sensor::magnetometer];
         fmt::print(out_stream(), "Recovered against the truth (method chosen by auto):\n");
-        fmt::print(out_stream(), "  accelerometer ({}): max |A - A_true| = {:.2e}, max |b - b_true| = {:.2e} g\n", ca.method,
-                   max_abs(ca.A - ta.A), max_abs(ca.b - ta.b));
-        fmt::print(out_stream(), "  gyroscope ({}):       max |b - b_true| = {:.2e} rad/s\n", cg.method, max_abs(cg.b - tg.b));
-        fmt::print(
-            out_stream(), "  magnetometer ({}): max |A^T A - A_true^T A_true| / H^2 = {:.2e}, max |b - b_true| = {:.3f} uT "
-            "(|b_true| = {:.0f} uT), H = {:.3f} uT (true {})\n",
-            cm.method,
-            max_abs(cm.A.transpose() * cm.A -
-                    tm.A.transpose() * tm.A * (cm.reference * cm.reference) / (tm.reference * tm.reference)) /
-                (cm.reference * cm.reference),
-            max_abs(cm.b - tm.b), tm.b.norm(), cm.reference, tm.reference);
+        fmt::print(out_stream(), "  accelerometer ({}): max |A - A_true| = {:.2e}, max |b - b_true| = {:.2e} g\n",
+                   ca.method, max_abs(ca.A - ta.A), max_abs(ca.b - ta.b));
+        fmt::print(out_stream(), "  gyroscope ({}):       max |b - b_true| = {:.2e} rad/s\n", cg.method,
+                   max_abs(cg.b - tg.b));
+        fmt::print(out_stream(),
+                   "  magnetometer ({}): max |A^T A - A_true^T A_true| / H^2 = {:.2e}, max |b - b_true| = {:.3f} uT "
+                   "(|b_true| = {:.0f} uT), H = {:.3f} uT (true {})\n",
+                   cm.method,
+                   max_abs(cm.A.transpose() * cm.A -
+                           tm.A.transpose() * tm.A * (cm.reference * cm.reference) / (tm.reference * tm.reference)) /
+                       (cm.reference * cm.reference),
+                   max_abs(cm.b - tm.b), tm.b.norm(), cm.reference, tm.reference);
 
         if (!f->out_dir.empty()) {
           std::error_code ec;
@@ -103,7 +105,8 @@ Command add_demo_command(CLI::App& root) {
                                 io::write_calibration((dir / "truth.json").string(), truth)}) {
             if (!s) return fail(s.error());
           }
-          fmt::print(out_stream(), "\nwritten: {0}/six-position.csv {0}/tumble.csv {0}/cal.json {0}/truth.json\n", f->out_dir);
+          fmt::print(out_stream(), "\nwritten: {0}/six-position.csv {0}/tumble.csv {0}/cal.json {0}/truth.json\n",
+                     f->out_dir);
         }
         return kExitOk;
       }};

@@ -91,7 +91,8 @@ Command add_evaluate_command(CLI::App& root) {
               if (s.drift) {
                 const ThermalDrift& d = *s.drift;
                 fmt::print(
-                    out_stream(), "{}, drift with temperature ({:.1f} to {:.1f} deg C; RMS of {} one-minute still means about their "
+                    out_stream(),
+                    "{}, drift with temperature ({:.1f} to {:.1f} deg C; RMS of {} one-minute still means about their "
                     "interval's): before {}, after {}\n",
                     to_string(s.sensor), d.T_min, d.T_max, d.minutes, vector_text(d.before), vector_text(d.after));
               }
@@ -101,15 +102,18 @@ Command add_evaluate_command(CLI::App& root) {
                            vector_text(s.before.still_rms), vector_text(s.after.still_rms));
                 continue;
               }
-              fmt::print(out_stream(), "{}, {} samples, reference {:.6g}\n", to_string(s.sensor), s.samples, s.reference);
+              fmt::print(out_stream(), "{}, {} samples, reference {:.6g}\n", to_string(s.sensor), s.samples,
+                         s.reference);
               fmt::print(out_stream(), "  {:>28} {:>10} {:>10}\n", "", "before", "after");
               if (s.six_position) {
                 const char* rows[3] = {"x", "y", "z"};
                 for (int r = 0; r < 3; ++r) {
-                  fmt::print(out_stream(), "  {:>28} {:>10.5f} {:>10.5f}\n", fmt::format("RMS calibrated - expected, {}", rows[r]),
-                             (*s.before.axis_rms)[r], (*s.after.axis_rms)[r]);
+                  fmt::print(out_stream(), "  {:>28} {:>10.5f} {:>10.5f}\n",
+                             fmt::format("RMS calibrated - expected, {}", rows[r]), (*s.before.axis_rms)[r],
+                             (*s.after.axis_rms)[r]);
                 }
-                fmt::print(out_stream(), "  {:>28} {:>10.5f} {:>10.5f}\n", "all", *s.before.overall_rms, *s.after.overall_rms);
+                fmt::print(out_stream(), "  {:>28} {:>10.5f} {:>10.5f}\n", "all", *s.before.overall_rms,
+                           *s.after.overall_rms);
               }
               fmt::print(out_stream(), "  {:>28} {:>10.5f} {:>10.5f}\n", "RMS of 1 - |x|/reference", s.before.norm_rms,
                          s.after.norm_rms);

@@ -79,8 +79,8 @@ Command add_inspect_command(CLI::App& root) {
             for (const auto& d : contents->description) fmt::print(out_stream(), ", {}", d);
             fmt::print(out_stream(), "\n{} parameters; {} streams triax reads:\n", contents->parameters.size(),
                        contents->streams.size());
-            fmt::print(out_stream(), "  {:<26} {:>8} {:>10} {:>12} {:>12}  {}\n", "stream", "samples", "rate Hz", "first s", "last s",
-                       "holds");
+            fmt::print(out_stream(), "  {:<26} {:>8} {:>10} {:>12} {:>12}  {}\n", "stream", "samples", "rate Hz",
+                       "first s", "last s", "holds");
             for (const auto& s : contents->streams) {
               fmt::print(
                   out_stream(), "  {:<26} {:>8} {:>10.4g} {:>12.6f} {:>12.6f}  {}{}{}\n", s.name, s.count, s.rate_hz,

@@ -72,8 +72,8 @@ int simulate_noise_file(const Flags& f, double duration_s) {
     if (!f.filter.empty()) j["filter"] = f.filter;
     if (auto status = io::write_file_atomically(f.truth, j.dump(2) + "\n"); !status) return fail(status.error());
   }
-  fmt::print(out_stream(), "{}: still {} noise, seed {}, {} samples ({:.0f} s at {:.6g} Hz)\n", f.output, to_string(s), o.seed, n,
-             duration_s, o.rate_hz);
+  fmt::print(out_stream(), "{}: still {} noise, seed {}, {} samples ({:.0f} s at {:.6g} Hz)\n", f.output, to_string(s),
+             o.seed, n, duration_s, o.rate_hz);
   return kExitOk;
 }
 
@@ -94,7 +94,8 @@ int simulate_thermal_file(const sim::ThermalSimulationOptions& o, const std::str
     file.thermal[static_cast<int>(Sensor::gyroscope)] = simulation->gyro_thermal;
     if (auto s = io::write_calibration(truth, file); !s) return fail(s.error());
   }
-  fmt::print(out_stream(), "{}: thermal scenario, seed {}, {} samples ({:.0f} s at {:.6g} Hz), {:g} to {:g} deg C and back{}\n",
+  fmt::print(out_stream(),
+             "{}: thermal scenario, seed {}, {} samples ({:.0f} s at {:.6g} Hz), {:g} to {:g} deg C and back{}\n",
              output, o.seed, simulation->recording.size(), o.duration_s, o.rate_hz, o.T_start, o.T_peak,
              truth.empty() ? "" : fmt::format("; truth in {}", truth));
   return kExitOk;
@@ -234,9 +235,10 @@ Command add_simulate_command(CLI::App& root) {
               truth.sensors = simulation->truth;
               if (auto s = io::write_calibration(f->truth, truth); !s) return fail(s.error());
             }
-            fmt::print(out_stream(), "{}: {} scenario, seed {}, {} samples ({:.1f} s at {:.6g} Hz), {} still poses{}\n", f->output,
-                       f->scenario, o.seed, rec.size(), static_cast<double>(rec.size()) / o.rate_hz, o.rate_hz,
-                       simulation->still.size(), f->truth.empty() ? "" : fmt::format("; truth in {}", f->truth));
+            fmt::print(out_stream(), "{}: {} scenario, seed {}, {} samples ({:.1f} s at {:.6g} Hz), {} still poses{}\n",
+                       f->output, f->scenario, o.seed, rec.size(), static_cast<double>(rec.size()) / o.rate_hz,
+                       o.rate_hz, simulation->still.size(),
+                       f->truth.empty() ? "" : fmt::format("; truth in {}", f->truth));
             return kExitOk;
           }};
 }

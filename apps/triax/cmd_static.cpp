@@ -47,21 +47,22 @@ Command add_static_command(CLI::App& root) {
               fmt::print(out_stream(), "{}\n", j.dump(2));
               return kExitOk;
             }
-            fmt::print(out_stream(), "{}: {} samples at {:.6g} Hz, {} still interval{}\n", f->input, rec->size(), rec->rate_hz,
-                       det->intervals.size(), det->intervals.size() == 1 ? "" : "s");
+            fmt::print(out_stream(), "{}: {} samples at {:.6g} Hz, {} still interval{}\n", f->input, rec->size(),
+                       rec->rate_hz, det->intervals.size(), det->intervals.size() == 1 ? "" : "s");
             fmt::print(out_stream(), "noise level from the {}", det->noise_source);
             if (det->initial) {
-              fmt::print(out_stream(), " ({:.2f}-{:.2f} s)", rec->time_s(det->initial->first), rec->time_s(det->initial->second - 1));
+              fmt::print(out_stream(), " ({:.2f}-{:.2f} s)", rec->time_s(det->initial->first),
+                         rec->time_s(det->initial->second - 1));
             }
             fmt::print(out_stream(), "\n");
             const Sensor shown = rec->has(Sensor::accelerometer) ? Sensor::accelerometer : Sensor::gyroscope;
-            fmt::print(out_stream(), "{:>4} {:>10} {:>10} {:>8}   mean {} (x, y, z)\n", "#", "start s", "end s", "samples",
-                       to_string(shown));
+            fmt::print(out_stream(), "{:>4} {:>10} {:>10} {:>8}   mean {} (x, y, z)\n", "#", "start s", "end s",
+                       "samples", to_string(shown));
             int k = 0;
             for (const auto& iv : det->intervals) {
               const auto& m = *iv.mean[static_cast<std::size_t>(shown)];
-              fmt::print(out_stream(), "{:>4} {:>10.3f} {:>10.3f} {:>8}   {:12.6g} {:12.6g} {:12.6g}\n", ++k, rec->time_s(iv.begin),
-                         rec->time_s(iv.end - 1), iv.size(), m[0], m[1], m[2]);
+              fmt::print(out_stream(), "{:>4} {:>10.3f} {:>10.3f} {:>8}   {:12.6g} {:12.6g} {:12.6g}\n", ++k,
+                         rec->time_s(iv.begin), rec->time_s(iv.end - 1), iv.size(), m[0], m[1], m[2]);
             }
             return kExitOk;
           }};

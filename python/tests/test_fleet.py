@@ -201,3 +201,33 @@ def test_run_command_prints_what_the_executable_prints(fleet, tmp_path):
     assert (status, out, err) == (exe.returncode, exe.stdout, exe.stderr)
     status, out, err = triax.run_command(["calibrate", "mag", str(tmp_path / "none.csv"), "-o", "x.json"])
     assert status == 2 and out == "" and "none.csv: cannot open" in err
+
+
+def crash_on_unit_03(unit, path, sensor, flags):
+    """The library crashing the process on one unit (as a segmentation fault would)."""
+    from triax.fleet.unit_task import calibrate_unit
+
+    if unit == "unit-03":
+        os._exit(139)
+    return calibrate_unit(unit, path, sensor, flags)
+
+
+def test_a_unit_that_crashes_its_worker_is_a_failure_with_the_reason(fleet, tmp_path, monkeypatch):
+    import dask
+
+    import triax.fleet.run
+
+    monkeypatch.setattr(triax.fleet.run, "calibrate_unit", crash_on_unit_03)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                                           silence_logs=50)
+        with distributed.Client(cluster) as c:
+            table = triax.fleet.calibrate(os.path.join(fleet, "unit-0*.csv"), "mag", c, results=str(tmp_path / "r"))
+        cluster.close()
+    assert len(table) == 9
+    crashed = table[table["unit"] == "unit-03"].iloc[0]
+    assert crashed["status"] == "failed" and "the worker calibrating this unit died" in crashed["reason"]
+    others = table[table["unit"] != "unit-03"]
+    assert (others["status"] == "ok").all(), list(others["reason"])
+    with open(tmp_path / "r" / "units" / "unit-03.record.json") as f:
+        assert json.load(f)["transient"] is True  # tried again by the next run

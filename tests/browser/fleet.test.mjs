@@ -11,13 +11,8 @@ import { execFileSync, spawnSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 
-let chromium;
-try {
-  ({ chromium } = await import("playwright-core"));
-} catch {
-  console.error("playwright-core is not installed: run `npm ci --prefix tests/browser` (scripts/test.sh does)");
-  process.exit(1);
-}
+import { launch, openDrawn } from "./open_page.mjs";
+
 const [python, triax, artefacts] = process.argv.slice(2);
 if (!python || !triax || !artefacts) {
   console.error("usage: node fleet.test.mjs PYTHON TRIAX_BINARY ARTEFACT_DIR");
@@ -47,18 +42,8 @@ check(run.status === 1, `fleet calibrate exited ${run.status} (1 expected: a uni
 execFileSync(python, ["-m", "triax.fleet", "report", results], { stdio: "inherit" });
 const html = path.join(results, "fleet.html");
 
-const browser = await chromium.launch({
-  executablePath: process.env.TRIAX_CHROMIUM || "/usr/bin/chromium",
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"],
-});
-const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
-const errors = [];
-page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
-page.on("pageerror", (e) => errors.push(e.message));
-page.on("requestfailed", (r) => errors.push("request failed: " + r.url()));
-await page.goto("file://" + path.resolve(html));
-await page.waitForFunction(() => window.triaxReady === true, null, { timeout: 30000 });
+const { browser, page, errors } = await launch();
+await openDrawn(page, path.resolve(html));
 const figures = await page.evaluate(() =>
   Object.entries(window.triaxFigures).map(([id, f]) => {
     let inked = 0;

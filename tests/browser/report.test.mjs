@@ -10,13 +10,7 @@ import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 
-let chromium;
-try {
-  ({ chromium } = await import("playwright-core"));
-} catch {
-  console.error("playwright-core is not installed: run `npm ci --prefix tests/browser` (scripts/test.sh does)");
-  process.exit(1);
-}
+import { launch, openDrawn } from "./open_page.mjs";
 
 const [triax, artefacts] = process.argv.slice(2);
 if (!triax || !artefacts) {
@@ -39,21 +33,8 @@ execFileSync(triax, ["report", rec, "--imu", "-o", html, "--png", pngDir], { std
 const bytes = fs.statSync(html).size;
 check(bytes < 5e6, `the report is ${bytes} bytes, over 5 MB`);
 
-const executablePath = process.env.TRIAX_CHROMIUM || "/usr/bin/chromium";
-const browser = await chromium.launch({
-  executablePath,
-  args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync"],
-});
-const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
-const errors = [];
-page.on("console", (m) => m.type() === "error" && errors.push(m.text()));
-page.on("pageerror", (e) => errors.push(e.message));
-page.on("requestfailed", (r) => errors.push("request failed: " + r.url()));
-const start = Date.now();
-await page.goto("file://" + path.resolve(html));
-await page.waitForFunction(() => window.triaxReady === true, null, { timeout: 30000 });
-const drawnMs = Date.now() - start;
+const { browser, page, errors } = await launch();
+const drawnMs = await openDrawn(page, path.resolve(html));
 
 const figures = await page.evaluate(() =>
   Object.entries(window.triaxFigures).map(([id, f]) => {

@@ -72,15 +72,21 @@ def _reusable(found, sha: str, sensor: str, args: list[str], version: str, retry
     return same and not (failed and (retry_failed or record.get("transient")))
 
 
-def _failure_of(future) -> tuple[str, bool]:
-    """A task that did not return: the reason, and whether trying again may succeed."""
+def _outcome(future) -> tuple[Optional[dict], Optional[str]]:
+    """A finished task's result, or (None, why it has none). A result lost with its worker
+    after it was computed is waited for: the scheduler computes it again."""
     from distributed.scheduler import KilledWorker
 
-    exc = future.exception()
-    if isinstance(exc, KilledWorker):
-        return ("the worker calibrating this unit died each time it was tried (the library crashed or ran out of "
-                "memory on it)", True)
-    return f"{type(exc).__name__}: {exc}", False
+    try:
+        return future.result(), None
+    except KilledWorker:
+        return None, KILLED
+    except Exception as e:  # the task itself raised: a bug outside the library's errors
+        return None, f"{type(e).__name__}: {e}"
+
+
+KILLED = ("the worker calibrating this unit died each time it was tried (the library crashed or ran out of memory "
+          "on it)")
 
 
 def _start_cluster(workers: Optional[int], scheduler: Optional[str]):
@@ -171,33 +177,50 @@ def calibrate(paths: Union[str, Iterable[str]], sensor: str, client=None, *, res
 
 def _run_on_cluster(client, todo, sensor, cal_args, version, store, finish) -> None:
     """Submits every unit, saves each result as it arrives; Ctrl-C cancels the rest and keeps
-    what finished. A worker that dies costs only the unit it ran: the scheduler tries it
-    elsewhere (up to distributed.scheduler.allowed-failures times)."""
-    from distributed import as_completed
+    what finished. A worker that dies costs only the units it held: the scheduler tries them
+    elsewhere (up to distributed.scheduler.allowed-failures times), and those it gives up on are
+    tried once more each alone, so that a unit that crashes the library takes no other with it."""
+    from distributed import as_completed, wait
 
     flags_key = _flags_key(sensor, cal_args)
+
+    def submit(unit, sha, suffix=""):
+        return client.submit(calibrate_unit, unit.name, os.path.abspath(unit.path), sensor, cal_args,
+                             key=f"triax-fleet-{unit.name}-{sha[:12]}-{flags_key}{suffix}", pure=False)
+
+    def save(result, failure, unit, sha) -> None:
+        record = {"unit": unit.name, "input": unit.path, "sha256": sha, "sensor": sensor, "flags": cal_args,
+                  "triax_version": version, "finished": datetime.datetime.now(datetime.timezone.utc).isoformat()}
+        cal = None
+        if result is not None:
+            cal = result["cal"]
+            record.update(exit_status=result["exit_status"], stdout=result["stdout"], stderr=result["stderr"],
+                          failure=None, transient=False)
+        else:
+            record.update(exit_status=-1, stdout="", stderr="", failure=failure, transient=failure == KILLED)
+        if store:
+            store.save(record, cal)
+        finish(unit, record, cal, False)
+
     futures = {}
     for unit, sha in todo:
-        f = client.submit(calibrate_unit, unit.name, os.path.abspath(unit.path), sensor, cal_args,
-                          key=f"triax-fleet-{unit.name}-{sha[:12]}-{flags_key}", pure=False)
+        f = submit(unit, sha)
         futures[f.key] = (f, unit, sha)
+    suspects = []
     try:
         for f in as_completed([f for f, _, _ in futures.values()]):
             _, unit, sha = futures[f.key]
-            record = {"unit": unit.name, "input": unit.path, "sha256": sha, "sensor": sensor, "flags": cal_args,
-                      "triax_version": version, "finished": datetime.datetime.now(datetime.timezone.utc).isoformat()}
-            if f.status == "finished":
-                result = f.result()
-                cal = result["cal"]
-                record.update(exit_status=result["exit_status"], stdout=result["stdout"], stderr=result["stderr"],
-                              failure=None, transient=False)
+            result, failure = _outcome(f)
+            f.release()
+            if failure == KILLED:
+                suspects.append((unit, sha))
             else:
-                reason, transient = _failure_of(f)
-                cal = None
-                record.update(exit_status=-1, stdout="", stderr="", failure=reason, transient=transient)
-            if store:
-                store.save(record, cal)
-            finish(unit, record, cal, False)
+                save(result, failure, unit, sha)
+        for unit, sha in suspects:
+            f = submit(unit, sha, "-alone")
+            futures[f.key] = (f, unit, sha)
+            wait(f)
+            save(*_outcome(f), unit, sha)
             f.release()
     except BaseException:
         client.cancel([f for f, _, _ in futures.values()])
