@@ -231,3 +231,28 @@ def test_a_unit_that_crashes_its_worker_is_a_failure_with_the_reason(fleet, tmp_
     assert (others["status"] == "ok").all(), list(others["reason"])
     with open(tmp_path / "r" / "units" / "unit-03.record.json") as f:
         assert json.load(f)["transient"] is True  # tried again by the next run
+
+
+def test_ctrl_c_keeps_every_finished_unit(fleet, tmp_path):
+    import time
+
+    results = tmp_path / "r"
+    run = subprocess.Popen([sys.executable, "-m", "triax.fleet", "calibrate", "mag", fleet, "-o", str(results),
+                            "--workers", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    units = results / "units"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and len(list(units.glob("*.record.json")) if units.exists() else []) < 3:
+        time.sleep(0.02)
+    run.send_signal(signal.SIGINT)
+    out, err = run.communicate(timeout=60)
+    assert run.returncode == 130, (out, err)
+    assert "interrupted; every finished unit is in" in err
+    records = sorted(units.glob("*.record.json"))
+    assert 3 <= len(records) < UNITS + 2  # stopped part way
+    assert not list(units.glob(".tmp-*"))  # nothing half-written
+    for r in records:
+        record = json.loads(r.read_text())
+        if record["exit_status"] == 0:
+            json.loads((units / (record["unit"] + ".json")).read_text())
+    again = triax.fleet.calibrate(fleet, "mag", results=str(results), workers=1)
+    assert again["reused"].sum() == len(records) and len(again) == UNITS + 2
