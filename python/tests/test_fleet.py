@@ -175,7 +175,7 @@ def test_inputs_from_lists_globs_and_patterns(fleet, tmp_path):
         triax.fleet.units_of([os.path.join(fleet, "nothing-*.csv")])
 
 
-def test_the_command_line(fleet, tmp_path):
+def test_the_command_line(client, fleet, tmp_path):
     env = dict(os.environ)
     base = [sys.executable, "-m", "triax.fleet", "calibrate", "mag"]
     results = str(tmp_path / "cli")
@@ -186,6 +186,10 @@ def test_the_command_line(fleet, tmp_path):
     assert run.stderr == ""  # no progress bar when not a terminal
     with open(os.path.join(results, "fleet.json")) as f:
         assert json.load(f)["flags"] == ["--method", "li", "--field=48"]
+    # Joining a running cluster instead of starting one.
+    joined = subprocess.run(base + [os.path.join(fleet, "unit-1*.csv"), "-o", str(tmp_path / "joined"), "--scheduler",
+                                    client.scheduler.address], capture_output=True, text=True, env=env)
+    assert joined.returncode == 0 and joined.stdout.startswith("fleet of 10 units: 10 ok"), joined.stderr
     bogus = subprocess.run(base + [fleet, "-o", results, "--bogus", "1"], capture_output=True, text=True, env=env)
     assert bogus.returncode == 2 and "--bogus is an option neither of the fleet nor of `triax calibrate mag`" in bogus.stderr
     output = subprocess.run(base + [fleet, "-o", results, "--output-format", "x", "-o", "y"], capture_output=True,
