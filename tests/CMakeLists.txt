@@ -37,6 +37,7 @@ add_executable(triax_tests
   fit/mag_real_data_test.cpp
   fit/imu_calibration_test.cpp
   quality/evaluate_test.cpp
+  compare/compare_methods_test.cpp
   quality/heading_error_test.cpp
   sim/simulator_test.cpp
   geo/wmm_test.cpp
@@ -67,3 +68,9 @@ add_test(NAME browser_report
   COMMAND ${TRIAX_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report.test.mjs $<TARGET_FILE:triax_cli>
           ${PROJECT_BINARY_DIR}/test-artifacts)
 set_tests_properties(browser_report PROPERTIES TIMEOUT 300)
+
+# The layers hold: quality's include path reaches its own headers and not fit's.
+add_test(NAME layers_refuse_upward_includes
+  COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+          "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:triax_quality,INCLUDE_DIRECTORIES>,|>"
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layers -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/upward_include.cmake)

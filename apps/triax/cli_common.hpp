@@ -106,6 +106,7 @@ const std::string& command_line();
 
 }  // namespace triax::cli
 
+#include "triax/compare/compare_methods.hpp"
 #include "triax/quality/evaluate.hpp"
 
 namespace triax::cli {

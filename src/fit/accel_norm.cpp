@@ -14,19 +14,6 @@
 
 namespace triax {
 
-Eigen::Matrix3Xd still_samples(const Eigen::Matrix3Xd& x, const std::vector<StaticInterval>& intervals) {
-  Eigen::Index total = 0;
-  for (const auto& iv : intervals) total += static_cast<Eigen::Index>(iv.size());
-  Eigen::Matrix3Xd out(3, total);
-  Eigen::Index k = 0;
-  for (const auto& iv : intervals) {
-    const auto n = static_cast<Eigen::Index>(iv.size());
-    out.middleCols(k, n) = x.middleCols(static_cast<Eigen::Index>(iv.begin), n);
-    k += n;
-  }
-  return out;
-}
-
 double pose_spread(const std::vector<Eigen::Vector3d>& means, const Eigen::Vector3d& centre) {
   if (means.empty()) return 0.0;
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();

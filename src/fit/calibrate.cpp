@@ -25,12 +25,6 @@ bool method_allowed(Sensor sensor, Method method) {
 
 }  // namespace
 
-StaticOptions still_options_for(Sensor sensor, StaticOptions options) {
-  // The gyroscope's bias wants samples where it, too, sees no rotation.
-  if (sensor == Sensor::gyroscope) options.use_gyro = true;
-  return options;
-}
-
 Method automatic_method(Sensor sensor, const std::vector<StaticInterval>& intervals) {
   switch (sensor) {
     case Sensor::gyroscope:

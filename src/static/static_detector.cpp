@@ -167,4 +167,10 @@ Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOp
   return det;
 }
 
+StaticOptions still_options_for(Sensor sensor, StaticOptions options) {
+  // The gyroscope's bias wants samples where it, too, sees no rotation.
+  if (sensor == Sensor::gyroscope) options.use_gyro = true;
+  return options;
+}
+
 }  // namespace triax

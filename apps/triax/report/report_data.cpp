@@ -13,6 +13,7 @@
 #include "triax/noise/allan_curve.hpp"
 #include "triax/noise/noise_fit.hpp"
 #include "triax/quality/coverage.hpp"
+#include "triax/compare/compare_methods.hpp"
 #include "triax/quality/evaluate.hpp"
 
 namespace triax::cli {

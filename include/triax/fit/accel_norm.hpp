@@ -13,6 +13,7 @@
 #include "triax/core/expected.hpp"
 #include "triax/fit/method.hpp"
 #include "triax/model/upper_triangular.hpp"
+#include "triax/static/pose_axes.hpp"
 #include "triax/static/static_detector.hpp"
 
 namespace triax {
@@ -39,8 +40,5 @@ double pose_spread(const std::vector<Eigen::Vector3d>& means, const Eigen::Vecto
 
 Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vector<StaticInterval>& intervals,
                                      const FitOptions& options);
-
-// All still samples of the intervals, side by side.
-Eigen::Matrix3Xd still_samples(const Eigen::Matrix3Xd& x, const std::vector<StaticInterval>& intervals);
 
 }  // namespace triax

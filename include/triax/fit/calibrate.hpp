@@ -40,10 +40,6 @@ Expected<Calibration> fit_method(Method method, Sensor sensor, const Eigen::Matr
 // ever written.
 Status check_finite(const Calibration& cal);
 
-// The still-interval options a sensor's calibration uses: the gyroscope's own
-// calibration also requires a still gyroscope.
-StaticOptions still_options_for(Sensor sensor, StaticOptions options);
-
 // The magnetometer from its samples alone (no still intervals): auto and ml are the
 // trusted calibration of fit/mag_calibrator (with `trusted`'s model, loss and bounds);
 // li, merayo and frosio the paper's methods on every sample (frosio without a reference

@@ -14,7 +14,6 @@
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
-#include "triax/fit/calibrate.hpp"
 #include "triax/io/calibration_json.hpp"
 #include "triax/io/recording.hpp"
 #include "triax/static/static_detector.hpp"
@@ -27,6 +26,9 @@ struct Figures {
   double norm_rms = 0.0;                                // 1 - |x| / reference (accelerometer, magnetometer)
   Eigen::Vector3d still_rms = Eigen::Vector3d::Zero();  // gyroscope
 };
+
+// The figures of `cal` on `samples`; `expected` (the six-position readings) adds the per-axis RMS.
+Figures figures_of(const Calibration& cal, const Eigen::Matrix3Xd& samples, const Eigen::Matrix3Xd* expected);
 
 // Drift with temperature: the RMS, per axis, of the one-minute means of the still samples about
 // their still interval's mean, without and with the thermal correction (both through A and b
@@ -64,25 +66,5 @@ struct Evaluation {
 // Every sensor present in both the recording and the file (a thermal calibration applied where
 // the recording has temperatures).
 Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFile& file, const StaticOptions& still);
-
-// `triax compare`: every method, with and without mean removal, on one recording.
-struct MethodOutcome {
-  std::string method;  // "none" for the raw readings
-  bool centered = true;
-  std::optional<Calibration> calibration;
-  std::string failure;  // why there is no calibration
-  Figures figures;
-};
-
-struct Comparison {
-  Sensor sensor;
-  bool six_position = false;
-  double reference = 0.0;
-  bool reference_estimated = false;
-  std::size_t samples = 0;
-  std::vector<MethodOutcome> outcomes;
-};
-
-Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options);
 
 }  // namespace triax

@@ -63,6 +63,10 @@ struct StaticDetection {
 // Needs the sample rate (timestamps or --rate) and an accelerometer or a gyroscope.
 Expected<StaticDetection> detect_static(const io::Recording& recording, const StaticOptions& options);
 
+// The still-interval options a sensor's calibration uses: the gyroscope's own
+// calibration also requires a still gyroscope.
+StaticOptions still_options_for(Sensor sensor, StaticOptions options);
+
 // Each interval's mean reading of `sensor` (which the recording must hold).
 std::vector<Eigen::Vector3d> interval_means(const std::vector<StaticInterval>& intervals, Sensor sensor);
 

@@ -1,0 +1,20 @@
+# The layers' test: with the include path of the quality layer, a source that includes one of
+# its own headers compiles, and one that includes a header of fit (the layer above) does not,
+# for want of the file. cmake -DCXX=... -DINCLUDES=a|b|c -DWORK=dir -P upward_include.cmake
+string(REPLACE "|" ";" dirs "${INCLUDES}")
+set(flags -std=c++20 -fsyntax-only)
+foreach(d ${dirs})
+  list(APPEND flags -I${d})
+endforeach()
+file(MAKE_DIRECTORY ${WORK})
+file(WRITE ${WORK}/own.cpp "#include \"triax/quality/residuals.hpp\"\n")
+file(WRITE ${WORK}/upward.cpp "#include \"triax/fit/calibrate.hpp\"\n")
+execute_process(COMMAND ${CXX} ${flags} ${WORK}/own.cpp RESULT_VARIABLE own ERROR_VARIABLE own_err)
+if(NOT own EQUAL 0)
+  message(FATAL_ERROR "quality's own header does not compile with quality's include path:\n${own_err}")
+endif()
+execute_process(COMMAND ${CXX} ${flags} ${WORK}/upward.cpp RESULT_VARIABLE up ERROR_VARIABLE up_err)
+if(up EQUAL 0 OR NOT up_err MATCHES "triax/fit/calibrate.hpp: No such file")
+  message(FATAL_ERROR "quality can include fit's header (the layers do not hold):\n${up_err}")
+endif()
+message(STATUS "an upward include fails: ${up_err}")
