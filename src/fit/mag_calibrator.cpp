@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "robust_sigma.hpp"
+#include "triax/core/splitmix.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/mag_planar.hpp"
 #include "triax/noise/noise_fit.hpp"
@@ -17,12 +18,7 @@ namespace triax {
 namespace {
 
 // The sample's place in the uniform choice of each cell: a hash of its index.
-std::uint64_t priority_of(std::uint64_t index) {
-  std::uint64_t z = index + 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+std::uint64_t priority_of(std::uint64_t index) { return splitmix64(index); }
 
 std::size_t capacity(const MagCalibratorOptions& o) { return o.per_cell * model::SphereGrid::kCells; }
 

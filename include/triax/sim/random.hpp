@@ -7,17 +7,16 @@
 #include <cmath>
 #include <cstdint>
 
+#include "triax/core/splitmix.hpp"
+
 namespace triax::sim {
 
 class Random {
  public:
   explicit Random(std::uint64_t seed) {
     for (auto& word : state_) {
-      seed += 0x9E3779B97F4A7C15ull;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      word = z ^ (z >> 31);
+      word = splitmix64(seed);
+      seed += kSplitmixIncrement;
     }
   }
 
