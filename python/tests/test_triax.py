@@ -2,9 +2,9 @@
 import json
 import os
 import subprocess
+import sys
 import tempfile
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -22,6 +22,14 @@ def run(*args):
 def tmp():
     with tempfile.TemporaryDirectory() as d:
         yield d
+
+
+@pytest.fixture(scope="module")
+def six_position(tmp):
+    """A simulated six-position recording, made here for every test that reads it."""
+    path = os.path.join(tmp, "six.csv")
+    run("simulate", "six-position", "--seed", "4", "-o", path)
+    return path
 
 
 def cli_calibration(path, sensor, out):
@@ -74,9 +82,8 @@ def test_planar_magnetometer_matches_the_cli(tmp):
         triax.calibrate_mag(mag)
 
 
-def test_accelerometer_and_gyro_match_the_cli(tmp):
-    rec_path, cal_path = os.path.join(tmp, "six.csv"), os.path.join(tmp, "acc.json")
-    run("simulate", "six-position", "--seed", "4", "-o", rec_path)
+def test_accelerometer_and_gyro_match_the_cli(tmp, six_position):
+    rec_path, cal_path = six_position, os.path.join(tmp, "acc.json")
     run("calibrate", "accel", rec_path, "-o", cal_path)
     run("calibrate", "gyro", rec_path, "-o", cal_path, "--update")
     rec = triax.read(rec_path)
@@ -98,7 +105,7 @@ def test_accelerometer_and_gyro_match_the_cli(tmp):
     np.testing.assert_array_equal(triax.Calibration.from_json(one).b, acc.b)
 
 
-def test_apply_and_float32_input(tmp):
+def test_apply_and_float32_input(tmp, six_position):
     rec_path = os.path.join(tmp, "t2.csv")
     run("simulate", "tumble", "--seed", "5", "--sensors", "mag", "-o", rec_path)
     mag = triax.read(rec_path).mag
@@ -106,7 +113,7 @@ def test_apply_and_float32_input(tmp):
     h = cal.apply(mag)
     assert h.shape == mag.shape
     np.testing.assert_allclose(h, (cal.A @ (mag - cal.b).T).T, rtol=1e-12, atol=1e-12)
-    intervals = triax.static_intervals(triax.read(os.path.join(tmp, "six.csv")).accel, 100.0)
+    intervals = triax.static_intervals(triax.read(six_position).accel, 100.0)
     assert len(intervals) == 6 and intervals[0]["samples"] > 100
 
 
@@ -129,27 +136,30 @@ def test_bad_shapes_and_nan_are_clear_errors():
 
 
 def test_the_gil_is_released_during_long_fits():
+    """No timing: with thread switches all but off, the main thread runs before the fit returns
+    only if the fit lets go of the GIL."""
     rng = np.random.default_rng(2)
-    d = rng.normal(size=(3_000_000, 3))
+    d = rng.normal(size=(1_000_000, 3))
     mag = 40 * d / np.linalg.norm(d, axis=1, keepdims=True) + [100, -20, 5]
-    ticks = 0
-    done = threading.Event()
+    entered = threading.Event()
+    returned = []
 
     def fit():
-        for _ in range(5):
-            triax.calibrate_mag(mag, method="merayo")
-        done.set()
+        entered.set()
+        triax.calibrate_mag(mag, method="merayo")
+        returned.append(True)
 
-    worker = threading.Thread(target=fit)
-    start = time.perf_counter()
-    worker.start()
-    while not done.is_set():  # Python code runs meanwhile only if the fit let go of the GIL
-        ticks += 1
-        time.sleep(0.0005)
-    worker.join()
-    elapsed = time.perf_counter() - start
-    assert elapsed > 0.05
-    assert ticks > 0.3 * elapsed / 0.0005 / 4, (ticks, elapsed)
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        worker = threading.Thread(target=fit)
+        worker.start()
+        entered.wait()  # woken at once, but running only once the worker lets go of the GIL
+        during = not returned
+        worker.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert during and returned
 
 
 def test_allan_white_noise():
