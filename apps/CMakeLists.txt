@@ -1,5 +1,8 @@
 # The report's plotting library, vendored from the npm registry at build time (npm checks
-# the tarball against the registry's integrity hash) and compiled into the binary.
+# the tarball against the registry's integrity hash) and compiled into the binary. Without
+# TRIAX_BUILD_REPORT, `triax report` says how it was built instead, and npm is not needed.
+set(TRIAX_REPORT_FILES "")
+if(TRIAX_BUILD_REPORT)
 set(TRIAX_UPLOT_VERSION 1.6.32)
 find_program(TRIAX_NPM npm)
 if(NOT TRIAX_NPM)
@@ -28,6 +31,14 @@ add_custom_command(
           ${TRIAX_REPORT_SOURCES}/report.css ${TRIAX_REPORT_SOURCES}/embed_assets.cmake
   COMMENT "Embedding the report's assets"
   VERBATIM)
+set(TRIAX_REPORT_FILES
+  triax/cmd_report.cpp
+  triax/report/report_data.cpp
+  triax/report/html_page.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
+else()
+  set(TRIAX_REPORT_FILES triax/cmd_report_absent.cpp)
+endif()
 
 # The commands as a library: the executable's main and the Python module's run_command
 # (fleet calibration runs `triax calibrate` in process) share them.
@@ -51,13 +62,11 @@ add_library(triax_commands STATIC
   triax/cmd_simulate.cpp
   triax/cmd_demo.cpp
   triax/cmd_allan.cpp
-  triax/cmd_report.cpp
-  triax/report/report_data.cpp
-  triax/report/html_page.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp
+  ${TRIAX_REPORT_FILES}
 )
 set_target_properties(triax_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(triax_commands PUBLIC ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/triax)
+target_compile_definitions(triax_commands PUBLIC TRIAX_WITH_REPORT=$<BOOL:${TRIAX_BUILD_REPORT}>)
 target_link_libraries(triax_commands PUBLIC triax::triax CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE triax_warnings)
 # Every command includes CLI11, nlohmann/json, fmt and Eigen: compiled once, not per command

@@ -1,4 +1,3 @@
-find_package(benchmark REQUIRED)
 add_executable(triax_bench
   read_bench.cpp
   fit_bench.cpp

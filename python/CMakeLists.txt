@@ -28,8 +28,6 @@ if(TRIAX_BUILD_TESTS)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRIAX_BINARY=$<TARGET_FILE:triax_cli>")
   # The fleet page (python3 -m triax.fleet report) in the browser test's Chromium.
-  add_test(NAME browser_fleet_report
-    COMMAND ${TRIAX_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/fleet.test.mjs ${Python3_EXECUTABLE}
-            $<TARGET_FILE:triax_cli> ${PROJECT_BINARY_DIR}/test-artifacts)
-  set_tests_properties(browser_fleet_report PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  triax_browser_test(browser_fleet_report fleet.test.mjs ${Python3_EXECUTABLE} $<TARGET_FILE:triax_cli>
+                     ${PROJECT_BINARY_DIR}/test-artifacts)
 endif()

@@ -10,7 +10,9 @@
 #include <optional>
 
 #include "output_streams.hpp"
+#if TRIAX_WITH_REPORT
 #include "report_assets.hpp"
+#endif
 #include "run_cli.hpp"
 #include "triax/core/version.hpp"
 #include "triax/fit/calibrate.hpp"
@@ -621,6 +623,7 @@ PYBIND11_MODULE(_triax, m) {
       "Runs a triax command in this process, as `triax ARGS...` would: (exit status, what it printed, its messages). "
       "The same code as the executable, so the same outputs to the last bit; without the GIL.");
 
+#if TRIAX_WITH_REPORT
   m.def(
       "report_assets",
       [] {
@@ -632,4 +635,5 @@ PYBIND11_MODULE(_triax, m) {
         return a;
       },
       "The report's plotting library and style sheet (uPlot, vendored at build time), for pages made in Python.");
+#endif
 }

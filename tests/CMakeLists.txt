@@ -63,11 +63,26 @@ gtest_discover_tests(triax_tests DISCOVERY_TIMEOUT 60)
 
 # The report in a real browser: Debian's Chromium driven by playwright-core (installed by
 # scripts/test.sh into tests/browser/node_modules). Screenshot and PNGs in build/test-artifacts.
-find_program(TRIAX_NODE node REQUIRED)
-add_test(NAME browser_report
-  COMMAND ${TRIAX_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report.test.mjs $<TARGET_FILE:triax_cli>
-          ${PROJECT_BINARY_DIR}/test-artifacts)
-set_tests_properties(browser_report PROPERTIES TIMEOUT 300)
+# Where node or Chromium is missing the browser tests are there, and skipped with the reason.
+find_program(TRIAX_NODE node)
+find_program(TRIAX_CHROMIUM NAMES chromium chromium-browser)
+if(TRIAX_NODE AND TRIAX_CHROMIUM)
+  set(TRIAX_BROWSER_TESTS ON CACHE INTERNAL "")
+else()
+  set(TRIAX_BROWSER_TESTS OFF CACHE INTERNAL "")
+  set(TRIAX_BROWSER_MISSING "node or chromium is not installed (scripts/install-deps.sh installs both)" CACHE INTERNAL "")
+endif()
+# triax_browser_test(NAME SCRIPT ARGS...): the test, or its skipping (ctest's exit code 77).
+function(triax_browser_test name script)
+  if(TRIAX_BROWSER_TESTS)
+    add_test(NAME ${name} COMMAND ${TRIAX_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/${script} ${ARGN})
+  else()
+    add_test(NAME ${name} COMMAND sh -c "echo 'skipped: ${TRIAX_BROWSER_MISSING}'; exit 77")
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+                       ENVIRONMENT "TRIAX_CHROMIUM=${TRIAX_CHROMIUM};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endfunction()
+triax_browser_test(browser_report report.test.mjs $<TARGET_FILE:triax_cli> ${PROJECT_BINARY_DIR}/test-artifacts)
 
 # The layers hold: quality's include path reaches its own headers and not fit's.
 add_test(NAME layers_refuse_upward_includes

@@ -49,8 +49,10 @@ def _unit_report(results: str, row: dict[str, Any], sensor: str, page_dir: str) 
 
 def report(results: str, output: Optional[str] = None) -> str:
     """Writes the fleet's page (default RESULTS/fleet.html) and returns its path."""
-    from .._triax import report_assets
+    from .. import _triax
 
+    if not hasattr(_triax, "report_assets"):
+        raise ValueError("this triax was built without the report (TRIAX_BUILD_REPORT=OFF): no fleet page")
     summary, rows = _read_results(results)
     output = output or os.path.join(results, "fleet.html")
     page_dir = os.path.dirname(os.path.abspath(output))
@@ -69,7 +71,7 @@ def report(results: str, output: Optional[str] = None) -> str:
                 figures.append({"sensor": sensor, "parameter": p, **s})
     data = {"results": os.path.abspath(results), "summary": summary, "rows": rows, "figures": figures,
             "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
-    assets = report_assets()
+    assets = _triax.report_assets()
     with open(os.path.join(os.path.dirname(__file__), "fleet.js"), encoding="utf-8") as f:
         script = f.read()
     counts = summary["counts"]
