@@ -159,9 +159,9 @@ PYBIND11_MODULE(_triax, m) {
             if (!c.magnetometer) return py::none();
             const MagnetometerQuality& q = *c.magnetometer;
             py::dict d;
-            d["model"] = q.model;
+            d["model"] = std::string(to_string(q.model));
             d["model_reason"] = q.model_reason;
-            d["loss"] = q.loss;
+            d["loss"] = std::string(to_string(q.loss));
             d["loss_scale"] = q.loss_scale;
             d["samples_seen"] = q.samples_seen;
             d["thinned"] = q.thinned;

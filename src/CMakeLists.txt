@@ -39,7 +39,8 @@ endfunction()
 triax_layer(core
   SOURCES
     core/sensor.cpp
-    core/thermal.cpp)
+    core/thermal.cpp
+    core/mag_model.cpp)
 triax_layer(geo
   DEPENDS core
   SOURCES

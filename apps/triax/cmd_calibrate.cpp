@@ -51,8 +51,8 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
   }
   if (c.magnetometer) {
     const MagnetometerQuality& q = *c.magnetometer;
-    fmt::print(out_stream(), "  model {} ({})\n", q.model, q.model_reason);
-    if (q.model == "planar") {
+    fmt::print(out_stream(), "  model {} ({})\n", to_string(q.model), q.model_reason);
+    if (q.model == MagModel::planar) {
       fmt::print(out_stream(), "  coverage {:.0f} % of the turn ({}/36 sectors of 10 deg){}{}\n", 100 * q.coverage,
                  q.covered_cells, q.missing.empty() ? "" : "; none at ", fmt::join(q.missing, ", "));
     } else {
@@ -62,7 +62,7 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
     fmt::print(out_stream(),
                "  fitted {} of {} samples ({} thinned in dense regions, {} screened out as outliers); {} "
                "down-weighted by the {} loss\n",
-               q.samples_fitted, q.samples_seen, q.thinned, q.screened, q.downweighted, q.loss);
+               q.samples_fitted, q.samples_seen, q.thinned, q.screened, q.downweighted, to_string(q.loss));
     fmt::print(out_stream(), "  predicted heading error (worst case, 1 sigma): {:.3g} deg\n", q.heading_error_deg);
     if (q.b_std_white) {
       fmt::print(out_stream(), "  standard errors: {}; white-noise figures b {}, heading error {:.3g} deg\n",

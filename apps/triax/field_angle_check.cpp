@@ -7,7 +7,7 @@ namespace triax::cli {
 
 bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel) {
   if (!mag.magnetometer || !rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
-  if (mag.magnetometer->model == "planar") return false;  // x_hat's third component is no field
+  if (mag.magnetometer->model == MagModel::planar) return false;  // x_hat's third component is no field
   const Eigen::Matrix3Xd& a = rec[Sensor::accelerometer];
   const Eigen::Matrix3Xd& h = rec[Sensor::magnetometer];
   FitOptions fo;

@@ -412,9 +412,9 @@ Expected<Calibration> MagCalibrator::finish() const {
   if (auto s = apply_mag_bounds(cal, options_.bounds); !s) return s.error();
   const Coverage cov = coverage(all, cal);
   MagnetometerQuality q;
-  q.model = std::string(to_string(fit.model));
+  q.model = fit.model;
   q.model_reason = reason;
-  q.loss = std::string(to_string(options_.loss));
+  q.loss = options_.loss;
   q.loss_scale = fit.loss_scale;
   q.downweighted = fit.downweighted;
   q.thinned = seen() - static_cast<std::size_t>(balanced.cols());
@@ -484,12 +484,12 @@ Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) 
   }
   const Eigen::Vector3d& n = fit->axis;
   MagnetometerQuality q;
-  q.model = "planar";
+  q.model = MagModel::planar;
   q.model_reason = fmt::format(
       "asked for: turns about the axis ({:.3f}, {:.3f}, {:.3f}); x_hat's first two components are the horizontal "
       "field, its third the distance from the turn's plane; headings hold while the sensor stays as level as it was",
       n[0], n[1], n[2]);
-  q.loss = std::string(to_string(options_.loss));
+  q.loss = options_.loss;
   q.loss_scale = fit->loss_scale;
   q.downweighted = fit->downweighted;
   q.samples_seen = seen();

@@ -18,38 +18,19 @@
 
 namespace triax {
 
-std::string_view to_string(RobustLoss loss) {
-  switch (loss) {
-    case RobustLoss::none:
-      return "none";
-    case RobustLoss::huber:
-      return "huber";
-    case RobustLoss::cauchy:
-      return "cauchy";
-  }
-  return "?";
-}
-
-std::optional<RobustLoss> robust_loss_from_string(std::string_view name) {
-  for (RobustLoss l : {RobustLoss::none, RobustLoss::huber, RobustLoss::cauchy}) {
-    if (name == to_string(l)) return l;
-  }
-  return std::nullopt;
-}
-
-std::string_view to_string(MagModel model) {
+int matrix_parameters(MagModel model) {
   switch (model) {
     case MagModel::hard:
-      return "hard";
+      return 1;
     case MagModel::diagonal:
-      return "diagonal";
+      return 3;
     case MagModel::full:
-      return "full";
+      return 6;
+    case MagModel::planar:
+      return 0;
   }
-  return "?";
+  return 0;
 }
-
-int matrix_parameters(MagModel model) { return model == MagModel::hard ? 1 : model == MagModel::diagonal ? 3 : 6; }
 
 namespace {
 

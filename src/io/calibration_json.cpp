@@ -66,6 +66,18 @@ class TypedFields {
     return fallback;
   }
 
+  // A name among `choices`, read back into its enum by `parse`.
+  template <class E, class Parse>
+  E get_choice(const json& j, const std::string& where, const char* key, E fallback, Parse parse, const char* choices) {
+    const std::string name = get(j, where, key, std::string(to_string(fallback)));
+    if (const auto value = parse(name)) return *value;
+    if (!error_) {
+      error_ = Error{fmt::format("{}: {}{}{}: found \"{}\", expected {}", path_, where, where.empty() ? "" : ".", key,
+                                 name, choices)};
+    }
+    return fallback;
+  }
+
   const std::optional<Error>& error() const { return error_; }
 
  private:
@@ -99,9 +111,9 @@ std::optional<Eigen::Matrix3d> matrix_from_json(const json& j, const char* key) 
 }
 
 json quality_json(const MagnetometerQuality& q) {
-  json j = {{"model", q.model},
+  json j = {{"model", to_string(q.model)},
             {"model_reason", q.model_reason},
-            {"loss", q.loss},
+            {"loss", to_string(q.loss)},
             {"loss_scale", q.loss_scale},
             {"downweighted", q.downweighted},
             {"samples_seen", q.samples_seen},
@@ -133,9 +145,9 @@ json quality_json(const MagnetometerQuality& q) {
 
 MagnetometerQuality quality_from_json(const json& j, const std::string& where, TypedFields& typed) {
   MagnetometerQuality q;
-  q.model = typed.get(j, where, "model", std::string());
+  q.model = typed.get_choice(j, where, "model", q.model, mag_model_from_string, "hard, diagonal, full or planar");
   q.model_reason = typed.get(j, where, "model_reason", std::string());
-  q.loss = typed.get(j, where, "loss", std::string());
+  q.loss = typed.get_choice(j, where, "loss", q.loss, robust_loss_from_string, "none, huber or cauchy");
   q.loss_scale = typed.get(j, where, "loss_scale", 0.0);
   q.downweighted = typed.get(j, where, "downweighted", std::size_t{0});
   q.samples_seen = typed.get(j, where, "samples_seen", std::size_t{0});

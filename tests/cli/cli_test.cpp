@@ -382,7 +382,7 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_NE(out.find("model hard"), std::string::npos) << out;
   const Calibration h = *(*io::read_calibration(dir.file("h.json")))[Sensor::magnetometer];
   ASSERT_TRUE(h.magnetometer);
-  EXPECT_EQ(h.magnetometer->model, "hard");
+  EXPECT_EQ(h.magnetometer->model, MagModel::hard);
   EXPECT_EQ(h.A(0, 1), 0.0);
   EXPECT_EQ(h.A(0, 0), h.A(1, 1));
   EXPECT_GT(h.magnetometer->heading_error_deg, 0.0);
@@ -411,7 +411,7 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   const Calibration flat_cal = *(*io::read_calibration(dir.file("f.json")))[Sensor::magnetometer];
   EXPECT_EQ(flat_cal.method, "planar");
   ASSERT_TRUE(flat_cal.magnetometer && flat_cal.b_std);
-  EXPECT_EQ(flat_cal.magnetometer->model, "planar");
+  EXPECT_EQ(flat_cal.magnetometer->model, MagModel::planar);
   EXPECT_NEAR(flat_cal.reference, 22.5, 1e-3);
   EXPECT_NEAR(flat_cal.b[0], 10, 1e-3);
   EXPECT_NEAR(flat_cal.b[1], 20, 1e-3);

@@ -320,7 +320,7 @@ TEST(MagCalibrator, AutoPicksTheTrueModel) {
       mo.fit.reference = 48;
       const Calibration cal = calibrate(x, mo);
       ASSERT_TRUE(cal.magnetometer);
-      EXPECT_EQ(cal.magnetometer->model, name) << "seed " << seed << ": " << cal.magnetometer->model_reason;
+      EXPECT_EQ(to_string(cal.magnetometer->model), name) << "seed " << seed << ": " << cal.magnetometer->model_reason;
     }
   }
 }

@@ -53,6 +53,16 @@ TEST(CalibrationJson, ErrorsNameTheFileAndWhere) {
             "c.json: gyroscope.b: element 2: found \"x\", expected a finite number");
   EXPECT_EQ(calibration_from_json("{\"other\": 1}", "c.json").error().message,
             "c.json: found no \"accelerometer\", \"gyroscope\", \"magnetometer\" or \"thermal\" entry");
+  // The magnetometer's model and loss are names from a known list.
+  const std::string mag = "{\"magnetometer\": {\"A\": [[1,0,0],[0,1,0],[0,0,1]], \"b\": [0,0,0], \"quality\": ";
+  EXPECT_EQ(calibration_from_json(mag + "{\"model\": \"round\"}}}", "c.json").error().message,
+            "c.json: magnetometer.quality.model: found \"round\", expected hard, diagonal, full or planar");
+  EXPECT_EQ(calibration_from_json(mag + "{\"model\": \"planar\", \"loss\": \"l2\"}}}", "c.json").error().message,
+            "c.json: magnetometer.quality.loss: found \"l2\", expected none, huber or cauchy");
+  auto planar = calibration_from_json(mag + "{\"model\": \"planar\", \"loss\": \"cauchy\"}}}", "c.json");
+  ASSERT_TRUE(planar) << planar.error().message;
+  EXPECT_EQ((*planar)[Sensor::magnetometer]->magnetometer->model, MagModel::planar);
+  EXPECT_EQ((*planar)[Sensor::magnetometer]->magnetometer->loss, RobustLoss::cauchy);
   EXPECT_EQ(read_calibration("/nonexistent/c.json").error().message,
             "/nonexistent/c.json: cannot open: No such file or directory");
 }

@@ -129,7 +129,7 @@ json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
   }
   if (cal->magnetometer) {
     const auto& q = *cal->magnetometer;
-    reasons.push_back(fmt::format("model {}, coverage {:.0f} %, predicted heading error {:.3g} deg", q.model,
+    reasons.push_back(fmt::format("model {}, coverage {:.0f} %, predicted heading error {:.3g} deg", to_string(q.model),
                                   100 * q.coverage, q.heading_error_deg));
     if (q.b_std_white) {
       reasons.push_back(

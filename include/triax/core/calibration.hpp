@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "triax/core/mag_model.hpp"
 #include "triax/core/sensor.hpp"
 
 namespace triax {
@@ -32,9 +33,9 @@ struct FitStatistics {
 
 // What the magnetometer's trusted calibration (fit/mag_calibrator) reports beside A and b.
 struct MagnetometerQuality {
-  std::string model;                 // hard, diagonal, full or planar
-  std::string model_reason;          // why (the request, or the test that chose it)
-  std::string loss;                  // none, huber, cauchy
+  MagModel model = MagModel::full;
+  std::string model_reason;  // why (the request, or the test that chose it)
+  RobustLoss loss = RobustLoss::none;
   double loss_scale = 0.0;           // raw units
   std::size_t downweighted = 0;      // by the loss, among those fitted
   std::size_t samples_seen = 0;      // every sample read

@@ -32,18 +32,13 @@
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/mag_model.hpp"
 #include "triax/core/samples.hpp"
 #include "triax/model/upper_triangular.hpp"
 
 namespace triax {
 
-enum class RobustLoss { none, huber, cauchy };
-std::string_view to_string(RobustLoss loss);
-std::optional<RobustLoss> robust_loss_from_string(std::string_view name);
-
-enum class MagModel { hard, diagonal, full };
-std::string_view to_string(MagModel model);
-// The number of parameters of A in the model (1, 3, 6).
+// The number of parameters of A in the model (1, 3, 6); planar is no model of this fit (0).
 int matrix_parameters(MagModel model);
 
 struct MlOptions {
