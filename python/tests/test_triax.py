@@ -117,6 +117,12 @@ def test_apply_and_float32_input(tmp, six_position):
     assert len(intervals) == 6 and intervals[0]["samples"] > 100
 
 
+def test_options_out_of_range_are_refused_not_repaired(six_position):
+    rec = triax.read(six_position)
+    with pytest.raises(ValueError, match=r"the reference magnitude -9.81 \(gravity or field\)"):
+        triax.calibrate_accel(rec.accel, rec.rate, gravity=-9.81)
+
+
 def test_bad_shapes_and_nan_are_clear_errors():
     with pytest.raises(ValueError, match=r"mag: expected shape \(N, 3\), got \(10, 2\)"):
         triax.calibrate_mag(np.zeros((10, 2)))

@@ -13,6 +13,7 @@ namespace triax {
 
 Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options) {
   if (sensor == Sensor::gyroscope) return Error{"compare covers the accelerometer and the magnetometer"};
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (!rec.has(sensor)) return Error{fmt::format("{}: the file has no {} columns", rec.path, to_string(sensor))};
   Comparison cmp;
   cmp.sensor = sensor;

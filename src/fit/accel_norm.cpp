@@ -27,7 +27,7 @@ double pose_spread(const std::vector<Eigen::Vector3d>& means, const Eigen::Vecto
 
 Expected<Calibration> fit_accel_norm(const Eigen::Matrix3Xd& acc, const std::vector<StaticInterval>& intervals,
                                      const FitOptions& options) {
-  if (auto why = options.validate(); !why.empty()) return Error{why};
+  if (auto valid = options.validate(); !valid) return valid.error();
   const double g = options.reference > 0 ? options.reference : 1.0;
   if (intervals.size() < kMinNormPoses) {
     return Error{fmt::format("norm needs at least {} still poses spread over the sphere; found {} still interval{}",

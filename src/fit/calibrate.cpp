@@ -163,7 +163,16 @@ Status check_finite(const Calibration& cal) {
   return Ok{};
 }
 
+Status CalibrateOptions::validate() const {
+  if (auto valid = fit.validate(); !valid) return valid;
+  if (auto valid = still.validate(); !valid) return valid;
+  MagCalibratorOptions mag = magnetometer;
+  mag.fit = fit;
+  return mag.validate();
+}
+
 Expected<CalibrationRun> calibrate(const io::Recording& rec, Sensor sensor, const CalibrateOptions& options) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   auto run = calibrate_unchecked(rec, sensor, options);
   if (!run) return run;
   if (auto s = check_finite(run->calibration); !s) return s.error();

@@ -95,7 +95,7 @@ Expected<model::Ellipsoid> fit_li_ellipsoid(const QuadricScatter& scatter, bool 
 }
 
 Expected<Calibration> li_calibration(Sensor sensor, const QuadricScatter& scatter, const FitOptions& options) {
-  if (auto why = options.validate(); !why.empty()) return Error{why};
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (auto s = check_ellipsoid_samples(scatter); !s) return s.error();
   auto e = fit_li_ellipsoid(scatter, options.center);
   if (!e) return e.error();

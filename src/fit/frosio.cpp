@@ -37,7 +37,7 @@ double cost(const Eigen::Matrix3Xd& u, const Vector9d& theta) {
 }  // namespace
 
 Expected<Calibration> fit_frosio(Sensor sensor, const Samples& x, const FitOptions& options) {
-  if (auto why = options.validate(); !why.empty()) return Error{why};
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (!(options.reference > 0)) return Error{"frosio needs the reference magnitude (gravity or field)"};
   if (x.cols() < 10) return Error{fmt::format("frosio: only {} samples, need at least 10", x.cols())};
   const double g = options.reference;

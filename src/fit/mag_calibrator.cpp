@@ -150,11 +150,28 @@ void describe_uncertainty(const MlFit& fit, const Eigen::VectorXd& residuals, co
 
 }  // namespace
 
-MagCalibrator::MagCalibrator(MagCalibratorOptions options) : options_(std::move(options)) {
-  if (options_.per_cell == 0) options_.per_cell = 1;
+Status MagCalibratorOptions::validate() const {
+  if (auto valid = fit.validate(); !valid) return valid;
+  if (per_cell < 1) return Error{"0 samples per direction cell: expected >= 1"};
+  if (!(loss_scale >= 0) || !std::isfinite(loss_scale)) {
+    return Error{fmt::format("loss scale {}: expected a finite number >= 0 (0: from the noise)", loss_scale)};
+  }
+  if (!(coverage_warning >= 0 && coverage_warning <= 1)) {
+    return Error{fmt::format("coverage warning {}: expected a share of the sphere, 0..1", coverage_warning)};
+  }
+  if (!(model_test_level > 0 && model_test_level < 1)) {
+    return Error{fmt::format("model test level {}: expected a probability in (0, 1)", model_test_level)};
+  }
+  if (jackknife_blocks < 0) return Error{fmt::format("{} jackknife blocks: expected >= 0", jackknife_blocks)};
+  if (model == MagModel::planar && !planar) return Error{"model planar is asked for with `planar`, not `model`"};
+  return Ok{};
 }
 
+MagCalibrator::MagCalibrator(MagCalibratorOptions options)
+    : options_(std::move(options)), valid_(options_.validate()) {}
+
 void MagCalibrator::add(const Samples& block) {
+  if (!valid_) return;  // finish says why
   const auto& grid = model::SphereGrid::instance();
   Eigen::Index i = 0;
   while (i < block.cols()) {
@@ -251,6 +268,7 @@ int MagCalibrator::covered_cells() const {
 }
 
 Expected<Calibration> MagCalibrator::running_fit() const {
+  if (!valid_) return valid_.error();
   return li_calibration(Sensor::magnetometer, scatter_, options_.fit);
 }
 
@@ -261,7 +279,7 @@ Eigen::Matrix3Xd MagCalibrator::kept_samples() const {
 }
 
 Expected<Calibration> MagCalibrator::finish() const {
-  if (auto why = options_.fit.validate(); !why.empty()) return Error{why};
+  if (!valid_) return valid_.error();
   const Eigen::Matrix3Xd all = kept_samples();
   if (all.cols() < 10) {
     return Error{

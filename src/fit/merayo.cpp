@@ -11,7 +11,7 @@
 namespace triax {
 
 Expected<Calibration> fit_merayo(Sensor sensor, const Samples& x, const FitOptions& options) {
-  if (auto why = options.validate(); !why.empty()) return Error{why};
+  if (auto valid = options.validate(); !valid) return valid.error();
   QuadricScatter scatter;  // for the shared sample checks and the mean
   scatter.add(x);
   if (auto s = check_ellipsoid_samples(scatter); !s) return s.error();

@@ -1,5 +1,7 @@
 #include "triax/fit/method.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace triax {
@@ -57,10 +59,15 @@ Calibration new_calibration(Sensor sensor, std::string_view method, const FitOpt
   return cal;
 }
 
-std::string FitOptions::validate() const {
-  if (!(reference >= 0) || !std::isfinite(reference)) return "the reference magnitude must be finite and > 0";
-  if (max_iterations < 1) return "max iterations must be >= 1";
-  return {};
+Status FitOptions::validate() const {
+  if (!(reference >= 0) || !std::isfinite(reference)) {
+    return Error{
+        fmt::format("the reference magnitude {} (gravity or field): expected a finite number > 0, or 0 for "
+                    "the default (1 g; the field estimated)",
+                    reference)};
+  }
+  if (max_iterations < 1) return Error{fmt::format("{} iterations at most: expected >= 1", max_iterations)};
+  return Ok{};
 }
 
 }  // namespace triax

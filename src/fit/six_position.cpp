@@ -11,7 +11,7 @@
 namespace triax {
 Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::vector<StaticInterval>& intervals,
                                        const FitOptions& options) {
-  if (auto why = options.validate(); !why.empty()) return Error{why};
+  if (auto valid = options.validate(); !valid) return valid.error();
   const double g = options.reference > 0 ? options.reference : 1.0;
   if (intervals.size() < 6) {
     return Error{fmt::format("six-position needs six still poses (each axis up and down); found {} still interval{}",

@@ -128,6 +128,36 @@ TEST(MagCalibrator, BlocksDoNotChangeTheResult) {
   EXPECT_EQ(whole.magnetometer->samples_seen, static_cast<std::size_t>(d.x.cols()));
 }
 
+// Options out of range are refused by name, never repaired (per_cell 0 once became 1).
+TEST(MagCalibrator, OptionsOutOfRangeAreRefusedNotRepaired) {
+  const MagData d = simulate_mag(hemisphere_tumble(2));
+  const auto refusal = [&](MagCalibratorOptions o) {
+    MagCalibrator c(o);
+    c.add(d.x);
+    EXPECT_EQ(c.kept(), 0u);
+    auto cal = c.finish();
+    EXPECT_FALSE(cal);
+    EXPECT_FALSE(c.running_fit());
+    return cal ? std::string() : cal.error().message;
+  };
+  MagCalibratorOptions o;
+  o.per_cell = 0;
+  EXPECT_EQ(refusal(o), "0 samples per direction cell: expected >= 1");
+  o = {};
+  o.fit.reference = std::nan("");
+  EXPECT_NE(refusal(o).find("the reference magnitude nan (gravity or field): expected a finite number > 0"),
+            std::string::npos);
+  o = {};
+  o.loss_scale = -1;
+  EXPECT_EQ(refusal(o), "loss scale -1: expected a finite number >= 0 (0: from the noise)");
+  o = {};
+  o.model_test_level = 0;
+  EXPECT_EQ(refusal(o), "model test level 0: expected a probability in (0, 1)");
+  o = {};
+  o.model = MagModel::planar;
+  EXPECT_EQ(refusal(o), "model planar is asked for with `planar`, not `model`");
+}
+
 TEST(MagCalibrator, MemoryIsBoundedByTheCells) {
   sim::Random rng(9);
   MagCalibratorOptions mo;

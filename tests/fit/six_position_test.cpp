@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "triax/fit/calibrate.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax {
@@ -77,6 +78,26 @@ TEST(SixPosition, AxisAssignmentWorksOnOffsetRawCounts) {
   const AxisAssignment a = assign_axes(means);
   EXPECT_TRUE(is_six_position(a));
   for (int d = 0; d < 6; ++d) EXPECT_EQ(a.direction[static_cast<std::size_t>(d)], d);
+}
+
+// A gravity of -9.81 or NaN is refused with the value, not taken as 1 g as it once was.
+TEST(SixPosition, AGravityOutOfRangeIsRefusedNotRepaired) {
+  sim::SimulationOptions o;
+  o.scenario = sim::Scenario::six_position;
+  auto s = sim::simulate(o);
+  ASSERT_TRUE(s) << s.error().message;
+  const io::Recording rec = sim::to_recording(*s);
+  for (double g : {-9.81, std::nan("")}) {
+    CalibrateOptions co;
+    co.fit.reference = g;
+    auto run = calibrate(rec, Sensor::accelerometer, co);
+    ASSERT_FALSE(run) << g;
+    EXPECT_EQ(run.error().message.find(fmt::format("the reference magnitude {} (gravity or field)", g)), 0u)
+        << run.error().message;
+  }
+  CalibrateOptions co;
+  co.fit.reference = 0;  // the default, 1 g
+  ASSERT_TRUE(calibrate(rec, Sensor::accelerometer, co));
 }
 
 }  // namespace

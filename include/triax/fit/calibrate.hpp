@@ -20,6 +20,8 @@ struct CalibrateOptions {
   FitOptions fit;  // reference 0: gravity 1 for the accelerometer, estimated field
   StaticOptions still;
   MagCalibratorOptions magnetometer;  // auto and ml (its `fit` is replaced by `fit` above)
+
+  Status validate() const;
 };
 
 struct CalibrationRun {

@@ -57,6 +57,8 @@ struct MagCalibratorOptions {
   // Contiguous time blocks of the jackknife behind the standard errors (fewer when the
   // recording is short: each keeps at least 100 samples); 0: white-noise errors only.
   int jackknife_blocks = 20;
+
+  Status validate() const;
 };
 
 // Sets `o`'s model from its name: auto, hard, diagonal, full or planar; false for another.
@@ -94,6 +96,7 @@ class MagCalibrator {
   std::vector<int> time_blocks(const std::vector<std::uint64_t>& index) const;
 
   MagCalibratorOptions options_;
+  Status valid_;  // options_.validate(): while an error, add keeps nothing and finish returns it
   QuadricScatter scatter_;
   std::vector<Kept> kept_;
   // The samples' smallest and largest norm: all alike, they are directions, not a field.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
 #include "triax/core/sensor.hpp"
 
 namespace triax {
@@ -33,7 +34,7 @@ struct FitOptions {
   std::string unit;          // unit of x_hat, for the record
   int max_iterations = 100;  // iterative methods
 
-  std::string validate() const;  // empty when fine
+  Status validate() const;
 };
 
 // A result with the fields every method fills the same way.
