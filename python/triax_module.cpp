@@ -156,8 +156,8 @@ PYBIND11_MODULE(_triax, m) {
       .def_property_readonly(
           "quality",
           [](const Calibration& c) -> py::object {
-            if (!c.magnetometer) return py::none();
-            const MagnetometerQuality& q = *c.magnetometer;
+            if (!c.magnetometer_quality) return py::none();
+            const MagnetometerQuality& q = *c.magnetometer_quality;
             py::dict d;
             d["model"] = std::string(to_string(q.model));
             d["model_reason"] = q.model_reason;

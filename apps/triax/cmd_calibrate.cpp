@@ -49,8 +49,8 @@ void print_summary(const CalibrationRun& run, const std::string& input) {
   if (c.stats.axis_rms_after) {
     fmt::print(out_stream(), "  RMS of x_hat - expected per axis: {}\n", vector_text(*c.stats.axis_rms_after));
   }
-  if (c.magnetometer) {
-    const MagnetometerQuality& q = *c.magnetometer;
+  if (c.magnetometer_quality) {
+    const MagnetometerQuality& q = *c.magnetometer_quality;
     fmt::print(out_stream(), "  model {} ({})\n", to_string(q.model), q.model_reason);
     if (q.model == MagModel::planar) {
       fmt::print(out_stream(), "  coverage {:.0f} % of the turn ({}/36 sectors of 10 deg){}{}\n", 100 * q.coverage,

@@ -6,8 +6,8 @@
 namespace triax::cli {
 
 bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel) {
-  if (!mag.magnetometer || !rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
-  if (mag.magnetometer->model == MagModel::planar) return false;  // x_hat's third component is no field
+  if (!mag.magnetometer_quality || !rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
+  if (mag.magnetometer_quality->model == MagModel::planar) return false;  // x_hat's third component is no field
   const Eigen::Matrix3Xd& a = rec[Sensor::accelerometer];
   const Eigen::Matrix3Xd& h = rec[Sensor::magnetometer];
   FitOptions fo;
@@ -18,7 +18,7 @@ bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const C
   if (!angles) return false;
   const GravityFieldAngle* ours = &(*angles)[0];
   const GravityFieldAngle* theirs = &(*angles)[1];
-  MagnetometerQuality& q = *mag.magnetometer;
+  MagnetometerQuality& q = *mag.magnetometer_quality;
   q.angle_samples = ours->samples;
   q.angle_mean_deg = ours->mean_deg;
   q.angle_spread_deg = ours->spread_deg;

@@ -451,7 +451,7 @@ Expected<Calibration> MagCalibrator::finish() const {
     cal.warnings.push_back(
         fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));
   }
-  cal.magnetometer = std::move(q);
+  cal.magnetometer_quality = std::move(q);
   return cal;
 }
 
@@ -539,7 +539,7 @@ Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) 
         "headings err by about as much where it tilted",
         100 * fit->tilt_spread));
   }
-  cal.magnetometer = std::move(q);
+  cal.magnetometer_quality = std::move(q);
   return cal;
 }
 

@@ -265,7 +265,7 @@ json calibration_json(const Calibration& c) {
   j["statistics"] = stats;
   j["options"] = c.options;
   j["warnings"] = c.warnings;
-  if (c.magnetometer) j["quality"] = quality_json(*c.magnetometer);
+  if (c.magnetometer_quality) j["quality"] = quality_json(*c.magnetometer_quality);
   return j;
 }
 
@@ -394,7 +394,7 @@ struct Reader {
       }
     }
     if (j.contains("quality") && j["quality"].is_object()) {
-      c.magnetometer = quality_from_json(j["quality"], name + ".quality", typed);
+      c.magnetometer_quality = quality_from_json(j["quality"], name + ".quality", typed);
     }
     if (typed.error()) return *typed.error();
     return c;

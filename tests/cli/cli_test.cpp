@@ -354,8 +354,8 @@ TEST(Cli, MagnetometerDefaultShrugsOffOutliers) {
   const Calibration t = *(*io::read_calibration(truth))[Sensor::magnetometer];
   const Calibration clean = *(*io::read_calibration(dir.file("clean.json")))[Sensor::magnetometer];
   const Calibration d = *(*io::read_calibration(dir.file("dirty.json")))[Sensor::magnetometer];
-  ASSERT_TRUE(d.magnetometer && clean.b_std);
-  EXPECT_GE(d.magnetometer->downweighted + d.magnetometer->screened, 200u);
+  ASSERT_TRUE(d.magnetometer_quality && clean.b_std);
+  EXPECT_GE(d.magnetometer_quality->downweighted + d.magnetometer_quality->screened, 200u);
   EXPECT_EQ(d.method, "ml");
   const double clean_err = (clean.b - t.b).norm(), dirty_err = (d.b - t.b).norm();
   EXPECT_LT(dirty_err, std::max(1.5 * clean_err, 3 * clean.b_std->norm())) << dirty_err << " vs " << clean_err;
@@ -381,11 +381,11 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_NE(out.find("coverage"), std::string::npos) << out;
   EXPECT_NE(out.find("model hard"), std::string::npos) << out;
   const Calibration h = *(*io::read_calibration(dir.file("h.json")))[Sensor::magnetometer];
-  ASSERT_TRUE(h.magnetometer);
-  EXPECT_EQ(h.magnetometer->model, MagModel::hard);
+  ASSERT_TRUE(h.magnetometer_quality);
+  EXPECT_EQ(h.magnetometer_quality->model, MagModel::hard);
   EXPECT_EQ(h.A(0, 1), 0.0);
   EXPECT_EQ(h.A(0, 0), h.A(1, 1));
-  EXPECT_GT(h.magnetometer->heading_error_deg, 0.0);
+  EXPECT_GT(h.magnetometer_quality->heading_error_deg, 0.0);
 
   // The same from text and from .npy.
   ASSERT_EQ(run(kTriax + " calibrate mag " + rec + " --model hard -o " + dir.file("t.json"), &out), 0) << out;
@@ -410,8 +410,8 @@ TEST(Cli, MagnetometerOptionsAndRefusals) {
   EXPECT_NE(out.find("of the turn (36/36 sectors"), std::string::npos) << out;
   const Calibration flat_cal = *(*io::read_calibration(dir.file("f.json")))[Sensor::magnetometer];
   EXPECT_EQ(flat_cal.method, "planar");
-  ASSERT_TRUE(flat_cal.magnetometer && flat_cal.b_std);
-  EXPECT_EQ(flat_cal.magnetometer->model, MagModel::planar);
+  ASSERT_TRUE(flat_cal.magnetometer_quality && flat_cal.b_std);
+  EXPECT_EQ(flat_cal.magnetometer_quality->model, MagModel::planar);
   EXPECT_NEAR(flat_cal.reference, 22.5, 1e-3);
   EXPECT_NEAR(flat_cal.b[0], 10, 1e-3);
   EXPECT_NEAR(flat_cal.b[1], 20, 1e-3);

@@ -112,20 +112,20 @@ TEST(MagCalibrator, BlocksDoNotChangeTheResult) {
     EXPECT_EQ((parts.A - whole.A).cwiseAbs().maxCoeff(), 0.0) << block;
     EXPECT_EQ((parts.b - whole.b).cwiseAbs().maxCoeff(), 0.0) << block;
   }
-  ASSERT_TRUE(whole.magnetometer);
-  EXPECT_LE(whole.magnetometer->samples_fitted, 80u * 40u);
+  ASSERT_TRUE(whole.magnetometer_quality);
+  EXPECT_LE(whole.magnetometer_quality->samples_fitted, 80u * 40u);
   // A fit at any moment, with its uncertainty, leaves the stream as it was.
   MagCalibrator c(mo);
   c.add(d.x.leftCols(d.x.cols() / 2));
   auto midway = c.finish();
   ASSERT_TRUE(midway) << midway.error().message;
-  ASSERT_TRUE(midway->b_std && midway->magnetometer);
-  EXPECT_EQ(midway->magnetometer->samples_seen, static_cast<std::size_t>(d.x.cols() / 2));
+  ASSERT_TRUE(midway->b_std && midway->magnetometer_quality);
+  EXPECT_EQ(midway->magnetometer_quality->samples_seen, static_cast<std::size_t>(d.x.cols() / 2));
   c.add(d.x.rightCols(d.x.cols() - d.x.cols() / 2));
   auto end = c.finish();
   ASSERT_TRUE(end);
   EXPECT_EQ((end->b - whole.b).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_EQ(whole.magnetometer->samples_seen, static_cast<std::size_t>(d.x.cols()));
+  EXPECT_EQ(whole.magnetometer_quality->samples_seen, static_cast<std::size_t>(d.x.cols()));
 }
 
 // Options out of range are refused by name, never repaired (per_cell 0 once became 1).
@@ -272,11 +272,11 @@ TEST(MagCalibrator, ErrorsCoverAnErrorTheModelLacks) {
     mo.fit.reference = d.truth.reference;
     mo.model = MagModel::full;
     const Calibration cal = calibrate(d.x, mo);
-    ASSERT_TRUE(cal.b_std && cal.magnetometer && cal.magnetometer->b_std_white);
+    ASSERT_TRUE(cal.b_std && cal.magnetometer_quality && cal.magnetometer_quality->b_std_white);
     z2 += (cal.b - d.truth.b).cwiseQuotient(*cal.b_std).squaredNorm() / 3;
-    z2_white += (cal.b - d.truth.b).cwiseQuotient(*cal.magnetometer->b_std_white).squaredNorm() / 3;
-    EXPECT_GT(cal.magnetometer->uncertainty_ratio, 1.5) << cal.magnetometer->uncertainty_reason;
-    EXPECT_GT(cal.magnetometer->model_error_ratio, 2.0) << cal.magnetometer->uncertainty_reason;
+    z2_white += (cal.b - d.truth.b).cwiseQuotient(*cal.magnetometer_quality->b_std_white).squaredNorm() / 3;
+    EXPECT_GT(cal.magnetometer_quality->uncertainty_ratio, 1.5) << cal.magnetometer_quality->uncertainty_reason;
+    EXPECT_GT(cal.magnetometer_quality->model_error_ratio, 2.0) << cal.magnetometer_quality->uncertainty_reason;
   }
   const double z = std::sqrt(z2 / seeds), z_white = std::sqrt(z2_white / seeds);
   RecordProperty("rms_z", std::to_string(z));
@@ -307,8 +307,8 @@ TEST(MagCalibrator, TwoPercentOutliersKeepTheCleanAccuracy) {
       }
       const Calibration cal = calibrate(x, mo);
       dirty += (cal.b - b).squaredNorm();
-      ASSERT_TRUE(cal.magnetometer);
-      EXPECT_GE(cal.magnetometer->downweighted + cal.magnetometer->screened, 50u);
+      ASSERT_TRUE(cal.magnetometer_quality);
+      EXPECT_GE(cal.magnetometer_quality->downweighted + cal.magnetometer_quality->screened, 50u);
     }
     EXPECT_LT(std::sqrt(dirty), 1.5 * std::sqrt(clean))
         << (motor ? "motor" : "spikes") << ": dirty " << std::sqrt(dirty) << " clean " << std::sqrt(clean);
@@ -326,11 +326,11 @@ TEST(MagCalibrator, RawCountsWithOutliers) {
   MagCalibratorOptions mo;
   mo.fit.reference = 48;
   const Calibration cal = calibrate(x, mo);
-  ASSERT_TRUE(cal.magnetometer);
+  ASSERT_TRUE(cal.magnetometer_quality);
   // Centre within 6 standard errors of the clean bound sqrt(3 sigma^2 / N) per axis.
   EXPECT_LT((cal.b - b).cwiseAbs().maxCoeff(), 6 * std::sqrt(3.0 / 4000) * 0.3 * counts);
-  EXPECT_NEAR(cal.magnetometer->residual_sigma, 0.3 * counts, 0.05 * 0.3 * counts);
-  EXPECT_NEAR(cal.magnetometer->loss_scale, 3 * 0.3 * counts, 0.5 * 0.3 * counts);
+  EXPECT_NEAR(cal.magnetometer_quality->residual_sigma, 0.3 * counts, 0.05 * 0.3 * counts);
+  EXPECT_NEAR(cal.magnetometer_quality->loss_scale, 3 * 0.3 * counts, 0.5 * 0.3 * counts);
 }
 
 // auto picks the simplest model that the data supports.
@@ -349,8 +349,9 @@ TEST(MagCalibrator, AutoPicksTheTrueModel) {
       MagCalibratorOptions mo;
       mo.fit.reference = 48;
       const Calibration cal = calibrate(x, mo);
-      ASSERT_TRUE(cal.magnetometer);
-      EXPECT_EQ(to_string(cal.magnetometer->model), name) << "seed " << seed << ": " << cal.magnetometer->model_reason;
+      ASSERT_TRUE(cal.magnetometer_quality);
+      EXPECT_EQ(to_string(cal.magnetometer_quality->model), name)
+          << "seed " << seed << ": " << cal.magnetometer_quality->model_reason;
     }
   }
 }
@@ -481,15 +482,15 @@ TEST(MagCalibrator, PapersWorstCaseCalibratesByDefault) {
 TEST(MagCalibrator, CoverageReportedAndWarned) {
   const MagData d = upper_half(simulate_mag(hemisphere_tumble(3)));
   const Calibration cal = calibrate(d.x, {});
-  ASSERT_TRUE(cal.magnetometer);
-  EXPECT_LT(cal.magnetometer->coverage, 0.8);
-  EXPECT_GT(cal.magnetometer->coverage, 0.45);
-  ASSERT_FALSE(cal.magnetometer->missing.empty());
-  EXPECT_EQ(cal.magnetometer->missing[0].substr(0, 3), "-z ");
+  ASSERT_TRUE(cal.magnetometer_quality);
+  EXPECT_LT(cal.magnetometer_quality->coverage, 0.8);
+  EXPECT_GT(cal.magnetometer_quality->coverage, 0.45);
+  ASSERT_FALSE(cal.magnetometer_quality->missing.empty());
+  EXPECT_EQ(cal.magnetometer_quality->missing[0].substr(0, 3), "-z ");
   const MagData six = simulate_mag(six_pose(3));
   const Calibration sparse = calibrate(six.x, {});
-  ASSERT_TRUE(sparse.magnetometer);
-  EXPECT_LT(sparse.magnetometer->coverage, 0.5);
+  ASSERT_TRUE(sparse.magnetometer_quality);
+  EXPECT_LT(sparse.magnetometer_quality->coverage, 0.5);
   ASSERT_FALSE(sparse.warnings.empty());
   EXPECT_NE(sparse.warnings.back().find("cover only"), std::string::npos);
 }

@@ -193,9 +193,9 @@ TEST(MagPlanar, ThroughTheCalibrator) {
   auto cal = planar.finish();
   ASSERT_TRUE(cal) << cal.error().message;
   EXPECT_EQ(cal->method, "planar");
-  ASSERT_TRUE(cal->magnetometer);
-  EXPECT_EQ(cal->magnetometer->model, MagModel::planar);
-  EXPECT_EQ(cal->magnetometer->covered_cells, 36);
+  ASSERT_TRUE(cal->magnetometer_quality);
+  EXPECT_EQ(cal->magnetometer_quality->model, MagModel::planar);
+  EXPECT_EQ(cal->magnetometer_quality->covered_cells, 36);
   EXPECT_TRUE(cal->warnings.empty()) << cal->warnings.front();
   EXPECT_LT(heading_rms(t, &*cal), 1.05 * heading_rms(t, nullptr));
 

@@ -30,7 +30,7 @@ Part calibrate_part(const Eigen::Matrix3Xd& x) {
   auto cal = c.finish();
   EXPECT_TRUE(cal) << cal.error().message;
   if (!cal) return {};
-  return {cal->b, *cal->b_std, *cal->magnetometer->b_std_white};
+  return {cal->b, *cal->b_std, *cal->magnetometer_quality->b_std_white};
 }
 
 // The samples of the quarters whose bit is set in `quarters` (1: Q1, 2: Q2, 4: Q3, 8: Q4).

@@ -61,8 +61,8 @@ TEST(CalibrationJson, ErrorsNameTheFileAndWhere) {
             "c.json: magnetometer.quality.loss: found \"l2\", expected none, huber or cauchy");
   auto planar = calibration_from_json(mag + "{\"model\": \"planar\", \"loss\": \"cauchy\"}}}", "c.json");
   ASSERT_TRUE(planar) << planar.error().message;
-  EXPECT_EQ((*planar)[Sensor::magnetometer]->magnetometer->model, MagModel::planar);
-  EXPECT_EQ((*planar)[Sensor::magnetometer]->magnetometer->loss, RobustLoss::cauchy);
+  EXPECT_EQ((*planar)[Sensor::magnetometer]->magnetometer_quality->model, MagModel::planar);
+  EXPECT_EQ((*planar)[Sensor::magnetometer]->magnetometer_quality->loss, RobustLoss::cauchy);
   EXPECT_EQ(read_calibration("/nonexistent/c.json").error().message,
             "/nonexistent/c.json: cannot open: No such file or directory");
 }

@@ -7,13 +7,13 @@
 #include <cmath>
 #include <ctime>
 
+#include "triax/compare/compare_methods.hpp"
 #include "triax/core/version.hpp"
 #include "triax/fit/accel_norm.hpp"
 #include "triax/fit/mag_planar.hpp"
 #include "triax/noise/allan_curve.hpp"
 #include "triax/noise/noise_fit.hpp"
 #include "triax/quality/coverage.hpp"
-#include "triax/compare/compare_methods.hpp"
 #include "triax/quality/evaluate.hpp"
 
 namespace triax::cli {
@@ -127,8 +127,8 @@ json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
     reasons.push_back(fmt::format("the full A from {} turns of {} deg about the vertical (Ferraris' protocol)",
                                   option("turns"), option("turn_angle_deg")));
   }
-  if (cal->magnetometer) {
-    const auto& q = *cal->magnetometer;
+  if (cal->magnetometer_quality) {
+    const auto& q = *cal->magnetometer_quality;
     reasons.push_back(fmt::format("model {}, coverage {:.0f} %, predicted heading error {:.3g} deg", to_string(q.model),
                                   100 * q.coverage, q.heading_error_deg));
     if (q.b_std_white) {

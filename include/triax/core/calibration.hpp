@@ -87,7 +87,7 @@ struct Calibration {
   FitStatistics stats;
   std::map<std::string, std::string> options;  // method options, for the record
   std::vector<std::string> warnings;
-  std::optional<MagnetometerQuality> magnetometer;  // the trusted magnetometer fit only
+  std::optional<MagnetometerQuality> magnetometer_quality;  // the trusted magnetometer fit only
 
   Eigen::Vector3d apply(const Eigen::Vector3d& raw) const { return A * (raw - b); }
 };
