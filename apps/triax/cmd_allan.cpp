@@ -129,7 +129,7 @@ double kalibr_value(const std::array<NoiseFit, 3>& fits, NoiseTerm term, std::st
   if (fit.filtered_points > 0)
     *why += fmt::format("; above the sensor's filter, which bends the curve up to {:.3g} s", fit.filtered_to_s);
   const auto& conventional =
-      term == NoiseTerm::white ? fit.conventional.white_noise : fit.conventional.rate_random_walk;
+      term == NoiseTerm::random_walk ? fit.conventional.white_noise : fit.conventional.rate_random_walk;
   if (conventional) *why += fmt::format("; the conventional line reads {:.4g}", *conventional);
   return v;
 }
@@ -251,9 +251,10 @@ Command add_allan_command(CLI::App& root) {
               const auto& acc = fits[static_cast<std::size_t>(Sensor::accelerometer)];
               if (!gyro || !acc) return fail(Error{"--kalibr needs both sensors: --sensor gyro,accel"});
               std::string why[4];
-              const double values[4] = {
-                  kalibr_value(*acc, NoiseTerm::white, &why[0]), kalibr_value(*acc, NoiseTerm::random_walk, &why[1]),
-                  kalibr_value(*gyro, NoiseTerm::white, &why[2]), kalibr_value(*gyro, NoiseTerm::random_walk, &why[3])};
+              const double values[4] = {kalibr_value(*acc, NoiseTerm::random_walk, &why[0]),
+                                        kalibr_value(*acc, NoiseTerm::rate_random_walk, &why[1]),
+                                        kalibr_value(*gyro, NoiseTerm::random_walk, &why[2]),
+                                        kalibr_value(*gyro, NoiseTerm::rate_random_walk, &why[3])};
               const std::string yaml = fmt::format(
                   "# Written by triax {} from {}: the largest axis of each at the upper end of its 95 %\n"
                   "# interval; 0 where the data did not resolve the term. Inputs in rad/s and m/s^2.\n"

@@ -162,11 +162,12 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--hard-iron", defaults.hard_iron, "Magnetometer offset length, uT")->capture_default_str();
   app->add_option("--soft-iron", defaults.soft_iron, "Magnetometer relative semi-axis deviation bound")
       ->capture_default_str();
-  app->add_option("--white", f->noise[NoiseTerm::white], "noise: rate white noise density N, unit/sqrt(Hz)");
-  app->add_option("--bias-instability", f->noise[NoiseTerm::flicker], "noise: bias instability B (flicker), unit");
-  app->add_option("--rrw", f->noise[NoiseTerm::random_walk], "noise: rate random walk K, unit*sqrt(Hz)");
+  app->add_option("--white", f->noise[NoiseTerm::random_walk], "noise: rate white noise density N, unit/sqrt(Hz)");
+  app->add_option("--bias-instability", f->noise[NoiseTerm::bias_instability],
+                  "noise: bias instability B (flicker), unit");
+  app->add_option("--rrw", f->noise[NoiseTerm::rate_random_walk], "noise: rate random walk K, unit*sqrt(Hz)");
   app->add_option("--quantization", f->noise[NoiseTerm::quantization], "noise: quantisation Q, unit*s");
-  app->add_option("--ramp", f->noise[NoiseTerm::ramp], "noise: rate ramp R, unit/s");
+  app->add_option("--ramp", f->noise[NoiseTerm::rate_ramp], "noise: rate ramp R, unit/s");
   app->add_option("--filter", f->filter,
                   "noise: the sensor's own filter, moving-average:SAMPLES (a decimation filter that long) or "
                   "lowpass:HZ (first order)");

@@ -96,14 +96,14 @@ double allan_edf(NoiseTerm term, std::size_t samples, std::size_t m_factor) {
     case NoiseTerm::quantization:  // white phase
       edf = (N + 1) * (N - 2 * m) / (2 * (N - m));
       break;
-    case NoiseTerm::white:  // white frequency
+    case NoiseTerm::random_walk:  // white frequency
       edf = (3 * (N - 1) / (2 * m) - 2 * (N - 2) / N) * 4 * m * m / (4 * m * m + 5);
       break;
-    case NoiseTerm::flicker:  // flicker frequency
+    case NoiseTerm::bias_instability:  // flicker frequency
       edf = m_factor == 1 ? 2 * (N - 2) * (N - 2) / (2.3 * N - 4.9) : 5 * N * N / (4 * m * (N + 3 * m));
       break;
-    case NoiseTerm::random_walk:  // random-walk frequency; also used for the ramp
-    case NoiseTerm::ramp:
+    case NoiseTerm::rate_random_walk:  // random-walk frequency; also used for the ramp
+    case NoiseTerm::rate_ramp:
       edf = (N - 2) / m * ((N - 1) * (N - 1) - 3 * m * (N - 1) + 4 * m * m) / ((N - 3) * (N - 3));
       break;
   }
@@ -114,7 +114,7 @@ namespace {
 
 constexpr int kTerms = static_cast<int>(std::size(kNoiseTerms));
 constexpr int kQuantization = static_cast<int>(NoiseTerm::quantization);
-constexpr int kWhite = static_cast<int>(NoiseTerm::white);
+constexpr int kWhite = static_cast<int>(NoiseTerm::random_walk);
 
 // sum_t c_t unit_variance(t, tau).
 double model_variance(const Eigen::VectorXd& c, double tau) {
@@ -135,7 +135,7 @@ Eigen::VectorXd weighted_fit(const std::vector<double>& tau, const std::vector<d
   std::vector<double> scale(use.size()), fit_edf(use.size());
   for (std::size_t r = 0; r < use.size(); ++r) {
     scale[r] = adev[use[r]] * adev[use[r]];
-    fit_edf[r] = allan_edf(NoiseTerm::white, samples, m[use[r]]);
+    fit_edf[r] = allan_edf(NoiseTerm::random_walk, samples, m[use[r]]);
   }
   for (int round = 0; round < 4; ++round) {
     double best_cost = std::numeric_limits<double>::infinity();
@@ -208,7 +208,8 @@ std::size_t filtered_prefix(const std::vector<double>& tau, const std::vector<do
     const std::size_t a = use[k], b = use[k + 1];
     const double span = std::log(tau[b] / tau[a]);
     const double local = std::log(adev[b] / adev[a]) / span;
-    const double ea = allan_edf(NoiseTerm::white, samples, m[a]), eb = allan_edf(NoiseTerm::white, samples, m[b]);
+    const double ea = allan_edf(NoiseTerm::random_walk, samples, m[a]),
+                 eb = allan_edf(NoiseTerm::random_walk, samples, m[b]);
     const double se = std::sqrt(1 / (2 * ea) + 1 / (2 * eb)) / span;
     if (!(local + 0.5 > 3 * se)) break;
     ++k;
@@ -279,7 +280,7 @@ NoiseFit fit_noise_scaled(const std::vector<double>& tau, const std::vector<doub
     std::size_t drop = 0;
     while (drop + 5 < fitted.size() &&
            -best[kQuantization] * unit_variance(NoiseTerm::quantization, tau[fitted[drop]]) >
-               0.25 * best[kWhite] * unit_variance(NoiseTerm::white, tau[fitted[drop]])) {
+               0.25 * best[kWhite] * unit_variance(NoiseTerm::random_walk, tau[fitted[drop]])) {
       ++drop;
     }
     if (drop > 0) {
@@ -358,7 +359,7 @@ NoiseFit fit_noise_scaled(const std::vector<double>& tau, const std::vector<doub
         double bound = std::numeric_limits<double>::infinity();
         const NoiseTerm term = kNoiseTerms[t];
         for (std::size_t k : fitted) {
-          const double edf = allan_edf(NoiseTerm::white, samples, m[k]);
+          const double edf = allan_edf(NoiseTerm::random_walk, samples, m[k]);
           if (edf < kMinBoundingEdf) continue;
           const double hi_var = adev[k] * adev[k] * edf / chi_square_quantile(0.025, edf);
           bound = std::min(bound, std::max(0.0, hi_var - model_at(tau[k])) / unit_variance(term, tau[k]));
@@ -372,7 +373,7 @@ NoiseFit fit_noise_scaled(const std::vector<double>& tau, const std::vector<doub
 
   // 4. The conventional readings, from the curve outside the filtered region.
   const NoiseParameter& white = fit.parameters[static_cast<std::size_t>(kWhite)];
-  const NoiseParameter& walk = fit.parameters[static_cast<std::size_t>(NoiseTerm::random_walk)];
+  const NoiseParameter& walk = fit.parameters[static_cast<std::size_t>(NoiseTerm::rate_random_walk)];
   const auto region = [&](const NoiseParameter& p) {
     std::vector<std::size_t> points;
     for (std::size_t k : fitted) {
@@ -381,17 +382,17 @@ NoiseFit fit_noise_scaled(const std::vector<double>& tau, const std::vector<doub
     return points;
   };
   if (const auto points = region(white); !points.empty()) {
-    fit.conventional.white_noise = line_through(tau, adev, m, samples, points, NoiseTerm::white, 1.0);
+    fit.conventional.white_noise = line_through(tau, adev, m, samples, points, NoiseTerm::random_walk, 1.0);
   }
   if (const auto points = region(walk); !points.empty()) {
     // sigma = K sqrt(tau / 3) on the +1/2 line: K is its value at 3 s.
-    fit.conventional.rate_random_walk = line_through(tau, adev, m, samples, points, NoiseTerm::random_walk, 3.0);
+    fit.conventional.rate_random_walk = line_through(tau, adev, m, samples, points, NoiseTerm::rate_random_walk, 3.0);
   }
   // The minimum over the points with at least 10 degrees of freedom: the last few factors,
   // of a handful of pairs each, scatter by a factor of two and would make it a lottery.
   std::optional<std::size_t> lowest;
   for (std::size_t k : fitted) {
-    if (allan_edf(NoiseTerm::white, samples, m[k]) < kMinBoundingEdf) continue;
+    if (allan_edf(NoiseTerm::random_walk, samples, m[k]) < kMinBoundingEdf) continue;
     if (!lowest || adev[k] < adev[*lowest]) lowest = k;
   }
   if (lowest) {
@@ -414,7 +415,7 @@ NoiseFit fit_noise_scaled(const std::vector<double>& tau, const std::vector<doub
     const std::size_t k = fitted[r];
     const double model = model_at(tau[k]);
     double top = 0;
-    NoiseTerm dominant = NoiseTerm::white;
+    NoiseTerm dominant = NoiseTerm::random_walk;
     for (int t = 0; t < kTerms; ++t) {
       const double v = best[t] * unit_variance(kNoiseTerms[t], tau[k]);
       if (v > top) top = v, dominant = kNoiseTerms[t];

@@ -8,13 +8,13 @@ std::string_view to_string(NoiseTerm term) {
   switch (term) {
     case NoiseTerm::quantization:
       return "quantization";
-    case NoiseTerm::white:
-      return "random_walk";  // angle/velocity random walk: white rate noise
-    case NoiseTerm::flicker:
-      return "bias_instability";
     case NoiseTerm::random_walk:
+      return "random_walk";  // angle/velocity random walk: white rate noise
+    case NoiseTerm::bias_instability:
+      return "bias_instability";
+    case NoiseTerm::rate_random_walk:
       return "rate_random_walk";
-    case NoiseTerm::ramp:
+    case NoiseTerm::rate_ramp:
       return "rate_ramp";
   }
   return "?";
@@ -24,13 +24,13 @@ double slope(NoiseTerm term) {
   switch (term) {
     case NoiseTerm::quantization:
       return -1.0;
-    case NoiseTerm::white:
-      return -0.5;
-    case NoiseTerm::flicker:
-      return 0.0;
     case NoiseTerm::random_walk:
+      return -0.5;
+    case NoiseTerm::bias_instability:
+      return 0.0;
+    case NoiseTerm::rate_random_walk:
       return 0.5;
-    case NoiseTerm::ramp:
+    case NoiseTerm::rate_ramp:
       return 1.0;
   }
   return 0.0;
@@ -41,13 +41,13 @@ double unit_variance(NoiseTerm term, double tau) {
   switch (term) {
     case NoiseTerm::quantization:
       return 3.0 / (tau * tau);
-    case NoiseTerm::white:
-      return 1.0 / tau;
-    case NoiseTerm::flicker:
-      return 2.0 * std::log(2.0) / kPi;
     case NoiseTerm::random_walk:
+      return 1.0 / tau;
+    case NoiseTerm::bias_instability:
+      return 2.0 * std::log(2.0) / kPi;
+    case NoiseTerm::rate_random_walk:
       return tau / 3.0;
-    case NoiseTerm::ramp:
+    case NoiseTerm::rate_ramp:
       return tau * tau / 2.0;
   }
   return 0.0;

@@ -78,19 +78,19 @@ Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
   Eigen::Matrix3Xd y = Eigen::Matrix3Xd::Zero(3, n);
   sim::Random rng(o.seed);
   for (int axis = 0; axis < 3; ++axis) {
-    const double white = c[NoiseTerm::white] * std::sqrt(o.rate_hz);
-    const double walk = c[NoiseTerm::random_walk] * std::sqrt(dt);
+    const double white = c[NoiseTerm::random_walk] * std::sqrt(o.rate_hz);
+    const double walk = c[NoiseTerm::rate_random_walk] * std::sqrt(dt);
     double bias = 0.0, previous_angle_error = c[NoiseTerm::quantization] * rng.normal();
     for (Eigen::Index i = 0; i < n; ++i) {
       double v = white * rng.normal();
       bias += walk * rng.normal();
       const double angle_error = c[NoiseTerm::quantization] * rng.normal();
-      v += bias + (angle_error - previous_angle_error) / dt + c[NoiseTerm::ramp] * static_cast<double>(i) * dt;
+      v += bias + (angle_error - previous_angle_error) / dt + c[NoiseTerm::rate_ramp] * static_cast<double>(i) * dt;
       previous_angle_error = angle_error;
       y(axis, i) = v;
     }
-    if (c[NoiseTerm::flicker] > 0) {
-      const double scale = c[NoiseTerm::flicker];
+    if (c[NoiseTerm::bias_instability] > 0) {
+      const double scale = c[NoiseTerm::bias_instability];
       const std::vector<double> f = flicker(rng, o.samples);
       for (Eigen::Index i = 0; i < n; ++i) y(axis, i) += scale * f[static_cast<std::size_t>(i)];
     }

@@ -98,7 +98,7 @@ TEST(NoiseFit, ChiSquareQuantilesAgreeWithScipy) {
 TEST(NoiseFit, SimulatedFlickerHasThePlateauOfItsCoefficient) {
   NoiseSimOptions o;
   o.samples = 1 << 18;
-  o.coefficients[NoiseTerm::flicker] = 2.0;
+  o.coefficients[NoiseTerm::bias_instability] = 2.0;
   auto y = simulate_noise(o);
   ASSERT_TRUE(y);
   const std::vector<std::size_t> factors = {20, 50, 100, 200, 500};
@@ -124,18 +124,18 @@ TEST(NoiseFit, RecoveredCoefficientsLieInTheirOwnIntervals) {
   o.rate_hz = 100;
   o.samples = 1 << 18;
   o.coefficients[NoiseTerm::quantization] = 2e-5;
-  o.coefficients[NoiseTerm::white] = 1e-3;
-  o.coefficients[NoiseTerm::flicker] = 4.8e-4;
-  o.coefficients[NoiseTerm::random_walk] = 1e-4;
+  o.coefficients[NoiseTerm::random_walk] = 1e-3;
+  o.coefficients[NoiseTerm::bias_instability] = 4.8e-4;
+  o.coefficients[NoiseTerm::rate_random_walk] = 1e-4;
   Coverage c;
   c.run(o, 20);
-  for (NoiseTerm t : {NoiseTerm::white, NoiseTerm::flicker, NoiseTerm::random_walk}) {
+  for (NoiseTerm t : {NoiseTerm::random_walk, NoiseTerm::bias_instability, NoiseTerm::rate_random_walk}) {
     const auto k = static_cast<int>(t);
     c.print(t);
     EXPECT_GE(c.reported[k], c.cases / 10) << to_string(t) << " should be found in some recordings";
     EXPECT_GE(c.inside[k], 0.9 * c.reported[k]) << to_string(t) << ": " << c.inside[k] << " of " << c.reported[k];
   }
-  EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::white)], c.cases);
+  EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::random_walk)], c.cases);
 }
 
 // Quantisation (slope -1) and a rate ramp (slope +1) are found where the data show them.
@@ -144,18 +144,18 @@ TEST(NoiseFit, QuantizationAndRampWhereTheyDominate) {
   o.rate_hz = 100;
   o.samples = 1 << 17;
   o.coefficients[NoiseTerm::quantization] = 1e-3;
-  o.coefficients[NoiseTerm::white] = 1e-3;
-  o.coefficients[NoiseTerm::ramp] = 1e-5;
+  o.coefficients[NoiseTerm::random_walk] = 1e-3;
+  o.coefficients[NoiseTerm::rate_ramp] = 1e-5;
   Coverage c;
   c.run(o, 5);
-  const int q = static_cast<int>(NoiseTerm::quantization), r = static_cast<int>(NoiseTerm::ramp);
+  const int q = static_cast<int>(NoiseTerm::quantization), r = static_cast<int>(NoiseTerm::rate_ramp);
   c.print(NoiseTerm::quantization);
-  c.print(NoiseTerm::ramp);
+  c.print(NoiseTerm::rate_ramp);
   EXPECT_EQ(c.reported[q], c.cases);
   EXPECT_GE(c.inside[q], 0.9 * c.reported[q]);
   EXPECT_GE(c.reported[r], c.cases / 2);
   EXPECT_GE(c.inside[r], 0.9 * c.reported[r]);
-  EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::flicker)], 0);
+  EXPECT_EQ(c.reported[static_cast<int>(NoiseTerm::bias_instability)], 0);
 }
 
 // A MEMS-like gyroscope at 100 Hz: white noise 1e-3 and a flicker floor 1e-4 (and a rate
@@ -164,9 +164,9 @@ NoiseSimOptions mems(std::uint64_t seed, std::size_t samples, double rate_random
   NoiseSimOptions o;
   o.seed = seed;
   o.samples = samples;
-  o.coefficients[NoiseTerm::white] = 1e-3;
-  o.coefficients[NoiseTerm::flicker] = 1e-4;
-  o.coefficients[NoiseTerm::random_walk] = rate_random_walk;
+  o.coefficients[NoiseTerm::random_walk] = 1e-3;
+  o.coefficients[NoiseTerm::bias_instability] = 1e-4;
+  o.coefficients[NoiseTerm::rate_random_walk] = rate_random_walk;
   return o;
 }
 
@@ -202,7 +202,7 @@ TEST(NoiseFit, WhiteNoiseHoldsBeyondTheSensorsFilter) {
       for (int axis = 0; axis < 3; ++axis) {
         const NoiseFit fit = fit_axis(*y, axis, o.rate_hz, factors);
         EXPECT_GT(fit.filtered_points, 0u) << "filter " << f.value << " seed " << seed;
-        const NoiseParameter& n = fit.parameters[static_cast<std::size_t>(NoiseTerm::white)];
+        const NoiseParameter& n = fit.parameters[static_cast<std::size_t>(NoiseTerm::random_walk)];
         ASSERT_TRUE(n.present);
         ++cases;
         inside += n.lower <= 1e-3 && 1e-3 <= n.upper ? 1 : 0;

@@ -246,7 +246,7 @@ std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& 
     }
     if (const auto& line = fit.conventional.white_noise) {
       notes.push_back(fmt::format("{}: white noise {:.4g} (fit), {:.4g} (the -1/2 line at 1 s)", axis,
-                                  fit.parameters[static_cast<std::size_t>(NoiseTerm::white)].value, *line));
+                                  fit.parameters[static_cast<std::size_t>(NoiseTerm::random_walk)].value, *line));
     }
     json values = json::array();
     for (double tau : curve->tau) values.push_back(std::sqrt(std::max(0.0, fit.variance(tau))));

@@ -15,9 +15,12 @@
 
 namespace triax {
 
-enum class NoiseTerm { quantization, white, flicker, random_walk, ramp };
-inline constexpr NoiseTerm kNoiseTerms[] = {NoiseTerm::quantization, NoiseTerm::white, NoiseTerm::flicker,
-                                            NoiseTerm::random_walk, NoiseTerm::ramp};
+// Named as they print (IEEE 952): random_walk is the angle (or velocity) random walk of white
+// rate noise, bias_instability the flicker floor, rate_random_walk the random walk of the rate.
+enum class NoiseTerm { quantization, random_walk, bias_instability, rate_random_walk, rate_ramp };
+inline constexpr NoiseTerm kNoiseTerms[] = {NoiseTerm::quantization, NoiseTerm::random_walk,
+                                            NoiseTerm::bias_instability, NoiseTerm::rate_random_walk,
+                                            NoiseTerm::rate_ramp};
 std::string_view to_string(NoiseTerm term);
 // Log-log slope of the term's deviation: -1, -1/2, 0, +1/2, +1.
 double slope(NoiseTerm term);
