@@ -27,6 +27,11 @@ if(TRIAX_BUILD_TESTS)
   add_test(NAME python_tests COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRIAX_BINARY=$<TARGET_FILE:triax_cli>")
+  # pyproject.toml: pip installs a working package into a fresh virtual environment.
+  add_test(NAME python_pip_install
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install_test.sh ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}
+            ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/pip-install-test)
+  set_tests_properties(python_pip_install PROPERTIES TIMEOUT 300)
   # The fleet page (python3 -m triax.fleet report) in the browser test's Chromium.
   triax_browser_test(browser_fleet_report fleet.test.mjs ${Python3_EXECUTABLE} $<TARGET_FILE:triax_cli>
                      ${PROJECT_BINARY_DIR}/test-artifacts)
