@@ -56,6 +56,7 @@ add_library(triax_commands STATIC
   triax/cmd_calibrate_thermal.cpp
   triax/mag_flags.cpp
   triax/field_angle_check.cpp
+  triax/flag_scope.cpp
   triax/cmd_apply.cpp
   triax/cmd_evaluate.cpp
   triax/cmd_compare.cpp

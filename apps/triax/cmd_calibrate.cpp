@@ -13,6 +13,7 @@
 #include "cli_common.hpp"
 #include "export_step.hpp"
 #include "field_angle_check.hpp"
+#include "flag_scope.hpp"
 #include "mag_flags.hpp"
 #include "triax/fit/calibrate.hpp"
 #include "triax/fit/gyro_known_turns.hpp"
@@ -286,12 +287,10 @@ Command add_calibrate_command(CLI::App& root) {
   return {
       app, [f, app]() -> int {
         const bool imu = f->sensor == "imu";
-        if (f->sensor != "thermal") {
-          for (const char* flag : {"--sensor", "--order", "--reference-temperature", "--temperature-stream"}) {
-            if (app->count(flag) > 0) return fail(Error{fmt::format("{} applies to calibrate thermal", flag)});
-          }
-        }
         const auto sensor = sensor_from_string(f->sensor);
+        if (sensor || imu || f->sensor == "thermal") {
+          if (auto apply = check_flags_apply(*app, f->sensor); !apply) return fail(apply.error());
+        }
         if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
         if (f->sensor == "thermal") {
           return calibrate_thermal_command({f->input, f->in, f->still, f->thermal, f->output, f->update, f->exported});
@@ -367,9 +366,6 @@ Command add_calibrate_command(CLI::App& root) {
             break;
         }
         const bool turns = app->count("--turn-angle") > 0;
-        if ((turns || app->count("--turn-angle-std") > 0) && !imu && *sensor != Sensor::gyroscope) {
-          return fail(Error{"--turn-angle applies to calibrate gyro and calibrate imu"});
-        }
         if (!turns && (app->count("--sections") > 0 || app->count("--sections-column") > 0)) {
           return fail(Error{"--sections and --sections-column name the turns of calibrate gyro --turn-angle"});
         }

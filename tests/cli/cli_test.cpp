@@ -203,6 +203,16 @@ TEST(Cli, GyroscopeFromRevolutionsOfAKnownAngle) {
   EXPECT_NE(out.find("--turn-axes applies to calibrate gyro --turn-angle"), std::string::npos) << out;
   EXPECT_EQ(run(kTriax + " calibrate accel " + rec + " --turn-angle 360 -o " + cal, &out), 2);
   EXPECT_NE(out.find("--turn-angle applies to calibrate gyro"), std::string::npos) << out;
+  // A flag of another sensor is refused, naming where it belongs, not ignored.
+  for (const auto& [command, message] : std::vector<std::pair<std::string, std::string>>{
+           {"calibrate gyro " + rec + " --field 48", "--field applies to calibrate mag or imu"},
+           {"calibrate accel " + rec + " --model hard", "--model applies to calibrate mag or imu"},
+           {"calibrate mag " + rec + " --init-static 5", "--init-static applies to calibrate imu"},
+           {"calibrate thermal " + rec + " --gravity 9.8", "--gravity applies to calibrate accel or imu"},
+           {"calibrate imu " + rec + " --method li", "--method applies to calibrate accel, gyro or mag"}}) {
+    EXPECT_EQ(run(kTriax + " " + command + " -o " + cal, &out), 2) << command;
+    EXPECT_NE(out.find(message), std::string::npos) << command << ": " << out;
+  }
   EXPECT_EQ(run(kTriax + " calibrate gyro " + rec + " --sections " + sections + " -o " + cal, &out), 2);
   EXPECT_NE(out.find("name the turns of calibrate gyro --turn-angle"), std::string::npos) << out;
 }
