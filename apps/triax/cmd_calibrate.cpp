@@ -203,34 +203,216 @@ Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::
   return run;
 }
 
+// `triax calibrate`'s flags, every sensor's: each sensor uses its own (flag_scope refuses the rest).
+struct CalibrateFlags {
+  std::string sensor;
+  std::string input;
+  std::string output;
+  std::string method = "auto";
+  double gravity = 1.0;
+  double field = 0.0;
+  std::string field_unit;
+  std::string gyro_unit = "input units";
+  bool no_center = false;
+  bool update = false;
+  std::vector<std::string> wmm;
+  int max_iterations = 100;
+  double turn_angle = 360.0;
+  double turn_angle_std = 1.0;
+  TurnSections sections;
+  std::string turn_axes = "measured";
+  InputFlags in;
+  StaticOptions still;
+  MagFlags mag;
+  ImuFlags imu;
+  ThermalFlags thermal;
+  ExportFlags exported;
+};
+
+// The outputs of one sensor's calibration: CAL.json (merged with --update), the check of the
+// field against gravity, the summary, and the export.
+int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, const std::string& field_source,
+                  const std::optional<io::Recording>& with_accel, const std::vector<KnownTurn>& found_turns,
+                  bool turns) {
+  Calibration& cal = run.calibration;
+  cal.options["input"] = f.input;
+  cal.input_unit = f.exported.raw_units[static_cast<int>(sensor)];
+  if (cal.input_unit.empty()) record_log_sensor(f.input, f.in, sensor, cal);
+  cal.options["method_requested"] = f.method;
+  if (!field_source.empty()) cal.options["field_source"] = field_source;
+  if (run.detection) {
+    cal.options["min_static_s"] = fmt::format("{}", f.still.min_static_s);
+    cal.options["static_threshold"] = fmt::format("{}", f.still.threshold_factor);
+  }
+
+  io::CalibrationFile file;
+  if (f.update && std::filesystem::exists(f.output)) {
+    auto existing = io::read_calibration(f.output);
+    if (!existing) return fail(existing.error());
+    file = std::move(*existing);
+  }
+  if (sensor == Sensor::magnetometer && with_accel) {
+    const auto& accel = file[Sensor::accelerometer];
+    add_gravity_field_angle(*with_accel, cal, accel ? &*accel : nullptr);
+  } else if (sensor == Sensor::magnetometer) {
+    // The accelerometer beside it, when the file has one, checks the fit independently.
+    auto both = load_options(f.in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
+    if (both && !io::is_npy_path(f.input)) {
+      both->only_required = true;
+      both->read_time = false;
+      if (auto rec = io::load_recording(f.input, *both)) {
+        const auto& accel = file[Sensor::accelerometer];
+        add_gravity_field_angle(*rec, cal, accel ? &*accel : nullptr);
+      }
+    }
+  }
+  file[sensor] = cal;
+  ExportRecording recording;
+  recording.in.fill(f.in);
+  recording.paths[static_cast<int>(sensor)] = f.input;
+  if (f.output.empty()) {
+    for (const auto& w : cal.warnings) warn(w);
+    if (!f.exported.target.empty()) return run_export(file, f.exported, recording, f.input);
+    fmt::print(out_stream(), "{}", io::to_json(file));
+    return kExitOk;
+  }
+  if (auto s = io::write_calibration(f.output, file); !s) return fail(s.error());
+  print_summary(run, f.input);
+  if (turns) print_turns(found_turns, cal);
+  if (!field_source.empty()) fmt::print(out_stream(), "  field from {}\n", field_source);
+  fmt::print(out_stream(), "  written to {}\n", f.output);
+  if (!f.exported.target.empty()) return run_export(file, f.exported, recording, f.output);
+  return kExitOk;
+}
+
+// accel, gyro or mag: the calibration, then its outputs.
+int calibrate_sensor(CalibrateFlags& f, const CLI::App& app, Sensor sensor, Method method,
+                     const std::string& field_source, const std::string& field_unit) {
+  CalibrateOptions co;
+  co.method = method;
+  co.still = f.still;
+  co.fit.center = !f.no_center;
+  co.fit.max_iterations = f.max_iterations;
+  switch (sensor) {
+    case Sensor::accelerometer:
+      co.fit.reference = f.gravity;
+      co.fit.unit = accel_unit(f.gravity);
+      break;
+    case Sensor::magnetometer:
+      co.fit.reference = f.field;
+      co.fit.unit = field_unit;
+      break;
+    case Sensor::gyroscope:
+      co.fit.unit = f.gyro_unit;
+      break;
+  }
+  const bool turns = app.count("--turn-angle") > 0;
+  if (!turns && (app.count("--sections") > 0 || app.count("--sections-column") > 0)) {
+    return fail(Error{"--sections and --sections-column name the turns of calibrate gyro --turn-angle"});
+  }
+  if (app.count("--sections") > 0 && app.count("--sections-column") > 0) {
+    return fail(Error{"--sections and --sections-column: give one of them"});
+  }
+  std::vector<KnownTurn> found_turns;
+  const bool trusted_mag = sensor == Sensor::magnetometer && (method == Method::automatic || method == Method::ml);
+  std::optional<io::Recording> with_accel;  // the magnetometer's file, read with its accelerometer
+  if (trusted_mag) with_accel = read_mag_with_accel(f.input, f.in);
+  auto run = [&]() -> Expected<CalibrationRun> {
+    if (trusted_mag) {
+      return calibrate_mag_streamed(f.input, f.in, f.mag, co.fit, with_accel ? &*with_accel : nullptr);
+    }
+    if (turns) {
+      KnownTurnOptions k;
+      k.angle_deg = f.turn_angle;
+      k.angle_std_deg = f.turn_angle_std;
+      k.still = f.still;
+      k.unit = app.count("--gyro-unit") > 0 ? f.gyro_unit : "rad/s";
+      k.input_unit = f.exported.raw_units[static_cast<int>(Sensor::gyroscope)];
+      if (f.turn_axes != "measured" && f.turn_axes != "ideal") {
+        return Error{fmt::format("--turn-axes {}: expected measured or ideal", f.turn_axes)};
+      }
+      k.ideal_axes = f.turn_axes == "ideal";
+      return calibrate_gyro_turns(f.input, f.in, k, f.sections, found_turns);
+    }
+    auto rec = load_for(f.input, f.in, sensor);
+    if (!rec) return rec.error();
+    auto done = calibrate(*rec, sensor, co);
+    if (done) done->calibration.temperature = mean_temperature(*rec);
+    return done;
+  }();
+  if (!run) return fail(run.error());
+  return write_outputs(f, *run, sensor, field_source, with_accel, found_turns, turns);
+}
+
+// The checks every sensor shares, then calibrate thermal, calibrate imu or one sensor.
+int run_calibrate(CalibrateFlags& f, const CLI::App& app) {
+  const bool imu = f.sensor == "imu";
+  const auto sensor = sensor_from_string(f.sensor);
+  if (sensor || imu || f.sensor == "thermal") {
+    if (auto apply = check_flags_apply(app, f.sensor); !apply) return fail(apply.error());
+  }
+  if (f.update && f.output.empty()) return fail(Error{"--update needs -o FILE"});
+  if (f.sensor == "thermal") {
+    return calibrate_thermal_command({f.input, f.in, f.still, f.thermal, f.output, f.update, f.exported});
+  }
+  if (!sensor && !imu) {
+    return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro, mag, imu or thermal", f.sensor)});
+  }
+  if (!imu && f.input.empty()) return fail(Error{"calibrate: FILE is required"});
+  const auto method = method_from_string(f.method);
+  if (!method) {
+    return fail(
+        Error{fmt::format("--method {}: expected one of auto, bias, six-position, norm, li, merayo, "
+                          "frosio, ml",
+                          f.method)});
+  }
+  if (!(f.gravity > 0) || !std::isfinite(f.gravity)) {
+    return fail(Error{fmt::format("--gravity {}: expected a value > 0", f.gravity)});
+  }
+  if (f.field < 0 || !std::isfinite(f.field)) {
+    return fail(Error{fmt::format("--field {}: expected a value > 0", f.field)});
+  }
+  std::string field_source;
+  if (!f.wmm.empty()) {
+    if (f.field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
+    auto field = field_from_wmm(f.wmm, f.field_unit.empty() ? "uT" : f.field_unit);
+    if (!field) return fail(field.error());
+    f.field = field->first;
+    if (f.field_unit.empty()) f.field_unit = "uT";
+    field_source = field->second;
+  }
+  const std::string field_unit = !f.field_unit.empty() ? f.field_unit
+                                 : f.field > 0         ? "units of --field"
+                                                       : "input units";
+  if (imu) {
+    for (const char* flag : {"--sections", "--sections-column", "--turn-axes"}) {
+      if (app.count(flag) > 0) return fail(Error{fmt::format("{} applies to calibrate gyro --turn-angle", flag)});
+    }
+    if (app.count("--turn-angle") > 0) f.imu.turn_angle = f.turn_angle;
+    f.imu.turn_angle_std = f.turn_angle_std;
+    ImuRequest r;
+    r.input = f.input;
+    r.in = f.in;
+    r.still = f.still;
+    r.gravity = f.gravity;
+    r.mag_fit.reference = f.field;
+    r.mag_fit.unit = field_unit;
+    r.mag_fit.max_iterations = f.max_iterations;
+    r.mag = f.mag;
+    r.imu = f.imu;
+    r.output = f.output;
+    r.update = f.update;
+    r.field_source = field_source;
+    r.exported = f.exported;
+    return calibrate_imu_command(r);
+  }
+  return calibrate_sensor(f, app, *sensor, *method, field_source, field_unit);
+}
+
 }  // namespace
 
 Command add_calibrate_command(CLI::App& root) {
-  struct Flags {
-    std::string sensor;
-    std::string input;
-    std::string output;
-    std::string method = "auto";
-    double gravity = 1.0;
-    double field = 0.0;
-    std::string field_unit;
-    std::string gyro_unit = "input units";
-    bool no_center = false;
-    bool update = false;
-    std::vector<std::string> wmm;
-    int max_iterations = 100;
-    double turn_angle = 360.0;
-    double turn_angle_std = 1.0;
-    TurnSections sections;
-    std::string turn_axes = "measured";
-    InputFlags in;
-    StaticOptions still;
-    MagFlags mag;
-    ImuFlags imu;
-    ThermalFlags thermal;
-    ExportFlags exported;
-  };
-  auto f = std::make_shared<Flags>();
+  auto f = std::make_shared<CalibrateFlags>();
   CLI::App* app = root.add_subcommand("calibrate", "Calibrate one sensor from a recording");
   app->footer(
       "Methods: accel: auto, six-position, norm, li, merayo, frosio; gyro: auto, bias; mag: auto, li, merayo, frosio, "
@@ -284,173 +466,7 @@ Command add_calibrate_command(CLI::App& root) {
                   "Also write the calibration for ardupilot, px4, kalibr or ros (see triax export)");
   app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");
   add_export_flags(app, f->exported, "--export-instance");
-  return {
-      app, [f, app]() -> int {
-        const bool imu = f->sensor == "imu";
-        const auto sensor = sensor_from_string(f->sensor);
-        if (sensor || imu || f->sensor == "thermal") {
-          if (auto apply = check_flags_apply(*app, f->sensor); !apply) return fail(apply.error());
-        }
-        if (f->update && f->output.empty()) return fail(Error{"--update needs -o FILE"});
-        if (f->sensor == "thermal") {
-          return calibrate_thermal_command({f->input, f->in, f->still, f->thermal, f->output, f->update, f->exported});
-        }
-        if (!sensor && !imu) {
-          return fail(Error{fmt::format("sensor \"{}\": expected accel, gyro, mag, imu or thermal", f->sensor)});
-        }
-        if (!imu && f->input.empty()) return fail(Error{"calibrate: FILE is required"});
-        const auto method = method_from_string(f->method);
-        if (!method) {
-          return fail(
-              Error{fmt::format("--method {}: expected one of auto, bias, six-position, norm, li, merayo, "
-                                "frosio, ml",
-                                f->method)});
-        }
-        if (!(f->gravity > 0) || !std::isfinite(f->gravity)) {
-          return fail(Error{fmt::format("--gravity {}: expected a value > 0", f->gravity)});
-        }
-        if (f->field < 0 || !std::isfinite(f->field)) {
-          return fail(Error{fmt::format("--field {}: expected a value > 0", f->field)});
-        }
-        std::string field_source;
-        if (!f->wmm.empty()) {
-          if (f->field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
-          auto field = field_from_wmm(f->wmm, f->field_unit.empty() ? "uT" : f->field_unit);
-          if (!field) return fail(field.error());
-          f->field = field->first;
-          if (f->field_unit.empty()) f->field_unit = "uT";
-          field_source = field->second;
-        }
-        const std::string field_unit = !f->field_unit.empty() ? f->field_unit
-                                       : f->field > 0         ? "units of --field"
-                                                              : "input units";
-        if (imu) {
-          for (const char* flag : {"--sections", "--sections-column", "--turn-axes"}) {
-            if (app->count(flag) > 0)
-              return fail(Error{fmt::format("{} applies to calibrate gyro --turn-angle", flag)});
-          }
-          if (app->count("--turn-angle") > 0) f->imu.turn_angle = f->turn_angle;
-          f->imu.turn_angle_std = f->turn_angle_std;
-          ImuRequest r;
-          r.input = f->input;
-          r.in = f->in;
-          r.still = f->still;
-          r.gravity = f->gravity;
-          r.mag_fit.reference = f->field;
-          r.mag_fit.unit = field_unit;
-          r.mag_fit.max_iterations = f->max_iterations;
-          r.mag = f->mag;
-          r.imu = f->imu;
-          r.output = f->output;
-          r.update = f->update;
-          r.field_source = field_source;
-          r.exported = f->exported;
-          return calibrate_imu_command(r);
-        }
-        CalibrateOptions co;
-        co.method = *method;
-        co.still = f->still;
-        co.fit.center = !f->no_center;
-        co.fit.max_iterations = f->max_iterations;
-        switch (*sensor) {
-          case Sensor::accelerometer:
-            co.fit.reference = f->gravity;
-            co.fit.unit = accel_unit(f->gravity);
-            break;
-          case Sensor::magnetometer:
-            co.fit.reference = f->field;
-            co.fit.unit = field_unit;
-            break;
-          case Sensor::gyroscope:
-            co.fit.unit = f->gyro_unit;
-            break;
-        }
-        const bool turns = app->count("--turn-angle") > 0;
-        if (!turns && (app->count("--sections") > 0 || app->count("--sections-column") > 0)) {
-          return fail(Error{"--sections and --sections-column name the turns of calibrate gyro --turn-angle"});
-        }
-        if (app->count("--sections") > 0 && app->count("--sections-column") > 0) {
-          return fail(Error{"--sections and --sections-column: give one of them"});
-        }
-        std::vector<KnownTurn> found_turns;
-        const bool trusted_mag =
-            *sensor == Sensor::magnetometer && (*method == Method::automatic || *method == Method::ml);
-        std::optional<io::Recording> with_accel;  // the magnetometer's file, read with its accelerometer
-        if (trusted_mag) with_accel = read_mag_with_accel(f->input, f->in);
-        auto run = [&]() -> Expected<CalibrationRun> {
-          if (trusted_mag) {
-            return calibrate_mag_streamed(f->input, f->in, f->mag, co.fit, with_accel ? &*with_accel : nullptr);
-          }
-          if (turns) {
-            KnownTurnOptions k;
-            k.angle_deg = f->turn_angle;
-            k.angle_std_deg = f->turn_angle_std;
-            k.still = f->still;
-            k.unit = app->count("--gyro-unit") > 0 ? f->gyro_unit : "rad/s";
-            k.input_unit = f->exported.raw_units[static_cast<int>(Sensor::gyroscope)];
-            if (f->turn_axes != "measured" && f->turn_axes != "ideal") {
-              return Error{fmt::format("--turn-axes {}: expected measured or ideal", f->turn_axes)};
-            }
-            k.ideal_axes = f->turn_axes == "ideal";
-            return calibrate_gyro_turns(f->input, f->in, k, f->sections, found_turns);
-          }
-          auto rec = load_for(f->input, f->in, *sensor);
-          if (!rec) return rec.error();
-          auto done = calibrate(*rec, *sensor, co);
-          if (done) done->calibration.temperature = mean_temperature(*rec);
-          return done;
-        }();
-        if (!run) return fail(run.error());
-        Calibration& cal = run->calibration;
-        cal.options["input"] = f->input;
-        cal.input_unit = f->exported.raw_units[static_cast<int>(*sensor)];
-        if (cal.input_unit.empty()) record_log_sensor(f->input, f->in, *sensor, cal);
-        cal.options["method_requested"] = f->method;
-        if (!field_source.empty()) cal.options["field_source"] = field_source;
-        if (run->detection) {
-          cal.options["min_static_s"] = fmt::format("{}", f->still.min_static_s);
-          cal.options["static_threshold"] = fmt::format("{}", f->still.threshold_factor);
-        }
-
-        io::CalibrationFile file;
-        if (f->update && std::filesystem::exists(f->output)) {
-          auto existing = io::read_calibration(f->output);
-          if (!existing) return fail(existing.error());
-          file = std::move(*existing);
-        }
-        if (*sensor == Sensor::magnetometer && with_accel) {
-          const auto& accel = file[Sensor::accelerometer];
-          add_gravity_field_angle(*with_accel, cal, accel ? &*accel : nullptr);
-        } else if (*sensor == Sensor::magnetometer) {
-          // The accelerometer beside it, when the file has one, checks the fit independently.
-          auto both = load_options(f->in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
-          if (both && !io::is_npy_path(f->input)) {
-            both->only_required = true;
-            both->read_time = false;
-            if (auto rec = io::load_recording(f->input, *both)) {
-              const auto& accel = file[Sensor::accelerometer];
-              add_gravity_field_angle(*rec, cal, accel ? &*accel : nullptr);
-            }
-          }
-        }
-        file[*sensor] = cal;
-        ExportRecording recording;
-        recording.in.fill(f->in);
-        recording.paths[static_cast<int>(*sensor)] = f->input;
-        if (f->output.empty()) {
-          for (const auto& w : cal.warnings) warn(w);
-          if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->input);
-          fmt::print(out_stream(), "{}", io::to_json(file));
-          return kExitOk;
-        }
-        if (auto s = io::write_calibration(f->output, file); !s) return fail(s.error());
-        print_summary(*run, f->input);
-        if (turns) print_turns(found_turns, cal);
-        if (!field_source.empty()) fmt::print(out_stream(), "  field from {}\n", field_source);
-        fmt::print(out_stream(), "  written to {}\n", f->output);
-        if (!f->exported.target.empty()) return run_export(file, f->exported, recording, f->output);
-        return kExitOk;
-      }};
+  return {app, [f, app]() -> int { return run_calibrate(*f, *app); }};
 }
 
 }  // namespace triax::cli
