@@ -79,65 +79,8 @@ Expected<std::pair<std::vector<KnownAngleTurn>, std::vector<std::string>>> known
   return found;
 }
 
-}  // namespace
-
-Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOptions& o,
-                                       const io::Recording* magnetometer) {
-  if (!rec.has(Sensor::accelerometer) || !rec.has(Sensor::gyroscope)) {
-    return Error{fmt::format("{}: an IMU calibration needs accelerometer and gyroscope columns", rec.path)};
-  }
-  if (o.magnetometer.planar) {
-    return Error{
-        "the IMU's poses turn the sensor every way: the planar magnetometer model is for turns about one "
-        "axis (calibrate mag --model planar)"};
-  }
-  if (magnetometer) {
-    if (!magnetometer->has(Sensor::magnetometer)) {
-      return Error{fmt::format("{}: no magnetometer columns", magnetometer->path)};
-    }
-    if (rec.has(Sensor::magnetometer)) {
-      return Error{fmt::format("{}: the magnetometer is in {} as well", magnetometer->path, rec.path)};
-    }
-    if (magnetometer->t_ns.empty() || rec.t_ns.empty()) {
-      return Error{fmt::format("{}: a magnetometer recorded apart needs timestamps, and so does {}", magnetometer->path,
-                               rec.path)};
-    }
-  }
-  if (rec.t_ns.empty() && !(rec.rate_hz > 0)) {
-    return Error{fmt::format("{}: no time column and no --rate: the turns must be integrated in time", rec.path)};
-  }
-  const Eigen::Matrix3Xd& acc = rec[Sensor::accelerometer];
-  const Eigen::Matrix3Xd& gyr = rec[Sensor::gyroscope];
-  if (const auto s = saturation(gyr)) {
-    const auto [axis, value] = *s;
-    return Error{
-        fmt::format("{}: the gyroscope saturates (axis {} held at {:g} for 3 samples or more): the turns were "
-                    "too fast for its range; turn slower or choose a larger range",
-                    rec.path, "xyz"[axis], value)};
-  }
-  ImuCalibration out;
-  if (const auto s = saturation(acc)) {
-    const auto [axis, value] = *s;
-    out.warnings.push_back(
-        fmt::format("the accelerometer reaches its limit on axis {} ({:g}): poses at the limit are "
-                    "biased; jerky handling?",
-                    "xyz"[axis], value));
-  }
-
-  // The magnetometer's own fit needs nothing of the rest until its alignment (step 4): on
-  // the other core meanwhile. (A jthread: joined on every way out.)
-  const io::Recording* mag_rec = magnetometer ? magnetometer : rec.has(Sensor::magnetometer) ? &rec : nullptr;
-  std::optional<Expected<Calibration>> mag_fit;
-  std::jthread mag_thread;
-  if (mag_rec) {
-    mag_thread = std::jthread([&] {
-      MagCalibrator calibrator(o.magnetometer);
-      calibrator.add((*mag_rec)[Sensor::magnetometer]);
-      mag_fit = calibrator.finish();
-    });
-  }
-
-  // 1. The initial still period.
+// 1. The initial still period: out.initial, its source and a warning when it is short.
+Status find_initial_still(const io::Recording& rec, const ImuOptions& o, ImuCalibration& out) {
   // Found with the gyroscope too (its bias wants it still), and trimmed by a window and
   // the interval trim at the end: the last still windows reach into the first turn.
   StaticOptions init_options = o.still;
@@ -172,7 +115,13 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
                     init_s));
   }
 
-  // 2. The threshold sweep: still poses and the accelerometer fit at each multiple.
+  return Ok{};
+}
+
+// 2. The threshold sweep: out.poses, threshold_factor, sweep and accelerometer; returns the
+// poses at the smallest multiple (their quiet cores bound the turns).
+Expected<std::vector<StaticInterval>> sweep_thresholds(const io::Recording& rec, const ImuOptions& o,
+                                                       ImuCalibration& out) {
   PoseFitOptions pf;
   pf.gravity = o.gravity;
   pf.unit = o.accel_unit;
@@ -235,7 +184,15 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
   out.accelerometer.method = "imu";
   out.accelerometer.options["static_threshold"] = fmt::format("{}", out.threshold_factor);
 
-  // 3. The gyroscope from the turns between consecutive poses.
+  return strictest;
+}
+
+// 3. The gyroscope from the turns between consecutive poses (and revolutions of a known angle).
+Status calibrate_gyroscope(const io::Recording& rec, const ImuOptions& o, const std::vector<StaticInterval>& strictest,
+                           ImuCalibration& out) {
+  const Eigen::Matrix3Xd& acc = rec[Sensor::accelerometer];
+  const Eigen::Matrix3Xd& gyr = rec[Sensor::gyroscope];
+  const std::size_t n_init = out.initial.second - out.initial.first;
   const std::vector<double> t = seconds(rec);
   GyroRotationOptions go;
   go.bias = mean_of(gyr, out.initial.first, out.initial.second);
@@ -290,52 +247,123 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
                     per_sample * 180 / M_PI));
   }
 
-  // 4. The magnetometer, rotated into the accelerometer's frame. Recorded apart, it is
-  // fitted on its own samples (interpolated ones would overstate their number and
-  // understate their noise) and averaged over each pose's time.
-  if (mag_rec) {
-    const Eigen::Matrix3Xd& mag = (*mag_rec)[Sensor::magnetometer];
-    mag_thread.join();
-    auto& cal = *mag_fit;
-    if (!cal) return Error{"magnetometer: " + cal.error().message};
-    const auto pose_samples = [&](const StaticInterval& p) -> std::pair<std::size_t, std::size_t> {
-      if (mag_rec == &rec) return {p.begin, p.end};
-      const auto& stamps = mag_rec->t_ns;
-      const auto from = std::lower_bound(stamps.begin(), stamps.end(), rec.t_ns[p.begin]);
-      const auto to = std::upper_bound(from, stamps.end(), rec.t_ns[p.end - 1]);
-      return {static_cast<std::size_t>(from - stamps.begin()), static_cast<std::size_t>(to - stamps.begin())};
-    };
-    std::vector<Eigen::Vector3d> up, field;
-    for (std::size_t k = 0; k < out.poses.size(); ++k) {
-      const auto [begin, end] = pose_samples(out.poses[k]);
-      if (end <= begin) continue;  // the magnetometer did not record this pose
-      up.push_back(out.accelerometer.apply(acc_means[k]).normalized());
-      field.push_back(cal->apply(mean_of(mag, begin, end)).normalized());
-    }
-    auto alignment = align_magnetometer(up, field);
-    if (!alignment) return alignment.error();
-    const Eigen::Matrix3d& R = alignment->R;
-    if (cal->A_std) {
-      // The rotated A's standard errors, the entries taken as independent and the
-      // rotation's uncertainty added (small-angle: dA = [dtheta]x R A).
-      const Eigen::Matrix3d var_A = cal->A_std->cwiseAbs2();
-      const Eigen::Matrix3d RA = R * cal->A;
-      const Eigen::Vector3d var_theta = (alignment->rotation_std_deg * M_PI / 180).cwiseAbs2();
-      Eigen::Matrix3d v = R.cwiseAbs2() * var_A;
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) {
-          // ([theta]x RA)_rc = theta_{r+1} RA_{r+2,c} - theta_{r+2} RA_{r+1,c}
-          const int r1 = (r + 1) % 3, r2 = (r + 2) % 3;
-          v(r, c) += var_theta[r1] * RA(r2, c) * RA(r2, c) + var_theta[r2] * RA(r1, c) * RA(r1, c);
-        }
+  return Ok{};
+}
+
+// 4. The magnetometer, rotated into the accelerometer's frame. Recorded apart, it is
+// fitted on its own samples (interpolated ones would overstate their number and
+// understate their noise) and averaged over each pose's time.
+Status rotate_magnetometer(const io::Recording& rec, const io::Recording& mag_rec, Calibration fitted,
+                           ImuCalibration& out) {
+  const std::vector<Eigen::Vector3d> acc_means = interval_means(out.poses, Sensor::accelerometer);
+  const Eigen::Matrix3Xd& mag = mag_rec[Sensor::magnetometer];
+  const auto pose_samples = [&](const StaticInterval& p) -> std::pair<std::size_t, std::size_t> {
+    if (&mag_rec == &rec) return {p.begin, p.end};
+    const auto& stamps = mag_rec.t_ns;
+    const auto from = std::lower_bound(stamps.begin(), stamps.end(), rec.t_ns[p.begin]);
+    const auto to = std::upper_bound(from, stamps.end(), rec.t_ns[p.end - 1]);
+    return {static_cast<std::size_t>(from - stamps.begin()), static_cast<std::size_t>(to - stamps.begin())};
+  };
+  std::vector<Eigen::Vector3d> up, field;
+  for (std::size_t k = 0; k < out.poses.size(); ++k) {
+    const auto [begin, end] = pose_samples(out.poses[k]);
+    if (end <= begin) continue;  // the magnetometer did not record this pose
+    up.push_back(out.accelerometer.apply(acc_means[k]).normalized());
+    field.push_back(fitted.apply(mean_of(mag, begin, end)).normalized());
+  }
+  auto alignment = align_magnetometer(up, field);
+  if (!alignment) return alignment.error();
+  const Eigen::Matrix3d& R = alignment->R;
+  if (fitted.A_std) {
+    // The rotated A's standard errors, the entries taken as independent and the
+    // rotation's uncertainty added (small-angle: dA = [dtheta]x R A).
+    const Eigen::Matrix3d var_A = fitted.A_std->cwiseAbs2();
+    const Eigen::Matrix3d RA = R * fitted.A;
+    const Eigen::Vector3d var_theta = (alignment->rotation_std_deg * M_PI / 180).cwiseAbs2();
+    Eigen::Matrix3d v = R.cwiseAbs2() * var_A;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        // ([theta]x RA)_rc = theta_{r+1} RA_{r+2,c} - theta_{r+2} RA_{r+1,c}
+        const int r1 = (r + 1) % 3, r2 = (r + 2) % 3;
+        v(r, c) += var_theta[r1] * RA(r2, c) * RA(r2, c) + var_theta[r2] * RA(r1, c) * RA(r1, c);
       }
-      cal->A_std = v.cwiseSqrt();
     }
-    cal->A = R * cal->A;
-    cal->method = "imu";
-    cal->options["dip_deg"] = fmt::format("{:.4f}", alignment->dip_deg);
-    out.magnetometer = std::move(*cal);
-    out.alignment = *alignment;
+    fitted.A_std = v.cwiseSqrt();
+  }
+  fitted.A = R * fitted.A;
+  fitted.method = "imu";
+  fitted.options["dip_deg"] = fmt::format("{:.4f}", alignment->dip_deg);
+  out.magnetometer = std::move(fitted);
+  out.alignment = *alignment;
+  return Ok{};
+}
+
+}  // namespace
+
+Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOptions& o,
+                                       const io::Recording* magnetometer) {
+  if (!rec.has(Sensor::accelerometer) || !rec.has(Sensor::gyroscope)) {
+    return Error{fmt::format("{}: an IMU calibration needs accelerometer and gyroscope columns", rec.path)};
+  }
+  if (o.magnetometer.planar) {
+    return Error{
+        "the IMU's poses turn the sensor every way: the planar magnetometer model is for turns about one "
+        "axis (calibrate mag --model planar)"};
+  }
+  if (magnetometer) {
+    if (!magnetometer->has(Sensor::magnetometer)) {
+      return Error{fmt::format("{}: no magnetometer columns", magnetometer->path)};
+    }
+    if (rec.has(Sensor::magnetometer)) {
+      return Error{fmt::format("{}: the magnetometer is in {} as well", magnetometer->path, rec.path)};
+    }
+    if (magnetometer->t_ns.empty() || rec.t_ns.empty()) {
+      return Error{fmt::format("{}: a magnetometer recorded apart needs timestamps, and so does {}", magnetometer->path,
+                               rec.path)};
+    }
+  }
+  if (rec.t_ns.empty() && !(rec.rate_hz > 0)) {
+    return Error{fmt::format("{}: no time column and no --rate: the turns must be integrated in time", rec.path)};
+  }
+  const Eigen::Matrix3Xd& acc = rec[Sensor::accelerometer];
+  const Eigen::Matrix3Xd& gyr = rec[Sensor::gyroscope];
+  if (const auto s = saturation(gyr)) {
+    const auto [axis, value] = *s;
+    return Error{
+        fmt::format("{}: the gyroscope saturates (axis {} held at {:g} for 3 samples or more): the turns were "
+                    "too fast for its range; turn slower or choose a larger range",
+                    rec.path, "xyz"[axis], value)};
+  }
+  ImuCalibration out;
+  if (const auto s = saturation(acc)) {
+    const auto [axis, value] = *s;
+    out.warnings.push_back(
+        fmt::format("the accelerometer reaches its limit on axis {} ({:g}): poses at the limit are "
+                    "biased; jerky handling?",
+                    "xyz"[axis], value));
+  }
+
+  // The magnetometer's own fit needs nothing of the rest until its alignment (step 4): on
+  // the other core meanwhile. (A jthread: joined on every way out.)
+  const io::Recording* mag_rec = magnetometer ? magnetometer : rec.has(Sensor::magnetometer) ? &rec : nullptr;
+  std::optional<Expected<Calibration>> mag_fit;
+  std::jthread mag_thread;
+  if (mag_rec) {
+    mag_thread = std::jthread([&] {
+      MagCalibrator calibrator(o.magnetometer);
+      calibrator.add((*mag_rec)[Sensor::magnetometer]);
+      mag_fit = calibrator.finish();
+    });
+  }
+
+  if (auto s = find_initial_still(rec, o, out); !s) return s.error();
+  auto strictest = sweep_thresholds(rec, o, out);
+  if (!strictest) return strictest.error();
+  if (auto s = calibrate_gyroscope(rec, o, *strictest, out); !s) return s.error();
+  if (mag_rec) {
+    mag_thread.join();
+    if (!*mag_fit) return Error{"magnetometer: " + mag_fit->error().message};
+    if (auto s = rotate_magnetometer(rec, *mag_rec, std::move(**mag_fit), out); !s) return s.error();
   }
   return out;
 }
