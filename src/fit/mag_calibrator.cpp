@@ -148,6 +148,60 @@ void describe_uncertainty(const MlFit& fit, const Eigen::VectorXd& residuals, co
   }
 }
 
+struct ModelChoice {
+  std::size_t chosen;  // in `fits`
+  std::string reason;
+};
+
+// For auto, the simplest determined model that no larger determined model beats
+// significantly (a likelihood-ratio test at options.model_test_level); else the one asked for.
+Expected<ModelChoice> choose_model(const std::vector<MlFit>& fits, const MagCalibratorOptions& options,
+                                   const Coverage& start_coverage) {
+  ModelChoice c{fits.size() - 1, options.model ? "asked for" : ""};
+  if (!options.model) {
+    std::size_t largest = fits.size();
+    for (std::size_t k = fits.size(); k-- > 0;) {
+      if (fits[k].determined) {
+        largest = k;
+        break;
+      }
+    }
+    if (largest == fits.size()) {
+      return Error{fmt::format("{}; the samples cover {}: turn the sensor through all orientations",
+                               fits.front().undetermined, start_coverage.describe())};
+    }
+    const double sigma2 = std::pow(fits[largest].sigma, 2);
+    c.chosen = largest;
+    for (std::size_t k = 0; k < largest; ++k) {
+      if (!fits[k].determined) continue;
+      bool beaten = false;
+      std::string test;
+      for (std::size_t j = k + 1; j <= largest && !beaten; ++j) {
+        if (!fits[j].determined) continue;
+        const double T = 2 * (fits[k].cost - fits[j].cost) / sigma2;
+        const double dk = matrix_parameters(fits[j].model) - matrix_parameters(fits[k].model);
+        const double critical = chi_square_quantile(1 - options.model_test_level, dk);
+        beaten = T > critical;
+        test = fmt::format(
+            "{} would lower the cost by {:.3g} sigma^2, within the {:.3g} that chance gives {} more "
+            "parameters at the {:g} level",
+            to_string(fits[j].model), T, critical, dk, options.model_test_level);
+        if (beaten) {
+          c.reason = fmt::format("{} lowers the cost by {:.3g} sigma^2 over {}, more than the {:.3g} of chance",
+                                 to_string(fits[j].model), T, to_string(fits[k].model), critical);
+        }
+      }
+      if (!beaten) {
+        c.chosen = k;
+        c.reason = test;
+        break;
+      }
+    }
+    if (c.chosen == largest && c.reason.empty()) c.reason = "the only model the samples determine";
+  }
+  return c;
+}
+
 }  // namespace
 
 Status MagCalibratorOptions::validate() const {
@@ -354,50 +408,10 @@ Expected<Calibration> MagCalibrator::finish() const {
     fits[k] = std::move(*fit);
   }
   const Coverage start_coverage = coverage(x, *start);
-  std::size_t chosen = fits.size() - 1;
-  std::string reason = options_.model ? "asked for" : "";
-  if (!options_.model) {
-    // The simplest determined model that no larger determined model beats significantly.
-    std::size_t largest = fits.size();
-    for (std::size_t k = fits.size(); k-- > 0;) {
-      if (fits[k].determined) {
-        largest = k;
-        break;
-      }
-    }
-    if (largest == fits.size()) {
-      return Error{fmt::format("{}; the samples cover {}: turn the sensor through all orientations",
-                               fits.front().undetermined, start_coverage.describe())};
-    }
-    const double sigma2 = std::pow(fits[largest].sigma, 2);
-    chosen = largest;
-    for (std::size_t k = 0; k < largest; ++k) {
-      if (!fits[k].determined) continue;
-      bool beaten = false;
-      std::string test;
-      for (std::size_t j = k + 1; j <= largest && !beaten; ++j) {
-        if (!fits[j].determined) continue;
-        const double T = 2 * (fits[k].cost - fits[j].cost) / sigma2;
-        const double dk = matrix_parameters(fits[j].model) - matrix_parameters(fits[k].model);
-        const double critical = chi_square_quantile(1 - options_.model_test_level, dk);
-        beaten = T > critical;
-        test = fmt::format(
-            "{} would lower the cost by {:.3g} sigma^2, within the {:.3g} that chance gives {} more "
-            "parameters at the {:g} level",
-            to_string(fits[j].model), T, critical, dk, options_.model_test_level);
-        if (beaten) {
-          reason = fmt::format("{} lowers the cost by {:.3g} sigma^2 over {}, more than the {:.3g} of chance",
-                               to_string(fits[j].model), T, to_string(fits[k].model), critical);
-        }
-      }
-      if (!beaten) {
-        chosen = k;
-        reason = test;
-        break;
-      }
-    }
-    if (chosen == largest && reason.empty()) reason = "the only model the samples determine";
-  }
+  const auto choice = choose_model(fits, options_, start_coverage);
+  if (!choice) return choice.error();
+  const std::size_t chosen = choice->chosen;
+  const std::string& reason = choice->reason;
   if (models.size() > 1 && fits[chosen].determined) {
     ml.model = fits[chosen].model;
     ml.tolerance = MlOptions{}.tolerance;
