@@ -23,6 +23,7 @@ set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover
 add_library(triax_readers STATIC
   ${root}/src/core/sensor.cpp
   ${root}/src/core/thermal.cpp
+  ${root}/src/core/mag_model.cpp
   ${root}/src/io/text_table.cpp
   ${root}/src/io/recording.cpp
   ${root}/src/io/atomic_file.cpp
