@@ -107,6 +107,48 @@ int sector_of(double heading) {
   return std::clamp(static_cast<int>(std::floor((turn - std::floor(turn)) * kHeadingSectors)), 0, kHeadingSectors - 1);
 }
 
+// The turn's coverage: the sectors of calibrated heading with samples, and the empty arcs,
+// longest first ("heading 90-180 deg").
+void describe_turn_coverage(const double* p, const Eigen::Matrix2Xd& q, PlanarFit& fit) {
+  std::array<bool, kHeadingSectors> covered{};
+  for (Eigen::Index i = 0; i < q.cols(); ++i)
+    covered[static_cast<std::size_t>(sector_of(heading_of(p, q.col(i))))] = true;
+  fit.covered_sectors = static_cast<int>(std::count(covered.begin(), covered.end(), true));
+  std::vector<std::pair<int, int>> arcs;  // (first sector, length) of each empty run
+  for (int k = 0; k < kHeadingSectors; ++k) {
+    if (covered[static_cast<std::size_t>(k)] ||
+        !covered[static_cast<std::size_t>((k + kHeadingSectors - 1) % kHeadingSectors)]) {
+      continue;
+    }
+    int length = 0;
+    while (length < kHeadingSectors && !covered[static_cast<std::size_t>((k + length) % kHeadingSectors)]) ++length;
+    arcs.emplace_back(k, length);
+  }
+  std::stable_sort(arcs.begin(), arcs.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  for (const auto& [first, length] : arcs) {
+    fit.missing.push_back(fmt::format("heading {}-{} deg", first * 10, (first + length) * 10 % 360));
+  }
+}
+
+// The worst heading error over the turn that the covariance C of the five parameters implies.
+double worst_heading_error_deg(const double* p, double R, const Eigen::Matrix2d& S,
+                               const Eigen::Matrix<double, 5, 5>& C) {
+  using Jet = ceres::Jet<double, 5>;
+  Jet pj[5];
+  for (int k = 0; k < 5; ++k) pj[k] = Jet(p[k], k);
+  double worst = 0.0;
+  const Eigen::Matrix2d S_inv = S.inverse();
+  for (int deg = 0; deg < 360; ++deg) {
+    const double t = deg * M_PI / 180;
+    const Eigen::Vector2d at = Eigen::Vector2d(p[3], p[4]) + S_inv * (R * Eigen::Vector2d(std::cos(t), std::sin(t)));
+    Jet y0 = pj[0] * (at[0] - pj[3]) + pj[1] * (at[1] - pj[4]), y1 = pj[2] * (at[1] - pj[4]);
+    const Jet heading = atan2(y1, y0);
+    const Eigen::Matrix<double, 5, 1> g = heading.v;
+    worst = std::max(worst, std::sqrt(std::max(0.0, g.dot(C * g))) * 180 / M_PI);
+  }
+  return worst;
+}
+
 }  // namespace
 
 int heading_sector(const Eigen::Vector3d& x_hat) { return sector_of(std::atan2(x_hat[1], x_hat[0])); }
@@ -211,25 +253,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options, s
   }
   fit.sigma = detail::robust_sigma(res);
 
-  // Coverage of the turn: sectors of calibrated heading.
-  std::array<bool, kHeadingSectors> covered{};
-  for (Eigen::Index i = 0; i < q.cols(); ++i)
-    covered[static_cast<std::size_t>(sector_of(heading_of(p, q.col(i))))] = true;
-  fit.covered_sectors = static_cast<int>(std::count(covered.begin(), covered.end(), true));
-  std::vector<std::pair<int, int>> arcs;  // (first sector, length) of each empty run
-  for (int k = 0; k < kHeadingSectors; ++k) {
-    if (covered[static_cast<std::size_t>(k)] ||
-        !covered[static_cast<std::size_t>((k + kHeadingSectors - 1) % kHeadingSectors)]) {
-      continue;
-    }
-    int length = 0;
-    while (length < kHeadingSectors && !covered[static_cast<std::size_t>((k + length) % kHeadingSectors)]) ++length;
-    arcs.emplace_back(k, length);
-  }
-  std::stable_sort(arcs.begin(), arcs.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-  for (const auto& [first, length] : arcs) {
-    fit.missing.push_back(fmt::format("heading {}-{} deg", first * 10, (first + length) * 10 % 360));
-  }
+  describe_turn_coverage(p, q, fit);
   const auto coverage_text = [&] {
     std::string text = fmt::format("the turn covers {} of {} sectors of 10 deg", fit.covered_sectors, kHeadingSectors);
     for (std::size_t k = 0; k < fit.missing.size() && k < 3; ++k) text += (k ? ", " : "; none at ") + fit.missing[k];
@@ -318,16 +342,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options, s
   fit.axis = plane.n;
   fit.tilt_spread = plane.spread_across / R;
 
-  // The worst heading error over the turn that the covariance implies.
-  const Eigen::Matrix2d S_inv = S.inverse();
-  for (int deg = 0; deg < 360; ++deg) {
-    const double t = deg * M_PI / 180;
-    const Eigen::Vector2d at = Eigen::Vector2d(p[3], p[4]) + S_inv * (R * Eigen::Vector2d(std::cos(t), std::sin(t)));
-    Jet y0 = pj[0] * (at[0] - pj[3]) + pj[1] * (at[1] - pj[4]), y1 = pj[2] * (at[1] - pj[4]);
-    const Jet heading = atan2(y1, y0);
-    const Eigen::Matrix<double, 5, 1> g = heading.v;
-    fit.heading_error_deg = std::max(fit.heading_error_deg, std::sqrt(std::max(0.0, g.dot(C * g))) * 180 / M_PI);
-  }
+  fit.heading_error_deg = worst_heading_error_deg(p, R, S, C);
   return fit;
 }
 
