@@ -194,19 +194,36 @@ std::vector<KnownTurn> find_vertical_turns(const io::Recording& rec, const std::
   return turns;
 }
 
+Status KnownTurnOptions::validate() const {
+  if (!(std::abs(angle_deg) >= 30.0) || !std::isfinite(angle_deg)) {
+    return Error{
+        fmt::format("turn angle {:g} deg: expected a known angle of at least 30 deg (a revolution: 360)", angle_deg)};
+  }
+  if (!(angle_std_deg > 0) || !std::isfinite(angle_std_deg)) {
+    return Error{fmt::format("turn angle standard deviation {} deg: expected > 0", angle_std_deg)};
+  }
+  if (!(same_pose_deg > 0 && same_pose_deg < 90)) {
+    return Error{fmt::format("same-pose angle {} deg: expected between 0 and 90", same_pose_deg)};
+  }
+  if (!radians_per(unit)) return Error{fmt::format("unit \"{}\": the turns give A in rad/s or deg/s", unit)};
+  if (!(far_fraction > 0 && far_fraction <= 1)) {
+    return Error{fmt::format("far fraction {}: expected a share of the turn in (0, 1]", far_fraction)};
+  }
+  if (!(max_axis_deg > 0 && max_axis_deg <= 90)) {
+    return Error{fmt::format("largest axis angle {} deg: expected in (0, 90]", max_axis_deg)};
+  }
+  return still.validate();
+}
+
 Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& rec, const KnownTurnOptions& options) {
   if (!rec.has(Sensor::gyroscope) || !rec.has(Sensor::accelerometer)) {
     return Error{"the turns of a known angle need the gyroscope and the accelerometer"};
   }
-  if (!(std::abs(options.angle_deg) >= 30.0) || !std::isfinite(options.angle_deg)) {
-    return Error{fmt::format("turn angle {:g} deg: expected a known angle of at least 30 deg (a revolution: 360)",
-                             options.angle_deg)};
-  }
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (!(rec.rate_hz > 0)) {
     return Error{"the turns are integrated over time: they need a time column or --rate"};
   }
-  const auto to_rad = radians_per(options.unit);
-  if (!to_rad) return Error{fmt::format("unit \"{}\": the turns give A in rad/s or deg/s", options.unit)};
+  const double to_rad = *radians_per(options.unit);  // validate() checked it
   KnownTurnCalibration out;
   std::vector<std::string> warnings;
   std::optional<Annotated> annotated;
@@ -316,7 +333,7 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
 
   // A = Theta V^+, in the output unit (rad/s: the angle in radians).
   const auto K = static_cast<Eigen::Index>(turns.size());
-  const double per_rad = 1.0 / *to_rad;  // output units x s per radian
+  const double per_rad = 1.0 / to_rad;  // output units x s per radian
   Eigen::Matrix3Xd V(3, K), Theta(3, K);
   for (Eigen::Index k = 0; k < K; ++k) {
     V.col(k) = turns[static_cast<std::size_t>(k)].integral;
@@ -365,7 +382,7 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
   cal.options["turn_angle_deg"] = fmt::format("{:g}", options.angle_deg);
   cal.options["turn_angle_std_deg"] = fmt::format("{:g}", options.angle_std_deg);
   cal.options["turns"] = fmt::format("{}", turns.size());
-  for (auto& t : turns) t.fitted_angle_rad = t.axis.dot(A * t.integral) * *to_rad;
+  for (auto& t : turns) t.fitted_angle_rad = t.axis.dot(A * t.integral) * to_rad;
   // More turns than unknowns per row: each turn's fitted angle checks the others.
   if (K > 3) {
     for (const auto& t : turns) {

@@ -300,8 +300,32 @@ Status rotate_magnetometer(const io::Recording& rec, const io::Recording& mag_re
 
 }  // namespace
 
+Status ImuOptions::validate() const {
+  if (!(gravity > 0) || !std::isfinite(gravity)) {
+    return Error{fmt::format("gravity {}: expected a finite number > 0", gravity)};
+  }
+  if (!(init_static_s >= 0) || !std::isfinite(init_static_s)) {
+    return Error{fmt::format("initial still time {} s: expected >= 0 (0: detected)", init_static_s)};
+  }
+  if (threshold_factors.empty()) return Error{"no threshold factors to sweep: give at least one"};
+  for (double f : threshold_factors) {
+    if (!(f > 1) || !std::isfinite(f)) return Error{fmt::format("threshold factor {}: expected > 1", f)};
+  }
+  if (min_poses < 1) return Error{"0 still poses at least: expected >= 1"};
+  if (turn_angle_deg && (!(std::abs(*turn_angle_deg) >= 30.0) || !std::isfinite(*turn_angle_deg))) {
+    return Error{fmt::format("turn angle {:g} deg: expected a known angle of at least 30 deg (a revolution: 360)",
+                             *turn_angle_deg)};
+  }
+  if (!(turn_angle_std_deg > 0) || !std::isfinite(turn_angle_std_deg)) {
+    return Error{fmt::format("turn angle standard deviation {} deg: expected > 0", turn_angle_std_deg)};
+  }
+  if (auto valid = still.validate(); !valid) return valid;
+  return magnetometer.validate();
+}
+
 Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOptions& o,
                                        const io::Recording* magnetometer) {
+  if (auto valid = o.validate(); !valid) return valid.error();
   if (!rec.has(Sensor::accelerometer) || !rec.has(Sensor::gyroscope)) {
     return Error{fmt::format("{}: an IMU calibration needs accelerometer and gyroscope columns", rec.path)};
   }

@@ -74,6 +74,31 @@ TEST(GyroKnownTurns, RecoversTheFullAWithinItsErrors) {
 }
 
 // Revolutions run clockwise against a stated +360: said, and never a mirrored A.
+// Options out of range are refused with their value, before any turn is looked for.
+TEST(GyroKnownTurns, OptionsOutOfRangeAreRefused) {
+  const SimulatedRun run = simulate_run(ferraris(1));
+  const auto refusal = [&](KnownTurnOptions o) {
+    auto cal = calibrate_gyro_known_turns(run.rec, o);
+    return cal ? std::string("accepted") : cal.error().message;
+  };
+  KnownTurnOptions o;
+  o.angle_deg = 10;
+  EXPECT_EQ(refusal(o), "turn angle 10 deg: expected a known angle of at least 30 deg (a revolution: 360)");
+  o = {};
+  o.angle_std_deg = 0;
+  EXPECT_EQ(refusal(o), "turn angle standard deviation 0 deg: expected > 0");
+  o = {};
+  o.far_fraction = 0;
+  EXPECT_EQ(refusal(o), "far fraction 0: expected a share of the turn in (0, 1]");
+  o = {};
+  o.max_axis_deg = 120;
+  EXPECT_EQ(refusal(o), "largest axis angle 120 deg: expected in (0, 90]");
+  o = {};
+  o.unit = "rpm";
+  EXPECT_EQ(refusal(o), "unit \"rpm\": the turns give A in rad/s or deg/s");
+  EXPECT_EQ(refusal({}), "accepted");
+}
+
 TEST(GyroKnownTurns, TurnsThatRanTheOtherWayAreNamedNotMirrored) {
   sim::SimulationOptions o = ferraris(3);
   o.ferraris_sense = -1;

@@ -373,5 +373,36 @@ TEST(ImuCalibration, RealXsensExcerpt) {
   EXPECT_LT(cal->accelerometer.stats.norm_rms_after, 1e-3);
 }
 
+// ImuOptions out of range are refused with their value (and the magnetometer's too).
+TEST(ImuCalibration, OptionsOutOfRangeAreRefused) {
+  ImuOptions o;
+  o.gravity = -9.81;
+  EXPECT_EQ(o.validate().error().message, "gravity -9.81: expected a finite number > 0");
+  o = {};
+  o.threshold_factors = {};
+  EXPECT_EQ(o.validate().error().message, "no threshold factors to sweep: give at least one");
+  o = {};
+  o.threshold_factors = {2, 0.5};
+  EXPECT_EQ(o.validate().error().message, "threshold factor 0.5: expected > 1");
+  o = {};
+  o.min_poses = 0;
+  EXPECT_EQ(o.validate().error().message, "0 still poses at least: expected >= 1");
+  o = {};
+  o.magnetometer.per_cell = 0;
+  EXPECT_EQ(o.validate().error().message, "0 samples per direction cell: expected >= 1");
+  o = {};
+  o.turn_angle_deg = 5;
+  EXPECT_EQ(o.validate().error().message,
+            "turn angle 5 deg: expected a known angle of at least 30 deg (a revolution: 360)");
+  EXPECT_TRUE(ImuOptions{}.validate());
+  // calibrate_imu says so before reading a sample.
+  io::Recording empty;
+  o = {};
+  o.gravity = std::nan("");
+  auto cal = calibrate_imu(empty, o);
+  ASSERT_FALSE(cal);
+  EXPECT_EQ(cal.error().message, "gravity nan: expected a finite number > 0");
+}
+
 }  // namespace
 }  // namespace triax

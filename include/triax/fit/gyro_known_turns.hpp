@@ -60,6 +60,8 @@ struct KnownTurnOptions {
   // with the sensor's axes; where a face is tilted the device still turns about the vertical,
   // which the measured direction follows.
   bool ideal_axes = false;
+
+  Status validate() const;
 };
 
 struct KnownTurn {

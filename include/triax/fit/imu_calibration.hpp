@@ -45,6 +45,8 @@ struct ImuOptions {
   // turn about the vertical, which leaves gravity alone, tells the gyroscope.
   std::optional<double> turn_angle_deg;
   double turn_angle_std_deg = 1.0;
+
+  Status validate() const;
 };
 
 struct ThresholdTrial {
