@@ -385,9 +385,6 @@ int run_calibrate(CalibrateFlags& f, const CLI::App& app) {
                                  : f.field > 0         ? "units of --field"
                                                        : "input units";
   if (imu) {
-    for (const char* flag : {"--sections", "--sections-column", "--turn-axes"}) {
-      if (app.count(flag) > 0) return fail(Error{fmt::format("{} applies to calibrate gyro --turn-angle", flag)});
-    }
     if (app.count("--turn-angle") > 0) f.imu.turn_angle = f.turn_angle;
     f.imu.turn_angle_std = f.turn_angle_std;
     ImuRequest r;

@@ -12,6 +12,7 @@ namespace {
 struct Scope {
   std::string_view name;  // a flag ("--gravity") or an option group ("IMU (calibrate imu)")
   std::vector<std::string_view> sensors;
+  std::string_view where = {};  // where it applies, when more than its sensors say
 };
 
 // Flags and groups not listed apply to every sensor (the input, still and export flags).
@@ -29,10 +30,14 @@ const Scope kScopes[] = {
     {"--gyro-unit", {"gyro", "imu"}},
     {"--turn-angle", {"gyro", "imu"}},
     {"--turn-angle-std", {"gyro", "imu"}},
+    {"--sections", {"gyro"}, "calibrate gyro --turn-angle"},
+    {"--sections-column", {"gyro"}, "calibrate gyro --turn-angle"},
+    {"--turn-axes", {"gyro"}, "calibrate gyro --turn-angle"},
 };
 
 // "calibrate mag or imu", "calibrate accel, gyro or mag".
 std::string where(const Scope& s) {
+  if (!s.where.empty()) return std::string(s.where);
   std::string out = "calibrate";
   for (std::size_t k = 0; k < s.sensors.size(); ++k) {
     out += k == 0 ? " " : k + 1 == s.sensors.size() ? " or " : ", ";

@@ -209,7 +209,8 @@ TEST(Cli, GyroscopeFromRevolutionsOfAKnownAngle) {
            {"calibrate accel " + rec + " --model hard", "--model applies to calibrate mag or imu"},
            {"calibrate mag " + rec + " --init-static 5", "--init-static applies to calibrate imu"},
            {"calibrate thermal " + rec + " --gravity 9.8", "--gravity applies to calibrate accel or imu"},
-           {"calibrate imu " + rec + " --method li", "--method applies to calibrate accel, gyro or mag"}}) {
+           {"calibrate imu " + rec + " --method li", "--method applies to calibrate accel, gyro or mag"},
+           {"calibrate accel " + rec + " --turn-axes ideal", "--turn-axes applies to calibrate gyro --turn-angle"}}) {
     EXPECT_EQ(run(kTriax + " " + command + " -o " + cal, &out), 2) << command;
     EXPECT_NE(out.find(message), std::string::npos) << command << ": " << out;
   }
