@@ -154,15 +154,17 @@ def calibrate(paths: Union[str, Iterable[str]], sensor: str, client=None, *, res
             todo.append((unit, sha))
 
     started = datetime.datetime.now(datetime.timezone.utc)
-    own_cluster = None
     if todo:
-        if client is None:
+        own_client = client is None  # made here (for a LocalCluster or --scheduler): closed here
+        own_cluster = None
+        if own_client:
             client, own_cluster = _start_cluster(workers, scheduler)
         try:
             _run_on_cluster(client, todo, sensor, cal_args, version, store, finish)
         finally:
-            if own_cluster is not None:
+            if own_client:
                 client.close()
+            if own_cluster is not None:
                 own_cluster.close()
 
     table = [r for unit in units for r in rows[unit.name]]
