@@ -4,14 +4,20 @@
 
 #include <fast_float/fast_float.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "triax/io/text_table.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace triax::io::detail {
 
@@ -138,6 +144,62 @@ inline const char* parse_simple_decimal(const char* p, const char* e, double& va
   value = negative ? -v : v;
   return p;
 }
+
+// A field known to be [p, e), when it is a plain decimal ("-123.4567": 16 bytes after the
+// sign at most, 8 digits before the dot): the same double as parse_simple_decimal (Clinger's
+// exact path), without a loop over the digits or a branch on the sign, whose exits and
+// coin tosses no predictor learns. Its bytes are classified sixteen at a time (SSE2, which
+// every x86-64 has) and summed eight at a time. Reads 34 bytes from p whatever e is (a
+// block buffer's padding). False for anything else (an exponent, a '+', spaces), which
+// then goes the general way.
+#if defined(__SSE2__)
+inline bool parse_decimal_field(const char* p, const char* e, double& value) {
+  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  static constexpr std::uint64_t kPow10u[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+  const bool negative = *p == '-';
+  const char* s = p + (negative ? 1 : 0);
+  const auto length = static_cast<unsigned>(e - s);
+  if (length - 1 >= 16u) return false;
+  const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s));
+  const __m128i low = _mm_sub_epi8(bytes, _mm_set1_epi8(static_cast<char>('0' + 128)));
+  const auto digit_mask =
+      static_cast<unsigned>(_mm_movemask_epi8(_mm_cmplt_epi8(low, _mm_set1_epi8(static_cast<char>(-128 + 10)))));
+  const auto dot_mask = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_set1_epi8('.'))));
+  const unsigned field = (1u << length) - 1;
+  const unsigned dots = dot_mask & field;
+  if ((((digit_mask | dot_mask) & field) != field) | ((dots & (dots - 1)) != 0)) return false;
+  const unsigned dot = dots != 0 ? static_cast<unsigned>(std::countr_zero(dots)) : length;
+  const unsigned fraction = length - dot - (dots != 0 ? 1 : 0);
+  if ((dot > 8) | (dot + fraction == 0)) return false;
+  auto load = [](const char* q) {
+    std::uint64_t w;
+    std::memcpy(&w, q, 8);
+    return w;
+  };
+  // n digits at the word's start moved to its top, zeros below, as digit values.
+  auto shift_in = [](std::uint64_t w, unsigned n) {
+    const unsigned shift = 64 - 8 * n;
+    return ((w << (shift / 2)) << (shift - shift / 2)) & 0x0F0F0F0F0F0F0F0Full;
+  };
+  auto eight = [](std::uint64_t w) {
+    w = w * 10 + (w >> 8);
+    constexpr std::uint64_t kMask = 0x000000FF000000FFull;
+    constexpr std::uint64_t kMul1 = 100 + (1000000ull << 32);
+    constexpr std::uint64_t kMul2 = 1 + (10000ull << 32);
+    return (((w & kMask) * kMul1) + (((w >> 16) & kMask) * kMul2)) >> 32;
+  };
+  const char* f = s + dot + 1;
+  const unsigned f1 = fraction < 8 ? fraction : 8, f2 = fraction - f1;
+  const std::uint64_t mantissa =
+      (eight(shift_in(load(s), dot)) * kPow10u[f1] + eight(shift_in(load(f), f1))) * kPow10u[f2] +
+      eight(shift_in(load(f + 8), f2));
+  if (mantissa > (std::uint64_t{1} << 53)) return false;
+  const double v = static_cast<double>(mantissa) / kPow10[fraction];
+  value = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (static_cast<std::uint64_t>(negative) << 63));
+  return true;
+}
+#endif
 
 // A token as shown in an error message: quoted, shortened, non-printables escaped.
 std::string describe_token(std::string_view token);

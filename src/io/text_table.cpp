@@ -16,6 +16,10 @@
 #include <optional>
 #include <thread>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "huge_pages.hpp"
 #include "line_fields.hpp"
 
@@ -69,7 +73,9 @@ std::string binary_error(const std::string& path, std::uint64_t line, std::uint3
 
 // One worker's share of a block: whole lines only.
 // Bytes every block buffer has beyond its capacity (room for word-wide reads past the end).
-constexpr std::size_t kPadding = 64;
+// Lines up to kIndexedBytes are indexed whole, read 16 bytes at a time from their start.
+constexpr std::size_t kIndexedBytes = 128;
+constexpr std::size_t kPadding = kIndexedBytes + 33;
 
 struct BlockResult {
   std::vector<std::vector<double>> values;  // the first `rows` of each hold the block's (kept sized between blocks)
@@ -233,7 +239,8 @@ class BlockParser {
     return result.ptr;
   }
 
-  // The delimited common case: jump over unwanted fields eight bytes at a time.
+  // The delimited common case: a line of plain numbers and nothing else is indexed first;
+  // else jump over unwanted fields eight bytes at a time.
   bool fast_delimited_row(std::string_view line, double* row) const {
     const char* q = line.data();
     const char* e = q + line.size();
@@ -241,6 +248,7 @@ class BlockParser {
     const char sep = format_.delimiter == Delimiter::comma       ? ','
                      : format_.delimiter == Delimiter::semicolon ? ';'
                                                                  : '\t';
+    if (indexed_row(q, e, sep, row)) return true;
     const bool skip_tabs = sep != '\t';
     std::size_t column = 0;  // the field q is in
     for (const auto& [wanted_column, slot] : wanted_) {
@@ -262,6 +270,57 @@ class BlockParser {
     }
     // The rest of the line holds the remaining fields: one separator fewer than fields.
     return column < expected_fields_ && count_separators(q, e, sep) + 1 == expected_fields_ - column;
+  }
+
+  // A line of at most kIndexedBytes: every separator's place first, sixteen bytes at a time,
+  // then each wanted field parsed between two of them. No field's parse waits for the one
+  // before it to find its end, and no loop exits at a length no predictor knows: the byte
+  // loops' mispredicted exits cost more than the numbers did. False (nothing promised about
+  // `row`) for anything but plain numbers between single separators.
+  bool indexed_row(const char* q, const char* e, char sep, double* row) const {
+#if defined(__SSE2__)
+    const auto n = static_cast<std::size_t>(e - q);
+    if (n > kIndexedBytes || expected_fields_ > kIndexedBytes) return false;
+    std::uint64_t words[kIndexedBytes / 64];
+    const __m128i separator = _mm_set1_epi8(sep);
+    for (std::size_t w = 0; w < kIndexedBytes / 64; ++w) {
+      std::uint64_t m = 0;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 64 * w + 16 * k));
+        m |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, separator))))
+             << (16 * k);
+      }
+      // Only the line's own bytes.
+      const std::size_t from = 64 * w;
+      m &= n >= from + 64 ? ~std::uint64_t{0} : n > from ? (std::uint64_t{1} << (n - from)) - 1 : 0;
+      words[w] = m;
+    }
+    // Where each field ends: expected_fields_ - 1 separators, then the line's end.
+    std::uint32_t ends[kIndexedBytes + 1];
+    std::size_t w = 0;
+    bool enough = true;
+    for (std::size_t c = 0; c + 1 < expected_fields_; ++c) {
+      while (w + 1 < kIndexedBytes / 64 && words[w] == 0) ++w;
+      enough = enough && words[w] != 0;
+      ends[c] =
+          static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(words[w] | (words[w] == 0))));
+      words[w] &= words[w] - 1;
+    }
+    for (std::size_t k = 0; k < kIndexedBytes / 64; ++k) enough = enough && words[k] == 0;
+    if (!enough) return false;  // another field count: the careful path says so
+    ends[expected_fields_ - 1] = static_cast<std::uint32_t>(n);
+    for (const auto& [column, slot] : wanted_) {
+      const char* begin = q + (column == 0 ? 0 : ends[column - 1] + 1);
+      const char* end = q + ends[column];
+      double value;
+      if (!detail::parse_decimal_field(begin, end, value)) return false;
+      row[slot] = value;
+    }
+    return true;
+#else
+    (void)q, (void)e, (void)sep, (void)row;
+    return false;
+#endif
   }
 
   // Set bytes of a byte_matches() mask, without a popcount instruction (not baseline x86-64).

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstring>
 
 #include "triax/sim/random.hpp"
@@ -73,6 +75,63 @@ TEST(LineFields, SimpleDecimalDeclinesWhatItCannotDoExactly) {
   const char* t = "-0.25e+1,";
   EXPECT_EQ(parse_simple_decimal(t, t + 9, v), t + 8);
   EXPECT_EQ(v, -2.5);
+}
+
+// The field parser is given the field's bounds and reads past them (a block buffer's
+// padding): whatever follows, a separator and more fields or leftover digits, it must give
+// fast_float's double or decline.
+TEST(LineFields, DecimalFieldMatchesFastFloatWhateverFollows) {
+  sim::Random rng(29);
+  int fast = 0;
+  for (int i = 0; i < 300000; ++i) {
+    const double magnitude = std::pow(10.0, rng.uniform(-12, 12));
+    const double v = (rng.uniform() < 0.5 ? -1 : 1) * magnitude * rng.uniform();
+    const int digits = 1 + static_cast<int>(rng.uniform() * 17);
+    const std::string number = i % 3 == 0   ? fmt::format("{:.{}e}", v, digits % 12)
+                               : i % 3 == 1 ? fmt::format("{:.{}g}", v, digits)
+                                            : fmt::format("{:.{}f}", v, digits % 9);
+    const std::string after = i % 2 ? ",1.25e3,7" + std::string(40, '7') : std::string(40, '9');
+    const std::string buffer = number + after;
+    const char* b = buffer.data();
+    const char* e = b + number.size();
+    double ours = 0, reference = 0;
+    const auto ref = fast_float::from_chars(b, e, reference);
+    ASSERT_EQ(ref.ptr, e) << number;
+    // What it must take: no exponent, at most 15 digits (so under 2^53), 8 before the dot.
+    const std::string body = number.substr(number[0] == '-' ? 1 : 0);
+    const auto dot = std::min(body.find('.'), body.size());
+    const auto digit_count = static_cast<std::size_t>(std::count_if(body.begin(), body.end(), ::isdigit));
+    const bool plain = body.find('e') == std::string::npos && digit_count <= 15 && dot <= 8;
+    if (!parse_decimal_field(b, e, ours)) {
+      ASSERT_FALSE(plain) << "declined " << number;
+      continue;
+    }
+    ++fast;
+    ASSERT_EQ(bits(ours), bits(reference)) << number;
+  }
+  EXPECT_GT(fast, 100000);
+}
+
+TEST(LineFields, DecimalFieldDeclinesWhatItCannotDoExactly) {
+  double v;
+  for (const char* text : {"1e23", "12345678901234567", "9007199254740993", "123456789", "nan", "inf", ".", "-", "",
+                           "1e", "e5", "+1", "1.2.3", "--1", "1e5", "0.12345678901234567", " 1", "1 ", "1,5"}) {
+    const std::string padded = std::string(text) + std::string(40, '5');
+    const char* b = padded.data();
+    EXPECT_FALSE(parse_decimal_field(b, b + std::strlen(text), v)) << text;
+  }
+  for (const auto& [text, expected] :
+       std::vector<std::pair<std::string, double>>{{"-0.25", -0.25},
+                                                   {"5.", 5.0},
+                                                   {".5", 0.5},
+                                                   {"-0", -0.0},
+                                                   {"1234567.12345678", 1234567.12345678},
+                                                   {"0.00000000000001", 1e-14},
+                                                   {"-93.56935", -93.56935}}) {
+    const std::string padded = text + std::string(40, '5');
+    ASSERT_TRUE(parse_decimal_field(padded.data(), padded.data() + text.size(), v)) << "[" << text << "]";
+    EXPECT_EQ(bits(v), bits(expected)) << text;
+  }
 }
 
 }  // namespace
