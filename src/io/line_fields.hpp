@@ -145,43 +145,43 @@ inline const char* parse_simple_decimal(const char* p, const char* e, double& va
   return p;
 }
 
-// A field known to be [p, e), when it is a plain decimal ("-123.4567": 16 bytes after the
-// sign at most, 8 digits before the dot): the same double as parse_simple_decimal (Clinger's
-// exact path), without a loop over the digits or a branch on the sign, whose exits and
-// coin tosses no predictor learns. Its bytes are classified sixteen at a time (SSE2, which
-// every x86-64 has) and summed eight at a time. Reads 34 bytes from p whatever e is (a
-// block buffer's padding). False for anything else (an exponent, a '+', spaces), which
-// then goes the general way.
+// A field known to be [p, e), when it is a plain decimal ("-123.4567", 15 bytes after the
+// sign at most): the same double as parse_simple_decimal (Clinger's exact path), without a
+// loop over the digits or a branch on the sign, whose exits and coin tosses no predictor
+// learns. The sixteen bytes ending at e are read at once (SSE2, which every x86-64 has):
+// checked, the digits before the dot moved up over it, summed eight at a time. Needs the
+// 16 bytes before e readable (a line not at its buffer's start). False for anything else
+// (an exponent, a '+', spaces), which then goes the general way.
 #if defined(__SSE2__)
 inline bool parse_decimal_field(const char* p, const char* e, double& value) {
   static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                         1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  static constexpr std::uint64_t kPow10u[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
   const bool negative = *p == '-';
   const char* s = p + (negative ? 1 : 0);
   const auto length = static_cast<unsigned>(e - s);
-  if (length - 1 >= 16u) return false;
-  const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s));
-  const __m128i low = _mm_sub_epi8(bytes, _mm_set1_epi8(static_cast<char>('0' + 128)));
+  if (length - 1 >= 15u) return false;  // 1..15 bytes: the dot and at most 15 digits fit
+  // The field's bytes at the top of the sixteen ending at e.
+  const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e - 16));
+  const __m128i shifted = _mm_sub_epi8(bytes, _mm_set1_epi8(static_cast<char>('0' + 128)));
   const auto digit_mask =
-      static_cast<unsigned>(_mm_movemask_epi8(_mm_cmplt_epi8(low, _mm_set1_epi8(static_cast<char>(-128 + 10)))));
+      static_cast<unsigned>(_mm_movemask_epi8(_mm_cmplt_epi8(shifted, _mm_set1_epi8(static_cast<char>(-128 + 10)))));
   const auto dot_mask = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_set1_epi8('.'))));
-  const unsigned field = (1u << length) - 1;
+  const unsigned field = (0xFFFFu << (16 - length)) & 0xFFFFu;
   const unsigned dots = dot_mask & field;
-  if ((((digit_mask | dot_mask) & field) != field) | ((dots & (dots - 1)) != 0)) return false;
-  const unsigned dot = dots != 0 ? static_cast<unsigned>(std::countr_zero(dots)) : length;
-  const unsigned fraction = length - dot - (dots != 0 ? 1 : 0);
-  if ((dot > 8) | (dot + fraction == 0)) return false;
-  auto load = [](const char* q) {
-    std::uint64_t w;
-    std::memcpy(&w, q, 8);
-    return w;
-  };
-  // n digits at the word's start moved to its top, zeros below, as digit values.
-  auto shift_in = [](std::uint64_t w, unsigned n) {
-    const unsigned shift = 64 - 8 * n;
-    return ((w << (shift / 2)) << (shift - shift / 2)) & 0x0F0F0F0F0F0F0F0Full;
-  };
+  // Digits and at most one dot, at least one digit.
+  if ((((digit_mask | dots) & field) != field) | ((dots & (dots - 1)) != 0) | ((digit_mask & field) == 0)) return false;
+  // The digits before the dot move up a byte, over it; below the field, zeros.
+  const __m128i index = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int dot = dots != 0 ? std::countr_zero(dots) : 0;  // no dot: nothing moves
+  const __m128i below_dot = _mm_cmplt_epi8(index, _mm_set1_epi8(static_cast<char>(dot)));
+  const __m128i in_field = _mm_cmpgt_epi8(index, _mm_set1_epi8(static_cast<char>(15 - static_cast<int>(length))));
+  const __m128i kept = _mm_and_si128(bytes, in_field);
+  const __m128i at_dot = _mm_cmpeq_epi8(index, _mm_set1_epi8(static_cast<char>(dots != 0 ? dot : -1)));
+  const __m128i moved = _mm_or_si128(_mm_slli_si128(_mm_and_si128(kept, below_dot), 1),
+                                     _mm_andnot_si128(_mm_or_si128(below_dot, at_dot), kept));
+  const __m128i digits = _mm_and_si128(moved, _mm_set1_epi8(0x0F));
+  const auto first_eight = static_cast<std::uint64_t>(_mm_cvtsi128_si64(digits));
+  const auto last_eight = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(digits, digits)));
   auto eight = [](std::uint64_t w) {
     w = w * 10 + (w >> 8);
     constexpr std::uint64_t kMask = 0x000000FF000000FFull;
@@ -189,11 +189,8 @@ inline bool parse_decimal_field(const char* p, const char* e, double& value) {
     constexpr std::uint64_t kMul2 = 1 + (10000ull << 32);
     return (((w & kMask) * kMul1) + (((w >> 16) & kMask) * kMul2)) >> 32;
   };
-  const char* f = s + dot + 1;
-  const unsigned f1 = fraction < 8 ? fraction : 8, f2 = fraction - f1;
-  const std::uint64_t mantissa =
-      (eight(shift_in(load(s), dot)) * kPow10u[f1] + eight(shift_in(load(f), f1))) * kPow10u[f2] +
-      eight(shift_in(load(f + 8), f2));
+  const std::uint64_t mantissa = eight(first_eight) * 100000000ull + eight(last_eight);
+  const unsigned fraction = dots != 0 ? 15 - static_cast<unsigned>(dot) : 0;
   if (mantissa > (std::uint64_t{1} << 53)) return false;
   const double v = static_cast<double>(mantissa) / kPow10[fraction];
   value = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (static_cast<std::uint64_t>(negative) << 63));

@@ -75,7 +75,7 @@ std::string binary_error(const std::string& path, std::uint64_t line, std::uint3
 // Bytes every block buffer has beyond its capacity (room for word-wide reads past the end).
 // Lines up to kIndexedBytes are indexed whole, read 16 bytes at a time from their start.
 constexpr std::size_t kIndexedBytes = 128;
-constexpr std::size_t kPadding = kIndexedBytes + 33;
+constexpr std::size_t kPadding = kIndexedBytes;
 
 struct BlockResult {
   std::vector<std::vector<double>> values;  // the first `rows` of each hold the block's (kept sized between blocks)
@@ -133,7 +133,7 @@ class BlockParser {
       std::string_view line(p, static_cast<std::size_t>(line_end - p));
       p = nl ? nl + 1 : end;
       if (detail::classify(line) != LineKind::data) continue;
-      if (binary || !fast_row(line, row.data())) {
+      if (binary || !fast_row(line, row.data(), begin)) {
         if (!careful_row(line, line_no, fields, row.data(), out)) return;
       }
       if (increasing_slot_ >= 0) {
@@ -194,8 +194,9 @@ class BlockParser {
 
   // The common case in one pass: every field well formed. Anything unusual (a '+',
   // a wrong field count, a non-number, NaN) returns false for the careful path.
-  bool fast_row(std::string_view line, double* row) const {
-    if (format_.delimiter != Delimiter::whitespace) return fast_delimited_row(line, row);
+  // `buffer` is where the block's bytes begin: nothing before it may be read.
+  bool fast_row(std::string_view line, double* row, const char* buffer) const {
+    if (format_.delimiter != Delimiter::whitespace) return fast_delimited_row(line, row, buffer);
     const char* s = line.data();
     const char* e = s + line.size();
     if (e > s && e[-1] == '\r') --e;
@@ -241,14 +242,14 @@ class BlockParser {
 
   // The delimited common case: a line of plain numbers and nothing else is indexed first;
   // else jump over unwanted fields eight bytes at a time.
-  bool fast_delimited_row(std::string_view line, double* row) const {
+  bool fast_delimited_row(std::string_view line, double* row, const char* buffer) const {
     const char* q = line.data();
     const char* e = q + line.size();
     if (e > q && e[-1] == '\r') --e;
     const char sep = format_.delimiter == Delimiter::comma       ? ','
                      : format_.delimiter == Delimiter::semicolon ? ';'
                                                                  : '\t';
-    if (indexed_row(q, e, sep, row)) return true;
+    if (q - buffer >= 16 && indexed_row(q, e, sep, row)) return true;  // each field's 16 bytes before its end
     const bool skip_tabs = sep != '\t';
     std::size_t column = 0;  // the field q is in
     for (const auto& [wanted_column, slot] : wanted_) {

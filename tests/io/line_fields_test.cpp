@@ -4,8 +4,6 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cstring>
 
 #include "triax/sim/random.hpp"
@@ -77,9 +75,9 @@ TEST(LineFields, SimpleDecimalDeclinesWhatItCannotDoExactly) {
   EXPECT_EQ(v, -2.5);
 }
 
-// The field parser is given the field's bounds and reads past them (a block buffer's
-// padding): whatever follows, a separator and more fields or leftover digits, it must give
-// fast_float's double or decline.
+// The field parser is given the field's bounds and reads the sixteen bytes before its end
+// (in a line, the fields and separators before it): whatever they hold, digits and dots
+// included, it must give fast_float's double or decline.
 TEST(LineFields, DecimalFieldMatchesFastFloatWhateverFollows) {
   sim::Random rng(29);
   int fast = 0;
@@ -90,18 +88,16 @@ TEST(LineFields, DecimalFieldMatchesFastFloatWhateverFollows) {
     const std::string number = i % 3 == 0   ? fmt::format("{:.{}e}", v, digits % 12)
                                : i % 3 == 1 ? fmt::format("{:.{}g}", v, digits)
                                             : fmt::format("{:.{}f}", v, digits % 9);
-    const std::string after = i % 2 ? ",1.25e3,7" + std::string(40, '7') : std::string(40, '9');
-    const std::string buffer = number + after;
-    const char* b = buffer.data();
+    const std::string before = i % 2 ? "99.9,8.88,777.7," : "1234567890.12345";
+    const std::string buffer = before + number + ",1.25e3,7";
+    const char* b = buffer.data() + before.size();
     const char* e = b + number.size();
     double ours = 0, reference = 0;
     const auto ref = fast_float::from_chars(b, e, reference);
     ASSERT_EQ(ref.ptr, e) << number;
-    // What it must take: no exponent, at most 15 digits (so under 2^53), 8 before the dot.
+    // What it must take: no exponent, 15 bytes after the sign (so under 2^53).
     const std::string body = number.substr(number[0] == '-' ? 1 : 0);
-    const auto dot = std::min(body.find('.'), body.size());
-    const auto digit_count = static_cast<std::size_t>(std::count_if(body.begin(), body.end(), ::isdigit));
-    const bool plain = body.find('e') == std::string::npos && digit_count <= 15 && dot <= 8;
+    const bool plain = body.find('e') == std::string::npos && body.size() <= 15;
     if (!parse_decimal_field(b, e, ours)) {
       ASSERT_FALSE(plain) << "declined " << number;
       continue;
@@ -114,10 +110,10 @@ TEST(LineFields, DecimalFieldMatchesFastFloatWhateverFollows) {
 
 TEST(LineFields, DecimalFieldDeclinesWhatItCannotDoExactly) {
   double v;
-  for (const char* text : {"1e23", "12345678901234567", "9007199254740993", "123456789", "nan", "inf", ".", "-", "",
-                           "1e", "e5", "+1", "1.2.3", "--1", "1e5", "0.12345678901234567", " 1", "1 ", "1,5"}) {
-    const std::string padded = std::string(text) + std::string(40, '5');
-    const char* b = padded.data();
+  for (const char* text : {"1e23", "12345678901234567", "9007199254740993", "1234567890123456", "nan", "inf", ".", "-",
+                           "", "1e", "e5", "+1", "1.2.3", "--1", "1e5", "0.12345678901234567", " 1", "1 ", "1,5"}) {
+    const std::string padded = "5555555555555555" + std::string(text);
+    const char* b = padded.data() + 16;
     EXPECT_FALSE(parse_decimal_field(b, b + std::strlen(text), v)) << text;
   }
   for (const auto& [text, expected] :
@@ -125,11 +121,12 @@ TEST(LineFields, DecimalFieldDeclinesWhatItCannotDoExactly) {
                                                    {"5.", 5.0},
                                                    {".5", 0.5},
                                                    {"-0", -0.0},
-                                                   {"1234567.12345678", 1234567.12345678},
-                                                   {"0.00000000000001", 1e-14},
+                                                   {"1234567.1234567", 1234567.1234567},
+                                                   {"123456789012345", 123456789012345.0},
+                                                   {"0.0000000000001", 1e-13},
                                                    {"-93.56935", -93.56935}}) {
-    const std::string padded = text + std::string(40, '5');
-    ASSERT_TRUE(parse_decimal_field(padded.data(), padded.data() + text.size(), v)) << "[" << text << "]";
+    const std::string padded = "5555555555555555" + text;
+    ASSERT_TRUE(parse_decimal_field(padded.data() + 16, padded.data() + padded.size(), v)) << "[" << text << "]";
     EXPECT_EQ(bits(v), bits(expected)) << text;
   }
 }
