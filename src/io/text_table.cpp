@@ -171,21 +171,23 @@ class BlockParser {
 
  private:
   static bool has_binary_byte(const char* begin, const char* end) {
-    // Eight bytes at a time: only words with a byte below 0x20 or at 0x7F (in text: the
-    // tabs, line ends and carriage returns) are looked at byte by byte.
-    constexpr std::uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull;
     const char* q = begin;
-    for (; end - q >= 8; q += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, q, 8);
-      const std::uint64_t below_space = (w - kOnes * 0x20) & ~w & kHigh;
-      const std::uint64_t x = w ^ (kOnes * 0x7F);
-      const std::uint64_t del = (x - kOnes) & ~x & kHigh;
-      if ((below_space | del) == 0) continue;
-      for (int k = 0; k < 8; ++k) {
-        if (detail::is_binary_byte(static_cast<unsigned char>(q[k]))) return true;
+#if defined(__SSE2__)
+    // Sixty-four bytes at a time: a byte is binary at 0x00-0x08, 0x0E-0x1F or 0x7F.
+    auto binary = [](__m128i b) {
+      const __m128i low = _mm_cmpeq_epi8(_mm_min_epu8(b, _mm_set1_epi8(0x08)), b);
+      const __m128i shifted = _mm_sub_epi8(b, _mm_set1_epi8(0x0E));
+      const __m128i control = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(0x11)), shifted);
+      return _mm_or_si128(_mm_or_si128(low, control), _mm_cmpeq_epi8(b, _mm_set1_epi8(0x7F)));
+    };
+    for (; end - q >= 64; q += 64) {
+      __m128i any = _mm_setzero_si128();
+      for (int k = 0; k < 4; ++k) {
+        any = _mm_or_si128(any, binary(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16 * k))));
       }
+      if (_mm_movemask_epi8(any) != 0) return true;
     }
+#endif
     for (; q < end; ++q) {
       if (detail::is_binary_byte(static_cast<unsigned char>(*q))) return true;
     }
@@ -280,35 +282,35 @@ class BlockParser {
   // `row`) for anything but plain numbers between single separators.
   bool indexed_row(const char* q, const char* e, char sep, double* row) const {
 #if defined(__SSE2__)
+    static_assert(kIndexedBytes == 128, "two 64-bit masks");
     const auto n = static_cast<std::size_t>(e - q);
     if (n > kIndexedBytes || expected_fields_ > kIndexedBytes) return false;
-    std::uint64_t words[kIndexedBytes / 64];
     const __m128i separator = _mm_set1_epi8(sep);
-    for (std::size_t w = 0; w < kIndexedBytes / 64; ++w) {
+    auto separators = [&](std::size_t from) {  // a bit a byte of [from, from + 64)
       std::uint64_t m = 0;
       for (std::size_t k = 0; k < 4; ++k) {
-        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 64 * w + 16 * k));
+        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + from + 16 * k));
         m |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, separator))))
              << (16 * k);
       }
       // Only the line's own bytes.
-      const std::size_t from = 64 * w;
-      m &= n >= from + 64 ? ~std::uint64_t{0} : n > from ? (std::uint64_t{1} << (n - from)) - 1 : 0;
-      words[w] = m;
-    }
-    // Where each field ends: expected_fields_ - 1 separators, then the line's end.
+      return m & (n >= from + 64 ? ~std::uint64_t{0} : n > from ? (std::uint64_t{1} << (n - from)) - 1 : 0);
+    };
+    std::uint64_t low = separators(0), high = separators(64);
+    // Where each field ends: expected_fields_ - 1 separators, then the line's end. Selects,
+    // not branches, from the two masks.
     std::uint32_t ends[kIndexedBytes + 1];
-    std::size_t w = 0;
     bool enough = true;
     for (std::size_t c = 0; c + 1 < expected_fields_; ++c) {
-      while (w + 1 < kIndexedBytes / 64 && words[w] == 0) ++w;
-      enough = enough && words[w] != 0;
-      ends[c] =
-          static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(std::countr_zero(words[w] | (words[w] == 0))));
-      words[w] &= words[w] - 1;
+      const bool in_low = low != 0;
+      const std::uint64_t word = in_low ? low : high;
+      enough = enough && word != 0;
+      ends[c] = static_cast<std::uint32_t>(std::countr_zero(word | (word == 0 ? 1u : 0u))) + (in_low ? 0u : 64u);
+      const std::uint64_t rest = word & (word - 1);
+      low = in_low ? rest : low;
+      high = in_low ? high : rest;
     }
-    for (std::size_t k = 0; k < kIndexedBytes / 64; ++k) enough = enough && words[k] == 0;
-    if (!enough) return false;  // another field count: the careful path says so
+    if (!enough || (low | high) != 0) return false;  // another field count: the careful path says so
     ends[expected_fields_ - 1] = static_cast<std::uint32_t>(n);
     for (const auto& [column, slot] : wanted_) {
       const char* begin = q + (column == 0 ? 0 : ends[column - 1] + 1);

@@ -147,6 +147,27 @@ TEST(TextTable, EmptyFileAndHeaderOnly) {
   EXPECT_EQ(rec.error().message, sensors + ":1: found a header but no data rows, expected rows of numbers below it");
 }
 
+// The reader looks for binary bytes sixty-four at a time: each of the 256 byte values, in a
+// row deep in the file, is called binary exactly when it is no text (control characters but
+// tab, line ends, vertical tab, form feed; DEL), and found at its line and column.
+TEST(TextTable, EveryBinaryByteIsFoundWhereverItIs) {
+  TempDir dir;
+  std::string rows = "t,x,y,z\n";
+  for (int i = 0; i < 40; ++i) rows += fmt::format("{},1.5,-2.25,3\n", i);
+  for (int byte = 0; byte < 256; ++byte) {
+    if (byte == '\n' || byte == '\r') continue;  // line ends, which split lines
+    const std::string row = "40,1.5,-2" + std::string(1, static_cast<char>(byte)) + ".25,3\n";
+    const auto path = dir.write("b.csv", rows + row + rows.substr(8));
+    const bool binary = byte < 0x09 || (byte > 0x0D && byte < 0x20) || byte == 0x7F;
+    const std::string error = read_error(path);
+    if (binary) {
+      EXPECT_EQ(error, fmt::format("{}:42:10: found binary data (byte 0x{:02x}), expected text", path, byte));
+    } else {
+      EXPECT_EQ(error.find("binary"), std::string::npos) << "byte " << byte << ": " << error;
+    }
+  }
+}
+
 TEST(TextTable, BinaryJunkIsRejected) {
   TempDir dir;
   std::string junk = "t,ax,ay,az\n0,1,2,3\n0,1";
