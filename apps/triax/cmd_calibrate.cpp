@@ -84,8 +84,14 @@ Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::
 
 // A text recording's magnetometer and accelerometer in one read, when it has both: the
 // check of the angle between gravity and the field needs them together, and one read of
-// the file costs half of two. Otherwise nothing (the magnetometer is then streamed).
-std::optional<io::Recording> read_mag_with_accel(const std::string& path, const InputFlags& in) {
+// the file costs half of two. The magnetometer's rows go to the calibrator as they arrive,
+// while the next are parsed. Otherwise nothing (the magnetometer is then streamed).
+struct MagWithAccel {
+  io::Recording recording;
+  MagCalibrator calibrator;
+};
+std::optional<MagWithAccel> read_mag_with_accel(const std::string& path, const InputFlags& in,
+                                                const MagCalibratorOptions& options) {
   if (io::is_npy_path(path) || io::is_log(path)) return std::nullopt;
   auto both = load_options(in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
   if (!both) return std::nullopt;
@@ -93,22 +99,26 @@ std::optional<io::Recording> read_mag_with_accel(const std::string& path, const 
   both->read_time = false;
   ProgressLine progress(path);
   both->progress = progress.callback();
+  MagCalibrator calibrator(options);
+  both->on_rows = [&](const io::Recording& partial, std::size_t first, std::size_t rows) {
+    calibrator.add(
+        partial[Sensor::magnetometer].middleCols(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(rows)));
+  };
   auto rec = io::load_recording(path, *both);
   if (!rec) return std::nullopt;  // the streamed read says what is wrong with the magnetometer's columns
-  return std::move(*rec);
+  return MagWithAccel{std::move(*rec), std::move(calibrator)};
 }
 
-// The trusted magnetometer calibration: from `loaded` when the file was read already, else
-// streamed from the file (bounded memory for any length, with the share of the sphere
-// covered in the progress line).
+// The trusted magnetometer calibration, read with the accelerometer beside it into
+// `with_accel` where the file has one, else streamed from the file (bounded memory for any
+// length, with the share of the sphere covered in the progress line).
 Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const InputFlags& in, const MagFlags& m,
-                                                const FitOptions& fit, const io::Recording* loaded) {
+                                                const FitOptions& fit, std::optional<io::Recording>& with_accel) {
   auto options = mag_options(m, fit);
   if (!options) return options.error();
-  if (loaded) {
-    MagCalibrator calibrator(*options);
-    calibrator.add((*loaded)[Sensor::magnetometer]);
-    return finish_mag(calibrator, path, fit);
+  if (auto both = read_mag_with_accel(path, in, *options)) {
+    with_accel = std::move(both->recording);
+    return finish_mag(both->calibrator, path, fit);
   }
   auto load = load_options(in, Sensor::magnetometer, {Sensor::magnetometer});
   if (!load) return load.error();
@@ -316,11 +326,8 @@ int calibrate_sensor(CalibrateFlags& f, const CLI::App& app, Sensor sensor, Meth
   std::vector<KnownTurn> found_turns;
   const bool trusted_mag = sensor == Sensor::magnetometer && (method == Method::automatic || method == Method::ml);
   std::optional<io::Recording> with_accel;  // the magnetometer's file, read with its accelerometer
-  if (trusted_mag) with_accel = read_mag_with_accel(f.input, f.in);
   auto run = [&]() -> Expected<CalibrationRun> {
-    if (trusted_mag) {
-      return calibrate_mag_streamed(f.input, f.in, f.mag, co.fit, with_accel ? &*with_accel : nullptr);
-    }
+    if (trusted_mag) return calibrate_mag_streamed(f.input, f.in, f.mag, co.fit, with_accel);
     if (turns) {
       KnownTurnOptions k;
       k.angle_deg = f.turn_angle;

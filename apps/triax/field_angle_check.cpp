@@ -10,9 +10,13 @@ bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const C
   if (mag.magnetometer_quality->model == MagModel::planar) return false;  // x_hat's third component is no field
   const Eigen::Matrix3Xd& a = rec[Sensor::accelerometer];
   const Eigen::Matrix3Xd& h = rec[Sensor::magnetometer];
+  // li as fit_li fits it, without the fit statistics this check does not use (two more
+  // passes over every sample).
   FitOptions fo;
   fo.reference = mag.reference;
-  const auto li = fit_li(Sensor::magnetometer, h, fo);
+  QuadricScatter scatter;
+  scatter.add(h);
+  const auto li = li_calibration(Sensor::magnetometer, scatter, fo);
   if (!li) return false;
   const auto angles = gravity_field_angles(a, h, {&mag, &*li}, accel);
   if (!angles) return false;

@@ -316,7 +316,11 @@ double nanoseconds_per(TimeUnit unit) {
 double time_limit(TimeUnit unit) { return kMaxTimeNs / nanoseconds_per(unit); }
 
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
-  if (is_log(path)) return load_log(path, options);
+  if (is_log(path)) {
+    auto rec = load_log(path, options);
+    if (rec && options.on_rows) options.on_rows(*rec, 0, rec->size());
+    return rec;
+  }
   auto format = inspect_text(path, options.skip_lines);
   if (!format) return format.error();
   auto map = resolve_columns(*format, options.columns, options.primary);
@@ -358,6 +362,7 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
   read.sink.reserve = [&](std::size_t rows, std::size_t expected) { builder.reserve(rows, expected); };
   read.sink.store = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {
     builder.store(block, rows, offset);
+    if (options.on_rows) options.on_rows(rec, offset, rows);
   };
   auto table = read_text_table(*format, read);
   if (!table) return table.error();

@@ -11,6 +11,35 @@ namespace {
 
 using test::TempDir;
 
+// on_rows hands each row over once, in file order, while the file is still being read on
+// two threads (a file of several blocks): the rows it was given are the recording's.
+TEST(Recording, OnRowsPassesEveryRowOnceInOrder) {
+  TempDir dir;
+  std::string text = "t,ax,ay,az,mx,my,mz\n";
+  const int rows = 120000;
+  for (int i = 0; i < rows; ++i) text += fmt::format("{},{},{}.5,-2,{}.25,{},7\n", 0.01 * i, i, i % 13, i % 101, -i);
+  const auto path = dir.write("big.csv", text);
+  for (int threads : {1, 2}) {
+    LoadOptions options;
+    options.threads = threads;
+    std::size_t next = 0;
+    int calls = 0;
+    Eigen::Matrix3Xd given(3, rows);
+    options.on_rows = [&](const Recording& partial, std::size_t first, std::size_t n) {
+      ASSERT_EQ(first, next) << "rows out of order or passed twice";
+      given.middleCols(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(n)) =
+          partial[Sensor::magnetometer].middleCols(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(n));
+      next = first + n;
+      ++calls;
+    };
+    auto rec = load_recording(path, options);
+    ASSERT_TRUE(rec) << rec.error().message;
+    EXPECT_EQ(next, static_cast<std::size_t>(rows));
+    EXPECT_GT(calls, 1) << "a file of several blocks arrives in several";
+    EXPECT_EQ(given, (*rec)[Sensor::magnetometer]);
+  }
+}
+
 TEST(Recording, FindsColumnsByHeaderNameAnyCase) {
   TempDir dir;
   const auto p = dir.write("r.csv",

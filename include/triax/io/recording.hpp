@@ -71,6 +71,11 @@ struct LoadOptions {
   std::string stream;
   int instance = -1;
   std::function<void(const std::string&)> warning;
+  // Rows [first_row, first_row + rows) of `partial` have arrived: for a text file as they
+  // are read, in file order, one call at a time, on a reading thread (work on them overlaps
+  // the parse of the rows after them; the time column is not yet checked for a rate); for
+  // a log, once with every row, at the end. Each row is passed once.
+  std::function<void(const Recording& partial, std::size_t first_row, std::size_t rows)> on_rows;
 };
 
 // "FILE: found no magnetometer columns, expected mx,my,mz ...; the file's columns are: ...".
