@@ -196,6 +196,9 @@ Command add_allan_command(CLI::App& root) {
                 f->allan.per_decade = static_cast<int>(count);
               }
             }
+            if (f->allan.per_decade < 1 || f->allan.per_decade > 1000) {
+              return fail(Error{fmt::format("--per-decade {}: expected 1..1000", f->allan.per_decade)});
+            }
             std::vector<Sensor> sensors;
             for (std::size_t pos = 0; pos <= f->sensor.size();) {
               std::size_t comma = f->sensor.find(',', pos);

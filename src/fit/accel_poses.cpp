@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "option_checks.hpp"
 #include "pose_jackknife.hpp"
 #include "robust_sigma.hpp"
 #include "triax/fit/accel_norm.hpp"
@@ -16,7 +17,14 @@
 
 namespace triax {
 
+Status PoseFitOptions::validate() const {
+  if (auto s = detail::check_gravity(gravity); !s) return s;
+  if (auto s = detail::check_loss_scale(loss_scale, "3 robust sigmas of the start"); !s) return s;
+  return detail::check_iterations(max_iterations);
+}
+
 Expected<Calibration> fit_accel_poses(const std::vector<Eigen::Vector3d>& means, const PoseFitOptions& options) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (means.size() < 10) {
     return Error{
         fmt::format("{} still poses; the accelerometer's 9 parameters need at least 10 (better 12 or more "

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "option_checks.hpp"
 #include "sandwich_covariance.hpp"
 #include "upper_triangular_fit.hpp"
 
@@ -145,8 +146,32 @@ double coarse_cost(const std::vector<std::vector<Eigen::Vector3d>>& increments, 
 
 }  // namespace
 
+Status GyroRotationOptions::validate() const {
+  if (!bias.allFinite()) return Error{"the gyroscope's bias: expected finite numbers"};
+  if (bias_std && !(bias_std->allFinite() && bias_std->minCoeff() >= 0)) {
+    return Error{"the bias's standard error: expected finite numbers >= 0"};
+  }
+  if (auto s = detail::check_iterations(max_iterations); !s) return s;
+  for (std::size_t k = 0; k < known_turns.size(); ++k) {
+    const KnownAngleTurn& t = known_turns[k];
+    if (!t.integral.allFinite() || !std::isfinite(t.angle_rad)) {
+      return Error{fmt::format("known turn {}: expected a finite integral and angle", k + 1)};
+    }
+    if (!(std::abs(t.axis.norm() - 1) < 1e-6)) {
+      return Error{
+          fmt::format("known turn {}: its axis has the length {}, expected a unit vector", k + 1, t.axis.norm())};
+    }
+    if (!(t.angle_std_rad > 0) || !std::isfinite(t.angle_std_rad)) {
+      return Error{fmt::format("known turn {}: the angle's standard error {} rad, expected a finite number > 0", k + 1,
+                               t.angle_std_rad)};
+    }
+  }
+  return Ok{};
+}
+
 Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,
                                          const std::vector<PoseTurn>& turns, const GyroRotationOptions& options) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (turns.size() < 6) {
     return Error{
         fmt::format("{} turns between still poses; the gyroscope's 9 parameters need at least 6 (better 12 "

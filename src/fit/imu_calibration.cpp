@@ -8,6 +8,7 @@
 #include <optional>
 #include <thread>
 
+#include "option_checks.hpp"
 #include "triax/fit/accel_norm.hpp"
 #include "triax/fit/gyro_known_turns.hpp"
 #include "triax/fit/gyro_rotation.hpp"
@@ -301,9 +302,7 @@ Status rotate_magnetometer(const io::Recording& rec, const io::Recording& mag_re
 }  // namespace
 
 Status ImuOptions::validate() const {
-  if (!(gravity > 0) || !std::isfinite(gravity)) {
-    return Error{fmt::format("gravity {}: expected a finite number > 0", gravity)};
-  }
+  if (auto s = detail::check_gravity(gravity); !s) return s;
   if (!(init_static_s >= 0) || !std::isfinite(init_static_s)) {
     return Error{fmt::format("initial still time {} s: expected >= 0 (0: detected)", init_static_s)};
   }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "option_checks.hpp"
 #include "robust_sigma.hpp"
 #include "triax/core/splitmix.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
@@ -207,9 +208,7 @@ Expected<ModelChoice> choose_model(const std::vector<MlFit>& fits, const MagCali
 Status MagCalibratorOptions::validate() const {
   if (auto valid = fit.validate(); !valid) return valid;
   if (per_cell < 1) return Error{"0 samples per direction cell: expected >= 1"};
-  if (!(loss_scale >= 0) || !std::isfinite(loss_scale)) {
-    return Error{fmt::format("loss scale {}: expected a finite number >= 0 (0: from the noise)", loss_scale)};
-  }
+  if (auto s = detail::check_loss_scale(loss_scale, "from the noise"); !s) return s;
   if (!(coverage_warning >= 0 && coverage_warning <= 1)) {
     return Error{fmt::format("coverage warning {}: expected a share of the sphere, 0..1", coverage_warning)};
   }

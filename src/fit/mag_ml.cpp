@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dense_lm.hpp"
+#include "option_checks.hpp"
 #include "robust_sigma.hpp"
 #include "sandwich_covariance.hpp"
 #include "triax/model/ellipsoid.hpp"
@@ -119,8 +120,19 @@ std::string parameter_name(MagModel model, int k) {
 
 }  // namespace
 
+Status MlOptions::validate() const {
+  if (model == MagModel::planar) return Error{"model planar: the ellipse of one turn is fit_planar's, not ml's"};
+  if (auto s = detail::check_loss_scale(loss_scale, "3x the start's robust residual spread"); !s) return s;
+  if (auto s = detail::check_iterations(max_iterations); !s) return s;
+  if (!(tolerance > 0 && tolerance < 1)) {
+    return Error{fmt::format("solver tolerance {}: expected a relative change in (0, 1)", tolerance)};
+  }
+  return Ok{};
+}
+
 Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptions& options,
                        std::span<const int> block) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (!block.empty() && block.size() != static_cast<std::size_t>(x.cols())) {
     return Error{fmt::format("ml: {} block labels for {} samples", block.size(), x.cols())};
   }

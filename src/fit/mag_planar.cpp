@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include "option_checks.hpp"
 #include "robust_sigma.hpp"
 #include "sandwich_covariance.hpp"
 #include "upper_triangular_fit.hpp"
@@ -153,7 +154,20 @@ double worst_heading_error_deg(const double* p, double R, const Eigen::Matrix2d&
 
 int heading_sector(const Eigen::Vector3d& x_hat) { return sector_of(std::atan2(x_hat[1], x_hat[0])); }
 
+Status PlanarOptions::validate() const {
+  if (auto s = detail::check_loss_scale(loss_scale, "3 robust sigmas of the start's residual"); !s) return s;
+  if (auto s = detail::check_iterations(max_iterations); !s) return s;
+  if (!(max_axis_ratio >= 1)) {
+    return Error{fmt::format("largest axis ratio {}: expected >= 1 (infinity: never refused)", max_axis_ratio)};
+  }
+  if (!(max_tilt_spread > 0)) {
+    return Error{fmt::format("largest tilt spread {}: expected > 0 (infinity: never refused)", max_tilt_spread)};
+  }
+  return Ok{};
+}
+
 Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options, std::span<const int> block) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (!block.empty() && block.size() != static_cast<std::size_t>(x.cols())) {
     return Error{fmt::format("planar: {} block labels for {} samples", block.size(), x.cols())};
   }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "option_checks.hpp"
+
 namespace triax {
 
 std::string_view to_string(Method method) {
@@ -66,8 +68,7 @@ Status FitOptions::validate() const {
                     "the default (1 g; the field estimated)",
                     reference)};
   }
-  if (max_iterations < 1) return Error{fmt::format("{} iterations at most: expected >= 1", max_iterations)};
-  return Ok{};
+  return detail::check_iterations(max_iterations);
 }
 
 }  // namespace triax

@@ -13,6 +13,14 @@
 #include "triax/noise/allan.hpp"
 
 namespace triax {
+Status AllanOptions::validate() const {
+  if (per_decade < 1 || per_decade > 1000) {
+    return Error{fmt::format("{} averaging factors per decade: expected 1..1000", per_decade)};
+  }
+  if (threads < 0) return Error{fmt::format("{} threads: expected >= 0 (0: every core)", threads)};
+  return Ok{};
+}
+
 namespace {
 
 // --taus all: every factor costs a pass over the samples; beyond this many sums, hours of work.
@@ -31,10 +39,8 @@ bool too_many_sums(std::size_t samples, const AllanOptions& options) {
 }
 
 Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& options) {
+  if (auto valid = options.validate(); !valid) return valid;
   if (!(rate_hz > 0)) return Error{"the Allan deviation needs the sample rate: a time column or --rate HZ"};
-  if (options.per_decade < 1 || options.per_decade > 1000) {
-    return Error{fmt::format("--per-decade {}: expected 1..1000", options.per_decade)};
-  }
   if (samples < 5) return Error{fmt::format("only {} samples; the Allan deviation needs at least 5", samples)};
   if (too_many_sums(samples, options)) {
     const std::size_t top = largest_factor(samples, options);

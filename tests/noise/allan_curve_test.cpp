@@ -77,6 +77,22 @@ void expect_same(const AllanCurve& a, const AllanCurve& b) {
 
 // A text recording is streamed, not loaded, and gives the loaded curve to the last bit; the
 // same samples as a .npy give it too, whole or in a window.
+TEST(AllanOptions, SayWhatIsWrongAndAreRefusedBeforeTheWork) {
+  EXPECT_TRUE(AllanOptions{}.validate());
+  AllanOptions o;
+  o.per_decade = 0;
+  EXPECT_EQ(o.validate().error().message, "0 averaging factors per decade: expected 1..1000");
+  o = {};
+  o.threads = -1;
+  EXPECT_EQ(o.validate().error().message, "-1 threads: expected >= 0 (0: every core)");
+  io::Recording rec;
+  rec.rate_hz = 100;
+  rec.sensors[static_cast<int>(Sensor::gyroscope)] = Eigen::Matrix3Xd::Zero(3, 1000);
+  auto curve = allan_of_recording(rec, Sensor::gyroscope, o);
+  ASSERT_FALSE(curve);
+  EXPECT_EQ(curve.error().message, "-1 threads: expected >= 0 (0: every core)");
+}
+
 TEST(AllanFile, StreamedTextAndNpyEqualTheLoadedCurve) {
   test::TempDir dir;
   const StillFiles f = write_still(dir, 300000);

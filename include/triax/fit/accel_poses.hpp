@@ -22,6 +22,9 @@ struct PoseFitOptions {
   RobustLoss loss = RobustLoss::none;
   double loss_scale = 0.0;  // in the gravity unit; 0: 3 robust sigmas of the start
   int max_iterations = 100;
+
+  // A finite gravity > 0, a finite loss scale >= 0, at least one iteration.
+  Status validate() const;
 };
 
 Expected<Calibration> fit_accel_poses(const std::vector<Eigen::Vector3d>& means, const PoseFitOptions& options);

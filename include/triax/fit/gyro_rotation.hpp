@@ -43,6 +43,10 @@ struct GyroRotationOptions {
   // Beside the pose turns: each residual (A v - angle axis) weighted by the pose turns' own
   // misfit (from a fit without them) over angle_std_rad, so both kinds count in one unit.
   std::vector<KnownAngleTurn> known_turns;
+
+  // A finite bias (and standard error >= 0), at least one iteration; each known turn finite,
+  // about a unit axis, with a standard error > 0.
+  Status validate() const;
 };
 
 Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std::vector<double>& t_s,

@@ -49,6 +49,10 @@ struct MlOptions {
   // Relative cost change at which the solver stops; 1e-12 is far below any standard
   // error. Model selection compares costs with a looser one first.
   double tolerance = 1e-12;
+
+  // A finite loss scale >= 0, at least one iteration, a tolerance in (0, 1); the planar
+  // model is fitted by fit_planar, not here.
+  Status validate() const;
 };
 
 // The covariance of (A row by row, b): 12 x 12.

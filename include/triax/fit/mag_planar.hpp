@@ -47,6 +47,10 @@ struct PlanarOptions {
   // RMS distance from the plane over the radius beyond which the samples are refused as no
   // turn about one axis (a tilt theta spreads them by about theta / sqrt 2).
   double max_tilt_spread = 0.2;
+
+  // A finite loss scale >= 0, at least one iteration, an axis ratio limit >= 1 and a tilt
+  // spread limit > 0 (either may be infinite: never refused).
+  Status validate() const;
 };
 
 struct PlanarFit {

@@ -22,6 +22,9 @@ struct AllanOptions {
   // A .npy file: the phase history held for all axes together; factors whose 2 m it cannot
   // hold re-read the file instead (allan_long_factors.hpp), so memory stays flat in N.
   std::size_t history_bytes = std::size_t{384} << 20;
+
+  // 1..1000 factors per decade, threads >= 0, some history (at least a megabyte).
+  Status validate() const;
 };
 
 struct AllanCurve {
