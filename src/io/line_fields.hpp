@@ -94,13 +94,16 @@ inline NumberStatus parse_number(const char* begin, const char* end, double& val
   return NumberStatus::ok;
 }
 
+// The powers of ten a double holds exactly (10^22 is the last): Clinger's fast path
+// multiplies or divides by them, rounding once.
+inline constexpr double kExactPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                           1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
 // The common "-12.345e-3" with at most 19 digits and a decimal exponent within +-22,
 // converted exactly as fast_float's own fast path does (Clinger: an integer below 2^53
 // times or over an exact power of ten rounds once, correctly), without its call and
 // generality. Returns nullptr for anything else, which then goes to fast_float.
 inline const char* parse_simple_decimal(const char* p, const char* e, double& value) {
-  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   bool negative = false;
   if (p < e && (*p == '-' || *p == '+')) {
     negative = *p == '-';
@@ -140,7 +143,7 @@ inline const char* parse_simple_decimal(const char* p, const char* e, double& va
   }
   if (mantissa > (std::uint64_t{1} << 53) || exponent < -22 || exponent > 22) return nullptr;
   double v = static_cast<double>(mantissa);
-  v = exponent < 0 ? v / kPow10[-exponent] : v * kPow10[exponent];
+  v = exponent < 0 ? v / kExactPow10[-exponent] : v * kExactPow10[exponent];
   value = negative ? -v : v;
   return p;
 }
@@ -154,8 +157,6 @@ inline const char* parse_simple_decimal(const char* p, const char* e, double& va
 // (an exponent, a '+', spaces), which then goes the general way.
 #if defined(__SSE2__)
 inline bool parse_decimal_field(const char* p, const char* e, double& value) {
-  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   const bool negative = *p == '-';
   const char* s = p + (negative ? 1 : 0);
   const auto length = static_cast<unsigned>(e - s);
@@ -192,7 +193,7 @@ inline bool parse_decimal_field(const char* p, const char* e, double& value) {
   const std::uint64_t mantissa = eight(first_eight) * 100000000ull + eight(last_eight);
   const unsigned fraction = dots != 0 ? 15 - static_cast<unsigned>(dot) : 0;
   if (mantissa > (std::uint64_t{1} << 53)) return false;
-  const double v = static_cast<double>(mantissa) / kPow10[fraction];
+  const double v = static_cast<double>(mantissa) / kExactPow10[fraction];
   value = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (static_cast<std::uint64_t>(negative) << 63));
   return true;
 }
