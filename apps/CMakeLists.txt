@@ -52,6 +52,10 @@ add_library(triax_commands STATIC
   triax/cmd_export.cpp
   triax/export_step.cpp
   triax/cmd_calibrate.cpp
+  triax/calibration_summary.cpp
+  triax/cmd_live.cpp
+  triax/line_source.cpp
+  triax/live_view.cpp
   triax/cmd_calibrate_imu.cpp
   triax/cmd_calibrate_thermal.cpp
   triax/mag_flags.cpp

@@ -55,6 +55,7 @@ triax_layer(io
   DEPENDS core
   SOURCES
     io/text_table.cpp
+    io/text_rows.cpp
     io/recording.cpp
     io/recording_writer.cpp
     io/apply_file.cpp
@@ -131,6 +132,7 @@ triax_layer(fit
     fit/mag_planar.cpp
     fit/mag_bounds.cpp
     fit/mag_calibrator.cpp
+    fit/mag_determination.cpp
     fit/gyro_bias.cpp
     fit/gyro_known_turns.cpp
     fit/calibrate.cpp

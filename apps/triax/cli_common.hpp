@@ -99,6 +99,7 @@ Command add_report_command(CLI::App& root);
 Command add_inspect_command(CLI::App& root);
 Command add_export_command(CLI::App& root);
 Command add_convert_command(CLI::App& root);
+Command add_live_command(CLI::App& root);
 
 // The command line as typed, for the record (reports).
 void set_command_line(std::string line);

@@ -10,6 +10,7 @@
 
 #include "calibrate_imu.hpp"
 #include "calibrate_thermal.hpp"
+#include "calibration_summary.hpp"
 #include "cli_common.hpp"
 #include "export_step.hpp"
 #include "field_angle_check.hpp"
@@ -26,61 +27,6 @@
 
 namespace triax::cli {
 namespace {
-
-void print_summary(const CalibrationRun& run, const std::string& input) {
-  const Calibration& c = run.calibration;
-  fmt::print(out_stream(), "{} of {}: method {}{}\n", to_string(c.sensor), input, c.method,
-             run.method_reason.empty() ? "" : fmt::format(" ({})", run.method_reason));
-  if (run.detection) {
-    fmt::print(out_stream(), "  {} still interval{} ({} samples); noise level from the {}\n",
-               run.detection->intervals.size(), run.detection->intervals.size() == 1 ? "" : "s", c.samples,
-               run.detection->noise_source);
-  } else {
-    fmt::print(out_stream(), "  {} samples\n", c.samples);
-  }
-  fmt::print(out_stream(), "  A =\n{}", matrix_text(c.A, 4));
-  fmt::print(out_stream(), "  b = {}\n", vector_text(c.b));
-  if (c.b_std) fmt::print(out_stream(), "  b standard error = {}\n", vector_text(*c.b_std));
-  if (c.sensor != Sensor::gyroscope) {
-    fmt::print(out_stream(), "  reference |x_hat| = {:.6g}{} {}\n", c.reference,
-               c.reference_estimated ? " (estimated)" : "", c.unit);
-    fmt::print(out_stream(), "  RMS of 1 - |x_hat|/ref: before {:.5f}, after {:.5f}\n", c.stats.norm_rms_before,
-               c.stats.norm_rms_after);
-  }
-  if (c.stats.axis_rms_after) {
-    fmt::print(out_stream(), "  RMS of x_hat - expected per axis: {}\n", vector_text(*c.stats.axis_rms_after));
-  }
-  if (c.magnetometer_quality) {
-    const MagnetometerQuality& q = *c.magnetometer_quality;
-    fmt::print(out_stream(), "  model {} ({})\n", to_string(q.model), q.model_reason);
-    if (q.model == MagModel::planar) {
-      fmt::print(out_stream(), "  coverage {:.0f} % of the turn ({}/36 sectors of 10 deg){}{}\n", 100 * q.coverage,
-                 q.covered_cells, q.missing.empty() ? "" : "; none at ", fmt::join(q.missing, ", "));
-    } else {
-      fmt::print(out_stream(), "  coverage {:.0f} % of the sphere ({}/80 cells){}{}\n", 100 * q.coverage,
-                 q.covered_cells, q.missing.empty() ? "" : "; none around ", fmt::join(q.missing, ", "));
-    }
-    fmt::print(out_stream(),
-               "  fitted {} of {} samples ({} thinned in dense regions, {} screened out as outliers); {} "
-               "down-weighted by the {} loss\n",
-               q.samples_fitted, q.samples_seen, q.thinned, q.screened, q.downweighted, to_string(q.loss));
-    fmt::print(out_stream(), "  predicted heading error (worst case, 1 sigma): {:.3g} deg\n", q.heading_error_deg);
-    if (q.b_std_white) {
-      fmt::print(out_stream(), "  standard errors: {}; white-noise figures b {}, heading error {:.3g} deg\n",
-                 q.uncertainty_reason, vector_text(*q.b_std_white), q.heading_error_white_deg);
-    }
-    if (q.angle_samples > 0) {
-      fmt::print(
-          out_stream(),
-          "  angle between gravity and the field over {} still samples (accelerometer {}): mean {:.2f} deg, spread "
-          "{:.2f} deg (li: {:.2f} deg)\n",
-          q.angle_samples, q.angle_accelerometer, q.angle_mean_deg, q.angle_spread_deg, q.angle_spread_li_deg);
-    }
-  }
-  for (const auto& w : c.warnings) warn(w);
-}
-
-Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::string& path, const FitOptions& fit);
 
 // A text recording's magnetometer and accelerometer in one read, when it has both: the
 // check of the angle between gravity and the field needs them together, and one read of
@@ -118,7 +64,7 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
   if (!options) return options.error();
   if (auto both = read_mag_with_accel(path, in, *options)) {
     with_accel = std::move(both->recording);
-    return finish_mag(both->calibrator, path, fit);
+    return mag_calibration_run(both->calibrator.finish(), path, fit);
   }
   auto load = load_options(in, Sensor::magnetometer, {Sensor::magnetometer});
   if (!load) return load.error();
@@ -153,7 +99,7 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
   });
   if (shown) std::fprintf(err_stream(), stderr_is_terminal() ? "\r\033[K" : "\n");
   if (!s) return s.error();
-  return finish_mag(calibrator, path, fit);
+  return mag_calibration_run(calibrator.finish(), path, fit);
 }
 
 // The gyroscope's full A from revolutions of a known angle (Ferraris' protocol), with the
@@ -198,19 +144,6 @@ void print_turns(const std::vector<KnownTurn>& turns, const Calibration& cal) {
                t.angle_rad * 180 / M_PI, t.fitted_angle_rad * 180 / M_PI);
   }
   if (cal.A_std) fmt::print(out_stream(), "  A standard error =\n{}", matrix_text(*cal.A_std, 6));
-}
-
-Expected<CalibrationRun> finish_mag(const MagCalibrator& calibrator, const std::string& path, const FitOptions& fit) {
-  auto cal = calibrator.finish();
-  if (!cal) return Error{fmt::format("{}: {}", path, cal.error().message)};
-  cal->reference_estimated = !(fit.reference > 0);
-  if (auto finite = check_finite(*cal); !finite) return finite.error();
-  CalibrationRun run;
-  run.calibration = std::move(*cal);
-  run.method_reason = run.calibration.method == "planar"
-                          ? "the ellipse of a turn about one axis, fitted geometrically: the horizontal field"
-                          : "li refined geometrically, with coverage, model choice and bounds";
-  return run;
 }
 
 // `triax calibrate`'s flags, every sensor's: each sensor uses its own (flag_scope refuses the rest).
@@ -287,7 +220,7 @@ int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, c
     return kExitOk;
   }
   if (auto s = io::write_calibration(f.output, file); !s) return fail(s.error());
-  print_summary(run, f.input);
+  print_calibration_summary(run, f.input);
   if (turns) print_turns(found_turns, cal);
   if (!field_source.empty()) fmt::print(out_stream(), "  field from {}\n", field_source);
   fmt::print(out_stream(), "  written to {}\n", f.output);

@@ -115,4 +115,17 @@ Expected<MagCalibratorOptions> mag_options(const MagFlags& m, const FitOptions& 
   return o;
 }
 
+Expected<CalibrationRun> mag_calibration_run(Expected<Calibration> finished, const std::string& input,
+                                             const FitOptions& fit) {
+  if (!finished) return Error{fmt::format("{}: {}", input, finished.error().message)};
+  finished->reference_estimated = !(fit.reference > 0);
+  if (auto finite = check_finite(*finished); !finite) return finite.error();
+  CalibrationRun run;
+  run.calibration = std::move(*finished);
+  run.method_reason = run.calibration.method == "planar"
+                          ? "the ellipse of a turn about one axis, fitted geometrically: the horizontal field"
+                          : "li refined geometrically, with coverage, model choice and bounds";
+  return run;
+}
+
 }  // namespace triax::cli

@@ -1,4 +1,5 @@
-// The magnetometer's flags, shared by `calibrate mag` and `calibrate imu`.
+// The magnetometer's flags, shared by `calibrate mag`, `calibrate imu` and `live`, and what
+// `calibrate mag` and `live` make of the calibrator's result.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "triax/core/expected.hpp"
+#include "triax/fit/calibrate.hpp"
 #include "triax/fit/mag_calibrator.hpp"
 
 namespace triax::cli {
@@ -27,6 +29,11 @@ struct MagFlags {
 
 void add_mag_flags(CLI::App* app, MagFlags& m);
 Expected<MagCalibratorOptions> mag_options(const MagFlags& m, const FitOptions& fit);
+
+// MagCalibrator::finish's result as calibrate mag reports it: an error named by `input`, the
+// field marked estimated where none was given, refused when not finite, with the method's reason.
+Expected<CalibrationRun> mag_calibration_run(Expected<Calibration> finished, const std::string& input,
+                                             const FitOptions& fit);
 
 // The WMM field strength in `unit` for LAT LON ALT DATE, and a line saying where it came from.
 Expected<std::pair<double, std::string>> field_from_wmm(const std::vector<std::string>& args, const std::string& unit);

@@ -32,7 +32,8 @@ int dispatch(const std::vector<std::string>& args) {
   std::vector<Command> commands = {add_calibrate_command(app), add_static_command(app),  add_apply_command(app),
                                    add_evaluate_command(app),  add_compare_command(app), add_simulate_command(app),
                                    add_demo_command(app),      add_allan_command(app),   add_report_command(app),
-                                   add_inspect_command(app),   add_convert_command(app), add_export_command(app)};
+                                   add_inspect_command(app),   add_convert_command(app), add_export_command(app),
+                                   add_live_command(app)};
   // CLI11 parses the arguments last to first.
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   std::ostringstream help, complaint;

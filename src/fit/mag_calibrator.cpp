@@ -320,6 +320,14 @@ int MagCalibrator::covered_cells() const {
   return n;
 }
 
+Coverage MagCalibrator::running_coverage() const {
+  std::array<std::size_t, model::SphereGrid::kCells> counts{};
+  for (std::size_t c = 0; c < counts.size(); ++c) counts[c] = seen_cells_[c] ? 1 : 0;
+  return coverage_from_counts(counts);
+}
+
+Coverage MagCalibrator::coverage_under(const Calibration& cal) const { return coverage(kept_samples(), cal); }
+
 Expected<Calibration> MagCalibrator::running_fit() const {
   if (!valid_) return valid_.error();
   return li_calibration(Sensor::magnetometer, scatter_, options_.fit);

@@ -204,4 +204,11 @@ std::string describe_token(std::string_view token);
 
 std::string_view strip_quotes(std::string_view name);
 
+// The delimiter of a data line: the first of ',', ';', tab found in it, else whitespace.
+Delimiter detect_delimiter(std::string_view line);
+// A header line's names (quotes stripped); the names a headerless line's fields get:
+// "t x y z" for 4 (imu_tk's layout), "x y z" for 3, else "1".."K".
+std::vector<std::string> header_names(std::string_view line, const std::vector<Field>& fields);
+std::vector<std::string> generated_names(std::size_t fields);
+
 }  // namespace triax::io::detail

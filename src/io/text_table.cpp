@@ -49,6 +49,27 @@ std::string_view strip_quotes(std::string_view name) {
   return name;
 }
 
+Delimiter detect_delimiter(std::string_view line) {
+  if (line.find(',') != std::string_view::npos) return Delimiter::comma;
+  if (line.find(';') != std::string_view::npos) return Delimiter::semicolon;
+  if (line.find('\t') != std::string_view::npos) return Delimiter::tab;
+  return Delimiter::whitespace;
+}
+
+std::vector<std::string> header_names(std::string_view line, const std::vector<Field>& fields) {
+  std::vector<std::string> names;
+  for (const Field& f : fields) names.emplace_back(strip_quotes(line.substr(f.begin, f.end - f.begin)));
+  return names;
+}
+
+std::vector<std::string> generated_names(std::size_t fields) {
+  if (fields == 4) return {"t", "x", "y", "z"};
+  if (fields == 3) return {"x", "y", "z"};
+  std::vector<std::string> names;
+  for (std::size_t c = 0; c < fields; ++c) names.push_back(std::to_string(c + 1));
+  return names;
+}
+
 }  // namespace detail
 
 namespace {
@@ -58,13 +79,6 @@ using detail::LineKind;
 
 std::string location(const std::string& path, std::uint64_t line, std::uint64_t column) {
   return fmt::format("{}:{}:{}", path, line, column);
-}
-
-Delimiter detect_delimiter(std::string_view line) {
-  if (line.find(',') != std::string_view::npos) return Delimiter::comma;
-  if (line.find(';') != std::string_view::npos) return Delimiter::semicolon;
-  if (line.find('\t') != std::string_view::npos) return Delimiter::tab;
-  return Delimiter::whitespace;
 }
 
 std::string binary_error(const std::string& path, std::uint64_t line, std::uint32_t offset, unsigned char byte) {
@@ -482,7 +496,7 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
     }
     if (line_no <= skip_lines) continue;
     if (detail::classify(line) != LineKind::data) continue;
-    format.delimiter = detect_delimiter(line);
+    format.delimiter = detail::detect_delimiter(line);
     if (auto bad = detail::split_fields(line, format.delimiter, fields)) {
       return Error{binary_error(path, line_no, *bad, static_cast<unsigned char>(line[*bad]))};
     }
@@ -502,9 +516,7 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
     if (!all_numbers) {
       format.has_header = true;
       format.header_line = line_no;
-      for (const Field& f : fields) {
-        format.names.emplace_back(detail::strip_quotes(std::string_view(line).substr(f.begin, f.end - f.begin)));
-      }
+      format.names = detail::header_names(line, fields);
       for (std::size_t c = 0; c < format.names.size(); ++c) {
         if (format.names[c].empty()) {
           return Error{fmt::format("{}: found an empty header name in column {}, expected a column name",
@@ -526,12 +538,8 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
         }
         break;
       }
-    } else if (fields.size() == 4) {
-      format.names = {"t", "x", "y", "z"};
-    } else if (fields.size() == 3) {
-      format.names = {"x", "y", "z"};
     } else {
-      for (std::size_t c = 0; c < fields.size(); ++c) format.names.push_back(std::to_string(c + 1));
+      format.names = detail::generated_names(fields.size());
     }
     return format;
   }

@@ -37,11 +37,21 @@ Coverage coverage_from_counts(const std::array<std::size_t, model::SphereGrid::k
       }
     }
     // A region wrapping the sphere (a band) has no meaningful mean direction.
-    c.missing.push_back({cells, sum.norm() > 0.2 * cells ? model::direction_name(sum) : std::string(kBand)});
+    if (sum.norm() > 0.2 * cells) {
+      c.missing.push_back({cells, model::direction_name(sum), sum.normalized()});
+    } else {
+      c.missing.push_back({cells, kBand, Eigen::Vector3d::Zero()});
+    }
   }
   std::stable_sort(c.missing.begin(), c.missing.end(),
                    [](const MissingRegion& a, const MissingRegion& b) { return a.cells > b.cells; });
   return c;
+}
+
+std::string turn_advice(const MissingRegion& region) {
+  if (region.band()) return "turn the device onto its side and all the way round: a band around the sphere is empty";
+  return fmt::format("turn so that {} points along the field (down and north in the northern hemisphere)",
+                     region.direction);
 }
 
 Coverage coverage_of_directions(const Samples& directions) {

@@ -73,6 +73,10 @@ class MagCalibrator {
   std::size_t kept() const { return kept_.size(); }
   // Cells holding samples, as the running fit sees their directions (0 before it exists).
   int covered_cells() const;
+  // The same cells with their empty regions named (all empty before the running fit exists).
+  Coverage running_coverage() const;
+  // The kept samples' directions under `cal` (a whole fit's view of the sphere).
+  Coverage coverage_under(const Calibration& cal) const;
   // li on every sample so far.
   Expected<Calibration> running_fit() const;
   // The whole fit on what has been added so far; may be called at any moment (the

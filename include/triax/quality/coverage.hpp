@@ -17,6 +17,8 @@ namespace triax {
 struct MissingRegion {
   int cells = 0;
   std::string direction;  // model::direction_name of the region's mean direction, or "a band around the sphere"
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // that mean direction, unit (zero for a band)
+  bool band() const { return centre.isZero(); }
 };
 
 struct Coverage {
@@ -27,6 +29,11 @@ struct Coverage {
 
   std::string describe() const;  // "45 % of the sphere (36/80 cells); none around -z (20 cells), ..."
 };
+
+// What to do to fill `region`, in the sensor's frame: the samples lack the field along its
+// direction, so that axis must point along the field ("turn so that -z points along the
+// field: down and north in the northern hemisphere").
+std::string turn_advice(const MissingRegion& region);
 
 // Cells with at least one sample count as covered.
 Coverage coverage_of_directions(const Samples& directions);

@@ -1,0 +1,349 @@
+// triax live [--input SERIAL|FIFO|FILE|-] -o CAL.json: the magnetometer calibrated while the
+// device is turned, with the sphere filling on screen, what is still lacking and where to
+// turn next; it stops when the data determine the model (--until-determined), when the
+// stream ends or stops, or on Ctrl-C, and writes the same CAL.json as `triax calibrate mag`
+// on the samples received (saved with --save).
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <future>
+#include <memory>
+
+#include "calibration_summary.hpp"
+#include "cli_common.hpp"
+#include "export_step.hpp"
+#include "line_source.hpp"
+#include "live_view.hpp"
+#include "mag_flags.hpp"
+#include "triax/fit/mag_determination.hpp"
+#include "triax/io/atomic_file.hpp"
+#include "triax/io/calibration_json.hpp"
+#include "triax/io/text_rows.hpp"
+
+namespace triax::cli {
+namespace {
+
+// Exit status when --until-determined was asked and the stream ended first (CAL.json is
+// still written with the best fit so far).
+constexpr int kExitNotDetermined = 3;
+
+struct LiveFlags {
+  std::string input = "-";
+  int baud = 115200;
+  std::string output;
+  std::string sensor = "mag";
+  std::string columns;
+  bool until_determined = false;
+  double timeout_s = 10.0;
+  std::string save;
+  double field = 0.0;
+  std::string field_unit;
+  std::vector<std::string> wmm;
+  std::size_t refit_every = 2000;
+  DeterminationLimits limits;
+  bool quiet = false;
+  MagFlags mag;
+  ExportFlags exported;
+};
+
+// Ctrl-C (and SIGTERM) end the session with the best fit so far; the previous handlers
+// come back when it ends.
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) { g_interrupted = true; }
+
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_interrupted = false;
+    struct sigaction sa {};
+    sa.sa_handler = on_interrupt;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;  // no SA_RESTART: a wait for input ends at once
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~InterruptGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// The samples received, as a CSV `triax calibrate mag` reads back to the same doubles (the
+// fields' text as it came), written whole at the end.
+class SavedSamples {
+ public:
+  explicit SavedSamples(const std::string& path) : file_(path), on_(!path.empty()) {}
+  Status open() {
+    if (!on_) return Ok{};
+    if (auto s = file_.open(); !s) return s;
+    return file_.write("mx,my,mz\n");
+  }
+  Status add(const std::array<std::string_view, 3>& fields) {
+    if (!on_) return Ok{};
+    pending_.append(fields[0]).append(",").append(fields[1]).append(",").append(fields[2]).append("\n");
+    if (pending_.size() < (1 << 16)) return Ok{};
+    return flush();
+  }
+  Status commit() {
+    if (!on_) return Ok{};
+    if (auto s = flush(); !s) return s;
+    return file_.commit();
+  }
+
+ private:
+  Status flush() {
+    auto s = file_.write(pending_);
+    pending_.clear();
+    return s;
+  }
+  io::AtomicFile file_;
+  bool on_;
+  std::string pending_;
+};
+
+enum class End { determined, stream_ended, stream_stopped, interrupted };
+
+std::string end_text(End end, const LiveFlags& f, const std::string& source) {
+  switch (end) {
+    case End::determined:
+      return "the model is determined";
+    case End::stream_ended:
+      return fmt::format("{} ended", source);
+    case End::stream_stopped:
+      return fmt::format("nothing from {} for {:g} s: the stream stopped", source, f.timeout_s);
+    case End::interrupted:
+      return "interrupted";
+  }
+  return "";
+}
+
+// The sphere as the latest whole fit sees it (the directions it reports its coverage
+// from), or as the running li fit does before there is one.
+template <typename Fit>
+Coverage view_of_sphere(const MagCalibrator& calibrator, const Fit& fit) {
+  return fit ? calibrator.coverage_under(*fit) : calibrator.running_coverage();
+}
+
+Status check_flags(const LiveFlags& f) {
+  if (f.sensor != "mag") {
+    return Error{fmt::format("--sensor {}: live calibration is of the magnetometer (mag) only, as yet", f.sensor)};
+  }
+  if (f.output.empty()) return Error{"live: -o CAL.json is required"};
+  if (!(f.timeout_s > 0) || !std::isfinite(f.timeout_s)) {
+    return Error{fmt::format("--timeout {}: expected seconds > 0", f.timeout_s)};
+  }
+  if (f.refit_every < 1) return Error{"--refit-every 0: expected >= 1 samples"};
+  if (f.field < 0 || !std::isfinite(f.field)) return Error{fmt::format("--field {}: expected a value > 0", f.field)};
+  if (f.mag.model == "planar")
+    return Error{
+        "--model planar: live calibration covers the sphere; record the turn and "
+        "run triax calibrate mag --model planar"};
+  return Ok{};
+}
+
+int run_live(LiveFlags& f) {
+  if (auto s = check_flags(f); !s) return fail(s.error());
+  std::string field_source;
+  if (!f.wmm.empty()) {
+    if (f.field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
+    auto field = field_from_wmm(f.wmm, f.field_unit.empty() ? "uT" : f.field_unit);
+    if (!field) return fail(field.error());
+    f.field = field->first;
+    if (f.field_unit.empty()) f.field_unit = "uT";
+    field_source = field->second;
+  }
+  FitOptions fit;
+  fit.reference = f.field;
+  fit.unit = !f.field_unit.empty() ? f.field_unit : f.field > 0 ? "units of --field" : "input units";
+  auto options = mag_options(f.mag, fit);
+  if (!options) return fail(options.error());
+  if (auto s = f.limits.validate(); !s) return fail(s.error());
+  auto source = LineSource::open(f.input, f.baud);
+  if (!source) return fail(source.error());
+  const std::string name = (*source)->name();
+  SavedSamples saved(f.save);
+  if (auto s = saved.open(); !s) return fail(s.error());
+
+  InterruptGuard interrupts;
+  io::TextRowReader reader({name, f.columns, Sensor::magnetometer});
+  MagCalibrator calibrator(*options);
+  LiveView view(err_stream(), stderr_is_terminal());
+  LiveState state;
+  state.source = name;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_line = start;
+  auto last_refit = start;
+  std::vector<double> block;  // rows waiting for the calibrator, x y z each
+  const auto hand_over = [&] {
+    if (block.empty()) return;
+    calibrator.add(Eigen::Map<const Eigen::Matrix3Xd>(block.data(), 3, static_cast<Eigen::Index>(block.size() / 3)));
+    block.clear();
+  };
+  // The whole fit runs on a copy of the calibrator beside the reading, which goes on.
+  std::future<Expected<Calibration>> pending;
+  std::size_t pending_seen = 0, fitted_seen = 0;
+  FitHistory history(f.limits.settle_share);
+  std::string line;
+  End end = End::stream_ended;
+  while (true) {
+    const auto got = (*source)->next(line, std::chrono::milliseconds(100));
+    const auto now = std::chrono::steady_clock::now();
+    if (got == LineSource::Got::line) {
+      last_line = now;
+      const auto outcome = reader.feed(line);
+      if (outcome == io::LineOutcome::row) {
+        const Eigen::Vector3d& x = reader.row();
+        block.insert(block.end(), {x.x(), x.y(), x.z()});
+        if (auto s = saved.add(reader.row_fields()); !s) return fail(s.error());
+        if (block.size() >= 3 * 256) hand_over();
+      } else if (outcome == io::LineOutcome::passed_over && !reader.reason().empty()) {
+        state.last_passed_over = reader.reason();
+        // Before any format: a stream that never names the sensor's columns is refused.
+        if (!reader.has_format() && reader.passed_over() >= 100) {
+          return fail(Error{fmt::format("{}: no line among the first {} names the magnetometer's columns; the last: {}",
+                                        name, reader.lines(), reader.reason())});
+        }
+      }
+    } else if (got == LineSource::Got::end) {
+      end = End::stream_ended;
+      break;
+    }
+    if (g_interrupted) {
+      end = End::interrupted;
+      break;
+    }
+    if (now - last_line > std::chrono::duration<double>(f.timeout_s)) {
+      end = End::stream_stopped;
+      break;
+    }
+    bool judged = false;
+    if (pending.valid() && pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      auto result = pending.get();
+      fitted_seen = pending_seen;
+      state.judgement = judge_determination(result, fitted_seen, history, view_of_sphere(calibrator, result), f.limits);
+      if (result) {
+        history.add(fitted_seen, *result);
+        state.fit = std::move(*result);
+        state.fit_error.clear();
+      } else {
+        state.fit.reset();
+        state.fit_error = result.error().message;
+      }
+      judged = true;
+    }
+    const bool done = f.until_determined && judged && state.judgement->determined;
+    const std::size_t fresh = calibrator.seen() + block.size() / 3 - fitted_seen;
+    if (!done && !pending.valid() && fresh > 0 &&
+        (fresh >= f.refit_every || (now - last_refit > std::chrono::seconds(1) && calibrator.seen() >= 100))) {
+      hand_over();
+      last_refit = now;
+      pending_seen = calibrator.seen();
+      pending = std::async(std::launch::async, [copy = calibrator]() { return copy.finish(); });
+    }
+    if (!f.quiet && view.due(judged)) {
+      hand_over();
+      state.samples = calibrator.seen();
+      state.passed_over = reader.passed_over();
+      state.seconds = std::chrono::duration<double>(now - start).count();
+      state.coverage = view_of_sphere(calibrator, state.fit);
+      view.show(state, judged);
+    }
+    if (done) {
+      end = End::determined;
+      break;
+    }
+  }
+  hand_over();
+  if (pending.valid()) pending.wait();
+  view.close();
+
+  // The final fit, on every sample received: the one `calibrate mag` gives on the saved file.
+  const std::string input = f.save.empty() ? name : f.save;
+  auto run = mag_calibration_run(calibrator.finish(), input, fit);
+  if (auto s = saved.commit(); !s) return fail(s.error());
+  fmt::print(err_stream(), "live: {}: {} samples, {} lines passed over{}\n", end_text(end, f, name), calibrator.seen(),
+             reader.passed_over(),
+             reader.passed_over() > 0 ? fmt::format(" (the last: {})", state.last_passed_over) : "");
+  if (!run) return fail(run.error());
+  const Determination final_judgement = judge_determination(run->calibration, calibrator.seen(), history,
+                                                            calibrator.coverage_under(run->calibration), f.limits);
+  Calibration& cal = run->calibration;
+  cal.options["input"] = input;
+  cal.input_unit = f.exported.raw_units[static_cast<int>(Sensor::magnetometer)];
+  cal.options["method_requested"] = "auto";
+  if (!field_source.empty()) cal.options["field_source"] = field_source;
+  io::CalibrationFile file;
+  file[Sensor::magnetometer] = cal;
+  if (auto s = io::write_calibration(f.output, file); !s) return fail(s.error());
+  print_calibration_summary(*run, input);
+  if (!field_source.empty()) fmt::print(out_stream(), "  field from {}\n", field_source);
+  if (final_judgement.determined) {
+    fmt::print(out_stream(), "  determined\n");
+  } else {
+    for (const auto& l : final_judgement.lacking) fmt::print(out_stream(), "  not determined: {}\n", l);
+    if (!final_judgement.advice.empty()) fmt::print(out_stream(), "  still missing: {}\n", final_judgement.advice);
+  }
+  fmt::print(out_stream(), "  written to {}\n", f.output);
+  if (!f.exported.target.empty()) {
+    ExportRecording recording;
+    if (!f.save.empty()) recording.paths[static_cast<int>(Sensor::magnetometer)] = f.save;
+    if (int status = run_export(file, f.exported, recording, f.output); status != kExitOk) return status;
+  }
+  return f.until_determined && end != End::determined ? kExitNotDetermined : kExitOk;
+}
+
+}  // namespace
+
+Command add_live_command(CLI::App& root) {
+  auto f = std::make_shared<LiveFlags>();
+  CLI::App* app = root.add_subcommand("live", "Calibrate the magnetometer while the device is turned, from a stream");
+  app->footer(
+      "Reads lines as they arrive (any format triax calibrate reads, with or without a header), shows the sphere "
+      "filling and where to turn next, and writes the same CAL.json as triax calibrate mag on the samples received.\n"
+      "Example: triax live --input /dev/ttyUSB0 --baud 115200 -o cal.json --until-determined --save rec.csv\n"
+      "         my_logger | triax live -o cal.json --columns mx=5,my=6,mz=7\n"
+      "Exit status: 0 written; 2 bad input or no calibration; 3 written, but --until-determined was not reached.");
+  app->add_option("--input", f->input, "A serial device, a FIFO, a file being written, or - (standard input)")
+      ->capture_default_str();
+  app->add_option("--baud", f->baud, "Serial devices: the baud rate")->capture_default_str();
+  app->add_option("-o,--output", f->output, "Write the calibration here (atomically, at the end)")->required();
+  app->add_option("--sensor", f->sensor, "The sensor calibrated: mag")->capture_default_str();
+  app->add_option("--columns", f->columns, "Name the columns: mx=N,my=N,mz=N (1-based numbers or header names)");
+  app->add_flag("--until-determined", f->until_determined,
+                "Stop once the model is determined: covered, within the heading-error limit, and no longer moving");
+  app->add_option("--timeout", f->timeout_s, "End when nothing arrives for this long, s")->capture_default_str();
+  app->add_option("--save", f->save, "Save the samples received here (CSV), for triax calibrate mag");
+  app->add_option("--field", f->field, "Field strength in the output unit (default: estimated from the fit)");
+  app->add_option("--field-unit", f->field_unit, "Unit of --field (uT, nT, mT, T, G, mG)");
+  app->add_option("--field-from-wmm", f->wmm, "LAT LON ALT DATE: the field strength from the World Magnetic Model")
+      ->expected(4);
+  app->add_option("--refit-every", f->refit_every, "Refit after at most this many new samples (and each second)")
+      ->capture_default_str();
+  app->add_option("--min-coverage", f->limits.coverage, "Determined: at least this share of the sphere covered")
+      ->capture_default_str();
+  app->add_option("--max-heading-error", f->limits.heading_error_deg,
+                  "Determined: the predicted heading error (worst case, 1 sigma) at most this, deg")
+      ->capture_default_str();
+  app->add_option("--settle", f->limits.settle_sigmas,
+                  "Determined: the offset within this many standard errors of its fit on the first --settle-share "
+                  "of the samples")
+      ->capture_default_str();
+  app->add_option("--settle-share", f->limits.settle_share, "The share of the samples --settle compares against")
+      ->capture_default_str();
+  app->add_flag("--quiet", f->quiet, "No live view or progress lines");
+  add_mag_flags(app, f->mag);
+  app->add_option("--export", f->exported.target, "Also write the calibration for ardupilot or px4 (see triax export)");
+  app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");
+  add_export_flags(app, f->exported, "--export-instance");
+  return {app, [f]() -> int { return run_live(*f); }};
+}
+
+}  // namespace triax::cli

@@ -1,0 +1,104 @@
+#include "live_view.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "cli_common.hpp"
+#include "triax/model/sphere_grid.hpp"
+
+namespace triax::cli {
+
+std::vector<std::string> coverage_map(const Coverage& coverage) {
+  const auto& grid = model::SphereGrid::instance();
+  constexpr int kRows = 9, kColumns = 36;
+  std::vector<std::string> map;
+  for (int r = 0; r < kRows; ++r) {
+    const double elevation = M_PI / 2 - (r + 0.5) * M_PI / kRows;
+    std::string row = fmt::format("{:>+4.0f} ", elevation * 180 / M_PI);
+    for (int c = 0; c < kColumns; ++c) {
+      const double azimuth = (c + 0.5) * 2 * M_PI / kColumns;
+      const Eigen::Vector3d d(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                              std::sin(elevation));
+      row += coverage.counts[static_cast<std::size_t>(grid.cell(d))] > 0 ? '#' : '.';
+    }
+    map.push_back(row);
+  }
+  return map;
+}
+
+std::vector<std::string> LiveView::lines(const LiveState& s) const {
+  std::vector<std::string> out;
+  out.push_back(fmt::format("triax live: {}, {:.0f} s, {} samples{}", s.source, s.seconds, s.samples,
+                            s.passed_over > 0 ? fmt::format(", {} lines passed over", s.passed_over) : ""));
+  out.push_back(
+      fmt::format("coverage {:.0f} % of the sphere ({}/80 cells); elevation of the field in the sensor "
+                  "frame against its azimuth from +x:",
+                  100 * s.coverage.share, s.coverage.covered_cells));
+  for (auto& row : coverage_map(s.coverage)) out.push_back("  " + row);
+  if (s.fit && s.fit->magnetometer_quality) {
+    const MagnetometerQuality& q = *s.fit->magnetometer_quality;
+    out.push_back(fmt::format("model {}, residual {:.3g} {}, heading error {:.3g} deg (1 sigma)", to_string(q.model),
+                              q.residual_sigma, "raw units", q.heading_error_deg));
+    out.push_back(fmt::format("b = {} +- {}", vector_text(s.fit->b),
+                              s.fit->b_std ? vector_text(*s.fit->b_std) : std::string("?")));
+  } else if (!s.fit_error.empty()) {
+    out.push_back("no fit yet: " + s.fit_error);
+  } else {
+    out.push_back("no fit yet");
+  }
+  if (s.judgement) {
+    if (s.judgement->determined) {
+      out.push_back("determined");
+    } else {
+      for (const auto& l : s.judgement->lacking) out.push_back("not yet: " + l);
+    }
+    if (!s.judgement->advice.empty()) out.push_back("next: " + s.judgement->advice);
+  } else if (!s.coverage.missing.empty()) {
+    out.push_back("next: " + turn_advice(s.coverage.missing.front()));
+  }
+  return out;
+}
+
+bool LiveView::due(bool judged) const {
+  const auto since = std::chrono::steady_clock::now() - last_;
+  return judged || since >= (terminal_ ? std::chrono::milliseconds(100) : std::chrono::milliseconds(5000));
+}
+
+void LiveView::show(const LiveState& s, bool judged) {
+  if (!due(judged)) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (terminal_) {
+    last_ = now;
+    std::string text;
+    if (drawn_ > 0) text += fmt::format("\033[{}F", drawn_);  // back to the view's first line
+    const auto view = lines(s);
+    for (const auto& l : view) text += "\033[2K" + l + "\n";
+    text += "\033[J";  // a shorter view than the last: clear what remains below
+    drawn_ = static_cast<int>(view.size());
+    std::fputs(text.c_str(), out_);
+    std::fflush(out_);
+    return;
+  }
+  std::string line = fmt::format("live: {} samples, coverage {}/80 cells", s.samples, s.coverage.covered_cells);
+  if (s.fit && s.fit->magnetometer_quality) {
+    line += fmt::format(", model {}, heading error {:.3g} deg", to_string(s.fit->magnetometer_quality->model),
+                        s.fit->magnetometer_quality->heading_error_deg);
+  }
+  if (s.judgement) {
+    line +=
+        s.judgement->determined
+            ? ", determined"
+            : fmt::format(", not yet: {}", s.judgement->lacking.empty() ? std::string() : s.judgement->lacking.front());
+    if (!s.judgement->determined && !s.judgement->advice.empty()) line += "; next: " + s.judgement->advice;
+  }
+  if (line == last_plain_ && now - last_ < std::chrono::seconds(5)) return;
+  last_ = now;
+  last_plain_ = line;
+  fmt::print(out_, "{}\n", line);
+  std::fflush(out_);
+}
+
+void LiveView::close() { drawn_ = 0; }
+
+}  // namespace triax::cli

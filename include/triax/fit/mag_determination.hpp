@@ -1,0 +1,64 @@
+// When a magnetometer recording that is still growing has said enough (triax live): the
+// latest fit of MagCalibrator::finish calibrates (its model is determined, within the
+// bounds), covers the sphere beyond a share, predicts a heading error within its limit, and
+// has stopped moving: its offset is within `settle_sigmas` standard errors of the offset
+// fitted on the first `settle_share` of the same samples, with the same model. (Against the
+// fit just before it, the test would depend on how often one refits: a fit a second
+// earlier, on 1 % fewer samples, always agrees.) Until then, what is lacking, in words, and
+// where to turn next.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "triax/core/calibration.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/quality/coverage.hpp"
+
+namespace triax {
+
+struct DeterminationLimits {
+  // Share of the sphere at least: above the calibrator's warning (0.5), which one hemisphere
+  // passes (its edge cells count: 59 %), leaving the model extrapolated over the other half.
+  // Whole recordings of real sensors cover 86-100 %.
+  double coverage = 0.75;
+  double heading_error_deg = 1.0;  // predicted, worst case, one sigma, at most
+  // The offset's move over the last (1 - settle_share) of the samples, in its standard
+  // errors, at most. Nested fits differ by sigma sqrt(1 / share - 1) (0.58 sigma for 3/4)
+  // on white noise; the standard errors are the jackknife's, which include the drift of a
+  // real sensor.
+  double settle_sigmas = 2.0;
+  double settle_share = 0.75;
+
+  Status validate() const;
+};
+
+struct Determination {
+  bool determined = false;
+  std::vector<std::string> lacking;  // what keeps it from being determined, in words
+  std::string advice;                // where to turn next (empty when the sphere is covered)
+};
+
+// The fits of a growing recording, each with the samples it saw, for the fit on the first
+// `share` of a later one's samples; only those a later judgement can still need are kept.
+class FitHistory {
+ public:
+  explicit FitHistory(double share) : share_(share) {}
+  void add(std::size_t samples, const Calibration& fit);
+  // The latest fit on at most share x `samples` samples, if any (`samples` never decreasing).
+  const Calibration* earlier(std::size_t samples) const;
+
+ private:
+  double share_;
+  std::vector<std::pair<std::size_t, Calibration>> fits_;  // by samples, increasing
+};
+
+// `fit`: MagCalibrator::finish on `samples` samples; `coverage`: the directions seen
+// (MagCalibrator::running_coverage); `history`: the fits before it.
+Determination judge_determination(const Expected<Calibration>& fit, std::size_t samples, const FitHistory& history,
+                                  const Coverage& coverage, const DeterminationLimits& limits);
+
+}  // namespace triax

@@ -1,0 +1,75 @@
+// Rows of a text recording that arrive one line at a time (a serial port, a pipe, a file
+// still being written), for live calibration. The format is learnt from the first line
+// that names the sensor's columns: a header, or a row of numbers (named as inspect_text
+// names them: "x y z" for 3 fields, "t x y z" for 4, else by --columns). Then each line
+// gives the sensor's x, y, z, or is passed over with the reason: nothing is fatal, since a
+// live stream has garbled lines (a board reset mid-line, its banner, its header again).
+// Values are parsed as the file reader parses them (fast_float), so a saved stream read
+// back gives the same doubles.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "triax/core/sensor.hpp"
+#include "triax/io/recording.hpp"
+#include "triax/io/text_table.hpp"
+
+namespace triax::io {
+
+struct TextRowOptions {
+  std::string name;     // the stream's name, for the messages
+  std::string columns;  // explicit column spec, as LoadOptions::columns
+  Sensor sensor = Sensor::magnetometer;
+};
+
+enum class LineOutcome {
+  row,          // row() and row_fields() hold the sensor's values
+  format,       // a header: the format is learnt from it
+  passed_over,  // reason() says why (blank lines and comments are passed over silently)
+};
+
+class TextRowReader {
+ public:
+  explicit TextRowReader(TextRowOptions options);
+
+  // One line, without its '\n' (a '\r' before it is ignored).
+  LineOutcome feed(std::string_view line);
+
+  bool has_format() const { return columns_.has_value(); }
+  const TextFormat& format() const { return format_; }
+  const Eigen::Vector3d& row() const { return row_; }
+  // The x, y, z fields' text as received: views into the line given to feed.
+  const std::array<std::string_view, 3>& row_fields() const { return row_fields_; }
+  // Why the last line was passed over: "line 12: found 2 fields, expected 10".
+  const std::string& reason() const { return reason_; }
+
+  std::uint64_t lines() const { return lines_; }
+  std::uint64_t rows() const { return rows_; }
+  // Lines with content that gave no row: garbled, a banner, the header again (blank lines
+  // and comments are not counted).
+  std::uint64_t passed_over() const { return passed_over_; }
+
+ private:
+  LineOutcome pass_over(std::string reason);
+  LineOutcome learn(std::string_view line);
+  LineOutcome take_row(std::string_view line);
+
+  TextRowOptions options_;
+  TextFormat format_;
+  std::optional<std::array<int, 3>> columns_;  // the sensor's fields, once the format is known
+  std::string header_;                         // the header line, to know it when it comes again
+  Eigen::Vector3d row_ = Eigen::Vector3d::Zero();
+  std::array<std::string_view, 3> row_fields_{};
+  std::string reason_;
+  std::uint64_t lines_ = 0;
+  std::uint64_t rows_ = 0;
+  std::uint64_t passed_over_ = 0;
+};
+
+}  // namespace triax::io

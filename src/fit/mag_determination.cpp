@@ -1,0 +1,89 @@
+#include "triax/fit/mag_determination.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace triax {
+
+Status DeterminationLimits::validate() const {
+  if (!(coverage >= 0 && coverage <= 1)) {
+    return Error{fmt::format("coverage limit {}: expected a share of the sphere, 0..1", coverage)};
+  }
+  if (!(heading_error_deg > 0) || !std::isfinite(heading_error_deg)) {
+    return Error{fmt::format("heading error limit {} deg: expected a value > 0", heading_error_deg)};
+  }
+  if (!(settle_sigmas > 0) || !std::isfinite(settle_sigmas)) {
+    return Error{fmt::format("settling limit {} standard errors: expected a value > 0", settle_sigmas)};
+  }
+  if (!(settle_share > 0 && settle_share < 1)) {
+    return Error{fmt::format("settling share {}: expected a share of the samples in (0, 1)", settle_share)};
+  }
+  return Ok{};
+}
+
+void FitHistory::add(std::size_t samples, const Calibration& fit) {
+  fits_.emplace_back(samples, fit);
+  // Later judgements look no further back than the one this fit's own would use.
+  std::size_t needed = 0;
+  while (needed + 1 < fits_.size() &&
+         static_cast<double>(fits_[needed + 1].first) <= share_ * static_cast<double>(samples)) {
+    ++needed;
+  }
+  fits_.erase(fits_.begin(), fits_.begin() + static_cast<std::ptrdiff_t>(needed));
+}
+
+const Calibration* FitHistory::earlier(std::size_t samples) const {
+  const Calibration* found = nullptr;
+  for (const auto& [n, fit] : fits_) {
+    if (static_cast<double>(n) > share_ * static_cast<double>(samples)) break;
+    found = &fit;
+  }
+  return found;
+}
+
+Determination judge_determination(const Expected<Calibration>& fit, std::size_t samples, const FitHistory& history,
+                                  const Coverage& coverage, const DeterminationLimits& limits) {
+  Determination d;
+  if (!coverage.missing.empty()) d.advice = turn_advice(coverage.missing.front());
+  if (!fit) {
+    d.lacking.push_back(fit.error().message);
+    return d;
+  }
+  const MagnetometerQuality* q = fit->magnetometer_quality ? &*fit->magnetometer_quality : nullptr;
+  if (q == nullptr || !fit->b_std) {
+    d.lacking.emplace_back("the fit has no standard errors");
+    return d;
+  }
+  if (q->coverage < limits.coverage) {
+    d.lacking.push_back(
+        fmt::format("coverage {:.0f} % of the sphere, below {:.0f} %", 100 * q->coverage, 100 * limits.coverage));
+  }
+  if (!(q->heading_error_deg <= limits.heading_error_deg)) {
+    d.lacking.push_back(fmt::format("predicted heading error {:.3g} deg, above {:.3g} deg", q->heading_error_deg,
+                                    limits.heading_error_deg));
+  }
+  const Calibration* before = history.earlier(samples);
+  const double recent = 100 * (1 - limits.settle_share);
+  if (before == nullptr || !before->magnetometer_quality) {
+    d.lacking.push_back(
+        fmt::format("no fit yet on the first {:.0f} % of the samples, to see the last {:.0f} % "
+                    "leave it in place",
+                    100 * limits.settle_share, recent));
+  } else if (before->magnetometer_quality->model != q->model) {
+    d.lacking.push_back(fmt::format("the model changed over the last {:.0f} % of the samples ({} before, {} now)",
+                                    recent, to_string(before->magnetometer_quality->model), to_string(q->model)));
+  } else {
+    const Eigen::Vector3d move = (fit->b - before->b).cwiseAbs().cwiseQuotient(fit->b_std->cwiseMax(1e-300));
+    if (!(move.maxCoeff() <= limits.settle_sigmas)) {
+      d.lacking.push_back(
+          fmt::format("the offset still moves: {:.2g} standard errors over the last {:.0f} % of the "
+                      "samples, above {:g}",
+                      move.maxCoeff(), recent, limits.settle_sigmas));
+    }
+  }
+  d.determined = d.lacking.empty();
+  return d;
+}
+
+}  // namespace triax

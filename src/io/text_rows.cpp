@@ -1,0 +1,102 @@
+#include "triax/io/text_rows.hpp"
+
+#include <fmt/format.h>
+
+#include "line_fields.hpp"
+
+namespace triax::io {
+namespace {
+
+std::string_view without_bom(std::string_view line) {
+  return line.substr(0, 3) == "\xEF\xBB\xBF" ? line.substr(3) : line;
+}
+
+std::string_view without_cr(std::string_view line) {
+  return !line.empty() && line.back() == '\r' ? line.substr(0, line.size() - 1) : line;
+}
+
+std::string binary_data(std::string_view line, std::uint32_t at) {
+  return fmt::format("found binary data (byte 0x{:02x}) at character {}, expected text",
+                     static_cast<unsigned char>(line[at]), at + 1);
+}
+
+}  // namespace
+
+TextRowReader::TextRowReader(TextRowOptions options) : options_(std::move(options)) { format_.path = options_.name; }
+
+LineOutcome TextRowReader::pass_over(std::string reason) {
+  ++passed_over_;
+  reason_ = fmt::format("line {}: {}", lines_, reason);
+  return LineOutcome::passed_over;
+}
+
+LineOutcome TextRowReader::feed(std::string_view line) {
+  ++lines_;
+  line = without_cr(without_bom(line));
+  if (detail::classify(line) != detail::LineKind::data) {
+    reason_.clear();
+    return LineOutcome::passed_over;
+  }
+  return has_format() ? take_row(line) : learn(line);
+}
+
+// A line that names the sensor's columns fixes the format; any other (a banner, a
+// logger's key,value preamble) is passed over.
+LineOutcome TextRowReader::learn(std::string_view line) {
+  std::vector<detail::Field> fields;
+  TextFormat format = format_;
+  format.delimiter = detail::detect_delimiter(line);
+  if (auto bad = detail::split_fields(line, format.delimiter, fields)) {
+    return pass_over(binary_data(line, *bad));
+  }
+  bool all_numbers = true;
+  for (const auto& f : fields) {
+    double value = 0.0;
+    all_numbers = all_numbers &&
+                  detail::parse_number(line.data() + f.begin, line.data() + f.end, value) == detail::NumberStatus::ok;
+  }
+  format.has_header = !all_numbers;
+  format.header_line = all_numbers ? 0 : lines_;
+  format.names = all_numbers ? detail::generated_names(fields.size()) : detail::header_names(line, fields);
+  auto map = resolve_columns(format, options_.columns, options_.sensor);
+  if (!map || !(*map)[options_.sensor]) {
+    return pass_over(map ? missing_columns(format, options_.sensor).message : map.error().message);
+  }
+  format_ = std::move(format);
+  columns_ = *(*map)[options_.sensor];
+  if (format_.has_header) {
+    header_ = line;
+    return LineOutcome::format;
+  }
+  return take_row(line);
+}
+
+LineOutcome TextRowReader::take_row(std::string_view line) {
+  if (format_.has_header && line == header_) return pass_over("the header again (the device restarted?)");
+  std::vector<detail::Field> fields;
+  if (auto bad = detail::split_fields(line, format_.delimiter, fields)) {
+    return pass_over(binary_data(line, *bad));
+  }
+  if (fields.size() != format_.names.size()) {
+    return pass_over(fmt::format("found {} fields, expected {}", fields.size(), format_.names.size()));
+  }
+  for (int k = 0; k < 3; ++k) {
+    const auto column = static_cast<std::size_t>((*columns_)[static_cast<std::size_t>(k)]);
+    const detail::Field& f = fields[column];
+    const std::string_view text = line.substr(f.begin, f.end - f.begin);
+    double value = 0.0;
+    const auto status = detail::parse_number(text.data(), text.data() + text.size(), value);
+    if (status != detail::NumberStatus::ok) {
+      return pass_over(fmt::format("found {} in column {} ({}), expected a {}number", detail::describe_token(text),
+                                   column + 1, format_.names[column],
+                                   status == detail::NumberStatus::not_finite ? "finite " : ""));
+    }
+    row_[k] = value;
+    row_fields_[static_cast<std::size_t>(k)] = text;
+  }
+  ++rows_;
+  reason_.clear();
+  return LineOutcome::row;
+}
+
+}  // namespace triax::io
