@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(triax_tests
   test_helpers.cpp
   io/text_table_test.cpp
+  io/text_rows_test.cpp
   io/line_fields_test.cpp
   io/npy_test.cpp
   io/sections_test.cpp
@@ -34,6 +35,7 @@ add_executable(triax_tests
   fit/mag_ml_test.cpp
   fit/options_validate_test.cpp
   fit/mag_calibrator_test.cpp
+  fit/mag_determination_test.cpp
   fit/mag_planar_test.cpp
   fit/mag_real_data_test.cpp
   fit/imu_calibration_test.cpp
@@ -50,6 +52,7 @@ add_executable(triax_tests
   cli/log_cli_test.cpp
   cli/export_cli_test.cpp
   cli/thermal_cli_test.cpp
+  cli/live_cli_test.cpp
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main ${TRIAX_LOG_LIBRARIES} triax_warnings)
 # gtest, Eigen and fmt in every test: compiled once.

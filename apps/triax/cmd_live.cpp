@@ -191,6 +191,20 @@ int run_live(LiveFlags& f) {
   std::future<Expected<Calibration>> pending;
   std::size_t pending_seen = 0, fitted_seen = 0;
   FitHistory history(f.limits.settle_share);
+  // A fit come back: judged against the fits before it, then one of them.
+  const auto take_fit = [&] {
+    auto result = pending.get();
+    fitted_seen = pending_seen;
+    state.judgement = judge_determination(result, fitted_seen, history, view_of_sphere(calibrator, result), f.limits);
+    if (result) {
+      history.add(fitted_seen, *result);
+      state.fit = std::move(*result);
+      state.fit_error.clear();
+    } else {
+      state.fit.reset();
+      state.fit_error = result.error().message;
+    }
+  };
   std::string line;
   End end = End::stream_ended;
   while (true) {
@@ -226,17 +240,7 @@ int run_live(LiveFlags& f) {
     }
     bool judged = false;
     if (pending.valid() && pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      auto result = pending.get();
-      fitted_seen = pending_seen;
-      state.judgement = judge_determination(result, fitted_seen, history, view_of_sphere(calibrator, result), f.limits);
-      if (result) {
-        history.add(fitted_seen, *result);
-        state.fit = std::move(*result);
-        state.fit_error.clear();
-      } else {
-        state.fit.reset();
-        state.fit_error = result.error().message;
-      }
+      take_fit();
       judged = true;
     }
     const bool done = f.until_determined && judged && state.judgement->determined;
@@ -262,7 +266,7 @@ int run_live(LiveFlags& f) {
     }
   }
   hand_over();
-  if (pending.valid()) pending.wait();
+  if (pending.valid()) take_fit();  // one more fit to judge the last against
   view.close();
 
   // The final fit, on every sample received: the one `calibrate mag` gives on the saved file.
@@ -332,9 +336,9 @@ Command add_live_command(CLI::App& root) {
   app->add_option("--max-heading-error", f->limits.heading_error_deg,
                   "Determined: the predicted heading error (worst case, 1 sigma) at most this, deg")
       ->capture_default_str();
-  app->add_option("--settle", f->limits.settle_sigmas,
-                  "Determined: the offset within this many standard errors of its fit on the first --settle-share "
-                  "of the samples")
+  app->add_option("--settle", f->limits.settle_ratio,
+                  "Determined: the offset's move since the fit on at most --settle-share of the samples, at most this "
+                  "many times what the noise explains")
       ->capture_default_str();
   app->add_option("--settle-share", f->limits.settle_share, "The share of the samples --settle compares against")
       ->capture_default_str();

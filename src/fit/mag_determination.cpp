@@ -13,8 +13,8 @@ Status DeterminationLimits::validate() const {
   if (!(heading_error_deg > 0) || !std::isfinite(heading_error_deg)) {
     return Error{fmt::format("heading error limit {} deg: expected a value > 0", heading_error_deg)};
   }
-  if (!(settle_sigmas > 0) || !std::isfinite(settle_sigmas)) {
-    return Error{fmt::format("settling limit {} standard errors: expected a value > 0", settle_sigmas)};
+  if (!(settle_ratio > 0) || !std::isfinite(settle_ratio)) {
+    return Error{fmt::format("settling limit {}: expected a ratio to the noise > 0", settle_ratio)};
   }
   if (!(settle_share > 0 && settle_share < 1)) {
     return Error{fmt::format("settling share {}: expected a share of the samples in (0, 1)", settle_share)};
@@ -23,21 +23,21 @@ Status DeterminationLimits::validate() const {
 }
 
 void FitHistory::add(std::size_t samples, const Calibration& fit) {
-  fits_.emplace_back(samples, fit);
+  fits_.push_back({samples, fit});
   // Later judgements look no further back than the one this fit's own would use.
   std::size_t needed = 0;
   while (needed + 1 < fits_.size() &&
-         static_cast<double>(fits_[needed + 1].first) <= share_ * static_cast<double>(samples)) {
+         static_cast<double>(fits_[needed + 1].samples) <= share_ * static_cast<double>(samples)) {
     ++needed;
   }
   fits_.erase(fits_.begin(), fits_.begin() + static_cast<std::ptrdiff_t>(needed));
 }
 
-const Calibration* FitHistory::earlier(std::size_t samples) const {
-  const Calibration* found = nullptr;
-  for (const auto& [n, fit] : fits_) {
-    if (static_cast<double>(n) > share_ * static_cast<double>(samples)) break;
-    found = &fit;
+const FitHistory::Entry* FitHistory::earlier(std::size_t samples) const {
+  const Entry* found = nullptr;
+  for (const Entry& e : fits_) {
+    if (static_cast<double>(e.samples) > share_ * static_cast<double>(samples)) break;
+    found = &e;
   }
   return found;
 }
@@ -63,23 +63,23 @@ Determination judge_determination(const Expected<Calibration>& fit, std::size_t 
     d.lacking.push_back(fmt::format("predicted heading error {:.3g} deg, above {:.3g} deg", q->heading_error_deg,
                                     limits.heading_error_deg));
   }
-  const Calibration* before = history.earlier(samples);
-  const double recent = 100 * (1 - limits.settle_share);
-  if (before == nullptr || !before->magnetometer_quality) {
-    d.lacking.push_back(
-        fmt::format("no fit yet on the first {:.0f} % of the samples, to see the last {:.0f} % "
-                    "leave it in place",
-                    100 * limits.settle_share, recent));
-  } else if (before->magnetometer_quality->model != q->model) {
-    d.lacking.push_back(fmt::format("the model changed over the last {:.0f} % of the samples ({} before, {} now)",
-                                    recent, to_string(before->magnetometer_quality->model), to_string(q->model)));
+  const FitHistory::Entry* before = history.earlier(samples);
+  if (before == nullptr || !before->fit.magnetometer_quality) {
+    d.lacking.push_back(fmt::format("no fit yet on {:.0f} % of the samples or fewer, to see the rest leave it in place",
+                                    100 * limits.settle_share));
+  } else if (before->fit.magnetometer_quality->model != q->model) {
+    d.lacking.push_back(fmt::format("the model changed between the fits on {} and {} samples ({} before, {} now)",
+                                    before->samples, samples, to_string(before->fit.magnetometer_quality->model),
+                                    to_string(q->model)));
   } else {
-    const Eigen::Vector3d move = (fit->b - before->b).cwiseAbs().cwiseQuotient(fit->b_std->cwiseMax(1e-300));
-    if (!(move.maxCoeff() <= limits.settle_sigmas)) {
+    const double spread = std::sqrt(static_cast<double>(samples) / static_cast<double>(before->samples) - 1);
+    const Eigen::Vector3d move = (fit->b - before->fit.b).cwiseAbs().cwiseQuotient(fit->b_std->cwiseMax(1e-300));
+    const double ratio = move.maxCoeff() / std::max(spread, 1e-300);
+    if (!(ratio <= limits.settle_ratio)) {
       d.lacking.push_back(
-          fmt::format("the offset still moves: {:.2g} standard errors over the last {:.0f} % of the "
-                      "samples, above {:g}",
-                      move.maxCoeff(), recent, limits.settle_sigmas));
+          fmt::format("the offset still moves: {:.2g} standard errors between the fits on {} and {} "
+                      "samples, {:.2g}x what the noise explains (at most {:g}x)",
+                      move.maxCoeff(), before->samples, samples, ratio, limits.settle_ratio));
     }
   }
   d.determined = d.lacking.empty();

@@ -78,7 +78,8 @@ LineOutcome TextRowReader::take_row(std::string_view line) {
     return pass_over(binary_data(line, *bad));
   }
   if (fields.size() != format_.names.size()) {
-    return pass_over(fmt::format("found {} fields, expected {}", fields.size(), format_.names.size()));
+    return pass_over(fmt::format("found {} field{}, expected {}", fields.size(), fields.size() == 1 ? "" : "s",
+                                 format_.names.size()));
   }
   for (int k = 0; k < 3; ++k) {
     const auto column = static_cast<std::size_t>((*columns_)[static_cast<std::size_t>(k)]);

@@ -1,11 +1,11 @@
 // When a magnetometer recording that is still growing has said enough (triax live): the
 // latest fit of MagCalibrator::finish calibrates (its model is determined, within the
 // bounds), covers the sphere beyond a share, predicts a heading error within its limit, and
-// has stopped moving: its offset is within `settle_sigmas` standard errors of the offset
-// fitted on the first `settle_share` of the same samples, with the same model. (Against the
-// fit just before it, the test would depend on how often one refits: a fit a second
-// earlier, on 1 % fewer samples, always agrees.) Until then, what is lacking, in words, and
-// where to turn next.
+// has stopped moving: its offset agrees, within what the noise explains, with the offset
+// fitted on at most the first `settle_share` of the same samples, with the same model.
+// (Against the fit just before it, the test would depend on how often one refits: a fit a
+// second earlier, on 1 % fewer samples, always agrees.) Until then, what is lacking, in
+// words, and where to turn next.
 #pragma once
 
 #include <cstddef>
@@ -26,12 +26,12 @@ struct DeterminationLimits {
   // Whole recordings of real sensors cover 86-100 %.
   double coverage = 0.75;
   double heading_error_deg = 1.0;  // predicted, worst case, one sigma, at most
-  // The offset's move over the last (1 - settle_share) of the samples, in its standard
-  // errors, at most. Nested fits differ by sigma sqrt(1 / share - 1) (0.58 sigma for 3/4)
-  // on white noise; the standard errors are the jackknife's, which include the drift of a
-  // real sensor.
-  double settle_sigmas = 2.0;
-  double settle_share = 0.75;
+  // The fit on n of the N samples differs from the fit on all N by sigma sqrt(N/n - 1) on
+  // white noise (nested least squares; sigma the standard error on N): the offset's move,
+  // over that, at most this on every axis. The standard errors are the jackknife's, which
+  // include the drift of a real sensor.
+  double settle_ratio = 3.5;
+  double settle_share = 0.75;  // the earlier fit is on at most this share of the samples
 
   Status validate() const;
 };
@@ -46,14 +46,18 @@ struct Determination {
 // `share` of a later one's samples; only those a later judgement can still need are kept.
 class FitHistory {
  public:
+  struct Entry {
+    std::size_t samples;
+    Calibration fit;
+  };
   explicit FitHistory(double share) : share_(share) {}
   void add(std::size_t samples, const Calibration& fit);
   // The latest fit on at most share x `samples` samples, if any (`samples` never decreasing).
-  const Calibration* earlier(std::size_t samples) const;
+  const Entry* earlier(std::size_t samples) const;
 
  private:
   double share_;
-  std::vector<std::pair<std::size_t, Calibration>> fits_;  // by samples, increasing
+  std::vector<Entry> fits_;  // by samples, increasing
 };
 
 // `fit`: MagCalibrator::finish on `samples` samples; `coverage`: the directions seen

@@ -1,0 +1,248 @@
+// triax live end to end: a simulated tumble through a FIFO, standard input with a board's
+// garbage in it, a file that stops growing, a hemisphere never covered, and the terminal
+// view in a pseudo-terminal, ended by Ctrl-C.
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <pty.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include "test_helpers.hpp"
+#include "triax/io/calibration_json.hpp"
+#include "triax/io/recording.hpp"
+
+namespace triax {
+namespace {
+
+using test::run;
+using test::TempDir;
+
+const std::string kTriax = TRIAX_BINARY;
+
+std::size_t lines_of(const std::string& path) {
+  const std::string text = test::read_text(path);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// A simulated 300 s tumble of the magnetometer (30000 rows: t, mx, my, mz).
+std::string simulate_tumble(const TempDir& dir, const std::string& name, int seed) {
+  const auto rec = dir.file(name + ".csv"), truth = dir.file(name + ".truth.json");
+  EXPECT_EQ(run(fmt::format("{} simulate tumble --seed {} --sensors mag --duration 300 -o {} --truth {}", kTriax, seed,
+                            rec, truth)),
+            0);
+  return rec;
+}
+
+// The same tumble without the samples whose true field direction has z < 0.
+std::string upper_half(const TempDir& dir, const std::string& rec) {
+  io::LoadOptions o;
+  o.required = {Sensor::magnetometer};
+  auto r = io::load_recording(rec, o);
+  auto truth = io::read_calibration(rec.substr(0, rec.size() - 4) + ".truth.json");
+  EXPECT_TRUE(r && truth);
+  const Calibration& t = *(*truth)[Sensor::magnetometer];
+  std::string text = "mx,my,mz\n";
+  const Eigen::Matrix3Xd& x = (*r)[Sensor::magnetometer];
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    if (t.apply(x.col(i)).z() > 0) text += fmt::format("{},{},{}\n", x(0, i), x(1, i), x(2, i));
+  }
+  return dir.write("upper.csv", text);
+}
+
+std::string make_fifo(const TempDir& dir) {
+  const auto path = dir.file("stream");
+  EXPECT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  return path;
+}
+
+// Writes `text` into a FIFO as a device would: `lines_per_second`, then holds it open until
+// released (a board still connected) or closes it at once.
+class PacedWriter {
+ public:
+  PacedWriter(const std::string& fifo, std::string text, int lines_per_second, bool hold)
+      : thread_([this, fifo, text = std::move(text), lines_per_second, hold] {
+          std::signal(SIGPIPE, SIG_IGN);  // the reader may go first
+          const int fd = ::open(fifo.c_str(), O_WRONLY);
+          if (fd < 0) return;
+          const auto start = std::chrono::steady_clock::now();
+          std::size_t at = 0, lines = 0;
+          while (at < text.size() && !release_) {
+            std::size_t end = at;
+            for (int k = 0; k < lines_per_second / 100 && end < text.size(); ++k) end = text.find('\n', end) + 1;
+            if (::write(fd, text.data() + at, end - at) != static_cast<ssize_t>(end - at)) break;
+            at = end;
+            lines += static_cast<std::size_t>(lines_per_second / 100);
+            std::this_thread::sleep_until(start + std::chrono::milliseconds(10 * lines * 100 / lines_per_second));
+          }
+          while (hold && !release_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          ::close(fd);
+        }) {}
+  ~PacedWriter() {
+    release_ = true;
+    thread_.join();
+  }
+  void release() { release_ = true; }
+
+ private:
+  std::atomic<bool> release_{false};
+  std::thread thread_;
+};
+
+// The acceptance test: fed at 2000 samples a second, it stops once determined, long before
+// the recording ends, and its CAL.json is calibrate mag's on the samples it saved.
+TEST(LiveCli, StopsOnceDeterminedWithCalibrateMagsResult) {
+  TempDir dir;
+  const auto rec = simulate_tumble(dir, "tumble", 3);
+  const auto fifo = make_fifo(dir), cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  PacedWriter writer(fifo, test::read_text(rec), 2000, false);
+  std::string out;
+  ASSERT_EQ(run(fmt::format("{} live --input {} --until-determined --save {} -o {}", kTriax, fifo, saved, cal), &out),
+            0)
+      << out;
+  writer.release();
+  EXPECT_NE(out.find("live: the model is determined"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n  determined\n"), std::string::npos) << out;
+  EXPECT_LT(lines_of(saved), lines_of(rec) / 2) << "it stopped once determined";
+  EXPECT_GT(lines_of(saved), 1000u);
+  const auto again = dir.file("again.json");
+  ASSERT_EQ(run(fmt::format("{} calibrate mag {} -o {}", kTriax, saved, again), &out), 0) << out;
+  EXPECT_EQ(test::read_text(cal), test::read_text(again));
+}
+
+TEST(LiveCli, AMissingHemisphereIsNeverDeterminedAndNamed) {
+  TempDir dir;
+  const auto upper = upper_half(dir, simulate_tumble(dir, "tumble", 5));
+  const auto fifo = make_fifo(dir), cal = dir.file("live.json");
+  std::string out;
+  const int status = run(fmt::format("(cat {} > {} 2>/dev/null &); {} live --input {} --until-determined -o {}", upper,
+                                     fifo, kTriax, fifo, cal),
+                         &out);
+  EXPECT_EQ(status, 3) << "written, but not determined: " << out;
+  EXPECT_EQ(out.find("\n  determined\n"), std::string::npos) << out;
+  EXPECT_EQ(out.find("the model is determined"), std::string::npos) << out;
+  EXPECT_NE(out.find("not determined: coverage"), std::string::npos) << out;
+  EXPECT_NE(out.find("still missing: turn so that -z points along the field"), std::string::npos) << out;
+  EXPECT_TRUE(io::read_calibration(cal)) << "the best fit so far is written";
+}
+
+// A board on standard input: its banner, a line cut by a reset, its header again. They
+// are skipped and counted, and the result is calibrate mag's on the rows kept.
+TEST(LiveCli, GarbageOnStandardInputIsSkippedAndCounted) {
+  TempDir dir;
+  const std::string tumble = test::read_text(simulate_tumble(dir, "tumble", 7));
+  std::string text = "booting IMU v1.2\n";
+  std::size_t pos = 0, line = 0;
+  while (pos < tumble.size()) {
+    const std::size_t end = tumble.find('\n', pos);
+    const std::string row = tumble.substr(pos, end - pos);
+    pos = end + 1;
+    text += row + "\n";
+    if (++line == 9000)
+      text += row.substr(0, row.size() / 2) + "\nbooting IMU v1.2\n" + tumble.substr(0, tumble.find('\n')) + "\n";
+  }
+  const auto input = dir.write("garbled.csv", text);
+  const auto cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  std::string out;
+  ASSERT_EQ(run(fmt::format("{} live -o {} --save {} < {}", kTriax, cal, saved, input), &out), 0) << out;
+  EXPECT_NE(out.find("live: standard input ended: 30000 samples, 4 lines passed over"), std::string::npos) << out;
+  EXPECT_EQ(lines_of(saved), 30001u);  // the header and every whole row
+  const auto again = dir.file("again.json");
+  ASSERT_EQ(run(fmt::format("{} calibrate mag {} -o {}", kTriax, saved, again), &out), 0) << out;
+  EXPECT_EQ(test::read_text(cal), test::read_text(again));
+}
+
+TEST(LiveCli, AStreamThatStopsIsReported) {
+  TempDir dir;
+  const auto rec = simulate_tumble(dir, "tumble", 2), cal = dir.file("live.json");
+  std::string out;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run(fmt::format("{} live --input {} --timeout 1 -o {}", kTriax, rec, cal), &out), 0) << out;
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::seconds(1)) << "a file is followed as it grows";
+  EXPECT_NE(out.find(fmt::format("live: nothing from {} for 1 s: the stream stopped: 30000 samples", rec)),
+            std::string::npos)
+      << out;
+  EXPECT_TRUE(io::read_calibration(cal));
+}
+
+TEST(LiveCli, BadInputIsRefused) {
+  TempDir dir;
+  std::string out;
+  EXPECT_EQ(run(fmt::format("{} live --input {} -o {}", kTriax, dir.file("absent"), dir.file("c.json")), &out), 2);
+  EXPECT_NE(out.find(dir.file("absent") + ": cannot open: No such file or directory"), std::string::npos) << out;
+  EXPECT_EQ(run(fmt::format("{} live --sensor accel -o {} < /dev/null", kTriax, dir.file("c.json")), &out), 2);
+  EXPECT_NE(out.find("--sensor accel: live calibration is of the magnetometer (mag) only"), std::string::npos) << out;
+  std::string accel = "ax,ay,az\n";
+  for (int i = 0; i < 200; ++i) accel += "ax,ay,az\n";
+  const auto a = dir.write("accel.csv", accel);
+  EXPECT_EQ(run(fmt::format("{} live -o {} < {}", kTriax, dir.file("c.json"), a), &out), 2);
+  EXPECT_NE(out.find("standard input: no line among the first 100 names the magnetometer's columns"), std::string::npos)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.json")));
+  // Too few samples for any fit: the reason, and no CAL.json.
+  const auto few = dir.write("few.csv", "mx,my,mz\n1,2,3\n4,5,6\n");
+  EXPECT_EQ(run(fmt::format("{} live -o {} < {}", kTriax, dir.file("c.json"), few), &out), 2);
+  EXPECT_NE(out.find("only 2 magnetometer samples"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.json")));
+}
+
+// The terminal view in a pseudo-terminal: redrawn in place, the coverage map and where to
+// turn; Ctrl-C ends it with the best fit so far and what is still missing.
+TEST(LiveCli, TerminalViewInAPseudoTerminalEndsOnCtrlC) {
+  TempDir dir;
+  const auto upper = upper_half(dir, simulate_tumble(dir, "tumble", 9));
+  const auto fifo = make_fifo(dir), cal = dir.file("live.json");
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl(kTriax.c_str(), kTriax.c_str(), "live", "--input", fifo.c_str(), "-o", cal.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // The stream: every row, then held open (a board still connected, its user gone).
+  PacedWriter writer(fifo, test::read_text(upper), 20000, true);
+  std::string screen;
+  const auto read_for = [&](std::chrono::seconds limit, const std::function<bool()>& enough) {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    char buffer[4096];
+    while (!enough() && std::chrono::steady_clock::now() < deadline) {
+      pollfd p{master, POLLIN, 0};
+      if (::poll(&p, 1, 100) <= 0) continue;
+      const ssize_t n = ::read(master, buffer, sizeof buffer);
+      if (n <= 0) break;  // the child has gone
+      screen.append(buffer, static_cast<std::size_t>(n));
+    }
+  };
+  // Seen once all rows are in: the map, a fit, and the advice.
+  read_for(std::chrono::seconds(120), [&] {
+    return screen.find(fmt::format("{} samples", lines_of(upper) - 1)) != std::string::npos &&
+           screen.find("next: turn so that -z points along the field") != std::string::npos;
+  });
+  EXPECT_NE(screen.find("\033[2K"), std::string::npos) << "redrawn in place";
+  EXPECT_NE(screen.find("F\033[2Ktriax live: " + fifo), std::string::npos) << "back up to the view's top";
+  EXPECT_NE(screen.find(" +80 "), std::string::npos) << "the coverage map";
+  EXPECT_NE(screen.find("model full"), std::string::npos);
+  EXPECT_NE(screen.find("not yet: coverage"), std::string::npos);
+  ::kill(pid, SIGINT);
+  read_for(std::chrono::seconds(60), [] { return false; });
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  writer.release();
+  ::close(master);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << screen;
+  EXPECT_NE(screen.find("live: interrupted: "), std::string::npos) << screen;
+  EXPECT_NE(screen.find("still missing: turn so that -z points along the field"), std::string::npos) << screen;
+  EXPECT_TRUE(io::read_calibration(cal)) << "the best fit so far is written";
+}
+
+}  // namespace
+}  // namespace triax
