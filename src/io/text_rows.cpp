@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "line_fields.hpp"
 
 namespace triax::io {
@@ -49,12 +51,14 @@ LineOutcome TextRowReader::learn(std::string_view line) {
   if (auto bad = detail::split_fields(line, format.delimiter, fields)) {
     return pass_over(binary_data(line, *bad));
   }
-  bool all_numbers = true;
-  for (const auto& f : fields) {
+  std::vector<bool> number(fields.size());
+  for (std::size_t c = 0; c < fields.size(); ++c) {
     double value = 0.0;
-    all_numbers = all_numbers &&
-                  detail::parse_number(line.data() + f.begin, line.data() + f.end, value) == detail::NumberStatus::ok;
+    number[c] = detail::parse_number(line.data() + fields[c].begin, line.data() + fields[c].end, value) ==
+                detail::NumberStatus::ok;
   }
+  const bool all_numbers = std::find(number.begin(), number.end(), false) == number.end();
+  if (fields.size() == 2 && !number[0] && number[1]) return pass_over("a key,value line (a logger's preamble)");
   format.has_header = !all_numbers;
   format.header_line = all_numbers ? 0 : lines_;
   format.names = all_numbers ? detail::generated_names(fields.size()) : detail::header_names(line, fields);

@@ -102,6 +102,8 @@ TEST(TextRows, ALineWithoutTheColumnsSaysWhy) {
   EXPECT_EQ(r.feed("ax,ay,az"), LineOutcome::passed_over);
   EXPECT_FALSE(r.has_format());
   EXPECT_NE(r.reason().find("found no magnetometer columns"), std::string::npos) << r.reason();
+  EXPECT_EQ(r.feed("Fs,50.00"), LineOutcome::passed_over);
+  EXPECT_EQ(r.reason(), "line 2: a key,value line (a logger's preamble)");
   // Ten numbers name nothing without --columns; with it they are rows.
   EXPECT_EQ(r.feed("1,2,3,4,5,6,7,8,9,10"), LineOutcome::passed_over);
   TextRowReader c({"port", "mx=8,my=9,mz=10", Sensor::magnetometer});
