@@ -15,6 +15,8 @@
 #include "cli_common.hpp"
 #include "export_step.hpp"
 #include "line_source.hpp"
+#include "live_page.hpp"
+#include "live_server.hpp"
 #include "live_view.hpp"
 #include "mag_flags.hpp"
 #include "triax/fit/mag_determination.hpp"
@@ -44,6 +46,7 @@ struct LiveFlags {
   std::size_t refit_every = 2000;
   DeterminationLimits limits;
   bool quiet = false;
+  int serve = -1;  // the port of the served page; -1: none
   MagFlags mag;
   ExportFlags exported;
 };
@@ -109,6 +112,37 @@ class SavedSamples {
   std::string pending_;
 };
 
+// Every k-th sample, at most 2000 of them (k doubles when they are full), for the cloud
+// the served page draws.
+class CloudSample {
+ public:
+  void add(const Eigen::Vector3d& x) {
+    if (seen_++ % stride_ != 0) return;
+    samples_.push_back(x);
+    if (samples_.size() < kMost) return;
+    for (std::size_t i = 0; i < samples_.size() / 2; ++i) samples_[i] = samples_[2 * i];
+    samples_.resize(samples_.size() / 2);
+    stride_ *= 2;
+  }
+  // Their directions under `fit`, or from their mean before there is one.
+  Eigen::Matrix3Xd directions(const Calibration* fit) const {
+    Eigen::Matrix3Xd d(3, static_cast<Eigen::Index>(samples_.size()));
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& x : samples_) mean += x / static_cast<double>(samples_.size());
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+      const Eigen::Vector3d v = fit ? fit->apply(samples_[i]) : Eigen::Vector3d(samples_[i] - mean);
+      d.col(static_cast<Eigen::Index>(i)) = v.norm() > 0 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero();
+    }
+    return d;
+  }
+
+ private:
+  static constexpr std::size_t kMost = 2000;
+  std::vector<Eigen::Vector3d> samples_;
+  std::uint64_t seen_ = 0;
+  std::uint64_t stride_ = 1;
+};
+
 enum class End { determined, stream_ended, stream_stopped, interrupted };
 
 std::string end_text(End end, const LiveFlags& f, const std::string& source) {
@@ -172,6 +206,16 @@ int run_live(LiveFlags& f) {
   SavedSamples saved(f.save);
   if (auto s = saved.open(); !s) return fail(s.error());
 
+  std::unique_ptr<LiveServer> server;
+  if (f.serve >= 0) {
+    auto started = LiveServer::start(f.serve, live_page());
+    if (!started) return fail(started.error());
+    server = std::move(*started);
+    fmt::print(err_stream(), "live: serving http://127.0.0.1:{}/\n", server->port());
+    std::fflush(err_stream());
+  }
+  auto last_push = std::chrono::steady_clock::now();
+  CloudSample cloud;
   InterruptGuard interrupts;
   io::TextRowReader reader({name, f.columns, Sensor::magnetometer});
   MagCalibrator calibrator(*options);
@@ -217,6 +261,7 @@ int run_live(LiveFlags& f) {
         const Eigen::Vector3d& x = reader.row();
         block.insert(block.end(), {x.x(), x.y(), x.z()});
         if (auto s = saved.add(reader.row_fields()); !s) return fail(s.error());
+        cloud.add(x);
         if (block.size() >= 3 * 256) hand_over();
       } else if (outcome == io::LineOutcome::passed_over && !reader.reason().empty()) {
         state.last_passed_over = reader.reason();
@@ -252,13 +297,20 @@ int run_live(LiveFlags& f) {
       pending_seen = calibrator.seen();
       pending = std::async(std::launch::async, [copy = calibrator]() { return copy.finish(); });
     }
-    if (!f.quiet && view.due(judged)) {
+    const bool show = !f.quiet && view.due(judged);
+    const bool push = server && (judged || now - last_push > std::chrono::milliseconds(250));
+    if (show || push) {
       hand_over();
       state.samples = calibrator.seen();
       state.passed_over = reader.passed_over();
       state.seconds = std::chrono::duration<double>(now - start).count();
       state.coverage = view_of_sphere(calibrator, state.fit);
-      view.show(state, judged);
+    }
+    if (show) view.show(state, judged);
+    if (push) {
+      last_push = now;
+      state.cloud = cloud.directions(state.fit ? &*state.fit : nullptr);
+      server->publish(live_state_json(state));
     }
     if (done) {
       end = End::determined;
@@ -343,6 +395,8 @@ Command add_live_command(CLI::App& root) {
   app->add_option("--settle-share", f->limits.settle_share, "The share of the samples --settle compares against")
       ->capture_default_str();
   app->add_flag("--quiet", f->quiet, "No live view or progress lines");
+  app->add_option("--serve", f->serve,
+                  "Also serve the live view as a page on http://127.0.0.1:PORT/ (0: a free port, printed)");
   add_mag_flags(app, f->mag);
   app->add_option("--export", f->exported.target, "Also write the calibration for ardupilot or px4 (see triax export)");
   app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");

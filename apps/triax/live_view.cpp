@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "triax/model/sphere_grid.hpp"
@@ -100,5 +101,41 @@ void LiveView::show(const LiveState& s, bool judged) {
 }
 
 void LiveView::close() { drawn_ = 0; }
+
+std::string live_state_json(const LiveState& s) {
+  nlohmann::json j;
+  j["source"] = s.source;
+  j["samples"] = s.samples;
+  j["passed_over"] = s.passed_over;
+  j["seconds"] = s.seconds;
+  j["coverage"] = s.coverage.share;
+  j["covered_cells"] = s.coverage.covered_cells;
+  j["map"] = coverage_map(s.coverage);
+  for (auto& row : j["map"]) row = row.get<std::string>().substr(5);  // without the elevation's label
+  j["judged"] = s.judgement.has_value();
+  j["determined"] = s.judgement && s.judgement->determined;
+  j["lacking"] = s.judgement ? s.judgement->lacking : std::vector<std::string>{};
+  j["advice"] = s.judgement                  ? s.judgement->advice
+                : s.coverage.missing.empty() ? std::string()
+                                             : turn_advice(s.coverage.missing.front());
+  j["fit_error"] = s.fit_error;
+  if (s.fit && s.fit->magnetometer_quality) {
+    const MagnetometerQuality& q = *s.fit->magnetometer_quality;
+    const Eigen::Vector3d b_std = s.fit->b_std ? *s.fit->b_std : Eigen::Vector3d::Constant(NAN);
+    j["fit"] = {{"model", to_string(q.model)},
+                {"b", {s.fit->b.x(), s.fit->b.y(), s.fit->b.z()}},
+                {"b_std", {b_std.x(), b_std.y(), b_std.z()}},
+                {"residual", q.residual_sigma},
+                {"heading_error_deg", q.heading_error_deg}};
+  }
+  nlohmann::json cloud = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < s.cloud.cols(); ++i) {
+    // Three decimals are a pixel's worth.
+    cloud.push_back({std::round(s.cloud(0, i) * 1000) / 1000, std::round(s.cloud(1, i) * 1000) / 1000,
+                     std::round(s.cloud(2, i) * 1000) / 1000});
+  }
+  j["cloud"] = std::move(cloud);
+  return j.dump();
+}
 
 }  // namespace triax::cli

@@ -4,6 +4,7 @@
 // plain line now and then.
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -27,7 +28,11 @@ struct LiveState {
   std::optional<Calibration> fit;  // the latest whole fit, when it calibrates
   std::string fit_error;           // else why not (empty before the first fit)
   std::optional<Determination> judgement;
+  Eigen::Matrix3Xd cloud;  // directions of a share of the samples, under the latest fit (for --serve)
 };
+
+// The state as the served page reads it: the figures, the 9 x 36 coverage map, the cloud.
+std::string live_state_json(const LiveState& state);
 
 // The coverage as a map: elevation from +90 (top) to -90 (bottom) against azimuth, '#'
 // where a cell holds samples, '.' where it is empty.
