@@ -49,24 +49,18 @@ std::optional<speed_t> speed_of(int baud) {
 }
 
 // Raw bytes at `baud`, 8N1, no flow control, the modem lines ignored.
-Status set_serial(int fd, const std::string& path, int baud) {
-  const auto speed = speed_of(baud);
-  if (!speed) {
-    return Error{
-        fmt::format("--baud {}: expected one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
-                    "921600, 1000000, 2000000",
-                    baud)};
-  }
+Status set_serial(int fd, const std::string& path, speed_t speed, int baud) {
   termios t{};
-  if (tcgetattr(fd, &t) != 0)
+  if (tcgetattr(fd, &t) != 0) {
     return Error{fmt::format("{}: cannot read its serial settings: {}", path, std::strerror(errno))};
+  }
   cfmakeraw(&t);
   t.c_cflag |= CLOCAL | CREAD;
   t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | CRTSCTS);
   t.c_cc[VMIN] = 0;
   t.c_cc[VTIME] = 0;
-  cfsetispeed(&t, *speed);
-  cfsetospeed(&t, *speed);
+  cfsetispeed(&t, speed);
+  cfsetospeed(&t, speed);
   if (tcsetattr(fd, TCSANOW, &t) != 0) {
     return Error{fmt::format("{}: cannot set {} baud: {}", path, baud, std::strerror(errno))};
   }
@@ -77,6 +71,13 @@ Status set_serial(int fd, const std::string& path, int baud) {
 }  // namespace
 
 Expected<std::unique_ptr<LineSource>> LineSource::open(const std::string& path, int baud) {
+  // Checked whatever the input: a wrong flag is wrong before the device is there.
+  const auto speed = speed_of(baud);
+  if (!speed) {
+    return Error{fmt::format("--baud {}: expected one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
+                             "921600, 1000000, 2000000",
+                             baud)};
+  }
   if (path == "-") {
     return std::unique_ptr<LineSource>(new LineSource(STDIN_FILENO, Kind::standard_input, "standard input"));
   }
@@ -95,7 +96,7 @@ Expected<std::unique_ptr<LineSource>> LineSource::open(const std::string& path, 
     kind = Kind::pipe;
   } else if (S_ISCHR(st.st_mode) && isatty(fd)) {
     kind = Kind::serial;
-    if (auto s = set_serial(fd, path, baud); !s) {
+    if (auto s = set_serial(fd, path, *speed, baud); !s) {
       ::close(fd);
       return s.error();
     }

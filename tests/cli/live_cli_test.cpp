@@ -8,6 +8,7 @@
 #include <pty.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -242,6 +243,72 @@ TEST(LiveCli, TerminalViewInAPseudoTerminalEndsOnCtrlC) {
   EXPECT_NE(screen.find("live: interrupted: "), std::string::npos) << screen;
   EXPECT_NE(screen.find("still missing: turn so that -z points along the field"), std::string::npos) << screen;
   EXPECT_TRUE(io::read_calibration(cal)) << "the best fit so far is written";
+}
+
+}  // namespace
+}  // namespace triax
+
+namespace triax {
+namespace {
+
+// A serial device: a pseudo-terminal's slave stands in for /dev/ttyUSB0. triax live sets it
+// raw at the baud asked, reads the board's lines through it, and ends when the board goes.
+TEST(LiveCli, ASerialDeviceIsSetRawAndRead) {
+  TempDir dir;
+  const auto rec = simulate_tumble(dir, "tumble", 4);
+  const auto cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  int master = -1, slave = -1;
+  char name[256] = {};
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  const std::string device = name;
+  ::fcntl(master, F_SETFD, FD_CLOEXEC);  // the board's end is the test's alone
+  ::fcntl(slave, F_SETFD, FD_CLOEXEC);
+  std::string out;
+  std::thread board([&] {
+    // Once the port is raw (triax live has opened it), the board sends every row.
+    termios t{};
+    for (int k = 0; k < 500; ++k) {
+      if (::tcgetattr(slave, &t) == 0 && !(t.c_lflag & ICANON) && cfgetispeed(&t) == B57600) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    const std::string text = test::read_text(rec);
+    for (std::size_t at = 0; at < text.size();) {
+      const ssize_t n = ::write(master, text.data() + at, std::min<std::size_t>(4096, text.size() - at));
+      if (n <= 0) break;
+      at += static_cast<std::size_t>(n);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last bytes read
+    ::close(master);  // unplugged
+  });
+  const int status =
+      run(fmt::format("{} live --input {} --baud 57600 --save {} -o {}", kTriax, device, saved, cal), &out);
+  board.join();
+  ::close(slave);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find(fmt::format("live: {} ended: 30000 samples, 0 lines passed over", device)), std::string::npos)
+      << out;
+  const auto again = dir.file("again.json");
+  ASSERT_EQ(run(fmt::format("{} calibrate mag {} -o {}", kTriax, saved, again), &out), 0) << out;
+  EXPECT_EQ(test::read_text(cal), test::read_text(again));
+  // A baud rate no UART takes is refused before anything is read.
+  EXPECT_EQ(run(fmt::format("{} live --input {} --baud 12345 -o {}", kTriax, rec, cal), &out), 2);
+  EXPECT_NE(out.find("--baud 12345: expected one of 9600"), std::string::npos) << out;
+}
+
+// --export writes the autopilot's file as triax export would from the CAL.json.
+TEST(LiveCli, ExportsForTheAutopilot) {
+  TempDir dir;
+  const auto rec = simulate_tumble(dir, "tumble", 6);
+  const auto cal = dir.file("live.json"), params = dir.file("mag.params"), again = dir.file("again.params");
+  std::string out;
+  ASSERT_EQ(run(fmt::format("{} live -o {} --export px4 --export-file {} --mag-raw-unit uT < {}", kTriax, cal, params,
+                            rec),
+                &out),
+            0)
+      << out;
+  ASSERT_EQ(run(fmt::format("{} export px4 {} -o {}", kTriax, cal, again), &out), 0) << out;
+  EXPECT_EQ(test::read_text(params), test::read_text(again));
+  EXPECT_NE(test::read_text(params).find("CAL_MAG0_XOFF"), std::string::npos);
 }
 
 }  // namespace
