@@ -309,21 +309,11 @@ int run_calibrate(CalibrateFlags& f, const CLI::App& app) {
   if (!(f.gravity > 0) || !std::isfinite(f.gravity)) {
     return fail(Error{fmt::format("--gravity {}: expected a value > 0", f.gravity)});
   }
-  if (f.field < 0 || !std::isfinite(f.field)) {
-    return fail(Error{fmt::format("--field {}: expected a value > 0", f.field)});
-  }
-  std::string field_source;
-  if (!f.wmm.empty()) {
-    if (f.field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
-    auto field = field_from_wmm(f.wmm, f.field_unit.empty() ? "uT" : f.field_unit);
-    if (!field) return fail(field.error());
-    f.field = field->first;
-    if (f.field_unit.empty()) f.field_unit = "uT";
-    field_source = field->second;
-  }
-  const std::string field_unit = !f.field_unit.empty() ? f.field_unit
-                                 : f.field > 0         ? "units of --field"
-                                                       : "input units";
+  auto field = choose_field(f.field, f.field_unit, f.wmm);
+  if (!field) return fail(field.error());
+  f.field = field->strength;
+  const std::string& field_source = field->source;
+  const std::string& field_unit = field->unit;
   if (imu) {
     if (app.count("--turn-angle") > 0) f.imu.turn_angle = f.turn_angle;
     f.imu.turn_angle_std = f.turn_angle_std;

@@ -175,7 +175,6 @@ Status check_flags(const LiveFlags& f) {
     return Error{fmt::format("--timeout {}: expected seconds > 0", f.timeout_s)};
   }
   if (f.refit_every < 1) return Error{"--refit-every 0: expected >= 1 samples"};
-  if (f.field < 0 || !std::isfinite(f.field)) return Error{fmt::format("--field {}: expected a value > 0", f.field)};
   if (f.mag.model == "planar")
     return Error{
         "--model planar: live calibration covers the sphere; record the turn and "
@@ -185,18 +184,12 @@ Status check_flags(const LiveFlags& f) {
 
 int run_live(LiveFlags& f) {
   if (auto s = check_flags(f); !s) return fail(s.error());
-  std::string field_source;
-  if (!f.wmm.empty()) {
-    if (f.field > 0) return fail(Error{"--field and --field-from-wmm: give one of them"});
-    auto field = field_from_wmm(f.wmm, f.field_unit.empty() ? "uT" : f.field_unit);
-    if (!field) return fail(field.error());
-    f.field = field->first;
-    if (f.field_unit.empty()) f.field_unit = "uT";
-    field_source = field->second;
-  }
+  auto field = choose_field(f.field, f.field_unit, f.wmm);
+  if (!field) return fail(field.error());
+  const std::string& field_source = field->source;
   FitOptions fit;
-  fit.reference = f.field;
-  fit.unit = !f.field_unit.empty() ? f.field_unit : f.field > 0 ? "units of --field" : "input units";
+  fit.reference = field->strength;
+  fit.unit = field->unit;
   auto options = mag_options(f.mag, fit);
   if (!options) return fail(options.error());
   if (auto s = f.limits.validate(); !s) return fail(s.error());

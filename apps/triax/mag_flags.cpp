@@ -40,6 +40,21 @@ Expected<std::pair<double, std::string>> field_from_wmm(const std::vector<std::s
                                            field->inclination_deg, field->declination_deg));
 }
 
+Expected<FieldChoice> choose_field(double field, const std::string& field_unit, const std::vector<std::string>& wmm) {
+  if (field < 0 || !std::isfinite(field)) return Error{fmt::format("--field {}: expected a value > 0", field)};
+  FieldChoice c{field, field_unit, ""};
+  if (!wmm.empty()) {
+    if (field > 0) return Error{"--field and --field-from-wmm: give one of them"};
+    auto strength = field_from_wmm(wmm, field_unit.empty() ? "uT" : field_unit);
+    if (!strength) return strength.error();
+    c.strength = strength->first;
+    if (c.unit.empty()) c.unit = "uT";
+    c.source = strength->second;
+  }
+  if (c.unit.empty()) c.unit = c.strength > 0 ? "units of --field" : "input units";
+  return c;
+}
+
 void add_mag_flags(CLI::App* app, MagFlags& m) {
   const std::string group = "Magnetometer (auto and ml)";
   app->add_option("--model", m.model,

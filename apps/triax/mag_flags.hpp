@@ -35,6 +35,14 @@ Expected<MagCalibratorOptions> mag_options(const MagFlags& m, const FitOptions& 
 Expected<CalibrationRun> mag_calibration_run(Expected<Calibration> finished, const std::string& input,
                                              const FitOptions& fit);
 
+// The field the magnetometer is fitted to, from --field, --field-unit and --field-from-wmm.
+struct FieldChoice {
+  double strength = 0.0;  // 0: estimated by the fit
+  std::string unit;       // of the calibrated output: --field-unit, "units of --field" or "input units"
+  std::string source;     // the WMM's line, when it gave the strength
+};
+Expected<FieldChoice> choose_field(double field, const std::string& field_unit, const std::vector<std::string>& wmm);
+
 // The WMM field strength in `unit` for LAT LON ALT DATE, and a line saying where it came from.
 Expected<std::pair<double, std::string>> field_from_wmm(const std::vector<std::string>& args, const std::string& unit);
 
