@@ -318,8 +318,8 @@ int run_live(LiveFlags& f) {
   const std::string input = f.save.empty() ? name : f.save;
   auto run = mag_calibration_run(calibrator.finish(), input, fit);
   if (auto s = saved.commit(); !s) return fail(s.error());
-  fmt::print(err_stream(), "live: {}: {} samples, {} lines passed over{}\n", end_text(end, f, name), calibrator.seen(),
-             reader.passed_over(),
+  fmt::print(err_stream(), "live: {}: {} samples, {} line{} passed over{}\n", end_text(end, f, name), calibrator.seen(),
+             reader.passed_over(), reader.passed_over() == 1 ? "" : "s",
              reader.passed_over() > 0 ? fmt::format(" (the last: {})", state.last_passed_over) : "");
   if (!run) return fail(run.error());
   const Determination final_judgement = judge_determination(run->calibration, calibrator.seen(), history,

@@ -74,9 +74,10 @@ Expected<std::unique_ptr<LineSource>> LineSource::open(const std::string& path, 
   // Checked whatever the input: a wrong flag is wrong before the device is there.
   const auto speed = speed_of(baud);
   if (!speed) {
-    return Error{fmt::format("--baud {}: expected one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
-                             "921600, 1000000, 2000000",
-                             baud)};
+    return Error{
+        fmt::format("--baud {}: expected one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, "
+                    "921600, 1000000, 2000000",
+                    baud)};
   }
   if (path == "-") {
     return std::unique_ptr<LineSource>(new LineSource(STDIN_FILENO, Kind::standard_input, "standard input"));
@@ -116,18 +117,34 @@ LineSource::~LineSource() {
 }
 
 bool LineSource::take_line(std::string& line) {
-  const std::size_t end = buffer_.find('\n', scanned_);
+  if (skip_lf_ && begin_ < buffer_.size()) {
+    skip_lf_ = false;
+    if (buffer_[begin_] == '\n') scanned_ = ++begin_;  // the LF of a CR LF cut between reads
+  }
+  // A line ends at LF, CR LF or CR alone (some boards and terminals send CR only).
+  const std::size_t end = buffer_.find_first_of("\r\n", scanned_);
   if (end == std::string::npos) {
-    scanned_ = buffer_.size();
-    if (buffer_.size() < kLongestLine && !(ended_ && !buffer_.empty())) return false;
-    line = std::move(buffer_);  // too long for a sample, or the last piece of the stream
+    if (buffer_.size() - begin_ < kLongestLine && !(ended_ && begin_ < buffer_.size())) {
+      buffer_.erase(0, begin_);  // what is left is the start of the next line
+      scanned_ = buffer_.size();
+      begin_ = 0;
+      return false;
+    }
+    line.assign(buffer_, begin_);  // too long for a sample, or the last piece of the stream
     buffer_.clear();
-    scanned_ = 0;
+    begin_ = scanned_ = 0;
     return true;
   }
-  line.assign(buffer_, 0, end);
-  buffer_.erase(0, end + 1);
-  scanned_ = 0;
+  line.assign(buffer_, begin_, end - begin_);
+  begin_ = end + 1;
+  if (buffer_[end] == '\r') {
+    if (begin_ < buffer_.size()) {
+      if (buffer_[begin_] == '\n') ++begin_;
+    } else {
+      skip_lf_ = true;
+    }
+  }
+  scanned_ = begin_;
   return true;
 }
 

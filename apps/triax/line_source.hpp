@@ -1,8 +1,8 @@
 // Where `triax live` reads its lines: a serial device (set raw, at the baud rate asked),
 // a FIFO or pipe (until its writer closes it), a regular file still being written (followed
 // as `tail -f` follows it: its end is only the end of what is written so far), or standard
-// input ("-"). Lines come out as they complete; the last, unterminated one when the
-// stream ends.
+// input ("-"). Lines come out as they complete, ended by LF, CR LF or CR alone; the last,
+// unterminated one when the stream ends.
 #pragma once
 
 #include <chrono>
@@ -38,7 +38,9 @@ class LineSource {
   Kind kind_;
   std::string name_;
   std::string buffer_;
-  std::size_t scanned_ = 0;  // bytes of buffer_ known to hold no '\n'
+  std::size_t begin_ = 0;    // where the next line starts in buffer_
+  std::size_t scanned_ = 0;  // buffer_ up to here holds no line end after begin_
+  bool skip_lf_ = false;     // a CR ended the last line at the buffer's end: a LF next is its
   std::uint64_t bytes_ = 0;
   bool ended_ = false;
 };

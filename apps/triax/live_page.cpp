@@ -67,7 +67,7 @@ function show(s) {
   window.triaxLive = s;
   $("source").textContent = "— " + s.source;
   $("samples").textContent = `${s.samples} samples in ${s.seconds.toFixed(0)} s` +
-      (s.passed_over ? `, ${s.passed_over} lines passed over` : "");
+      (s.passed_over ? `, ${s.passed_over} line${s.passed_over === 1 ? "" : "s"} passed over` : "");
   const status = $("status");
   const lacking = $("lacking");
   lacking.replaceChildren();

@@ -30,8 +30,9 @@ std::vector<std::string> coverage_map(const Coverage& coverage) {
 
 std::vector<std::string> LiveView::lines(const LiveState& s) const {
   std::vector<std::string> out;
-  out.push_back(fmt::format("triax live: {}, {:.0f} s, {} samples{}", s.source, s.seconds, s.samples,
-                            s.passed_over > 0 ? fmt::format(", {} lines passed over", s.passed_over) : ""));
+  out.push_back(fmt::format(
+      "triax live: {}, {:.0f} s, {} samples{}", s.source, s.seconds, s.samples,
+      s.passed_over > 0 ? fmt::format(", {} line{} passed over", s.passed_over, s.passed_over == 1 ? "" : "s") : ""));
   out.push_back(
       fmt::format("coverage {:.0f} % of the sphere ({}/80 cells); elevation of the field in the sensor "
                   "frame against its azimuth from +x:",

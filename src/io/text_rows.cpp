@@ -62,9 +62,14 @@ LineOutcome TextRowReader::learn(std::string_view line) {
   format.has_header = !all_numbers;
   format.header_line = all_numbers ? 0 : lines_;
   format.names = all_numbers ? detail::generated_names(fields.size()) : detail::header_names(line, fields);
+  if (all_numbers && rejected_ && rejected_->fields == fields.size() && rejected_->delimiter == format.delimiter) {
+    return pass_over(fmt::format("a row under the header of line {}: {}", rejected_->line, rejected_->reason));
+  }
   auto map = resolve_columns(format, options_.columns, options_.sensor);
   if (!map || !(*map)[options_.sensor]) {
-    return pass_over(map ? missing_columns(format, options_.sensor).message : map.error().message);
+    std::string reason = map ? missing_columns(format, options_.sensor).message : map.error().message;
+    if (!all_numbers) rejected_ = RejectedHeader{lines_, fields.size(), format.delimiter, reason};
+    return pass_over(std::move(reason));
   }
   format_ = std::move(format);
   columns_ = *(*map)[options_.sensor];

@@ -278,7 +278,7 @@ TEST(LiveCli, ASerialDeviceIsSetRawAndRead) {
       at += static_cast<std::size_t>(n);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last bytes read
-    ::close(master);  // unplugged
+    ::close(master);                                              // unplugged
   });
   const int status =
       run(fmt::format("{} live --input {} --baud 57600 --save {} -o {}", kTriax, device, saved, cal), &out);
@@ -301,14 +301,48 @@ TEST(LiveCli, ExportsForTheAutopilot) {
   const auto rec = simulate_tumble(dir, "tumble", 6);
   const auto cal = dir.file("live.json"), params = dir.file("mag.params"), again = dir.file("again.params");
   std::string out;
-  ASSERT_EQ(run(fmt::format("{} live -o {} --export px4 --export-file {} --mag-raw-unit uT < {}", kTriax, cal, params,
-                            rec),
-                &out),
-            0)
+  ASSERT_EQ(
+      run(fmt::format("{} live -o {} --export px4 --export-file {} --mag-raw-unit uT < {}", kTriax, cal, params, rec),
+          &out),
+      0)
       << out;
   ASSERT_EQ(run(fmt::format("{} export px4 {} -o {}", kTriax, cal, again), &out), 0) << out;
   EXPECT_EQ(test::read_text(params), test::read_text(again));
   EXPECT_NE(test::read_text(params).find("CAL_MAG0_XOFF"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace triax
+
+namespace triax {
+namespace {
+
+// CR alone ends a line on a live stream (a board's println with "\r"), as do CR LF and LF:
+// the same samples and the same line numbers either way.
+TEST(LiveCli, LinesEndInLfCrLfOrCrAlone) {
+  TempDir dir;
+  const std::string text = test::read_text(simulate_tumble(dir, "tumble", 8));
+  std::string crlf, cr;
+  for (char c : text) {
+    crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    cr += c == '\n' ? '\r' : c;
+  }
+  const auto lf_cal = dir.file("lf.json"), crlf_cal = dir.file("crlf.json"), cr_cal = dir.file("cr.json");
+  std::string out;
+  ASSERT_EQ(run(fmt::format("{} live -o {} --quiet < {}", kTriax, lf_cal, dir.write("lf.csv", text)), &out), 0) << out;
+  ASSERT_EQ(run(fmt::format("{} live -o {} --quiet < {}", kTriax, crlf_cal, dir.write("crlf.csv", crlf)), &out), 0)
+      << out;
+  ASSERT_EQ(run(fmt::format("{} live -o {} --quiet < {}", kTriax, cr_cal, dir.write("cr.csv", cr)), &out), 0) << out;
+  EXPECT_NE(out.find("ended: 30000 samples, 0 lines passed over"), std::string::npos) << out;
+  // The CAL.json record their input: standard input each time.
+  EXPECT_EQ(test::read_text(lf_cal), test::read_text(crlf_cal));
+  EXPECT_EQ(test::read_text(lf_cal), test::read_text(cr_cal));
+  for (const std::string& ending : {std::string("\n"), std::string("\r\n"), std::string("\r")}) {
+    std::string lines = "mx,my,mz" + ending + "1,2,3" + ending + "4,5" + ending;
+    for (int i = 0; i < 3; ++i) lines += "7,8,9" + ending;
+    run(fmt::format("{} live -o {} --quiet < {}", kTriax, dir.file("x.json"), dir.write("short.csv", lines)), &out);
+    EXPECT_NE(out.find("1 line passed over (the last: line 3: found 2 fields, expected 3)"), std::string::npos) << out;
+  }
 }
 
 }  // namespace

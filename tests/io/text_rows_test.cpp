@@ -111,6 +111,22 @@ TEST(TextRows, ALineWithoutTheColumnsSaysWhy) {
   EXPECT_EQ(c.row(), Eigen::Vector3d(8, 9, 10));
 }
 
+// Rows under a header that names no magnetometer are not taken for a headerless x, y, z
+// (the file reader would refuse the file: so does the stream, row by row).
+TEST(TextRows, RowsUnderAHeaderWithoutTheColumnsAreNotXyz) {
+  TextRowReader r({"port", "", Sensor::magnetometer});
+  EXPECT_EQ(r.feed("t,ax,ay,az"), LineOutcome::passed_over);
+  EXPECT_EQ(r.feed("0.01,1,2,3"), LineOutcome::passed_over);
+  EXPECT_NE(r.reason().find("line 2: a row under the header of line 1: port: found no magnetometer columns"),
+            std::string::npos)
+      << r.reason();
+  EXPECT_FALSE(r.has_format());
+  // A banner of another shape does not hide headerless rows.
+  TextRowReader b({"port", "", Sensor::magnetometer});
+  EXPECT_EQ(b.feed("IMU v1.2 ready"), LineOutcome::passed_over);
+  EXPECT_EQ(b.feed("1,2,3"), LineOutcome::row);
+}
+
 // The values are the file reader's, to the bit: a saved stream read back is the same.
 TEST(TextRows, ValuesAreTheFileReadersToTheBit) {
   test::TempDir dir;

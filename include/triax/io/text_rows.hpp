@@ -64,6 +64,14 @@ class TextRowReader {
   TextFormat format_;
   std::optional<std::array<int, 3>> columns_;  // the sensor's fields, once the format is known
   std::string header_;                         // the header line, to know it when it comes again
+  // A header without the sensor's columns: the rows under it are not headerless x, y, z.
+  struct RejectedHeader {
+    std::uint64_t line;
+    std::size_t fields;
+    Delimiter delimiter;
+    std::string reason;
+  };
+  std::optional<RejectedHeader> rejected_;
   Eigen::Vector3d row_ = Eigen::Vector3d::Zero();
   std::array<std::string_view, 3> row_fields_{};
   std::string reason_;
