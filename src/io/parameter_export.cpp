@@ -112,8 +112,19 @@ DroppedError RecordingError::result(const std::string& source) const {
   return out;
 }
 
+Status ExportOptions::validate() const {
+  if (!(update_rate_hz >= 0) || !std::isfinite(update_rate_hz)) {
+    return Error{fmt::format("update rate {} Hz: expected a rate > 0 (0: not known)", update_rate_hz)};
+  }
+  if (rostopic.empty() || rostopic.front() != '/' || rostopic.find_first_of(" \t\n\"") != std::string::npos) {
+    return Error{fmt::format("rostopic \"{}\": expected a ROS topic name, /like/this", rostopic)};
+  }
+  return Ok{};
+}
+
 Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, ExportTarget target,
                                                    const ExportOptions& options) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   std::vector<TargetSensor> out;
   for (Sensor sensor : kAllSensors) {
     const auto& cal = file[sensor];

@@ -139,6 +139,16 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
       const char p = column_prefix(s);
       return Error{fmt::format("--columns: give all three of {0}x, {0}y, {0}z for the {1}", p, to_string(s))};
     }
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i + 1; j < 3; ++j) {
+        if (*a[static_cast<std::size_t>(i)] == *a[static_cast<std::size_t>(j)]) {
+          const char p = column_prefix(s);
+          return Error{fmt::format("--columns: {0}{1} and {0}{2} are both column {3}: each axis needs its own", p,
+                                   static_cast<char>('x' + i), static_cast<char>('x' + j),
+                                   *a[static_cast<std::size_t>(i)] + 1)};
+        }
+      }
+    }
     map[s] = std::array<int, 3>{*a[0], *a[1], *a[2]};
   }
   return Ok{};
@@ -315,7 +325,17 @@ double nanoseconds_per(TimeUnit unit) {
 
 double time_limit(TimeUnit unit) { return kMaxTimeNs / nanoseconds_per(unit); }
 
+Status LoadOptions::validate() const {
+  if (!(rate_hz >= 0) || !std::isfinite(rate_hz)) {
+    return Error{fmt::format("rate {} Hz: expected a rate > 0 (0: from the time column)", rate_hz)};
+  }
+  if (threads < 0) return Error{fmt::format("{} threads: expected >= 0 (0: as the file's size suits)", threads)};
+  if (instance < -1) return Error{fmt::format("instance {}: expected >= 0 (-1: the only one)", instance)};
+  return Ok{};
+}
+
 Expected<Recording> load_recording(const std::string& path, const LoadOptions& options) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   if (is_log(path)) {
     auto rec = load_log(path, options);
     if (rec && options.on_rows) options.on_rows(*rec, 0, rec->size());

@@ -91,6 +91,7 @@ Status stream_log(const std::string& path, Sensor sensor, const LoadOptions& opt
 }  // namespace
 
 Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& options, const SampleSink& sink) {
+  if (auto valid = options.validate(); !valid) return valid;
   if (is_npy_path(path)) return stream_npy(path, sensor, options, sink);
   if (is_log(path)) return stream_log(path, sensor, options, sink);
   auto format = inspect_text(path, options.skip_lines);

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
@@ -557,7 +558,27 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
   return Error{fmt::format("{}: found only comments and blank lines, expected rows of numbers", path)};
 }
 
+Status ReadOptions::validate() const {
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    if (columns[k] < 0) return Error{fmt::format("column {}: expected a 0-based column >= 0", columns[k])};
+    if (std::find(columns.begin(), columns.begin() + static_cast<std::ptrdiff_t>(k), columns[k]) !=
+        columns.begin() + static_cast<std::ptrdiff_t>(k)) {
+      return Error{fmt::format("column {} is asked for twice", columns[k])};
+    }
+  }
+  if (increasing_column != -1 && std::find(columns.begin(), columns.end(), increasing_column) == columns.end()) {
+    return Error{
+        fmt::format("increasing column {}: expected one of the columns read (or -1 for none)", increasing_column)};
+  }
+  if (!(increasing_limit >= 0) || !std::isfinite(increasing_limit)) {
+    return Error{fmt::format("increasing limit {}: expected a finite value >= 0 (0: none)", increasing_limit)};
+  }
+  if (threads < 0) return Error{fmt::format("{} threads: expected >= 0 (0: as the file's size suits)", threads)};
+  return Ok{};
+}
+
 Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& options) {
+  if (auto valid = options.validate(); !valid) return valid.error();
   auto opened = open_file(format.path);
   if (!opened) return opened.error();
   std::FILE* file = opened->get();

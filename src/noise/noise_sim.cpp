@@ -58,7 +58,8 @@ void filter_axis(const NoiseSimOptions& o, Row&& y) {
 
 }  // namespace
 
-Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
+Status NoiseSimOptions::validate() const {
+  const NoiseSimOptions& o = *this;
   if (!(o.rate_hz > 0)) return Error{fmt::format("rate {} Hz: expected > 0", o.rate_hz)};
   if (o.samples < 2 || o.samples > 500'000'000) return Error{"samples: expected 2..5e8"};
   for (double c : o.coefficients.value) {
@@ -72,6 +73,11 @@ Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
     return Error{
         fmt::format("low-pass filter of {} Hz: expected 0 < f < rate / 2 = {} Hz", o.filter_value, o.rate_hz / 2)};
   }
+  return Ok{};
+}
+
+Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& o) {
+  if (auto valid = o.validate(); !valid) return valid.error();
   const NoiseCoefficients& c = o.coefficients;
   const double dt = 1.0 / o.rate_hz;
   const auto n = static_cast<Eigen::Index>(o.samples);

@@ -161,7 +161,8 @@ std::optional<Scenario> scenario_from_string(std::string_view name) {
   return std::nullopt;
 }
 
-Status validate(const SimulationOptions& o) {
+Status SimulationOptions::validate() const {
+  const SimulationOptions& o = *this;
   auto bad = [](std::string what) { return Status(Error{std::move(what)}); };
   if (!(o.rate_hz > 0 && o.rate_hz <= 1e6)) return bad(fmt::format("rate {} Hz: expected 0 < rate <= 1e6", o.rate_hz));
   if (o.poses < 0 || o.poses > 100000) return bad(fmt::format("poses {}: expected 1..100000 (0: default)", o.poses));
@@ -198,7 +199,7 @@ SimulationOptions worst_case(Scenario scenario, std::uint64_t seed) {
 }
 
 Expected<Simulation> simulate(const SimulationOptions& o) {
-  if (auto s = validate(o); !s) return s.error();
+  if (auto s = o.validate(); !s) return s.error();
   Random rng(o.seed);
   // Truth first, in a fixed order, so a seed means the same sensors whatever the motion.
   const Eigen::Matrix3d acc_inv = scale_and_misalignment(rng, o.accel_scale, o.accel_misalignment);

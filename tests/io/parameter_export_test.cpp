@@ -457,5 +457,18 @@ TEST(ParameterExport, RefusalsSayWhy) {
   EXPECT_NE(slot.error().message.find("ArduPilot has sensor slots 0, 1 and 2"), std::string::npos);
 }
 
+TEST(ParameterExport, OptionsOutOfRangeAreRefusedByValidate) {
+  EXPECT_TRUE(ExportOptions{}.validate());
+  ExportOptions o;
+  o.update_rate_hz = -200;
+  EXPECT_EQ(o.validate().error().message, "update rate -200 Hz: expected a rate > 0 (0: not known)");
+  o = {};
+  o.rostopic = "imu0";
+  EXPECT_EQ(o.validate().error().message, "rostopic \"imu0\": expected a ROS topic name, /like/this");
+  CalibrationFile file;
+  file[Sensor::gyroscope] = Calibration{};
+  EXPECT_FALSE(target_sensors(file, ExportTarget::kalibr, o));
+}
+
 }  // namespace
 }  // namespace triax::io

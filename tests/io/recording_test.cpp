@@ -5,6 +5,7 @@
 
 #include "test_helpers.hpp"
 #include "triax/io/recording_merge.hpp"
+#include "triax/io/sensor_stream.hpp"
 
 namespace triax::io {
 namespace {
@@ -109,6 +110,44 @@ TEST(Recording, ShortNamesAndExplicitColumns) {
   EXPECT_EQ(load_recording(p, bad).error().message, "--columns ax=9: the file has columns 1..4");
   bad.columns = "qx=1";
   EXPECT_NE(load_recording(p, bad).error().message.find("unknown key \"qx\""), std::string::npos);
+  // One column for two axes was read as one axis and zeros for the other (the streamed path's
+  // second slot never filled): refused.
+  bad.columns = "mx=2,my=b,mz=3";
+  EXPECT_EQ(load_recording(p, bad).error().message, "--columns: my and mz are both column 3: each axis needs its own");
+  bad.rate_hz = 50;
+  EXPECT_FALSE(stream_sensor(p, Sensor::magnetometer, bad, [](const SampleBlock&) {}));
+}
+
+TEST(Recording, OptionsOutOfRangeAreRefused) {
+  TempDir dir;
+  const auto p = dir.write("r.csv", "mx,my,mz\n1,2,3\n4,5,6\n");
+  LoadOptions o;
+  o.rate_hz = -1;
+  EXPECT_EQ(load_recording(p, o).error().message, "rate -1 Hz: expected a rate > 0 (0: from the time column)");
+  o = {};
+  o.threads = -2;
+  EXPECT_EQ(load_recording(p, o).error().message, "-2 threads: expected >= 0 (0: as the file's size suits)");
+  EXPECT_FALSE(stream_sensor(p, Sensor::magnetometer, o, [](const SampleBlock&) {}));
+  o = {};
+  o.instance = -5;
+  EXPECT_FALSE(o.validate());
+  EXPECT_TRUE(LoadOptions{}.validate());
+
+  auto format = inspect_text(p);
+  ASSERT_TRUE(format);
+  ReadOptions r;
+  r.columns = {0, 1, 1};
+  EXPECT_EQ(read_text_table(*format, r).error().message, "column 1 is asked for twice");
+  r.columns = {0, -1};
+  EXPECT_FALSE(r.validate());
+  r.columns = {0, 1};
+  r.increasing_column = 2;
+  EXPECT_EQ(r.validate().error().message, "increasing column 2: expected one of the columns read (or -1 for none)");
+  r.increasing_column = 0;
+  r.increasing_limit = NAN;
+  EXPECT_FALSE(r.validate());
+  r.increasing_limit = 0;
+  EXPECT_TRUE(r.validate());
 }
 
 TEST(Recording, HeaderlessXYZGoesToThePrimarySensor) {

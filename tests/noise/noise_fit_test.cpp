@@ -259,5 +259,17 @@ TEST(NoiseFit, AllantoolsTauSpacings) {
   EXPECT_EQ(averaging_factors(1000, TauSpacing::per_decade, 2), averaging_factors(1000, 2));
 }
 
+TEST(NoiseSim, OptionsOutOfRangeAreRefusedByValidate) {
+  EXPECT_TRUE(NoiseSimOptions{}.validate());
+  NoiseSimOptions o;
+  o.samples = 1;
+  EXPECT_EQ(o.validate().error().message, "samples: expected 2..5e8");
+  EXPECT_EQ(simulate_noise(o).error().message, "samples: expected 2..5e8");
+  o = {};
+  o.filter = SensorFilter::low_pass;
+  o.filter_value = 60;
+  EXPECT_EQ(o.validate().error().message, "low-pass filter of 60 Hz: expected 0 < f < rate / 2 = 50 Hz");
+}
+
 }  // namespace
 }  // namespace triax

@@ -59,5 +59,16 @@ TEST(Simulator, RejectsNonsenseOptions) {
   EXPECT_FALSE(simulate(o));
 }
 
+TEST(Simulator, OptionsOutOfRangeAreRefusedByValidate) {
+  EXPECT_TRUE(SimulationOptions{}.validate());
+  SimulationOptions o;
+  o.rate_hz = 0;
+  EXPECT_EQ(o.validate().error().message, "rate 0 Hz: expected 0 < rate <= 1e6");
+  o = {};
+  o.soft_iron = 0.95;
+  EXPECT_EQ(o.validate().error().message, "soft iron must be in [0, 0.9)");
+  EXPECT_EQ(simulate(o).error().message, "soft iron must be in [0, 0.9)");
+}
+
 }  // namespace
 }  // namespace triax::sim

@@ -34,6 +34,9 @@ struct ExportOptions {
   std::array<std::string, 3> raw_units;
   std::string rostopic = "/imu0";  // Kalibr
   double update_rate_hz = 0;       // Kalibr; 0: not known
+
+  // The slot's range is each target's (target_sensors says it).
+  Status validate() const;
 };
 
 // One sensor as the target sees it.

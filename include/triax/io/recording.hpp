@@ -76,6 +76,8 @@ struct LoadOptions {
   // the parse of the rows after them; the time column is not yet checked for a rate); for
   // a log, once with every row, at the end. Each row is passed once.
   std::function<void(const Recording& partial, std::size_t first_row, std::size_t rows)> on_rows;
+
+  Status validate() const;
 };
 
 // "FILE: found no magnetometer columns, expected mx,my,mz ...; the file's columns are: ...".

@@ -51,6 +51,8 @@ struct ReadOptions {
   int threads = 0;              // 0: both cores for large files, one otherwise
   ProgressCallback progress;
   BlockSink sink;
+
+  Status validate() const;
 };
 
 struct Table {

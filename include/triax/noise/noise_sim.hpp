@@ -34,6 +34,8 @@ struct NoiseSimOptions {
   NoiseCoefficients coefficients;
   SensorFilter filter = SensorFilter::none;
   double filter_value = 0.0;  // moving average: output samples (an integer >= 1); low-pass: Hz
+
+  Status validate() const;
 };
 
 Expected<Eigen::Matrix3Xd> simulate_noise(const NoiseSimOptions& options);

@@ -64,6 +64,9 @@ struct SimulationOptions {
   int ferraris_sense = 1;
   int ferraris_steps = 4;
   double ferraris_end_error_deg = 0.0;
+
+  // A clear reason, not a crash, for nonsense values.
+  Status validate() const;
 };
 
 struct Simulation {
@@ -72,9 +75,6 @@ struct Simulation {
   std::array<std::optional<Calibration>, 3> truth;
   std::vector<std::pair<std::size_t, std::size_t>> still;  // [begin, end) sample ranges
 };
-
-// Checks the options (a clear reason, not a crash, for nonsense values).
-Status validate(const SimulationOptions& options);
 
 Expected<Simulation> simulate(const SimulationOptions& options);
 
