@@ -2,7 +2,7 @@
 # The library, the CLI and the unit and CLI tests built with AddressSanitizer and
 # UndefinedBehaviorSanitizer in ./build-sanitize (the fits with ASan alone: see
 # src/CMakeLists.txt), and run there (any report fails the run).
-# The browser and Python tests stay in the normal build.
+# The browser tests (browser_*) and the Python tests stay in the normal build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # -O1 with line tables (the Debug type, its flags replaced): fast to build, Ceres' automatic
@@ -20,4 +20,4 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 statistical="ImuCalibration.StandardErrorsAreHonest|ImuCalibration.ErrorsCoverPoseErrorsTheModelLacks"
 statistical+="|NoiseFit.RecoveredCoefficientsLieInTheirOwnIntervals|NoiseFit.WhiteNoiseHoldsBeyondTheSensorsFilter"
 statistical+="|MagCalibrator.FullSphereNoWorseThanLi|ThermalFit.StandardErrorsAreHonest|ThermalFit.ALineIsSeldomMistakenForMore"
-ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_report|python_tests|$statistical"
+ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_|python_tests|$statistical"
