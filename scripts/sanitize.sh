@@ -20,4 +20,5 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 statistical="ImuCalibration.StandardErrorsAreHonest|ImuCalibration.ErrorsCoverPoseErrorsTheModelLacks"
 statistical+="|NoiseFit.RecoveredCoefficientsLieInTheirOwnIntervals|NoiseFit.WhiteNoiseHoldsBeyondTheSensorsFilter"
 statistical+="|MagCalibrator.FullSphereNoWorseThanLi|ThermalFit.StandardErrorsAreHonest|ThermalFit.ALineIsSeldomMistakenForMore"
+statistical+="|MagDetermination.ATumbleOverEveryOrientationBecomesDetermined"
 ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_|python_tests|$statistical"

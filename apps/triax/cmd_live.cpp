@@ -175,10 +175,11 @@ Status check_flags(const LiveFlags& f) {
     return Error{fmt::format("--timeout {}: expected seconds > 0", f.timeout_s)};
   }
   if (f.refit_every < 1) return Error{"--refit-every 0: expected >= 1 samples"};
-  if (f.mag.model == "planar")
+  if (f.mag.model == "planar") {
     return Error{
-        "--model planar: live calibration covers the sphere; record the turn and "
-        "run triax calibrate mag --model planar"};
+        "--model planar: live calibration covers the sphere; record the turn and run triax calibrate mag --model "
+        "planar"};
+  }
   return Ok{};
 }
 
