@@ -25,12 +25,7 @@ Status DeterminationLimits::validate() const {
 void FitHistory::add(std::size_t samples, const Calibration& fit) {
   fits_.push_back({samples, fit});
   // Later judgements look no further back than the one this fit's own would use.
-  std::size_t needed = 0;
-  while (needed + 1 < fits_.size() &&
-         static_cast<double>(fits_[needed + 1].samples) <= share_ * static_cast<double>(samples)) {
-    ++needed;
-  }
-  fits_.erase(fits_.begin(), fits_.begin() + static_cast<std::ptrdiff_t>(needed));
+  if (const Entry* needed = earlier(samples)) fits_.erase(fits_.begin(), fits_.begin() + (needed - fits_.data()));
 }
 
 const FitHistory::Entry* FitHistory::earlier(std::size_t samples) const {
