@@ -56,6 +56,8 @@ add_library(triax_commands STATIC
   triax/cmd_live.cpp
   triax/line_source.cpp
   triax/live_view.cpp
+  triax/live_magnetometer.cpp
+  triax/live_accelerometer.cpp
   triax/live_server.cpp
   triax/live_page.cpp
   triax/cmd_calibrate_imu.cpp

@@ -36,6 +36,7 @@ add_executable(triax_tests
   fit/options_validate_test.cpp
   fit/mag_calibrator_test.cpp
   fit/mag_determination_test.cpp
+  fit/accel_determination_test.cpp
   fit/mag_planar_test.cpp
   fit/mag_real_data_test.cpp
   fit/imu_calibration_test.cpp

@@ -16,6 +16,7 @@
 #include "export_step.hpp"
 #include "line_source.hpp"
 #include "live_page.hpp"
+#include "live_sensor.hpp"
 #include "live_server.hpp"
 #include "live_view.hpp"
 #include "mag_flags.hpp"
@@ -36,7 +37,7 @@ struct LiveFlags {
   int baud = 115200;
   std::string output;
   std::string sensor = "mag";
-  std::string columns;
+  InputFlags in;  // --columns, and the accelerometer's --rate and --time-unit
   bool until_determined = false;
   double timeout_s = 10.0;
   std::string save;
@@ -48,6 +49,8 @@ struct LiveFlags {
   bool quiet = false;
   int serve = -1;  // the port of the served page; -1: none
   MagFlags mag;
+  double gravity = 1.0;  // the accelerometer's
+  StaticOptions still;
   ExportFlags exported;
 };
 
@@ -79,19 +82,24 @@ class InterruptGuard {
   struct sigaction old_term_ {};
 };
 
-// The samples received, as a CSV `triax calibrate mag` reads back to the same doubles (the
-// fields' text as it came), written whole at the end.
+// The samples received, as a CSV `triax calibrate` reads back to the same doubles (the
+// fields' text as it came, under the names triax reads), written whole at the end.
 class SavedSamples {
  public:
   explicit SavedSamples(const std::string& path) : file_(path), on_(!path.empty()) {}
   Status open() {
     if (!on_) return Ok{};
-    if (auto s = file_.open(); !s) return s;
-    return file_.write("mx,my,mz\n");
+    return file_.open();
   }
-  Status add(const std::array<std::string_view, 3>& fields) {
+  Status add(const io::TextRowReader& rows) {
     if (!on_) return Ok{};
-    pending_.append(fields[0]).append(",").append(fields[1]).append(",").append(fields[2]).append("\n");
+    if (!header_) {
+      pending_ = fmt::format("{}\n", fmt::join(rows.field_names(), ","));
+      header_ = true;
+    }
+    const auto& fields = rows.row_fields();
+    for (std::size_t k = 0; k < fields.size(); ++k) pending_.append(k > 0 ? "," : "").append(fields[k]);
+    pending_ += '\n';
     if (pending_.size() < (1 << 16)) return Ok{};
     return flush();
   }
@@ -109,38 +117,8 @@ class SavedSamples {
   }
   io::AtomicFile file_;
   bool on_;
+  bool header_ = false;
   std::string pending_;
-};
-
-// Every k-th sample, at most 2000 of them (k doubles when they are full), for the cloud
-// the served page draws.
-class CloudSample {
- public:
-  void add(const Eigen::Vector3d& x) {
-    if (seen_++ % stride_ != 0) return;
-    samples_.push_back(x);
-    if (samples_.size() < kMost) return;
-    for (std::size_t i = 0; i < samples_.size() / 2; ++i) samples_[i] = samples_[2 * i];
-    samples_.resize(samples_.size() / 2);
-    stride_ *= 2;
-  }
-  // Their directions under `fit`, or from their mean before there is one.
-  Eigen::Matrix3Xd directions(const Calibration* fit) const {
-    Eigen::Matrix3Xd d(3, static_cast<Eigen::Index>(samples_.size()));
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& x : samples_) mean += x / static_cast<double>(samples_.size());
-    for (std::size_t i = 0; i < samples_.size(); ++i) {
-      const Eigen::Vector3d v = fit ? fit->apply(samples_[i]) : Eigen::Vector3d(samples_[i] - mean);
-      d.col(static_cast<Eigen::Index>(i)) = v.norm() > 0 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero();
-    }
-    return d;
-  }
-
- private:
-  static constexpr std::size_t kMost = 2000;
-  std::vector<Eigen::Vector3d> samples_;
-  std::uint64_t seen_ = 0;
-  std::uint64_t stride_ = 1;
 };
 
 enum class End { determined, stream_ended, stream_stopped, interrupted };
@@ -159,16 +137,23 @@ std::string end_text(End end, const LiveFlags& f, const std::string& source) {
   return "";
 }
 
-// The sphere as the latest whole fit sees it (the directions it reports its coverage
-// from), or as the running li fit does before there is one.
-template <typename Fit>
-Coverage view_of_sphere(const MagCalibrator& calibrator, const Fit& fit) {
-  return fit ? calibrator.coverage_under(*fit) : calibrator.running_coverage();
-}
+constexpr const char* kAccelGroup = "Accelerometer (live --sensor accel)";
+constexpr const char* kMagGroup = "Magnetometer (auto and ml)";
 
-Status check_flags(const LiveFlags& f) {
-  if (f.sensor != "mag") {
-    return Error{fmt::format("--sensor {}: live calibration is of the magnetometer (mag) only, as yet", f.sensor)};
+Status check_flags(const LiveFlags& f, const CLI::App& app) {
+  if (f.sensor != "mag" && f.sensor != "accel") {
+    return Error{
+        fmt::format("--sensor {}: expected mag or accel (the imu as a whole is calibrated from a recording: "
+                    "triax calibrate imu)",
+                    f.sensor)};
+  }
+  // Each sensor's own flags: given for the other, they are refused rather than ignored.
+  const std::string other = f.sensor == "mag" ? kAccelGroup : kMagGroup;
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->count() > 0 && option->get_group() == other) {
+      return Error{fmt::format("--{} applies to live --sensor {}", option->get_lnames().front(),
+                               f.sensor == "mag" ? "accel" : "mag")};
+    }
   }
   if (f.output.empty()) return Error{"live: -o CAL.json is required"};
   if (!(f.timeout_s > 0) || !std::isfinite(f.timeout_s)) {
@@ -180,23 +165,50 @@ Status check_flags(const LiveFlags& f) {
         "--model planar: live calibration covers the sphere; record the turn and run triax calibrate mag --model "
         "planar"};
   }
+  if (!(f.gravity > 0) || !std::isfinite(f.gravity)) {
+    return Error{fmt::format("--gravity {}: expected a value > 0", f.gravity)};
+  }
   return Ok{};
 }
 
-int run_live(LiveFlags& f) {
-  if (auto s = check_flags(f); !s) return fail(s.error());
+// The sensor's side of the session, from the flags.
+Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std::string& name,
+                                                  std::string& field_source) {
+  if (f.sensor == "accel") {
+    LiveAccelSetup setup;
+    setup.name = name;
+    setup.calibrate.still = f.still;
+    setup.calibrate.fit.reference = f.gravity;
+    setup.calibrate.fit.unit = accel_unit(f.gravity);
+    if (auto s = setup.calibrate.validate(); !s) return s.error();
+    auto load = load_options(f.in, Sensor::accelerometer, {Sensor::accelerometer});
+    if (!load) return load.error();
+    setup.time_unit = load->time_unit;
+    setup.rate_hz = load->rate_hz;
+    setup.limits = f.limits;
+    return live_accelerometer(setup);
+  }
   auto field = choose_field(f.field, f.field_unit, f.wmm);
-  if (!field) return fail(field.error());
-  const std::string& field_source = field->source;
+  if (!field) return field.error();
+  field_source = field->source;
   FitOptions fit;
   fit.reference = field->strength;
   fit.unit = field->unit;
   auto options = mag_options(f.mag, fit);
-  if (!options) return fail(options.error());
+  if (!options) return options.error();
+  return live_magnetometer(name, *options, fit, f.limits);
+}
+
+int run_live(LiveFlags& f, const CLI::App& app) {
+  if (auto s = check_flags(f, app); !s) return fail(s.error());
   if (auto s = f.limits.validate(); !s) return fail(s.error());
   auto source = LineSource::open(f.input, f.baud);
   if (!source) return fail(source.error());
   const std::string name = (*source)->name();
+  std::string field_source;
+  auto made = live_sensor(f, name, field_source);
+  if (!made) return fail(made.error());
+  LiveSensor& sensor = **made;
   SavedSamples saved(f.save);
   if (auto s = saved.open(); !s) return fail(s.error());
 
@@ -209,40 +221,17 @@ int run_live(LiveFlags& f) {
     std::fflush(err_stream());
   }
   auto last_push = std::chrono::steady_clock::now();
-  CloudSample cloud;
   InterruptGuard interrupts;
-  io::TextRowReader reader({name, f.columns, Sensor::magnetometer});
-  MagCalibrator calibrator(*options);
+  io::TextRowReader reader(sensor.row_options(f.in.columns));
   LiveView view(err_stream(), stderr_is_terminal());
   LiveState state;
   state.source = name;
   const auto start = std::chrono::steady_clock::now();
   auto last_line = start;
   auto last_refit = start;
-  std::vector<double> block;  // rows waiting for the calibrator, x y z each
-  const auto hand_over = [&] {
-    if (block.empty()) return;
-    calibrator.add(Eigen::Map<const Eigen::Matrix3Xd>(block.data(), 3, static_cast<Eigen::Index>(block.size() / 3)));
-    block.clear();
-  };
-  // The whole fit runs on a copy of the calibrator beside the reading, which goes on.
-  std::future<Expected<Calibration>> pending;
+  // The whole fit runs on a copy beside the reading, which goes on.
+  std::future<LiveFit> pending;
   std::size_t pending_seen = 0, fitted_seen = 0;
-  FitHistory history(f.limits.settle_share);
-  // A fit come back: judged against the fits before it, then one of them.
-  const auto take_fit = [&] {
-    auto result = pending.get();
-    fitted_seen = pending_seen;
-    state.judgement = judge_determination(result, fitted_seen, history, view_of_sphere(calibrator, result), f.limits);
-    if (result) {
-      history.add(fitted_seen, *result);
-      state.fit = std::move(*result);
-      state.fit_error.clear();
-    } else {
-      state.fit.reset();
-      state.fit_error = result.error().message;
-    }
-  };
   std::string line;
   End end = End::stream_ended;
   while (true) {
@@ -252,17 +241,14 @@ int run_live(LiveFlags& f) {
       last_line = now;
       const auto outcome = reader.feed(line);
       if (outcome == io::LineOutcome::row) {
-        const Eigen::Vector3d& x = reader.row();
-        block.insert(block.end(), {x.x(), x.y(), x.z()});
-        if (auto s = saved.add(reader.row_fields()); !s) return fail(s.error());
-        cloud.add(x);
-        if (block.size() >= 3 * 256) hand_over();
+        if (auto s = sensor.add(reader); !s) return fail(s.error());
+        if (auto s = saved.add(reader); !s) return fail(s.error());
       } else if (outcome == io::LineOutcome::passed_over && !reader.reason().empty()) {
         state.last_passed_over = reader.reason();
         // Before any format: a stream that never names the sensor's columns is refused.
         if (!reader.has_format() && reader.passed_over() >= 100) {
-          return fail(Error{fmt::format("{}: no line among the first {} names the magnetometer's columns; the last: {}",
-                                        name, reader.lines(), reader.reason())});
+          return fail(Error{fmt::format("{}: no line among the first {} names the {}'s columns; the last: {}", name,
+                                        reader.lines(), to_string(sensor.sensor()), reader.reason())});
         }
       }
     } else if (got == LineSource::Got::end) {
@@ -279,31 +265,31 @@ int run_live(LiveFlags& f) {
     }
     bool judged = false;
     if (pending.valid() && pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      take_fit();
+      const LiveFit fit = pending.get();
+      fitted_seen = pending_seen;
+      state.judgement = sensor.judge(fit);
+      state.run = fit.run;
       judged = true;
     }
     const bool done = f.until_determined && judged && state.judgement->determined;
-    const std::size_t fresh = calibrator.seen() + block.size() / 3 - fitted_seen;
+    const std::size_t fresh = sensor.seen() - fitted_seen;
     if (!done && !pending.valid() && fresh > 0 &&
-        (fresh >= f.refit_every || (now - last_refit > std::chrono::seconds(1) && calibrator.seen() >= 100))) {
-      hand_over();
+        (fresh >= f.refit_every || (now - last_refit > std::chrono::seconds(1) && sensor.seen() >= 100))) {
       last_refit = now;
-      pending_seen = calibrator.seen();
-      pending = std::async(std::launch::async, [copy = calibrator]() { return copy.finish(); });
+      pending_seen = sensor.seen();
+      pending = sensor.start_fit();
     }
     const bool show = !f.quiet && view.due(judged);
     const bool push = server && (judged || now - last_push > std::chrono::milliseconds(250));
     if (show || push) {
-      hand_over();
-      state.samples = calibrator.seen();
+      state.samples = sensor.seen();
       state.passed_over = reader.passed_over();
       state.seconds = std::chrono::duration<double>(now - start).count();
-      state.coverage = view_of_sphere(calibrator, state.fit);
+      sensor.describe(state, push);
     }
     if (show) view.show(state, judged);
     if (push) {
       last_push = now;
-      state.cloud = cloud.directions(state.fit ? &*state.fit : nullptr);
       server->publish(live_state_json(state));
     }
     if (done) {
@@ -311,27 +297,26 @@ int run_live(LiveFlags& f) {
       break;
     }
   }
-  hand_over();
-  if (pending.valid()) take_fit();  // one more fit to judge the last against
+  if (pending.valid()) sensor.judge(pending.get());  // one more fit to judge the last against
   view.close();
 
-  // The final fit, on every sample received: the one `calibrate mag` gives on the saved file.
+  // The final fit, on every sample received: the one `calibrate` gives on the saved file.
   const std::string input = f.save.empty() ? name : f.save;
-  auto run = mag_calibration_run(calibrator.finish(), input, fit);
+  auto run = sensor.finish(input);
   if (auto s = saved.commit(); !s) return fail(s.error());
-  fmt::print(err_stream(), "live: {}: {} samples, {} line{} passed over{}\n", end_text(end, f, name), calibrator.seen(),
+  fmt::print(err_stream(), "live: {}: {} samples, {} line{} passed over{}\n", end_text(end, f, name), sensor.seen(),
              reader.passed_over(), reader.passed_over() == 1 ? "" : "s",
              reader.passed_over() > 0 ? fmt::format(" (the last: {})", state.last_passed_over) : "");
   if (!run) return fail(run.error());
-  const Determination final_judgement = judge_determination(run->calibration, calibrator.seen(), history,
-                                                            calibrator.coverage_under(run->calibration), f.limits);
+  const Determination final_judgement = sensor.judge_final(*run);
   Calibration& cal = run->calibration;
+  const Sensor which = sensor.sensor();
   cal.options["input"] = input;
-  cal.input_unit = f.exported.raw_units[static_cast<int>(Sensor::magnetometer)];
+  cal.input_unit = f.exported.raw_units[static_cast<int>(which)];
   cal.options["method_requested"] = "auto";
   if (!field_source.empty()) cal.options["field_source"] = field_source;
   io::CalibrationFile file;
-  file[Sensor::magnetometer] = cal;
+  file[which] = cal;
   if (auto s = io::write_calibration(f.output, file); !s) return fail(s.error());
   print_calibration_summary(*run, input);
   if (!field_source.empty()) fmt::print(out_stream(), "  field from {}\n", field_source);
@@ -344,7 +329,7 @@ int run_live(LiveFlags& f) {
   fmt::print(out_stream(), "  written to {}\n", f.output);
   if (!f.exported.target.empty()) {
     ExportRecording recording;
-    if (!f.save.empty()) recording.paths[static_cast<int>(Sensor::magnetometer)] = f.save;
+    if (!f.save.empty()) recording.paths[static_cast<int>(which)] = f.save;
     if (int status = run_export(file, f.exported, recording, f.output); status != kExitOk) return status;
   }
   return f.until_determined && end != End::determined ? kExitNotDetermined : kExitOk;
@@ -365,26 +350,31 @@ Command add_live_command(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--baud", f->baud, "Serial devices: the baud rate")->capture_default_str();
   app->add_option("-o,--output", f->output, "Write the calibration here (atomically, at the end)")->required();
-  app->add_option("--sensor", f->sensor, "The sensor calibrated: mag")->capture_default_str();
-  app->add_option("--columns", f->columns, "Name the columns: mx=N,my=N,mz=N (1-based numbers or header names)");
+  app->add_option("--sensor", f->sensor, "The sensor calibrated: mag or accel")->capture_default_str();
+  app->add_option("--columns", f->in.columns,
+                  "Name the columns: mx=N,my=N,mz=N, or t=N,ax=N,ay=N,az=N (1-based numbers or header names)");
   app->add_flag("--until-determined", f->until_determined,
                 "Stop once the model is determined: covered, within the heading-error limit, and no longer moving");
   app->add_option("--timeout", f->timeout_s, "End when nothing arrives for this long, s")->capture_default_str();
   app->add_option("--save", f->save, "Save the samples received here (CSV), for triax calibrate mag");
-  app->add_option("--field", f->field, "Field strength in the output unit (default: estimated from the fit)");
-  app->add_option("--field-unit", f->field_unit, "Unit of --field (uT, nT, mT, T, G, mG)");
+  app->add_option("--field", f->field, "Field strength in the output unit (default: estimated from the fit)")
+      ->group(kMagGroup);
+  app->add_option("--field-unit", f->field_unit, "Unit of --field (uT, nT, mT, T, G, mG)")->group(kMagGroup);
   app->add_option("--field-from-wmm", f->wmm, "LAT LON ALT DATE: the field strength from the World Magnetic Model")
-      ->expected(4);
+      ->expected(4)
+      ->group(kMagGroup);
   app->add_option("--refit-every", f->refit_every, "Refit after at most this many new samples (and each second)")
       ->capture_default_str();
   app->add_option("--min-coverage", f->limits.coverage, "Determined: at least this share of the sphere covered")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group(kMagGroup);
   app->add_option("--max-heading-error", f->limits.heading_error_deg,
                   "Determined: the predicted heading error (worst case, 1 sigma) at most this, deg")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group(kMagGroup);
   app->add_option("--settle", f->limits.settle_ratio,
-                  "Determined: the offset's move since the fit on at most --settle-share of the samples, at most this "
-                  "many times what the noise explains")
+                  "Determined: the offset's move since the fit on at most --settle-share of the samples (the poses, "
+                  "for the accelerometer), at most this many times what the noise explains")
       ->capture_default_str();
   app->add_option("--settle-share", f->limits.settle_share, "The share of the samples --settle compares against")
       ->capture_default_str();
@@ -392,10 +382,25 @@ Command add_live_command(CLI::App& root) {
   app->add_option("--serve", f->serve,
                   "Also serve the live view as a page on http://127.0.0.1:PORT/ (0: a free port, printed)");
   add_mag_flags(app, f->mag);
+  app->add_option("--gravity", f->gravity, "Gravity in the output unit: 1 for g, 9.80665 for m/s^2")
+      ->capture_default_str()
+      ->group(kAccelGroup);
+  app->add_option("--rate", f->in.rate, "Sample rate in Hz when the rows have no time column")->group(kAccelGroup);
+  app->add_option("--time-unit", f->in.time_unit, "Unit of the time column: s, ms, us or ns")
+      ->capture_default_str()
+      ->group(kAccelGroup);
+  app->add_option("--max-tilt-error", f->limits.tilt_error_deg,
+                  "Determined: the predicted tilt error (worst case over the six faces, 1 sigma) at most this, deg")
+      ->capture_default_str()
+      ->group(kAccelGroup);
+  add_static_flags(app, f->still);
+  for (const char* flag : {"--min-static", "--static-window", "--static-threshold", "--gyro-static"}) {
+    app->get_option(flag)->group(kAccelGroup);
+  }
   app->add_option("--export", f->exported.target, "Also write the calibration for ardupilot or px4 (see triax export)");
   app->add_option("--export-file", f->exported.output, "The --export file (default: standard output)");
   add_export_flags(app, f->exported, "--export-instance");
-  return {app, [f]() -> int { return run_live(*f); }};
+  return {app, [f, app]() -> int { return run_live(*f, *app); }};
 }
 
 }  // namespace triax::cli

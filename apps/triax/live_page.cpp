@@ -32,7 +32,7 @@ const std::string& live_page() {
 <ul id="lacking"></ul>
 <div id="next"></div>
 <div class="row">
-  <figure><figcaption>the cloud of field directions (calibrated): x-y, x-z, y-z</figcaption>
+  <figure><figcaption><span id="cloud_of">the cloud</span> (calibrated): x-y, x-z, y-z</figcaption>
     <canvas id="cloud" width="600" height="200"></canvas></figure>
   <figure><figcaption>coverage: elevation +90 (top) to -90 against azimuth from +x; grey cells are empty</figcaption>
     <canvas id="map" width="432" height="162"></canvas></figure>
@@ -82,15 +82,10 @@ function show(s) {
   $("next").textContent = s.advice ? "next: " + s.advice : "";
   drawMap(s.map);
   drawCloud(s.cloud);
-  const rows = [["coverage", `${(100 * s.coverage).toFixed(0)} % of the sphere (${s.covered_cells}/80 cells)`]];
-  if (s.fit) {
-    rows.push(["model", s.fit.model], ["b", s.fit.b.map((v) => v.toPrecision(6)).join(", ")],
-              ["b standard error", s.fit.b_std.map((v) => v.toPrecision(3)).join(", ")],
-              ["residual (raw units)", s.fit.residual.toPrecision(3)],
-              ["predicted heading error", s.fit.heading_error_deg.toPrecision(3) + " deg (worst case, 1 sigma)"]);
-  } else if (s.fit_error) {
-    rows.push(["no fit yet", s.fit_error]);
-  }
+  $("cloud_of").textContent = s.cloud_of;
+  const rows = [["coverage", s.coverage_line]];
+  if (s.fit_error) rows.push(["no fit yet", s.fit_error]);
+  for (const f of s.figures) rows.push(f);
   const table = $("figures");
   table.replaceChildren();
   for (const [k, v] of rows) {

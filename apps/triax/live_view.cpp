@@ -33,19 +33,21 @@ std::vector<std::string> LiveView::lines(const LiveState& s) const {
   out.push_back(fmt::format(
       "triax live: {}, {:.0f} s, {} samples{}", s.source, s.seconds, s.samples,
       s.passed_over > 0 ? fmt::format(", {} line{} passed over", s.passed_over, s.passed_over == 1 ? "" : "s") : ""));
-  out.push_back(
-      fmt::format("coverage {:.0f} % of the sphere ({}/80 cells); elevation of the field in the sensor "
-                  "frame against its azimuth from +x:",
-                  100 * s.coverage.share, s.coverage.covered_cells));
+  out.push_back(s.coverage_line);
   for (auto& row : coverage_map(s.coverage)) out.push_back("  " + row);
-  if (s.fit && s.fit->magnetometer_quality) {
-    const MagnetometerQuality& q = *s.fit->magnetometer_quality;
-    out.push_back(fmt::format("model {}, residual {:.3g} {}, heading error {:.3g} deg (1 sigma)", to_string(q.model),
-                              q.residual_sigma, "raw units", q.heading_error_deg));
-    out.push_back(fmt::format("b = {} +- {}", vector_text(s.fit->b),
-                              s.fit->b_std ? vector_text(*s.fit->b_std) : std::string("?")));
-  } else if (!s.fit_error.empty()) {
-    out.push_back("no fit yet: " + s.fit_error);
+  if (s.run && *s.run) {
+    std::string line;
+    for (const auto& [label, value] : s.figures) {
+      const std::string item = label + " " + value;
+      if (!line.empty() && line.size() + item.size() > 100) {
+        out.push_back(line);
+        line.clear();
+      }
+      line += (line.empty() ? "" : ", ") + item;
+    }
+    if (!line.empty()) out.push_back(line);
+  } else if (s.run) {
+    out.push_back("no fit yet: " + s.run->error().message);
   } else {
     out.push_back("no fit yet");
   }
@@ -56,8 +58,8 @@ std::vector<std::string> LiveView::lines(const LiveState& s) const {
       for (const auto& l : s.judgement->lacking) out.push_back("not yet: " + l);
     }
     if (!s.judgement->advice.empty()) out.push_back("next: " + s.judgement->advice);
-  } else if (!s.coverage.missing.empty()) {
-    out.push_back("next: " + turn_advice(s.coverage.missing.front()));
+  } else if (!s.first_advice.empty()) {
+    out.push_back("next: " + s.first_advice);
   }
   return out;
 }
@@ -83,10 +85,7 @@ void LiveView::show(const LiveState& s, bool judged) {
     return;
   }
   std::string line = fmt::format("live: {} samples, coverage {}/80 cells", s.samples, s.coverage.covered_cells);
-  if (s.fit && s.fit->magnetometer_quality) {
-    line += fmt::format(", model {}, heading error {:.3g} deg", to_string(s.fit->magnetometer_quality->model),
-                        s.fit->magnetometer_quality->heading_error_deg);
-  }
+  if (!s.summary.empty()) line += ", " + s.summary;
   if (s.judgement) {
     line +=
         s.judgement->determined
@@ -116,19 +115,13 @@ std::string live_state_json(const LiveState& s) {
   j["judged"] = s.judgement.has_value();
   j["determined"] = s.judgement && s.judgement->determined;
   j["lacking"] = s.judgement ? s.judgement->lacking : std::vector<std::string>{};
-  j["advice"] = s.judgement                  ? s.judgement->advice
-                : s.coverage.missing.empty() ? std::string()
-                                             : turn_advice(s.coverage.missing.front());
-  j["fit_error"] = s.fit_error;
-  if (s.fit && s.fit->magnetometer_quality) {
-    const MagnetometerQuality& q = *s.fit->magnetometer_quality;
-    const Eigen::Vector3d b_std = s.fit->b_std ? *s.fit->b_std : Eigen::Vector3d::Constant(NAN);
-    j["fit"] = {{"model", to_string(q.model)},
-                {"b", {s.fit->b.x(), s.fit->b.y(), s.fit->b.z()}},
-                {"b_std", {b_std.x(), b_std.y(), b_std.z()}},
-                {"residual", q.residual_sigma},
-                {"heading_error_deg", q.heading_error_deg}};
-  }
+  j["advice"] = s.judgement ? s.judgement->advice : s.first_advice;
+  j["fit_error"] = s.run && !*s.run ? s.run->error().message : std::string();
+  j["coverage_line"] = s.coverage_line;
+  j["cloud_of"] = s.cloud_of;
+  nlohmann::json figures = nlohmann::json::array();
+  for (const auto& [label, value] : s.figures) figures.push_back({label, value});
+  j["figures"] = std::move(figures);
   nlohmann::json cloud = nlohmann::json::array();
   for (Eigen::Index i = 0; i < s.cloud.cols(); ++i) {
     // Three decimals are a pixel's worth.

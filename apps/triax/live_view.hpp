@@ -1,7 +1,7 @@
 // What `triax live` shows while it runs. On a terminal, a compact view redrawn in place:
-// the samples, the coverage map of the 80 direction cells, the current fit and its
-// figures, what is still lacking and where to turn next. Elsewhere (a pipe, a log), a
-// plain line now and then.
+// the samples, the coverage map of the 80 direction cells (the field's directions, or the
+// still poses' gravity), the current fit and its figures, what is still lacking and where to turn next. Elsewhere (a
+// pipe, a log), a plain line now and then.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "triax/core/calibration.hpp"
+#include "triax/fit/calibrate.hpp"
 #include "triax/fit/mag_determination.hpp"
 #include "triax/quality/coverage.hpp"
 
@@ -22,12 +24,21 @@ struct LiveState {
   std::string source;
   std::uint64_t samples = 0;
   std::uint64_t passed_over = 0;
-  std::string last_passed_over;    // the reason for the last line passed over
-  double seconds = 0.0;            // since the start
-  Coverage coverage;               // the directions seen so far (by the running fit)
-  std::optional<Calibration> fit;  // the latest whole fit, when it calibrates
-  std::string fit_error;           // else why not (empty before the first fit)
+  std::string last_passed_over;  // the reason for the last line passed over
+  double seconds = 0.0;          // since the start
+  // What the sphere holds so far: the magnetometer's field directions, or the accelerometer's
+  // still poses; `coverage_line` says it in words above the map.
+  Coverage coverage;
+  std::string coverage_line;
+  std::string cloud_of;                         // what the cloud's points are, for the page
+  std::optional<Expected<CalibrationRun>> run;  // the latest whole fit, or why it failed
+  // The latest fit's figures, label and value (the page's table, the view's lines), and in
+  // one short phrase (the plain progress line).
+  std::vector<std::pair<std::string, std::string>> figures;
+  std::string summary;
   std::optional<Determination> judgement;
+  // What to do next before there is a judgement (where the sphere is empty, or to hold still).
+  std::string first_advice;
   Eigen::Matrix3Xd cloud;  // directions of a share of the samples, under the latest fit (for --serve)
 };
 

@@ -13,6 +13,9 @@ Status DeterminationLimits::validate() const {
   if (!(heading_error_deg > 0) || !std::isfinite(heading_error_deg)) {
     return Error{fmt::format("heading error limit {} deg: expected a value > 0", heading_error_deg)};
   }
+  if (!(tilt_error_deg > 0) || !std::isfinite(tilt_error_deg)) {
+    return Error{fmt::format("tilt error limit {} deg: expected a value > 0", tilt_error_deg)};
+  }
   if (!(settle_ratio > 0) || !std::isfinite(settle_ratio)) {
     return Error{fmt::format("settling limit {}: expected a ratio to the noise > 0", settle_ratio)};
   }
@@ -37,6 +40,45 @@ const FitHistory::Entry* FitHistory::earlier(std::size_t samples) const {
   return found;
 }
 
+namespace {
+
+std::string magnetometer_model(const Calibration& fit) {
+  return fit.magnetometer_quality ? std::string(to_string(fit.magnetometer_quality->model)) : std::string();
+}
+
+}  // namespace
+
+std::string settle_lacking(const Calibration& fit, std::size_t count, const FitHistory& history,
+                           const DeterminationLimits& limits, const char* units,
+                           std::string (*model_of)(const Calibration&)) {
+  const FitHistory::Entry* before = history.earlier(count);
+  if (before == nullptr || !fit.b_std) {
+    return fmt::format("no fit yet on {:.0f} % of the {} or fewer, to see the rest leave it in place",
+                       100 * limits.settle_share, units);
+  }
+  if (model_of(before->fit) != model_of(fit)) {
+    return fmt::format("the model changed between the fits on {} and {} {} ({} before, {} now)", before->samples, count,
+                       units, model_of(before->fit), model_of(fit));
+  }
+  // The nested fits' difference has variance sigma_n^2 - sigma_N^2: (N/n - 1) sigma_N^2 when
+  // every unit tells as much (white samples), more when the earlier ones told less (the first
+  // poses, before every face was up).
+  const double nested = static_cast<double>(count) / static_cast<double>(before->samples) - 1;
+  Eigen::Vector3d explained = fit.b_std->array().square() * nested;
+  if (before->fit.b_std) {
+    explained = explained.cwiseMax(Eigen::Vector3d(before->fit.b_std->array().square() - fit.b_std->array().square()));
+  }
+  const Eigen::Vector3d ratios =
+      (fit.b - before->fit.b).cwiseAbs().cwiseQuotient(explained.cwiseSqrt().cwiseMax(1e-300));
+  const double ratio = ratios.maxCoeff();
+  if (ratio <= limits.settle_ratio) return {};
+  const Eigen::Vector3d move = (fit.b - before->fit.b).cwiseAbs().cwiseQuotient(fit.b_std->cwiseMax(1e-300));
+  return fmt::format(
+      "the offset still moves: {:.2g} standard errors between the fits on {} and {} {}, {:.2g}x "
+      "what the noise explains (at most {:g}x)",
+      move.maxCoeff(), before->samples, count, units, ratio, limits.settle_ratio);
+}
+
 Determination judge_determination(const Expected<Calibration>& fit, std::size_t samples, const FitHistory& history,
                                   const Coverage& coverage, const DeterminationLimits& limits) {
   Determination d;
@@ -58,24 +100,8 @@ Determination judge_determination(const Expected<Calibration>& fit, std::size_t 
     d.lacking.push_back(fmt::format("predicted heading error {:.3g} deg, above {:.3g} deg", q->heading_error_deg,
                                     limits.heading_error_deg));
   }
-  const FitHistory::Entry* before = history.earlier(samples);
-  if (before == nullptr || !before->fit.magnetometer_quality) {
-    d.lacking.push_back(fmt::format("no fit yet on {:.0f} % of the samples or fewer, to see the rest leave it in place",
-                                    100 * limits.settle_share));
-  } else if (before->fit.magnetometer_quality->model != q->model) {
-    d.lacking.push_back(fmt::format("the model changed between the fits on {} and {} samples ({} before, {} now)",
-                                    before->samples, samples, to_string(before->fit.magnetometer_quality->model),
-                                    to_string(q->model)));
-  } else {
-    const double spread = std::sqrt(static_cast<double>(samples) / static_cast<double>(before->samples) - 1);
-    const Eigen::Vector3d move = (fit->b - before->fit.b).cwiseAbs().cwiseQuotient(fit->b_std->cwiseMax(1e-300));
-    const double ratio = move.maxCoeff() / std::max(spread, 1e-300);
-    if (!(ratio <= limits.settle_ratio)) {
-      d.lacking.push_back(
-          fmt::format("the offset still moves: {:.2g} standard errors between the fits on {} and {} "
-                      "samples, {:.2g}x what the noise explains (at most {:g}x)",
-                      move.maxCoeff(), before->samples, samples, ratio, limits.settle_ratio));
-    }
+  if (auto l = settle_lacking(*fit, samples, history, limits, "samples", magnetometer_model); !l.empty()) {
+    d.lacking.push_back(std::move(l));
   }
   d.determined = d.lacking.empty();
   return d;

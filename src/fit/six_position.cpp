@@ -43,17 +43,25 @@ Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::v
   cal.b = mu + lu.solve(Eigen::Vector3d(beta.row(3).transpose()));
   cal.samples = static_cast<std::size_t>(n);
   cal.intervals = intervals.size();
-  // Standard errors of A from the least-squares covariance sigma_j^2 (X^T X)^-1.
+  // Standard errors from the least-squares covariance sigma_j^2 (X^T X)^-1 of each output
+  // row j's (A_j, c_j). b = mu + A^-1 c moves by A^-1 (dc - dA d) with d = b - mu: row j of
+  // that is w . d(beta_j), w = (-d, 1), independent across rows.
   const Eigen::MatrixX3d residual = X * beta - Y;
   const double dof = static_cast<double>(n) - 4.0;
   if (dof > 0) {
     const Eigen::Matrix4d XtX_inv = (X.transpose() * X).inverse();
     Eigen::Matrix3d A_std;
+    Eigen::Vector4d w;
+    w << -(cal.b - mu), 1.0;
+    Eigen::Vector3d row_variance;
     for (int j = 0; j < 3; ++j) {
       const double sigma2 = residual.col(j).squaredNorm() / dof;
       for (int k = 0; k < 3; ++k) A_std(j, k) = std::sqrt(sigma2 * XtX_inv(k, k));
+      row_variance[j] = sigma2 * w.dot(XtX_inv * w);
     }
+    const Eigen::Matrix3d A_inv = lu.inverse();
     cal.A_std = A_std;
+    cal.b_std = (A_inv * row_variance.asDiagonal() * A_inv.transpose()).diagonal().cwiseSqrt();
   }
   for (std::size_t i = 0; i < intervals.size(); ++i) {
     if (assignment.off_axis_deg[i] > 10.0) {

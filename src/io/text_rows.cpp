@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "line_fields.hpp"
 
@@ -73,11 +74,20 @@ LineOutcome TextRowReader::learn(std::string_view line) {
   }
   format_ = std::move(format);
   columns_ = *(*map)[options_.sensor];
+  if (options_.time && map->time) time_column_ = *map->time;
   if (format_.has_header) {
     header_ = line;
     return LineOutcome::format;
   }
   return take_row(line);
+}
+
+std::vector<std::string> TextRowReader::field_names() const {
+  std::vector<std::string> names;
+  if (time_column_ >= 0) names.emplace_back("t");
+  const char p = column_prefix(options_.sensor);
+  for (const char axis : {'x', 'y', 'z'}) names.push_back(std::string{p, axis});
+  return names;
 }
 
 LineOutcome TextRowReader::take_row(std::string_view line) {
@@ -90,20 +100,39 @@ LineOutcome TextRowReader::take_row(std::string_view line) {
     return pass_over(fmt::format("found {} field{}, expected {}", fields.size(), fields.size() == 1 ? "" : "s",
                                  format_.names.size()));
   }
-  for (int k = 0; k < 3; ++k) {
-    const auto column = static_cast<std::size_t>((*columns_)[static_cast<std::size_t>(k)]);
+  row_fields_.clear();
+  std::vector<int> taken(columns_->begin(), columns_->end());
+  if (time_column_ >= 0) taken.insert(taken.begin(), time_column_);
+  std::array<double, 4> values{};
+  for (std::size_t k = 0; k < taken.size(); ++k) {
+    const auto column = static_cast<std::size_t>(taken[k]);
     const detail::Field& f = fields[column];
     const std::string_view text = line.substr(f.begin, f.end - f.begin);
-    double value = 0.0;
-    const auto status = detail::parse_number(text.data(), text.data() + text.size(), value);
+    const auto status = detail::parse_number(text.data(), text.data() + text.size(), values[k]);
     if (status != detail::NumberStatus::ok) {
       return pass_over(fmt::format("found {} in column {} ({}), expected a {}number", detail::describe_token(text),
                                    column + 1, format_.names[column],
                                    status == detail::NumberStatus::not_finite ? "finite " : ""));
     }
-    row_[k] = value;
-    row_fields_[static_cast<std::size_t>(k)] = text;
+    row_fields_.push_back(text);
   }
+  const std::size_t first = time_column_ >= 0 ? 1 : 0;
+  if (time_column_ >= 0) {
+    const double t = values[0];
+    if (options_.time_limit > 0 && std::abs(t) > options_.time_limit) {
+      return pass_over(fmt::format("found time {} in column {}, beyond the clock's range (+-{:g})", row_fields_[0],
+                                   time_column_ + 1, options_.time_limit));
+    }
+    if (last_time_ && !(t > *last_time_)) {
+      return pass_over(
+          fmt::format("found time {} in column {}, expected one after the last row's ({:.17g}): "
+                      "the device restarted?",
+                      row_fields_[0], time_column_ + 1, *last_time_));
+    }
+    last_time_ = t;
+    time_ = t;
+  }
+  row_ = Eigen::Vector3d(values[first], values[first + 1], values[first + 2]);
   ++rows_;
   reason_.clear();
   return LineOutcome::row;

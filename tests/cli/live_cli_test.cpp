@@ -178,8 +178,8 @@ TEST(LiveCli, BadInputIsRefused) {
   std::string out;
   EXPECT_EQ(run(fmt::format("{} live --input {} -o {}", kTriax, dir.file("absent"), dir.file("c.json")), &out), 2);
   EXPECT_NE(out.find(dir.file("absent") + ": cannot open: No such file or directory"), std::string::npos) << out;
-  EXPECT_EQ(run(fmt::format("{} live --sensor accel -o {} < /dev/null", kTriax, dir.file("c.json")), &out), 2);
-  EXPECT_NE(out.find("--sensor accel: live calibration is of the magnetometer (mag) only"), std::string::npos) << out;
+  EXPECT_EQ(run(fmt::format("{} live --sensor imu -o {} < /dev/null", kTriax, dir.file("c.json")), &out), 2);
+  EXPECT_NE(out.find("--sensor imu: expected mag or accel"), std::string::npos) << out;
   std::string accel = "ax,ay,az\n";
   for (int i = 0; i < 200; ++i) accel += "ax,ay,az\n";
   const auto a = dir.write("accel.csv", accel);
@@ -343,6 +343,112 @@ TEST(LiveCli, LinesEndInLfCrLfOrCrAlone) {
     run(fmt::format("{} live -o {} --quiet < {}", kTriax, dir.file("x.json"), dir.write("short.csv", lines)), &out);
     EXPECT_NE(out.find("1 line passed over (the last: line 3: found 2 fields, expected 3)"), std::string::npos) << out;
   }
+}
+
+}  // namespace
+}  // namespace triax
+
+namespace triax {
+namespace {
+
+// 30 random still poses of the accelerometer (t, ax, ay, az at 100 Hz: 3 s still, 2 s turning).
+std::string simulate_poses(const TempDir& dir, const std::string& name, int seed) {
+  const auto rec = dir.file(name + ".csv"), truth = dir.file(name + ".truth.json");
+  EXPECT_EQ(run(fmt::format("{} simulate multi-position --seed {} --poses 30 --sensors accel -o {} --truth {}", kTriax,
+                            seed, rec, truth)),
+            0);
+  return rec;
+}
+
+// The accelerometer's acceptance test: poses streamed at 2000 rows a second, it stops once
+// determined, before the recording ends, with calibrate accel's result on the rows it saved,
+// and the offset within four of its standard errors of the truth.
+TEST(LiveCli, AccelStopsOnceDeterminedWithCalibrateAccelsResult) {
+  TempDir dir;
+  const auto rec = simulate_poses(dir, "poses", 11);
+  const auto fifo = make_fifo(dir), cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  PacedWriter writer(fifo, test::read_text(rec), 2000, false);
+  std::string out;
+  ASSERT_EQ(
+      run(fmt::format("{} live --sensor accel --input {} --until-determined --save {} -o {}", kTriax, fifo, saved, cal),
+          &out),
+      0)
+      << out;
+  writer.release();
+  EXPECT_NE(out.find("live: the model is determined"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n  determined\n"), std::string::npos) << out;
+  EXPECT_LT(lines_of(saved), lines_of(rec)) << "it stopped once determined";
+  // The progress lines (not a terminal): the poses, the fit and what is lacking.
+  EXPECT_NE(out.find(" still poses, method norm, tilt error "), std::string::npos) << out;
+  EXPECT_NE(out.find("not yet: no still pose with "), std::string::npos) << out;
+  EXPECT_EQ(test::read_text(saved).substr(0, 12), "t,ax,ay,az\n0");
+  const auto again = dir.file("again.json");
+  ASSERT_EQ(run(fmt::format("{} calibrate accel {} -o {}", kTriax, saved, again), &out), 0) << out;
+  EXPECT_EQ(test::read_text(cal), test::read_text(again));
+  auto got = io::read_calibration(cal);
+  auto truth = io::read_calibration(dir.file("poses.truth.json"));
+  ASSERT_TRUE(got && truth);
+  const Calibration& g = *(*got)[Sensor::accelerometer];
+  const Calibration& t = *(*truth)[Sensor::accelerometer];
+  ASSERT_TRUE(g.b_std);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(g.b[k] - t.b[k]), 4 * (*g.b_std)[k]) << k;
+}
+
+// Poses that never have -z up (every row with -z within 60 deg of up left out): never
+// determined, and the face named, both as lacking and as the pose to hold next.
+TEST(LiveCli, AccelFaceNeverUpIsNamed) {
+  TempDir dir;
+  const auto rec = simulate_poses(dir, "poses", 5);
+  io::LoadOptions o;
+  o.required = {Sensor::accelerometer};
+  auto r = io::load_recording(rec, o);
+  auto truth = io::read_calibration(dir.file("poses.truth.json"));
+  ASSERT_TRUE(r && truth);
+  const Calibration& t = *(*truth)[Sensor::accelerometer];
+  const Eigen::Matrix3Xd& a = (*r)[Sensor::accelerometer];
+  std::string text = "t,ax,ay,az\n";
+  for (Eigen::Index i = 0; i < a.cols(); ++i) {
+    if (t.apply(a.col(i)).z() > -0.5) {
+      text += fmt::format("{},{},{},{}\n", r->t_ns[static_cast<std::size_t>(i)] * 1e-9, a(0, i), a(1, i), a(2, i));
+    }
+  }
+  const auto cut = dir.write("cut.csv", text);
+  const auto fifo = make_fifo(dir), cal = dir.file("live.json");
+  std::string out;
+  const int status = run(fmt::format("(cat {} > {} 2>/dev/null &); {} live --sensor accel --input {} "
+                                     "--until-determined -o {}",
+                                     cut, fifo, kTriax, fifo, cal),
+                         &out);
+  EXPECT_EQ(status, 3) << "written, but not determined: " << out;
+  EXPECT_NE(out.find("not determined: no still pose with -z pointing up"), std::string::npos) << out;
+  EXPECT_NE(out.find("still missing: rest it still with -z pointing up"), std::string::npos) << out;
+  EXPECT_TRUE(io::read_calibration(cal)) << "the best fit so far is written";
+}
+
+TEST(LiveCli, AccelBadInputIsRefused) {
+  TempDir dir;
+  std::string out;
+  std::string rows = "ax,ay,az\n";
+  for (int i = 0; i < 50; ++i) rows += "0.01,0.02,1.0\n";
+  const auto no_time = dir.write("no_time.csv", rows);
+  EXPECT_EQ(run(fmt::format("{} live --sensor accel -o {} < {}", kTriax, dir.file("c.json"), no_time), &out), 2);
+  EXPECT_NE(out.find("standard input: the rows have no time column (ax, ay, az), and the still poses need the sample "
+                     "rate: give --rate HZ"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run(fmt::format("{} live --sensor accel --field 50 -o {} < {}", kTriax, dir.file("c.json"), no_time), &out),
+            2);
+  EXPECT_NE(out.find("--field applies to live --sensor mag"), std::string::npos) << out;
+  EXPECT_EQ(run(fmt::format("{} live --gravity 9.81 -o {} < {}", kTriax, dir.file("c.json"), no_time), &out), 2);
+  EXPECT_NE(out.find("--gravity applies to live --sensor accel"), std::string::npos) << out;
+  // A clock that goes back (a board restarted) passes its rows over, counted.
+  const auto back = dir.write("back.csv", "t,ax,ay,az\n0.00,0,0,1\n0.01,0,0,1\n0.005,0,0,1\n0.02,0,0,1\n");
+  EXPECT_EQ(run(fmt::format("{} live --sensor accel -o {} < {}", kTriax, dir.file("c.json"), back), &out), 2);
+  EXPECT_NE(out.find("3 samples, 1 line passed over (the last: line 4: found time 0.005 in column 1, expected one "
+                     "after the last row's (0.01"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c.json")));
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ TEST(SixPosition, RecoversTruthWithinTheNoise) {
     ASSERT_TRUE(cal->A_std);
     // The reported standard errors are of the same size as the derived ones.
     EXPECT_NEAR(cal->A_std->diagonal().mean() / sd, 1.0, 0.5);
+    // b_k = (m+ + m-) / 2 along k, in raw units: sigma / sqrt(2 N) over A's scale (near 1).
+    ASSERT_TRUE(cal->b_std);
+    EXPECT_NEAR(cal->b_std->mean() / sd, 1.0, 0.5);
     EXPECT_EQ(cal->method, "six-position");
     EXPECT_EQ(cal->intervals, 6u);
     EXPECT_TRUE(cal->warnings.empty());

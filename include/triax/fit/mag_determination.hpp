@@ -26,9 +26,15 @@ struct DeterminationLimits {
   // Whole recordings of real sensors cover 86-100 %.
   double coverage = 0.75;
   double heading_error_deg = 1.0;  // predicted, worst case, one sigma, at most
+  // The accelerometer (fit/accel_determination): the predicted tilt error, worst case over
+  // the six faces, one sigma, at most.
+  // 0.1 deg: the whole Xsens MTi recording of 38 poses predicts 0.061 deg; the MPU-6050's 10
+  // poses 2.8 deg.
+  double tilt_error_deg = 0.1;
   // The fit on n of the N samples differs from the fit on all N by sigma sqrt(N/n - 1) on
-  // white noise (nested least squares; sigma the standard error on N): the offset's move,
-  // over that, at most this on every axis. The standard errors are the jackknife's, which
+  // white noise (nested least squares; sigma the standard error on N), by
+  // sqrt(sigma_n^2 - sigma_N^2) in general: the offset's move, over the larger, at most this
+  // on every axis. The standard errors are the jackknife's, which
   // include the drift of a real sensor.
   double settle_ratio = 3.5;
   double settle_share = 0.75;  // the earlier fit is on at most this share of the samples
@@ -59,6 +65,13 @@ class FitHistory {
   double share_;
   std::vector<Entry> fits_;  // by samples, increasing
 };
+
+// What keeps `fit` (on `count` units: samples, or poses) from having settled: against the
+// latest fit in `history` on at most settle_share of them, `model_of` the same and the offset's
+// move within settle_ratio of what the noise explains. Empty when it has settled.
+std::string settle_lacking(const Calibration& fit, std::size_t count, const FitHistory& history,
+                           const DeterminationLimits& limits, const char* units,
+                           std::string (*model_of)(const Calibration&));
 
 // `fit`: MagCalibrator::finish on `samples` samples; `coverage`: the directions seen
 // (MagCalibrator::running_coverage); `history`: the fits before it.

@@ -2,10 +2,9 @@
 // still being written), for live calibration. The format is learnt from the first line
 // that names the sensor's columns: a header, or a row of numbers (named as inspect_text
 // names them: "x y z" for 3 fields, "t x y z" for 4, else by --columns). Then each line
-// gives the sensor's x, y, z, or is passed over with the reason: nothing is fatal, since a
-// live stream has garbled lines (a board reset mid-line, its banner, its header again).
-// Values are parsed as the file reader parses them (fast_float), so a saved stream read
-// back gives the same doubles.
+// gives the sensor's x, y, z (and the time, where asked for), or is passed over with the reason: nothing is fatal,
+// since a live stream has garbled lines (a board reset mid-line, its banner, its header again). Values are parsed as
+// the file reader parses them (fast_float), so a saved stream read back gives the same doubles.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,9 +22,13 @@
 namespace triax::io {
 
 struct TextRowOptions {
-  std::string name;     // the stream's name, for the messages
-  std::string columns;  // explicit column spec, as LoadOptions::columns
-  Sensor sensor = Sensor::magnetometer;
+  std::string name;                      // the stream's name, for the messages
+  std::string columns;                   // explicit column spec, as LoadOptions::columns
+  Sensor sensor = Sensor::magnetometer;  // required; gets generic x, y, z columns
+  // Take the time column too, where the format has one (rows whose time does not increase
+  // are passed over, as the file reader refuses them), with the stamps' largest value.
+  bool time = false;
+  double time_limit = 0;  // > 0: a stamp beyond +-this is passed over
 };
 
 enum class LineOutcome {
@@ -44,8 +47,14 @@ class TextRowReader {
   bool has_format() const { return columns_.has_value(); }
   const TextFormat& format() const { return format_; }
   const Eigen::Vector3d& row() const { return row_; }
-  // The x, y, z fields' text as received: views into the line given to feed.
-  const std::array<std::string_view, 3>& row_fields() const { return row_fields_; }
+  // The row's time, in the stream's unit (with TextRowOptions::time, where the format has a
+  // time column).
+  bool has_time() const { return time_column_ >= 0; }
+  double time() const { return time_; }
+  // The fields taken, as received (views into the line given to feed): the time first where
+  // taken, then x, y, z; and their names as triax reads them back ("t", "mx", "my", "mz").
+  const std::vector<std::string_view>& row_fields() const { return row_fields_; }
+  std::vector<std::string> field_names() const;
   // Why the last line was passed over: "line 12: found 2 fields, expected 10".
   const std::string& reason() const { return reason_; }
 
@@ -63,6 +72,7 @@ class TextRowReader {
   TextRowOptions options_;
   TextFormat format_;
   std::optional<std::array<int, 3>> columns_;  // the sensor's fields, once the format is known
+  int time_column_ = -1;                       // the time's field, where taken
   std::string header_;                         // the header line, to know it when it comes again
   // A header without the sensor's columns: the rows under it are not headerless x, y, z.
   struct RejectedHeader {
@@ -73,7 +83,9 @@ class TextRowReader {
   };
   std::optional<RejectedHeader> rejected_;
   Eigen::Vector3d row_ = Eigen::Vector3d::Zero();
-  std::array<std::string_view, 3> row_fields_{};
+  double time_ = 0.0;
+  std::optional<double> last_time_;  // of the last row taken
+  std::vector<std::string_view> row_fields_;
   std::string reason_;
   std::uint64_t lines_ = 0;
   std::uint64_t rows_ = 0;

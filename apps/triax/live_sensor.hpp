@@ -1,0 +1,66 @@
+// One sensor's side of `triax live`: what it keeps of the rows, the whole fit it runs beside
+// the reading, how that fit is judged and shown, and the calibration written at the end (the
+// one `triax calibrate` gives on the samples received). The reading loop (cmd_live.cpp) is
+// the same for every sensor.
+#pragma once
+
+#include <cstddef>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "live_view.hpp"
+#include "triax/core/expected.hpp"
+#include "triax/fit/calibrate.hpp"
+#include "triax/fit/mag_determination.hpp"
+#include "triax/io/text_rows.hpp"
+
+namespace triax::cli {
+
+// A whole fit come back, with the still intervals it found where it looks for them (kept
+// when the fit itself fails: the poses so far are shown all the same).
+struct LiveFit {
+  Expected<CalibrationRun> run = Error{"no fit yet"};
+  std::optional<StaticDetection> detection;
+};
+
+class LiveSensor {
+ public:
+  virtual ~LiveSensor() = default;
+  virtual Sensor sensor() const = 0;
+  // How the rows are read: the sensor's columns, and the time where it needs one.
+  virtual io::TextRowOptions row_options(const std::string& columns) const = 0;
+  // A row the reader took; an Error ends the session (a stream that cannot be calibrated).
+  virtual Status add(const io::TextRowReader& rows) = 0;
+  virtual std::size_t seen() const = 0;  // samples added
+  // The whole fit on every sample so far, on a copy, beside the reading.
+  virtual std::future<LiveFit> start_fit() = 0;
+  // That fit come back: judged against the fits before it (then kept among them).
+  virtual Determination judge(const LiveFit& fit) = 0;
+  // The view's figures: coverage, the latest fit (`state.run`), the cloud where asked for.
+  virtual void describe(LiveState& state, bool with_cloud) = 0;
+  // The calibration on every sample, as `triax calibrate` gives it on `input` (the saved
+  // samples, else the stream's name), with its options recorded, and its judgement.
+  virtual Expected<CalibrationRun> finish(const std::string& input) = 0;
+  virtual Determination judge_final(const CalibrationRun& run) const = 0;
+};
+
+// The magnetometer: the trusted calibration (fit/mag_calibrator) fed as rows arrive,
+// judged by fit/mag_determination; the same as `triax calibrate mag` at the end.
+std::unique_ptr<LiveSensor> live_magnetometer(const std::string& name, const MagCalibratorOptions& options,
+                                              const FitOptions& fit, const DeterminationLimits& limits);
+
+// The accelerometer: the still poses of every sample so far (fit/calibrate), judged by
+// fit/accel_determination; the same as `triax calibrate accel` at the end. The rows need a
+// time column (in `time_unit`) or `rate_hz`.
+struct LiveAccelSetup {
+  std::string name;  // the stream's
+  CalibrateOptions calibrate;
+  io::TimeUnit time_unit = io::TimeUnit::s;
+  double rate_hz = 0.0;
+  DeterminationLimits limits;
+};
+std::unique_ptr<LiveSensor> live_accelerometer(const LiveAccelSetup& setup);
+
+}  // namespace triax::cli
