@@ -58,6 +58,7 @@ add_library(triax_commands STATIC
   triax/live_view.cpp
   triax/live_magnetometer.cpp
   triax/live_accelerometer.cpp
+  triax/live_sensor.cpp
   triax/live_server.cpp
   triax/live_page.cpp
   triax/cmd_calibrate_imu.cpp

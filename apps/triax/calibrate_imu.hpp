@@ -54,6 +54,18 @@ Expected<ImuRecording> load_imu_recording(const std::string& input, const InputF
 Expected<ImuOptions> imu_options(const ImuFlags& imu, double gravity, const StaticOptions& still, const MagFlags& mag,
                                  const FitOptions& mag_fit);
 
+// CAL.json's sections of an IMU calibration (merged into `file`, as --update does), the
+// recording the export reads the units and ids from, and the input's name as printed.
+struct ImuFile {
+  io::CalibrationFile file;
+  ExportRecording recording;
+  std::string source;
+};
+ImuFile imu_calibration_file(const ImuRequest& r, const ImuRecording& loaded, ImuCalibration& cal,
+                             io::CalibrationFile file);
+// What calibrate imu prints of it.
+void print_imu_calibration(const ImuCalibration& cal, const io::Recording& rec, const std::string& source);
+
 // What CAL.json's "imu" section records of a calibration.
 io::ImuSummary imu_summary(const io::Recording& rec, const ImuCalibration& cal);
 

@@ -146,6 +146,76 @@ io::ImuSummary imu_summary(const io::Recording& rec, const ImuCalibration& cal) 
   return summary;
 }
 
+// CAL.json's sections of an IMU calibration of `loaded` (merged into `file`), with the inputs
+// and units recorded, and the recording the export reads them from.
+ImuFile imu_calibration_file(const ImuRequest& r, const ImuRecording& loaded, ImuCalibration& cal,
+                             io::CalibrationFile file) {
+  const io::Recording& rec = loaded.imu;
+  const std::string source = r.input.empty() ? r.imu.accel + " + " + r.imu.gyro : r.input;
+  cal.accelerometer.options["input"] = source;
+  cal.gyroscope.options["input"] = source;
+  cal.accelerometer.temperature = cal.gyroscope.temperature = mean_temperature(rec);
+  file[Sensor::accelerometer] = cal.accelerometer;
+  file[Sensor::gyroscope] = cal.gyroscope;
+  if (cal.magnetometer) {
+    cal.magnetometer->options["input"] = r.imu.mag.empty() ? r.input : r.imu.mag;
+    if (!loaded.magnetometer_stream.empty()) cal.magnetometer->options["stream"] = loaded.magnetometer_stream;
+    if (!r.field_source.empty()) cal.magnetometer->options["field_source"] = r.field_source;
+    file[Sensor::magnetometer] = *cal.magnetometer;
+  }
+  // The units and device ids the log states, or as given.
+  ExportRecording recording;
+  recording.in.fill(r.in);
+  if (!loaded.magnetometer_stream.empty()) {
+    recording.in[static_cast<int>(Sensor::magnetometer)].stream = loaded.magnetometer_stream;
+    recording.in[static_cast<int>(Sensor::magnetometer)].instance = -1;
+  }
+  for (Sensor s : kAllSensors) {
+    auto& c = file[s];
+    if (!c || (s == Sensor::magnetometer && !cal.magnetometer)) continue;
+    const std::string path = s == Sensor::magnetometer    ? (r.imu.mag.empty() ? r.input : r.imu.mag)
+                             : !r.input.empty()           ? r.input
+                             : s == Sensor::accelerometer ? r.imu.accel
+                                                          : r.imu.gyro;
+    recording.paths[static_cast<int>(s)] = path;
+    c->input_unit = r.exported.raw_units[static_cast<int>(s)];
+    if (c->input_unit.empty()) record_log_sensor(path, recording.in[static_cast<int>(s)], s, *c);
+  }
+  io::ImuSummary summary = imu_summary(rec, cal);
+  file.imu = summary;
+  return {std::move(file), std::move(recording), source};
+}
+
+void print_imu_calibration(const ImuCalibration& cal, const io::Recording& rec, const std::string& source) {
+  const io::ImuSummary summary = imu_summary(rec, cal);
+  fmt::print(out_stream(), "IMU of {}: {} samples, {:.1f} s\n", source, rec.size(), rec.time_s(rec.size() - 1));
+  fmt::print(out_stream(), "  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s,
+             summary.initial_end_s, summary.initial_source);
+  fmt::print(out_stream(), "  still threshold {} x the noise variance (sweep: ", cal.threshold_factor);
+  for (std::size_t k = 0; k < cal.sweep.size(); ++k) {
+    const auto& t = cal.sweep[k];
+    fmt::print(out_stream(), "{}{}: {} poses{}", k ? ", " : "", t.factor, t.poses,
+               t.residual > 0 ? fmt::format(" rms {:.2e}", t.residual) : "");
+  }
+  fmt::print(out_stream(), ")\n  {} still poses used\n", cal.poses.size());
+  print_sensor(cal.accelerometer, "accelerometer",
+               fmt::format("RMS of 1 - |a|/g over the poses: before {:.5f}, after {:.6f}",
+                           cal.accelerometer.stats.norm_rms_before, cal.accelerometer.stats.norm_rms_after));
+  print_sensor(
+      cal.gyroscope, "gyroscope (rad/s, in the accelerometer's frame)",
+      fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad{}", cal.gyroscope.intervals,
+                  cal.gyroscope.stats.norm_rms_after,
+                  cal.gyroscope.options.count("known_turns")
+                      ? fmt::format("; and {} revolutions of a known angle", cal.gyroscope.options.at("known_turns"))
+                      : ""));
+  if (cal.magnetometer) {
+    print_sensor(
+        *cal.magnetometer, "magnetometer (rotated into the accelerometer's frame)",
+        fmt::format("RMS of 1 - |h|/H: after {:.5f}; dip {:.3f} +- {:.3f} deg", cal.magnetometer->stats.norm_rms_after,
+                    cal.alignment->dip_deg, cal.alignment->dip_std_deg));
+  }
+}
+
 int calibrate_imu_command(const ImuRequest& r) {
   if (r.update && r.output.empty()) return fail(Error{"--update needs -o FILE"});
   const auto o = imu_options(r.imu, r.gravity, r.still, r.mag, r.mag_fit);
@@ -170,38 +240,10 @@ int calibrate_imu_command(const ImuRequest& r) {
     if (!existing) return fail(existing.error());
     file = std::move(*existing);
   }
-  const std::string source = r.input.empty() ? r.imu.accel + " + " + r.imu.gyro : r.input;
-  cal->accelerometer.options["input"] = source;
-  cal->gyroscope.options["input"] = source;
-  cal->accelerometer.temperature = cal->gyroscope.temperature = mean_temperature(rec);
-  file[Sensor::accelerometer] = cal->accelerometer;
-  file[Sensor::gyroscope] = cal->gyroscope;
-  if (cal->magnetometer) {
-    cal->magnetometer->options["input"] = r.imu.mag.empty() ? r.input : r.imu.mag;
-    if (!loaded->magnetometer_stream.empty()) cal->magnetometer->options["stream"] = loaded->magnetometer_stream;
-    if (!r.field_source.empty()) cal->magnetometer->options["field_source"] = r.field_source;
-    file[Sensor::magnetometer] = *cal->magnetometer;
-  }
-  // The units and device ids the log states, or as given.
-  ExportRecording recording;
-  recording.in.fill(r.in);
-  if (!loaded->magnetometer_stream.empty()) {
-    recording.in[static_cast<int>(Sensor::magnetometer)].stream = loaded->magnetometer_stream;
-    recording.in[static_cast<int>(Sensor::magnetometer)].instance = -1;
-  }
-  for (Sensor s : kAllSensors) {
-    auto& c = file[s];
-    if (!c || (s == Sensor::magnetometer && !cal->magnetometer)) continue;
-    const std::string path = s == Sensor::magnetometer    ? (r.imu.mag.empty() ? r.input : r.imu.mag)
-                             : !r.input.empty()           ? r.input
-                             : s == Sensor::accelerometer ? r.imu.accel
-                                                          : r.imu.gyro;
-    recording.paths[static_cast<int>(s)] = path;
-    c->input_unit = r.exported.raw_units[static_cast<int>(s)];
-    if (c->input_unit.empty()) record_log_sensor(path, recording.in[static_cast<int>(s)], s, *c);
-  }
-  io::ImuSummary summary = imu_summary(rec, *cal);
-  file.imu = summary;
+  auto built = imu_calibration_file(r, *loaded, *cal, std::move(file));
+  file = std::move(built.file);
+  ExportRecording& recording = built.recording;
+  const std::string& source = built.source;
 
   if (r.output.empty() && !r.exported.target.empty()) {
     for (const auto& w : cal->warnings) warn(w);
@@ -211,32 +253,7 @@ int calibrate_imu_command(const ImuRequest& r) {
     fmt::print(out_stream(), "{}", io::to_json(file));
   } else {
     if (auto s = io::write_calibration(r.output, file); !s) return fail(s.error());
-    fmt::print(out_stream(), "IMU of {}: {} samples, {:.1f} s\n", source, rec.size(), rec.time_s(rec.size() - 1));
-    fmt::print(out_stream(), "  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s,
-               summary.initial_end_s, summary.initial_source);
-    fmt::print(out_stream(), "  still threshold {} x the noise variance (sweep: ", cal->threshold_factor);
-    for (std::size_t k = 0; k < cal->sweep.size(); ++k) {
-      const auto& t = cal->sweep[k];
-      fmt::print(out_stream(), "{}{}: {} poses{}", k ? ", " : "", t.factor, t.poses,
-                 t.residual > 0 ? fmt::format(" rms {:.2e}", t.residual) : "");
-    }
-    fmt::print(out_stream(), ")\n  {} still poses used\n", cal->poses.size());
-    print_sensor(cal->accelerometer, "accelerometer",
-                 fmt::format("RMS of 1 - |a|/g over the poses: before {:.5f}, after {:.6f}",
-                             cal->accelerometer.stats.norm_rms_before, cal->accelerometer.stats.norm_rms_after));
-    print_sensor(
-        cal->gyroscope, "gyroscope (rad/s, in the accelerometer's frame)",
-        fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad{}", cal->gyroscope.intervals,
-                    cal->gyroscope.stats.norm_rms_after,
-                    cal->gyroscope.options.count("known_turns")
-                        ? fmt::format("; and {} revolutions of a known angle", cal->gyroscope.options.at("known_turns"))
-                        : ""));
-    if (cal->magnetometer) {
-      print_sensor(
-          *cal->magnetometer, "magnetometer (rotated into the accelerometer's frame)",
-          fmt::format("RMS of 1 - |h|/H: after {:.5f}; dip {:.3f} +- {:.3f} deg",
-                      cal->magnetometer->stats.norm_rms_after, cal->alignment->dip_deg, cal->alignment->dip_std_deg));
-    }
+    print_imu_calibration(*cal, rec, source);
     fmt::print(out_stream(), "  written to {}\n", r.output);
   }
   for (const auto& w : cal->warnings) warn(w);

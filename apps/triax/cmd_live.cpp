@@ -172,8 +172,7 @@ Status check_flags(const LiveFlags& f, const CLI::App& app) {
 }
 
 // The sensor's side of the session, from the flags.
-Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std::string& name,
-                                                  std::string& field_source) {
+Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std::string& name) {
   if (f.sensor == "accel") {
     LiveAccelSetup setup;
     setup.name = name;
@@ -185,18 +184,23 @@ Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std:
     if (!load) return load.error();
     setup.time_unit = load->time_unit;
     setup.rate_hz = load->rate_hz;
+    setup.raw_unit = f.exported.raw_units[static_cast<int>(Sensor::accelerometer)];
     setup.limits = f.limits;
     return live_accelerometer(setup);
   }
   auto field = choose_field(f.field, f.field_unit, f.wmm);
   if (!field) return field.error();
-  field_source = field->source;
-  FitOptions fit;
-  fit.reference = field->strength;
-  fit.unit = field->unit;
-  auto options = mag_options(f.mag, fit);
+  LiveMagSetup setup;
+  setup.name = name;
+  setup.field_source = field->source;
+  setup.fit.reference = field->strength;
+  setup.fit.unit = field->unit;
+  auto options = mag_options(f.mag, setup.fit);
   if (!options) return options.error();
-  return live_magnetometer(name, *options, fit, f.limits);
+  setup.options = *options;
+  setup.raw_unit = f.exported.raw_units[static_cast<int>(Sensor::magnetometer)];
+  setup.limits = f.limits;
+  return live_magnetometer(setup);
 }
 
 int run_live(LiveFlags& f, const CLI::App& app) {
@@ -205,8 +209,7 @@ int run_live(LiveFlags& f, const CLI::App& app) {
   auto source = LineSource::open(f.input, f.baud);
   if (!source) return fail(source.error());
   const std::string name = (*source)->name();
-  std::string field_source;
-  auto made = live_sensor(f, name, field_source);
+  auto made = live_sensor(f, name);
   if (!made) return fail(made.error());
   LiveSensor& sensor = **made;
   SavedSamples saved(f.save);
@@ -302,24 +305,15 @@ int run_live(LiveFlags& f, const CLI::App& app) {
 
   // The final fit, on every sample received: the one `calibrate` gives on the saved file.
   const std::string input = f.save.empty() ? name : f.save;
-  auto run = sensor.finish(input);
+  auto result = sensor.finish(input);
   if (auto s = saved.commit(); !s) return fail(s.error());
   fmt::print(err_stream(), "live: {}: {} samples, {} line{} passed over{}\n", end_text(end, f, name), sensor.seen(),
              reader.passed_over(), reader.passed_over() == 1 ? "" : "s",
              reader.passed_over() > 0 ? fmt::format(" (the last: {})", state.last_passed_over) : "");
-  if (!run) return fail(run.error());
-  const Determination final_judgement = sensor.judge_final(*run);
-  Calibration& cal = run->calibration;
-  const Sensor which = sensor.sensor();
-  cal.options["input"] = input;
-  cal.input_unit = f.exported.raw_units[static_cast<int>(which)];
-  cal.options["method_requested"] = "auto";
-  if (!field_source.empty()) cal.options["field_source"] = field_source;
-  io::CalibrationFile file;
-  file[which] = cal;
-  if (auto s = io::write_calibration(f.output, file); !s) return fail(s.error());
-  print_calibration_summary(*run, input);
-  if (!field_source.empty()) fmt::print(out_stream(), "  field from {}\n", field_source);
+  if (!result) return fail(result.error());
+  if (auto s = io::write_calibration(f.output, result->file); !s) return fail(s.error());
+  result->print_summary();
+  const Determination& final_judgement = result->judgement;
   if (final_judgement.determined) {
     fmt::print(out_stream(), "  determined\n");
   } else {
@@ -328,9 +322,11 @@ int run_live(LiveFlags& f, const CLI::App& app) {
   }
   fmt::print(out_stream(), "  written to {}\n", f.output);
   if (!f.exported.target.empty()) {
-    ExportRecording recording;
-    if (!f.save.empty()) recording.paths[static_cast<int>(which)] = f.save;
-    if (int status = run_export(file, f.exported, recording, f.output); status != kExitOk) return status;
+    // The export measures what it drops on the saved samples; a stream is not a file to read again.
+    if (f.save.empty()) result->recording = {};
+    if (int status = run_export(result->file, f.exported, result->recording, f.output); status != kExitOk) {
+      return status;
+    }
   }
   return f.until_determined && end != End::determined ? kExitNotDetermined : kExitOk;
 }

@@ -37,7 +37,7 @@ class LiveAccelerometer final : public LiveSensor {
 
   Sensor sensor() const override { return Sensor::accelerometer; }
   io::TextRowOptions row_options(const std::string& columns) const override {
-    return {setup_.name, columns, Sensor::accelerometer, true, io::time_limit(setup_.time_unit)};
+    return {setup_.name, columns, Sensor::accelerometer, {}, true, io::time_limit(setup_.time_unit)};
   }
   Status add(const io::TextRowReader& rows) override {
     if (!rows.has_time() && !(setup_.rate_hz > 0)) {
@@ -107,21 +107,17 @@ class LiveAccelerometer final : public LiveSensor {
     if (with_cloud) state.cloud = directions;
   }
 
-  Expected<CalibrationRun> finish(const std::string& input) override {
+  Expected<LiveResult> finish(const std::string& input) override {
     auto rec = recording(input);
     if (!rec) return rec.error();
     auto run = calibrate(*rec, Sensor::accelerometer, setup_.calibrate);
     if (!run) return Error{fmt::format("{}: {}", input, run.error().message)};
-    final_means_ = pose_means(run->detection);
     Calibration& cal = run->calibration;
     cal.options["min_static_s"] = fmt::format("{}", setup_.calibrate.still.min_static_s);
     cal.options["static_threshold"] = fmt::format("{}", setup_.calibrate.still.threshold_factor);
     if (auto finite = check_finite(cal); !finite) return finite.error();
-    return run;
-  }
-
-  Determination judge_final(const CalibrationRun& run) const override {
-    return judge_accel_determination(run, final_means_, history_, setup_.limits);
+    Determination judgement = judge_accel_determination(*run, pose_means(run->detection), history_, setup_.limits);
+    return single_sensor_result(std::move(*run), input, setup_.raw_unit, std::move(judgement));
   }
 
  private:
@@ -153,7 +149,6 @@ class LiveAccelerometer final : public LiveSensor {
   std::vector<double> x_;  // x y z per sample
   FitHistory history_;
   std::optional<StaticDetection> detection_;  // of the latest fit
-  std::vector<Eigen::Vector3d> final_means_;
 };
 
 }  // namespace

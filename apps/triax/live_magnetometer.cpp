@@ -42,13 +42,12 @@ class CloudSample {
 
 class LiveMagnetometer final : public LiveSensor {
  public:
-  LiveMagnetometer(std::string name, const MagCalibratorOptions& options, const FitOptions& fit,
-                   const DeterminationLimits& limits)
-      : name_(std::move(name)), calibrator_(options), fit_(fit), limits_(limits), history_(limits.settle_share) {}
+  explicit LiveMagnetometer(const LiveMagSetup& setup)
+      : setup_(setup), calibrator_(setup.options), history_(setup.limits.settle_share) {}
 
   Sensor sensor() const override { return Sensor::magnetometer; }
   io::TextRowOptions row_options(const std::string& columns) const override {
-    return {name_, columns, Sensor::magnetometer};
+    return {setup_.name, columns, Sensor::magnetometer};
   }
   Status add(const io::TextRowReader& rows) override {
     const Eigen::Vector3d& x = rows.row();
@@ -78,7 +77,7 @@ class LiveMagnetometer final : public LiveSensor {
     const Expected<CalibrationRun>& run = latest.run;
     const Expected<Calibration> fit =
         run ? Expected<Calibration>(run->calibration) : Expected<Calibration>(run.error());
-    auto d = judge_determination(fit, fitting_, history_, sphere(run ? &run->calibration : nullptr), limits_);
+    auto d = judge_determination(fit, fitting_, history_, sphere(run ? &run->calibration : nullptr), setup_.limits);
     if (run) history_.add(fitting_, run->calibration);
     return d;
   }
@@ -107,15 +106,22 @@ class LiveMagnetometer final : public LiveSensor {
     if (with_cloud) state.cloud = cloud_.directions(fit);
   }
 
-  Expected<CalibrationRun> finish(const std::string& input) override {
+  Expected<LiveResult> finish(const std::string& input) override {
     hand_over();
-    fitting_ = calibrator_.seen();
-    return mag_calibration_run(calibrator_.finish(), input, fit_);
-  }
-
-  Determination judge_final(const CalibrationRun& run) const override {
-    return judge_determination(run.calibration, fitting_, history_, calibrator_.coverage_under(run.calibration),
-                               limits_);
+    auto run = mag_calibration_run(calibrator_.finish(), input, setup_.fit);
+    if (!run) return run.error();
+    Determination judgement = judge_determination(run->calibration, calibrator_.seen(), history_,
+                                                  calibrator_.coverage_under(run->calibration), setup_.limits);
+    const std::string& field_source = setup_.field_source;
+    if (!field_source.empty()) run->calibration.options["field_source"] = field_source;
+    LiveResult result = single_sensor_result(std::move(*run), input, setup_.raw_unit, std::move(judgement));
+    if (!field_source.empty()) {
+      result.print_summary = [print = std::move(result.print_summary), field_source] {
+        print();
+        fmt::print(out_stream(), "  field from {}\n", field_source);
+      };
+    }
+    return result;
   }
 
  private:
@@ -130,10 +136,8 @@ class LiveMagnetometer final : public LiveSensor {
     return fit ? calibrator_.coverage_under(*fit) : calibrator_.running_coverage();
   }
 
-  std::string name_;
+  LiveMagSetup setup_;
   MagCalibrator calibrator_;
-  FitOptions fit_;
-  DeterminationLimits limits_;
   FitHistory history_;
   std::vector<double> block_;  // rows waiting for the calibrator, x y z each
   CloudSample cloud_;
@@ -142,9 +146,8 @@ class LiveMagnetometer final : public LiveSensor {
 
 }  // namespace
 
-std::unique_ptr<LiveSensor> live_magnetometer(const std::string& name, const MagCalibratorOptions& options,
-                                              const FitOptions& fit, const DeterminationLimits& limits) {
-  return std::make_unique<LiveMagnetometer>(name, options, fit, limits);
+std::unique_ptr<LiveSensor> live_magnetometer(const LiveMagSetup& setup) {
+  return std::make_unique<LiveMagnetometer>(setup);
 }
 
 }  // namespace triax::cli

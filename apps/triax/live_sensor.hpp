@@ -4,16 +4,20 @@
 // the same for every sensor.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <functional>
 #include <future>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "export_step.hpp"
 #include "live_view.hpp"
 #include "triax/core/expected.hpp"
 #include "triax/fit/calibrate.hpp"
 #include "triax/fit/mag_determination.hpp"
+#include "triax/io/calibration_json.hpp"
 #include "triax/io/text_rows.hpp"
 
 namespace triax::cli {
@@ -23,6 +27,15 @@ namespace triax::cli {
 struct LiveFit {
   Expected<CalibrationRun> run = Error{"no fit yet"};
   std::optional<StaticDetection> detection;
+};
+
+// What the session writes at its end: CAL.json's sections, the recording an export reads
+// the units from, the judgement, and what `calibrate` prints of it.
+struct LiveResult {
+  io::CalibrationFile file;
+  ExportRecording recording;
+  Determination judgement;
+  std::function<void()> print_summary;
 };
 
 class LiveSensor {
@@ -42,14 +55,25 @@ class LiveSensor {
   virtual void describe(LiveState& state, bool with_cloud) = 0;
   // The calibration on every sample, as `triax calibrate` gives it on `input` (the saved
   // samples, else the stream's name), with its options recorded, and its judgement.
-  virtual Expected<CalibrationRun> finish(const std::string& input) = 0;
-  virtual Determination judge_final(const CalibrationRun& run) const = 0;
+  virtual Expected<LiveResult> finish(const std::string& input) = 0;
 };
+
+// One sensor's calibration as CAL.json holds it after `triax calibrate` (the input, its
+// unit, the method asked for), and calibrate's summary of it.
+LiveResult single_sensor_result(CalibrationRun run, const std::string& input, const std::string& raw_unit,
+                                Determination judgement);
 
 // The magnetometer: the trusted calibration (fit/mag_calibrator) fed as rows arrive,
 // judged by fit/mag_determination; the same as `triax calibrate mag` at the end.
-std::unique_ptr<LiveSensor> live_magnetometer(const std::string& name, const MagCalibratorOptions& options,
-                                              const FitOptions& fit, const DeterminationLimits& limits);
+struct LiveMagSetup {
+  std::string name;  // the stream's
+  MagCalibratorOptions options;
+  FitOptions fit;
+  std::string field_source;  // where the field strength came from (empty: estimated)
+  std::string raw_unit;      // --mag-raw-unit
+  DeterminationLimits limits;
+};
+std::unique_ptr<LiveSensor> live_magnetometer(const LiveMagSetup& setup);
 
 // The accelerometer: the still poses of every sample so far (fit/calibrate), judged by
 // fit/accel_determination; the same as `triax calibrate accel` at the end. The rows need a
@@ -59,6 +83,7 @@ struct LiveAccelSetup {
   CalibrateOptions calibrate;
   io::TimeUnit time_unit = io::TimeUnit::s;
   double rate_hz = 0.0;
+  std::string raw_unit;  // --accel-raw-unit
   DeterminationLimits limits;
 };
 std::unique_ptr<LiveSensor> live_accelerometer(const LiveAccelSetup& setup);

@@ -64,7 +64,7 @@ Determination judge_accel_determination(const Expected<CalibrationRun>& run, con
   if (!(tilt <= limits.tilt_error_deg)) {
     d.lacking.push_back(fmt::format("predicted tilt error {:.3g} deg, above {:.3g} deg", tilt, limits.tilt_error_deg));
   }
-  if (auto l = settle_lacking(cal, means.size(), history, limits, "poses", method_of); !l.empty()) {
+  if (auto l = settle_lacking(cal, means.size(), history, limits, "poses", method_of, true); !l.empty()) {
     d.lacking.push_back(std::move(l));
   }
   d.determined = d.lacking.empty();

@@ -50,7 +50,7 @@ std::string magnetometer_model(const Calibration& fit) {
 
 std::string settle_lacking(const Calibration& fit, std::size_t count, const FitHistory& history,
                            const DeterminationLimits& limits, const char* units,
-                           std::string (*model_of)(const Calibration&)) {
+                           std::string (*model_of)(const Calibration&), bool units_unequal) {
   const FitHistory::Entry* before = history.earlier(count);
   if (before == nullptr || !fit.b_std) {
     return fmt::format("no fit yet on {:.0f} % of the {} or fewer, to see the rest leave it in place",
@@ -65,7 +65,7 @@ std::string settle_lacking(const Calibration& fit, std::size_t count, const FitH
   // poses, before every face was up).
   const double nested = static_cast<double>(count) / static_cast<double>(before->samples) - 1;
   Eigen::Vector3d explained = fit.b_std->array().square() * nested;
-  if (before->fit.b_std) {
+  if (units_unequal && before->fit.b_std) {
     explained = explained.cwiseMax(Eigen::Vector3d(before->fit.b_std->array().square() - fit.b_std->array().square()));
   }
   const Eigen::Vector3d ratios =
@@ -100,7 +100,7 @@ Determination judge_determination(const Expected<Calibration>& fit, std::size_t 
     d.lacking.push_back(fmt::format("predicted heading error {:.3g} deg, above {:.3g} deg", q->heading_error_deg,
                                     limits.heading_error_deg));
   }
-  if (auto l = settle_lacking(*fit, samples, history, limits, "samples", magnetometer_model); !l.empty()) {
+  if (auto l = settle_lacking(*fit, samples, history, limits, "samples", magnetometer_model, false); !l.empty()) {
     d.lacking.push_back(std::move(l));
   }
   d.determined = d.lacking.empty();

@@ -25,7 +25,12 @@ std::string binary_data(std::string_view line, std::uint32_t at) {
 
 }  // namespace
 
-TextRowReader::TextRowReader(TextRowOptions options) : options_(std::move(options)) { format_.path = options_.name; }
+TextRowReader::TextRowReader(TextRowOptions options) : options_(std::move(options)) {
+  format_.path = options_.name;
+  sensors_.push_back(options_.sensor);
+  sensors_.insert(sensors_.end(), options_.also.begin(), options_.also.end());
+  for (auto& v : row_) v.setZero();
+}
 
 LineOutcome TextRowReader::pass_over(std::string reason) {
   ++passed_over_;
@@ -67,13 +72,17 @@ LineOutcome TextRowReader::learn(std::string_view line) {
     return pass_over(fmt::format("a row under the header of line {}: {}", rejected_->line, rejected_->reason));
   }
   auto map = resolve_columns(format, options_.columns, options_.sensor);
-  if (!map || !(*map)[options_.sensor]) {
-    std::string reason = map ? missing_columns(format, options_.sensor).message : map.error().message;
+  const auto absent =
+      !map ? sensors_.end()
+           : std::find_if(sensors_.begin(), sensors_.end(), [&](Sensor s) { return !(*map)[s].has_value(); });
+  if (!map || absent != sensors_.end()) {
+    std::string reason = map ? missing_columns(format, *absent).message : map.error().message;
     if (!all_numbers) rejected_ = RejectedHeader{lines_, fields.size(), format.delimiter, reason};
     return pass_over(std::move(reason));
   }
   format_ = std::move(format);
-  columns_ = *(*map)[options_.sensor];
+  columns_.emplace();
+  for (Sensor s : sensors_) columns_->insert(columns_->end(), (*map)[s]->begin(), (*map)[s]->end());
   if (options_.time && map->time) time_column_ = *map->time;
   if (format_.has_header) {
     header_ = line;
@@ -85,8 +94,10 @@ LineOutcome TextRowReader::learn(std::string_view line) {
 std::vector<std::string> TextRowReader::field_names() const {
   std::vector<std::string> names;
   if (time_column_ >= 0) names.emplace_back("t");
-  const char p = column_prefix(options_.sensor);
-  for (const char axis : {'x', 'y', 'z'}) names.push_back(std::string{p, axis});
+  for (Sensor s : sensors_) {
+    const char p = column_prefix(s);
+    for (const char axis : {'x', 'y', 'z'}) names.push_back(std::string{p, axis});
+  }
   return names;
 }
 
@@ -101,9 +112,9 @@ LineOutcome TextRowReader::take_row(std::string_view line) {
                                  format_.names.size()));
   }
   row_fields_.clear();
-  std::vector<int> taken(columns_->begin(), columns_->end());
+  std::vector<int> taken = *columns_;
   if (time_column_ >= 0) taken.insert(taken.begin(), time_column_);
-  std::array<double, 4> values{};
+  std::array<double, 13> values{};
   for (std::size_t k = 0; k < taken.size(); ++k) {
     const auto column = static_cast<std::size_t>(taken[k]);
     const detail::Field& f = fields[column];
@@ -132,7 +143,10 @@ LineOutcome TextRowReader::take_row(std::string_view line) {
     last_time_ = t;
     time_ = t;
   }
-  row_ = Eigen::Vector3d(values[first], values[first + 1], values[first + 2]);
+  for (std::size_t k = 0; k < sensors_.size(); ++k) {
+    const std::size_t at = first + 3 * k;
+    row_[static_cast<int>(sensors_[k])] = Eigen::Vector3d(values[at], values[at + 1], values[at + 2]);
+  }
   ++rows_;
   reason_.clear();
   return LineOutcome::row;

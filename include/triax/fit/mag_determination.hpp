@@ -33,8 +33,8 @@ struct DeterminationLimits {
   double tilt_error_deg = 0.1;
   // The fit on n of the N samples differs from the fit on all N by sigma sqrt(N/n - 1) on
   // white noise (nested least squares; sigma the standard error on N), by
-  // sqrt(sigma_n^2 - sigma_N^2) in general: the offset's move, over the larger, at most this
-  // on every axis. The standard errors are the jackknife's, which
+  // sqrt(sigma_n^2 - sigma_N^2) in general (poses; see settle_lacking): the offset's move,
+  // over that, at most this on every axis. The standard errors are the jackknife's, which
   // include the drift of a real sensor.
   double settle_ratio = 3.5;
   double settle_share = 0.75;  // the earlier fit is on at most this share of the samples
@@ -69,9 +69,14 @@ class FitHistory {
 // What keeps `fit` (on `count` units: samples, or poses) from having settled: against the
 // latest fit in `history` on at most settle_share of them, `model_of` the same and the offset's
 // move within settle_ratio of what the noise explains. Empty when it has settled.
+// `units_unequal` (poses: the first ones, before every face was up, tell less than the later):
+// the spread is sqrt(sigma_n^2 - sigma_N^2) from the earlier fit's own errors where that is
+// larger. Not for samples: on the magnetometer's real recordings the jackknife's errors of an
+// early fit, larger than white, let it through too soon (QMC5883L filtered: determined at 9058
+// samples, 4.5 standard errors from the whole recording's offset; 2.9 without).
 std::string settle_lacking(const Calibration& fit, std::size_t count, const FitHistory& history,
                            const DeterminationLimits& limits, const char* units,
-                           std::string (*model_of)(const Calibration&));
+                           std::string (*model_of)(const Calibration&), bool units_unequal);
 
 // `fit`: MagCalibrator::finish on `samples` samples; `coverage`: the directions seen
 // (MagCalibrator::running_coverage); `history`: the fits before it.

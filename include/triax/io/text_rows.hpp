@@ -25,6 +25,7 @@ struct TextRowOptions {
   std::string name;                      // the stream's name, for the messages
   std::string columns;                   // explicit column spec, as LoadOptions::columns
   Sensor sensor = Sensor::magnetometer;  // required; gets generic x, y, z columns
+  std::vector<Sensor> also{};            // required besides (the IMU's gyroscope)
   // Take the time column too, where the format has one (rows whose time does not increase
   // are passed over, as the file reader refuses them), with the stamps' largest value.
   bool time = false;
@@ -46,13 +47,14 @@ class TextRowReader {
 
   bool has_format() const { return columns_.has_value(); }
   const TextFormat& format() const { return format_; }
-  const Eigen::Vector3d& row() const { return row_; }
+  const Eigen::Vector3d& row() const { return row_[static_cast<int>(options_.sensor)]; }
+  const Eigen::Vector3d& row(Sensor s) const { return row_[static_cast<int>(s)]; }
   // The row's time, in the stream's unit (with TextRowOptions::time, where the format has a
   // time column).
   bool has_time() const { return time_column_ >= 0; }
   double time() const { return time_; }
   // The fields taken, as received (views into the line given to feed): the time first where
-  // taken, then x, y, z; and their names as triax reads them back ("t", "mx", "my", "mz").
+  // taken, then x, y, z of each sensor; and their names as triax reads them back ("t", "mx", ...).
   const std::vector<std::string_view>& row_fields() const { return row_fields_; }
   std::vector<std::string> field_names() const;
   // Why the last line was passed over: "line 12: found 2 fields, expected 10".
@@ -71,9 +73,10 @@ class TextRowReader {
 
   TextRowOptions options_;
   TextFormat format_;
-  std::optional<std::array<int, 3>> columns_;  // the sensor's fields, once the format is known
-  int time_column_ = -1;                       // the time's field, where taken
-  std::string header_;                         // the header line, to know it when it comes again
+  std::vector<Sensor> sensors_;              // the sensor, then `also`
+  std::optional<std::vector<int>> columns_;  // their fields (x, y, z each), once the format is known
+  int time_column_ = -1;                     // the time's field, where taken
+  std::string header_;                       // the header line, to know it when it comes again
   // A header without the sensor's columns: the rows under it are not headerless x, y, z.
   struct RejectedHeader {
     std::uint64_t line;
@@ -82,7 +85,7 @@ class TextRowReader {
     std::string reason;
   };
   std::optional<RejectedHeader> rejected_;
-  Eigen::Vector3d row_ = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, 3> row_{};  // indexed by Sensor
   double time_ = 0.0;
   std::optional<double> last_time_;  // of the last row taken
   std::vector<std::string_view> row_fields_;
