@@ -59,6 +59,8 @@ add_library(triax_commands STATIC
   triax/live_magnetometer.cpp
   triax/live_accelerometer.cpp
   triax/live_sensor.cpp
+  triax/live_poses.cpp
+  triax/live_imu.cpp
   triax/live_server.cpp
   triax/live_page.cpp
   triax/cmd_calibrate_imu.cpp

@@ -134,6 +134,7 @@ triax_layer(fit
     fit/mag_calibrator.cpp
     fit/mag_determination.cpp
     fit/accel_determination.cpp
+    fit/imu_determination.cpp
     fit/gyro_bias.cpp
     fit/gyro_known_turns.cpp
     fit/calibrate.cpp

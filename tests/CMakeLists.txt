@@ -37,6 +37,7 @@ add_executable(triax_tests
   fit/mag_calibrator_test.cpp
   fit/mag_determination_test.cpp
   fit/accel_determination_test.cpp
+  fit/imu_determination_test.cpp
   fit/mag_planar_test.cpp
   fit/mag_real_data_test.cpp
   fit/imu_calibration_test.cpp

@@ -137,23 +137,22 @@ std::string end_text(End end, const LiveFlags& f, const std::string& source) {
   return "";
 }
 
-constexpr const char* kAccelGroup = "Accelerometer (live --sensor accel)";
+constexpr const char* kAccelGroup = "Accelerometer (live --sensor accel or imu)";
 constexpr const char* kMagGroup = "Magnetometer (auto and ml)";
+constexpr const char* kImuGroup = "IMU (live --sensor imu)";
 
 Status check_flags(const LiveFlags& f, const CLI::App& app) {
-  if (f.sensor != "mag" && f.sensor != "accel") {
-    return Error{
-        fmt::format("--sensor {}: expected mag or accel (the imu as a whole is calibrated from a recording: "
-                    "triax calibrate imu)",
-                    f.sensor)};
+  if (f.sensor != "mag" && f.sensor != "accel" && f.sensor != "imu") {
+    return Error{fmt::format("--sensor {}: expected mag, accel or imu", f.sensor)};
   }
-  // Each sensor's own flags: given for the other, they are refused rather than ignored.
-  const std::string other = f.sensor == "mag" ? kAccelGroup : kMagGroup;
+  // Each sensor's own flags: given for another, they are refused rather than ignored.
   for (const CLI::Option* option : app.get_options()) {
-    if (option->count() > 0 && option->get_group() == other) {
-      return Error{fmt::format("--{} applies to live --sensor {}", option->get_lnames().front(),
-                               f.sensor == "mag" ? "accel" : "mag")};
-    }
+    if (option->count() == 0) continue;
+    const std::string& group = option->get_group();
+    const std::string flag = "--" + option->get_lnames().front();
+    if (group == kMagGroup && f.sensor != "mag") return Error{flag + " applies to live --sensor mag"};
+    if (group == kAccelGroup && f.sensor == "mag") return Error{flag + " applies to live --sensor accel or imu"};
+    if (group == kImuGroup && f.sensor != "imu") return Error{flag + " applies to live --sensor imu"};
   }
   if (f.output.empty()) return Error{"live: -o CAL.json is required"};
   if (!(f.timeout_s > 0) || !std::isfinite(f.timeout_s)) {
@@ -173,6 +172,25 @@ Status check_flags(const LiveFlags& f, const CLI::App& app) {
 
 // The sensor's side of the session, from the flags.
 Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std::string& name) {
+  if (f.sensor == "imu") {
+    LiveImuSetup setup;
+    setup.name = name;
+    ImuRequest& r = setup.request;
+    r.in = f.in;
+    r.still = f.still;
+    r.gravity = f.gravity;
+    r.output = f.output;
+    r.exported = f.exported;
+    auto options = imu_options(r.imu, r.gravity, r.still, r.mag, r.mag_fit);
+    if (!options) return options.error();
+    setup.options = *options;
+    auto load = load_options(f.in, std::nullopt, {Sensor::accelerometer, Sensor::gyroscope});
+    if (!load) return load.error();
+    setup.time_unit = load->time_unit;
+    setup.rate_hz = load->rate_hz;
+    setup.limits = f.limits;
+    return live_imu(setup);
+  }
   if (f.sensor == "accel") {
     LiveAccelSetup setup;
     setup.name = name;
@@ -335,7 +353,7 @@ int run_live(LiveFlags& f, const CLI::App& app) {
 
 Command add_live_command(CLI::App& root) {
   auto f = std::make_shared<LiveFlags>();
-  CLI::App* app = root.add_subcommand("live", "Calibrate the magnetometer while the device is turned, from a stream");
+  CLI::App* app = root.add_subcommand("live", "Calibrate while the device is turned, from a stream");
   app->footer(
       "Reads lines as they arrive (any format triax calibrate reads, with or without a header), shows the sphere "
       "filling and where to turn next, and writes the same CAL.json as triax calibrate mag on the samples received.\n"
@@ -346,7 +364,8 @@ Command add_live_command(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--baud", f->baud, "Serial devices: the baud rate")->capture_default_str();
   app->add_option("-o,--output", f->output, "Write the calibration here (atomically, at the end)")->required();
-  app->add_option("--sensor", f->sensor, "The sensor calibrated: mag or accel")->capture_default_str();
+  app->add_option("--sensor", f->sensor, "mag, accel, or imu (the accelerometer and the gyroscope together)")
+      ->capture_default_str();
   app->add_option("--columns", f->in.columns,
                   "Name the columns: mx=N,my=N,mz=N, or t=N,ax=N,ay=N,az=N (1-based numbers or header names)");
   app->add_flag("--until-determined", f->until_determined,
@@ -385,6 +404,10 @@ Command add_live_command(CLI::App& root) {
   app->add_option("--time-unit", f->in.time_unit, "Unit of the time column: s, ms, us or ns")
       ->capture_default_str()
       ->group(kAccelGroup);
+  app->add_option("--max-rate-error", f->limits.rate_error,
+                  "Determined: the gyroscope's predicted rate error (worst axis, 1 sigma) at most this, relative")
+      ->capture_default_str()
+      ->group(kImuGroup);
   app->add_option("--max-tilt-error", f->limits.tilt_error_deg,
                   "Determined: the predicted tilt error (worst case over the six faces, 1 sigma) at most this, deg")
       ->capture_default_str()

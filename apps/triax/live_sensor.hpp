@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "calibrate_imu.hpp"
 #include "export_step.hpp"
 #include "live_view.hpp"
 #include "triax/core/expected.hpp"
@@ -25,8 +26,9 @@ namespace triax::cli {
 // A whole fit come back, with the still intervals it found where it looks for them (kept
 // when the fit itself fails: the poses so far are shown all the same).
 struct LiveFit {
-  Expected<CalibrationRun> run = Error{"no fit yet"};
+  Expected<CalibrationRun> run = Error{"no fit yet"};  // the IMU's: its accelerometer
   std::optional<StaticDetection> detection;
+  std::optional<ImuCalibration> imu;  // the IMU's whole calibration, when it calibrates
 };
 
 // What the session writes at its end: CAL.json's sections, the recording an export reads
@@ -87,5 +89,19 @@ struct LiveAccelSetup {
   DeterminationLimits limits;
 };
 std::unique_ptr<LiveSensor> live_accelerometer(const LiveAccelSetup& setup);
+
+// The IMU: the accelerometer's and the gyroscope's columns (and the time) of each row, every
+// sample kept; calibrate_imu on a copy (fit/imu_calibration), judged by fit/imu_determination;
+// the same as `triax calibrate imu` at the end. `request` as calibrate imu's, its input set at
+// the end.
+struct LiveImuSetup {
+  std::string name;
+  ImuRequest request;
+  ImuOptions options;
+  io::TimeUnit time_unit = io::TimeUnit::s;
+  double rate_hz = 0.0;
+  DeterminationLimits limits;
+};
+std::unique_ptr<LiveSensor> live_imu(const LiveImuSetup& setup);
 
 }  // namespace triax::cli

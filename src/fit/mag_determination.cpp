@@ -16,6 +16,9 @@ Status DeterminationLimits::validate() const {
   if (!(tilt_error_deg > 0) || !std::isfinite(tilt_error_deg)) {
     return Error{fmt::format("tilt error limit {} deg: expected a value > 0", tilt_error_deg)};
   }
+  if (!(rate_error > 0) || !std::isfinite(rate_error)) {
+    return Error{fmt::format("rate error limit {}: expected a relative error > 0", rate_error)};
+  }
   if (!(settle_ratio > 0) || !std::isfinite(settle_ratio)) {
     return Error{fmt::format("settling limit {}: expected a ratio to the noise > 0", settle_ratio)};
   }

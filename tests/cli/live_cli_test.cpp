@@ -178,8 +178,8 @@ TEST(LiveCli, BadInputIsRefused) {
   std::string out;
   EXPECT_EQ(run(fmt::format("{} live --input {} -o {}", kTriax, dir.file("absent"), dir.file("c.json")), &out), 2);
   EXPECT_NE(out.find(dir.file("absent") + ": cannot open: No such file or directory"), std::string::npos) << out;
-  EXPECT_EQ(run(fmt::format("{} live --sensor imu -o {} < /dev/null", kTriax, dir.file("c.json")), &out), 2);
-  EXPECT_NE(out.find("--sensor imu: expected mag or accel"), std::string::npos) << out;
+  EXPECT_EQ(run(fmt::format("{} live --sensor gyro -o {} < /dev/null", kTriax, dir.file("c.json")), &out), 2);
+  EXPECT_NE(out.find("--sensor gyro: expected mag, accel or imu"), std::string::npos) << out;
   std::string accel = "ax,ay,az\n";
   for (int i = 0; i < 200; ++i) accel += "ax,ay,az\n";
   const auto a = dir.write("accel.csv", accel);
@@ -440,7 +440,12 @@ TEST(LiveCli, AccelBadInputIsRefused) {
             2);
   EXPECT_NE(out.find("--field applies to live --sensor mag"), std::string::npos) << out;
   EXPECT_EQ(run(fmt::format("{} live --gravity 9.81 -o {} < {}", kTriax, dir.file("c.json"), no_time), &out), 2);
-  EXPECT_NE(out.find("--gravity applies to live --sensor accel"), std::string::npos) << out;
+  EXPECT_NE(out.find("--gravity applies to live --sensor accel or imu"), std::string::npos) << out;
+  EXPECT_EQ(
+      run(fmt::format("{} live --sensor accel --max-rate-error 0.01 -o {} < {}", kTriax, dir.file("c.json"), no_time),
+          &out),
+      2);
+  EXPECT_NE(out.find("--max-rate-error applies to live --sensor imu"), std::string::npos) << out;
   // A clock that goes back (a board restarted) passes its rows over, counted.
   const auto back = dir.write("back.csv", "t,ax,ay,az\n0.00,0,0,1\n0.01,0,0,1\n0.005,0,0,1\n0.02,0,0,1\n");
   EXPECT_EQ(run(fmt::format("{} live --sensor accel -o {} < {}", kTriax, dir.file("c.json"), back), &out), 2);
@@ -449,6 +454,31 @@ TEST(LiveCli, AccelBadInputIsRefused) {
             std::string::npos)
       << out;
   EXPECT_FALSE(std::filesystem::exists(dir.file("c.json")));
+}
+
+// The IMU's: the scenario (30 s rest, 36 poses joined by turns) streamed at 4000 rows
+// a second stops once the accelerometer and the gyroscope are determined, before the
+// recording ends, with calibrate imu's CAL.json on the rows it saved.
+TEST(LiveCli, ImuStopsOnceDeterminedWithCalibrateImusResult) {
+  TempDir dir;
+  const auto rec = dir.file("imu.csv");
+  ASSERT_EQ(run(fmt::format("{} simulate imu --seed 3 --sensors accel,gyro -o {}", kTriax, rec)), 0);
+  const auto fifo = make_fifo(dir), cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  PacedWriter writer(fifo, test::read_text(rec), 4000, false);
+  std::string out;
+  ASSERT_EQ(
+      run(fmt::format("{} live --sensor imu --input {} --until-determined --save {} -o {}", kTriax, fifo, saved, cal),
+          &out),
+      0)
+      << out;
+  writer.release();
+  EXPECT_NE(out.find("live: the model is determined"), std::string::npos) << out;
+  EXPECT_NE(out.find(", gyroscope rate error "), std::string::npos) << out;
+  EXPECT_LT(lines_of(saved), lines_of(rec)) << "it stopped once determined";
+  EXPECT_EQ(test::read_text(saved).substr(0, 20), "t,ax,ay,az,gx,gy,gz\n");
+  const auto again = dir.file("again.json");
+  ASSERT_EQ(run(fmt::format("{} calibrate imu {} -o {}", kTriax, saved, again), &out), 0) << out;
+  EXPECT_EQ(test::read_text(cal), test::read_text(again));
 }
 
 }  // namespace

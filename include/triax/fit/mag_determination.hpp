@@ -31,6 +31,10 @@ struct DeterminationLimits {
   // 0.1 deg: the whole Xsens MTi recording of 38 poses predicts 0.061 deg; the MPU-6050's 10
   // poses 2.8 deg.
   double tilt_error_deg = 0.1;
+  // The IMU (fit/imu_determination): the gyroscope's predicted rate error, worst case over
+  // rotations about its three axes, one sigma, relative, at most. 0.5 %: the whole Xsens MTi
+  // recording (37 turns) predicts 0.22 %.
+  double rate_error = 0.005;
   // The fit on n of the N samples differs from the fit on all N by sigma sqrt(N/n - 1) on
   // white noise (nested least squares; sigma the standard error on N), by
   // sqrt(sigma_n^2 - sigma_N^2) in general (poses; see settle_lacking): the offset's move,
