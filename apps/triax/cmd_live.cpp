@@ -37,6 +37,7 @@ struct LiveFlags {
   int baud = 115200;
   std::string output;
   std::string sensor = "mag";
+  std::string format = "auto";
   InputFlags in;  // --columns, and the accelerometer's --rate and --time-unit
   bool until_determined = false;
   double timeout_s = 10.0;
@@ -224,6 +225,8 @@ Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std:
 int run_live(LiveFlags& f, const CLI::App& app) {
   if (auto s = check_flags(f, app); !s) return fail(s.error());
   if (auto s = f.limits.validate(); !s) return fail(s.error());
+  const auto delimiter = io::delimiter_from_format(f.format);
+  if (!delimiter) return fail(delimiter.error());
   auto source = LineSource::open(f.input, f.baud);
   if (!source) return fail(source.error());
   const std::string name = (*source)->name();
@@ -243,7 +246,9 @@ int run_live(LiveFlags& f, const CLI::App& app) {
   }
   auto last_push = std::chrono::steady_clock::now();
   InterruptGuard interrupts;
-  io::TextRowReader reader(sensor.row_options(f.in.columns));
+  io::TextRowOptions row_options = sensor.row_options(f.in.columns);
+  row_options.delimiter = *delimiter;
+  io::TextRowReader reader(row_options);
   LiveView view(err_stream(), stderr_is_terminal());
   LiveState state;
   state.source = name;
@@ -356,15 +361,21 @@ Command add_live_command(CLI::App& root) {
   CLI::App* app = root.add_subcommand("live", "Calibrate while the device is turned, from a stream");
   app->footer(
       "Reads lines as they arrive (any format triax calibrate reads, with or without a header), shows the sphere "
-      "filling and where to turn next, and writes the same CAL.json as triax calibrate mag on the samples received.\n"
+      "filling (the magnetometer's field directions, or the still poses' gravity) and what to do next, and writes the "
+      "same CAL.json as triax calibrate mag, accel or imu on the samples received.\n"
       "Example: triax live --input /dev/ttyUSB0 --baud 115200 -o cal.json --until-determined --save rec.csv\n"
       "         my_logger | triax live -o cal.json --columns mx=5,my=6,mz=7\n"
+      "         triax live --sensor imu --input /dev/ttyACM0 --gravity 9.80665 -o imu.json --until-determined\n"
       "Exit status: 0 written; 2 bad input or no calibration; 3 written, but --until-determined was not reached.");
   app->add_option("--input", f->input, "A serial device, a FIFO, a file being written, or - (standard input)")
       ->capture_default_str();
   app->add_option("--baud", f->baud, "Serial devices: the baud rate")->capture_default_str();
   app->add_option("-o,--output", f->output, "Write the calibration here (atomically, at the end)")->required();
   app->add_option("--sensor", f->sensor, "mag, accel, or imu (the accelerometer and the gyroscope together)")
+      ->capture_default_str();
+  app->add_option("--format", f->format,
+                  "The lines' delimiter: auto (found from the first line naming the columns), csv, semicolon, tsv "
+                  "or whitespace")
       ->capture_default_str();
   app->add_option("--columns", f->in.columns,
                   "Name the columns: mx=N,my=N,mz=N, or t=N,ax=N,ay=N,az=N (1-based numbers or header names)");

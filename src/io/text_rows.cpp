@@ -25,6 +25,15 @@ std::string binary_data(std::string_view line, std::uint32_t at) {
 
 }  // namespace
 
+Expected<std::optional<Delimiter>> delimiter_from_format(std::string_view format) {
+  if (format == "auto") return std::optional<Delimiter>{};
+  if (format == "csv") return std::optional<Delimiter>{Delimiter::comma};
+  if (format == "semicolon") return std::optional<Delimiter>{Delimiter::semicolon};
+  if (format == "tsv") return std::optional<Delimiter>{Delimiter::tab};
+  if (format == "whitespace") return std::optional<Delimiter>{Delimiter::whitespace};
+  return Error{fmt::format("--format {}: expected auto, csv, semicolon, tsv or whitespace", format)};
+}
+
 TextRowReader::TextRowReader(TextRowOptions options) : options_(std::move(options)) {
   format_.path = options_.name;
   sensors_.push_back(options_.sensor);
@@ -53,7 +62,7 @@ LineOutcome TextRowReader::feed(std::string_view line) {
 LineOutcome TextRowReader::learn(std::string_view line) {
   std::vector<detail::Field> fields;
   TextFormat format = format_;
-  format.delimiter = detail::detect_delimiter(line);
+  format.delimiter = options_.delimiter ? *options_.delimiter : detail::detect_delimiter(line);
   if (auto bad = detail::split_fields(line, format.delimiter, fields)) {
     return pass_over(binary_data(line, *bad));
   }

@@ -180,6 +180,8 @@ TEST(LiveCli, BadInputIsRefused) {
   EXPECT_NE(out.find(dir.file("absent") + ": cannot open: No such file or directory"), std::string::npos) << out;
   EXPECT_EQ(run(fmt::format("{} live --sensor gyro -o {} < /dev/null", kTriax, dir.file("c.json")), &out), 2);
   EXPECT_NE(out.find("--sensor gyro: expected mag, accel or imu"), std::string::npos) << out;
+  EXPECT_EQ(run(fmt::format("{} live --format json -o {} < /dev/null", kTriax, dir.file("c.json")), &out), 2);
+  EXPECT_NE(out.find("--format json: expected auto, csv, semicolon, tsv or whitespace"), std::string::npos) << out;
   std::string accel = "ax,ay,az\n";
   for (int i = 0; i < 200; ++i) accel += "ax,ay,az\n";
   const auto a = dir.write("accel.csv", accel);

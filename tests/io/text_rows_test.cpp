@@ -152,5 +152,26 @@ TEST(TextRows, ValuesAreTheFileReadersToTheBit) {
   }
 }
 
+// --format fixes the delimiter: a space-separated line is then one field, not three.
+TEST(TextRows, AFormatGivenFixesTheDelimiter) {
+  auto csv = delimiter_from_format("csv");
+  ASSERT_TRUE(csv && *csv);
+  TextRowOptions o{"port", "", Sensor::magnetometer};
+  o.delimiter = **csv;
+  TextRowReader r(o);
+  EXPECT_EQ(r.feed("12 34 56"), LineOutcome::passed_over);
+  EXPECT_FALSE(r.has_format());
+  EXPECT_EQ(r.feed("12,34,56"), LineOutcome::row);
+  EXPECT_EQ(r.row(), Eigen::Vector3d(12, 34, 56));
+  TextRowReader a({"port", "", Sensor::magnetometer});
+  EXPECT_EQ(a.feed("12 34 56"), LineOutcome::row);
+  auto automatic = delimiter_from_format("auto");
+  ASSERT_TRUE(automatic);
+  EXPECT_FALSE(automatic->has_value());
+  auto bad = delimiter_from_format("json");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().message, "--format json: expected auto, csv, semicolon, tsv or whitespace");
+}
+
 }  // namespace
 }  // namespace triax::io

@@ -30,6 +30,8 @@ struct TextRowOptions {
   // are passed over, as the file reader refuses them), with the stamps' largest value.
   bool time = false;
   double time_limit = 0;  // > 0: a stamp beyond +-this is passed over
+  // The fields' delimiter, where known (--format); else each line learning the format finds it.
+  std::optional<Delimiter> delimiter{};
 };
 
 enum class LineOutcome {
@@ -37,6 +39,10 @@ enum class LineOutcome {
   format,       // a header: the format is learnt from it
   passed_over,  // reason() says why (blank lines and comments are passed over silently)
 };
+
+// --format's names: csv (commas), semicolon, tsv (tabs), whitespace, or auto (nullopt:
+// found from the line); an Error for anything else.
+Expected<std::optional<Delimiter>> delimiter_from_format(std::string_view format);
 
 class TextRowReader {
  public:
