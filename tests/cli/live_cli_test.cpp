@@ -97,25 +97,39 @@ class PacedWriter {
   std::thread thread_;
 };
 
-// The acceptance test: fed at 2000 samples a second, it stops once determined, long before
-// the recording ends, and its CAL.json is calibrate mag's on the samples it saved.
-TEST(LiveCli, StopsOnceDeterminedWithCalibrateMagsResult) {
-  TempDir dir;
-  const auto rec = simulate_tumble(dir, "tumble", 3);
-  const auto fifo = make_fifo(dir), cal = dir.file("live.json"), saved = dir.file("saved.csv");
-  PacedWriter writer(fifo, test::read_text(rec), 2000, false);
+// `rec` streamed into `triax live --sensor SENSOR --until-determined` through a FIFO at
+// `rate` rows a second: it must stop determined (exit 0) before the recording ends, and its
+// CAL.json (`cal`) be calibrate SENSOR's on the rows it saved (`saved`). Its output.
+std::string live_until_determined(const TempDir& dir, const std::string& sensor, const std::string& rec, int rate,
+                                  const std::string& cal, const std::string& saved) {
+  const auto fifo = make_fifo(dir);
+  PacedWriter writer(fifo, test::read_text(rec), rate, false);
   std::string out;
-  ASSERT_EQ(run(fmt::format("{} live --input {} --until-determined --save {} -o {}", kTriax, fifo, saved, cal), &out),
+  EXPECT_EQ(run(fmt::format("{} live --sensor {} --input {} --until-determined --save {} -o {}", kTriax, sensor, fifo,
+                            saved, cal),
+                &out),
             0)
       << out;
   writer.release();
   EXPECT_NE(out.find("live: the model is determined"), std::string::npos) << out;
   EXPECT_NE(out.find("\n  determined\n"), std::string::npos) << out;
-  EXPECT_LT(lines_of(saved), lines_of(rec) / 2) << "it stopped once determined";
-  EXPECT_GT(lines_of(saved), 1000u);
+  EXPECT_LT(lines_of(saved), lines_of(rec)) << "it stopped once determined";
   const auto again = dir.file("again.json");
-  ASSERT_EQ(run(fmt::format("{} calibrate mag {} -o {}", kTriax, saved, again), &out), 0) << out;
+  std::string calibrated;
+  EXPECT_EQ(run(fmt::format("{} calibrate {} {} -o {}", kTriax, sensor, saved, again), &calibrated), 0) << calibrated;
   EXPECT_EQ(test::read_text(cal), test::read_text(again));
+  return out;
+}
+
+// The acceptance test: fed at 2000 samples a second, it stops once determined, long before
+// the recording ends, and its CAL.json is calibrate mag's on the samples it saved.
+TEST(LiveCli, StopsOnceDeterminedWithCalibrateMagsResult) {
+  TempDir dir;
+  const auto rec = simulate_tumble(dir, "tumble", 3);
+  const auto cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  live_until_determined(dir, "mag", rec, 2000, cal, saved);
+  EXPECT_LT(lines_of(saved), lines_of(rec) / 2) << "it stopped once determined, long before the end";
+  EXPECT_GT(lines_of(saved), 1000u);
 }
 
 TEST(LiveCli, AMissingHemisphereIsNeverDeterminedAndNamed) {
@@ -368,25 +382,12 @@ std::string simulate_poses(const TempDir& dir, const std::string& name, int seed
 TEST(LiveCli, AccelStopsOnceDeterminedWithCalibrateAccelsResult) {
   TempDir dir;
   const auto rec = simulate_poses(dir, "poses", 11);
-  const auto fifo = make_fifo(dir), cal = dir.file("live.json"), saved = dir.file("saved.csv");
-  PacedWriter writer(fifo, test::read_text(rec), 2000, false);
-  std::string out;
-  ASSERT_EQ(
-      run(fmt::format("{} live --sensor accel --input {} --until-determined --save {} -o {}", kTriax, fifo, saved, cal),
-          &out),
-      0)
-      << out;
-  writer.release();
-  EXPECT_NE(out.find("live: the model is determined"), std::string::npos) << out;
-  EXPECT_NE(out.find("\n  determined\n"), std::string::npos) << out;
-  EXPECT_LT(lines_of(saved), lines_of(rec)) << "it stopped once determined";
+  const auto cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  const std::string out = live_until_determined(dir, "accel", rec, 2000, cal, saved);
   // The progress lines (not a terminal): the poses, the fit and what is lacking.
   EXPECT_NE(out.find(" still poses, method norm, tilt error "), std::string::npos) << out;
   EXPECT_NE(out.find("not yet: no still pose with "), std::string::npos) << out;
   EXPECT_EQ(test::read_text(saved).substr(0, 12), "t,ax,ay,az\n0");
-  const auto again = dir.file("again.json");
-  ASSERT_EQ(run(fmt::format("{} calibrate accel {} -o {}", kTriax, saved, again), &out), 0) << out;
-  EXPECT_EQ(test::read_text(cal), test::read_text(again));
   auto got = io::read_calibration(cal);
   auto truth = io::read_calibration(dir.file("poses.truth.json"));
   ASSERT_TRUE(got && truth);
@@ -465,22 +466,10 @@ TEST(LiveCli, ImuStopsOnceDeterminedWithCalibrateImusResult) {
   TempDir dir;
   const auto rec = dir.file("imu.csv");
   ASSERT_EQ(run(fmt::format("{} simulate imu --seed 3 --sensors accel,gyro -o {}", kTriax, rec)), 0);
-  const auto fifo = make_fifo(dir), cal = dir.file("live.json"), saved = dir.file("saved.csv");
-  PacedWriter writer(fifo, test::read_text(rec), 4000, false);
-  std::string out;
-  ASSERT_EQ(
-      run(fmt::format("{} live --sensor imu --input {} --until-determined --save {} -o {}", kTriax, fifo, saved, cal),
-          &out),
-      0)
-      << out;
-  writer.release();
-  EXPECT_NE(out.find("live: the model is determined"), std::string::npos) << out;
+  const auto cal = dir.file("live.json"), saved = dir.file("saved.csv");
+  const std::string out = live_until_determined(dir, "imu", rec, 4000, cal, saved);
   EXPECT_NE(out.find(", gyroscope rate error "), std::string::npos) << out;
-  EXPECT_LT(lines_of(saved), lines_of(rec)) << "it stopped once determined";
   EXPECT_EQ(test::read_text(saved).substr(0, 20), "t,ax,ay,az,gx,gy,gz\n");
-  const auto again = dir.file("again.json");
-  ASSERT_EQ(run(fmt::format("{} calibrate imu {} -o {}", kTriax, saved, again), &out), 0) << out;
-  EXPECT_EQ(test::read_text(cal), test::read_text(again));
 }
 
 }  // namespace
