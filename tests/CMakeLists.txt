@@ -90,6 +90,7 @@ function(triax_browser_test name script)
 endfunction()
 triax_browser_test(browser_report report.test.mjs $<TARGET_FILE:triax_cli> ${PROJECT_BINARY_DIR}/test-artifacts)
 triax_browser_test(browser_live live.test.mjs $<TARGET_FILE:triax_cli> ${PROJECT_BINARY_DIR}/test-artifacts)
+triax_browser_test(browser_live_poses live_poses.test.mjs $<TARGET_FILE:triax_cli> ${PROJECT_BINARY_DIR}/test-artifacts)
 
 # The layers hold: quality's include path reaches its own headers and not fit's.
 add_test(NAME layers_refuse_upward_includes

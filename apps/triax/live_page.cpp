@@ -50,7 +50,8 @@ function drawCloud(points) {
     g.strokeStyle = "#ccc";
     g.beginPath(); g.arc(cx, cy, r, 0, 2 * Math.PI); g.stroke();
     g.fillStyle = "rgba(31, 119, 180, 0.5)";
-    for (const p of points) g.fillRect(cx + r * p[i] - 1, cy - r * p[j] - 1, 2, 2);
+    const size = points.length < 200 ? 6 : 2;  // a few still poses, or a cloud of samples
+    for (const p of points) g.fillRect(cx + r * p[i] - size / 2, cy - r * p[j] - size / 2, size, size);
   });
 }
 function drawMap(rows) {

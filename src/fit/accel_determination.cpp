@@ -68,6 +68,7 @@ Determination judge_accel_determination(const Expected<CalibrationRun>& run, con
     d.lacking.push_back(std::move(l));
   }
   d.determined = d.lacking.empty();
+  if (d.determined) d.advice.clear();  // nothing more to hold
   return d;
 }
 

@@ -56,6 +56,7 @@ Determination judge_imu_determination(const Expected<ImuCalibration>& imu, const
     }
   }
   d.determined = d.lacking.empty();
+  if (d.determined) d.advice.clear();
   return d;
 }
 

@@ -6,11 +6,12 @@
 // triax live with CAL.json written. Screenshots of both states are saved as artefacts.
 //
 //   node live.test.mjs TRIAX_BINARY ARTEFACT_DIR
-import { execFileSync, spawn } from "node:child_process";
+import { execFileSync } from "node:child_process";
 import fs from "node:fs";
 import path from "node:path";
 
 import { launch } from "./open_page.mjs";
+import { fifoWriter, inkedCanvases, startLive } from "./live_session.mjs";
 
 const [triax, artefacts] = process.argv.slice(2);
 if (!triax || !artefacts) {
@@ -38,36 +39,11 @@ const upper = rows.filter((line) => {
 });
 execFileSync("mkfifo", [fifo]);
 
-const live = spawn(triax, ["live", "--input", fifo, "-o", cal, "--serve", "0", "--quiet"], {
-  stdio: ["ignore", "pipe", "pipe"] });
-let said = "";
-live.stdout.on("data", (d) => (said += d));
-live.stderr.on("data", (d) => (said += d));
-const exited = new Promise((resolve) => live.on("exit", (code, signal) => resolve({ code, signal })));
-const deadline = Date.now() + 30000;
-while (!/serving http:\/\/127\.0\.0\.1:(\d+)\//.test(said) && Date.now() < deadline) {
-  await new Promise((r) => setTimeout(r, 50));
-}
-const port = (said.match(/serving http:\/\/127\.0\.0\.1:(\d+)\//) || [])[1];
-if (!port) {
-  console.error("FAILED: triax live did not say where it serves:\n" + said);
-  process.exit(1);
-}
-
-// The writer: lines at `perSecond`, in chunks of 1/100 s.
-const stream = fs.createWriteStream(fifo);
-async function write(batch, perSecond) {
-  const chunk = Math.max(1, Math.round(perSecond / 100));
-  for (let i = 0; i < batch.length; i += chunk) {
-    if (!stream.write(batch.slice(i, i + chunk).join("\n") + "\n")) {
-      await new Promise((r) => stream.once("drain", r));
-    }
-    await new Promise((r) => setTimeout(r, 10));
-  }
-}
+const session = await startLive(triax, ["--input", fifo, "-o", cal]);
+const { stream, write } = fifoWriter(fifo);
 
 const { browser, page, errors } = await launch();
-await page.goto(`http://127.0.0.1:${port}/`);
+await page.goto(`http://127.0.0.1:${session.port}/`);
 const updatesAtStart = await page.evaluate(() => window.triaxUpdates || 0);
 
 // 1. The upper hemisphere only: the gap, and where to turn.
@@ -100,23 +76,18 @@ try {
   failures.push("the page never said determined: " +
                 JSON.stringify(await page.evaluate(() => window.triaxLive && { ...window.triaxLive, cloud: [] })));
 }
-const drawn = await page.evaluate(() => [...document.querySelectorAll("canvas")].map((c) => {
-  const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
-  let inked = 0;
-  for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0) inked++;
-  return { id: c.id, inked };
-}));
+const drawn = await inkedCanvases(page);
 for (const c of drawn) check(c.inked > 1000, `canvas ${c.id} is nearly blank (${c.inked} pixels)`);
 await page.screenshot({ path: path.join(artefacts, "live-determined.png"), fullPage: true });
 await browser.close();
 check(errors.length === 0, "console errors: " + errors.join("; "));
 
 // Ctrl-C: the best fit so far, written.
-live.kill("SIGINT");
-const { code } = await exited;
+session.live.kill("SIGINT");
+const { code } = await session.exited;
 stream.destroy();
-check(code === 0, `triax live exited with ${code} after Ctrl-C:\n${said}`);
-check(/live: interrupted: /.test(said), "no 'interrupted' in what triax live said:\n" + said);
+check(code === 0, `triax live exited with ${code} after Ctrl-C:\n${session.said}`);
+check(/live: interrupted: /.test(session.said), "no 'interrupted' in what triax live said:\n" + session.said);
 check(fs.existsSync(cal), "no CAL.json after Ctrl-C");
 
 if (failures.length) {

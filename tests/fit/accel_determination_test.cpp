@@ -86,6 +86,7 @@ TEST(AccelDetermination, ThirtyRandomPosesBecomeDeterminedWhereTheTruthIs) {
   }
   ASSERT_NE(when, nullptr) << judged.back().determination.lacking.front();
   EXPECT_GE(when->poses, 12u) << "the settling check needs a fit on 3/4 of the poses, and the norm fit 9";
+  EXPECT_TRUE(when->determination.advice.empty()) << "nothing more to hold: " << when->determination.advice;
   const Calibration& cal = when->run->calibration;
   EXPECT_LE(predicted_tilt_error_deg(cal), DeterminationLimits{}.tilt_error_deg);
   // Four standard errors: beyond that, one in 16000 per parameter.

@@ -28,9 +28,9 @@ double predicted_tilt_error_deg(const Calibration& cal);
 // are there, or to hold still when there is none.
 std::string pose_advice(const std::vector<Eigen::Vector3d>& means);
 
-// `run`: fit/calibrate of the accelerometer on the samples so far; `means`: the mean
-// readings of the still poses found in them (known when the fit fails too); `history`: the
-// fits before it, each on the poses it found.
+// The advice is empty once determined. `run`: fit/calibrate of the accelerometer on the samples so far; `means`: the
+// mean readings of the still poses found in them (known when the fit fails too); `history`: the fits before it, each on
+// the poses it found.
 Determination judge_accel_determination(const Expected<CalibrationRun>& run, const std::vector<Eigen::Vector3d>& means,
                                         const FitHistory& history, const DeterminationLimits& limits);
 
