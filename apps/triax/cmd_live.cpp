@@ -226,7 +226,7 @@ int run_live(LiveFlags& f, const CLI::App& app) {
   if (auto s = check_flags(f, app); !s) return fail(s.error());
   if (auto s = f.limits.validate(); !s) return fail(s.error());
   const auto delimiter = io::delimiter_from_format(f.format);
-  if (!delimiter) return fail(delimiter.error());
+  if (!delimiter) return fail(Error{"--format " + delimiter.error().message});
   auto source = LineSource::open(f.input, f.baud);
   if (!source) return fail(source.error());
   const std::string name = (*source)->name();
@@ -248,6 +248,7 @@ int run_live(LiveFlags& f, const CLI::App& app) {
   InterruptGuard interrupts;
   io::TextRowOptions row_options = sensor.row_options(f.in.columns);
   row_options.delimiter = *delimiter;
+  if (auto s = row_options.validate(); !s) return fail(s.error());
   io::TextRowReader reader(row_options);
   LiveView view(err_stream(), stderr_is_terminal());
   LiveState state;

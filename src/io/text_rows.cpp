@@ -31,7 +31,20 @@ Expected<std::optional<Delimiter>> delimiter_from_format(std::string_view format
   if (format == "semicolon") return std::optional<Delimiter>{Delimiter::semicolon};
   if (format == "tsv") return std::optional<Delimiter>{Delimiter::tab};
   if (format == "whitespace") return std::optional<Delimiter>{Delimiter::whitespace};
-  return Error{fmt::format("--format {}: expected auto, csv, semicolon, tsv or whitespace", format)};
+  return Error{fmt::format("{}: expected auto, csv, semicolon, tsv or whitespace", format)};
+}
+
+Status TextRowOptions::validate() const {
+  if (!(time_limit >= 0) || !std::isfinite(time_limit)) {
+    return Error{fmt::format("time limit {}: expected a finite value >= 0 (0: none)", time_limit)};
+  }
+  for (std::size_t k = 0; k < also.size(); ++k) {
+    if (also[k] == sensor || std::find(also.begin(), also.begin() + static_cast<std::ptrdiff_t>(k), also[k]) !=
+                                 also.begin() + static_cast<std::ptrdiff_t>(k)) {
+      return Error{fmt::format("the {} is asked for twice", to_string(also[k]))};
+    }
+  }
+  return Ok{};
 }
 
 TextRowReader::TextRowReader(TextRowOptions options) : options_(std::move(options)) {

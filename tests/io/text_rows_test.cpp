@@ -170,7 +170,22 @@ TEST(TextRows, AFormatGivenFixesTheDelimiter) {
   EXPECT_FALSE(automatic->has_value());
   auto bad = delimiter_from_format("json");
   ASSERT_FALSE(bad);
-  EXPECT_EQ(bad.error().message, "--format json: expected auto, csv, semicolon, tsv or whitespace");
+  EXPECT_EQ(bad.error().message, "json: expected auto, csv, semicolon, tsv or whitespace");
+}
+
+TEST(TextRows, OptionsOutOfRangeAreRefused) {
+  EXPECT_TRUE(TextRowOptions{}.validate());
+  TextRowOptions o{"port", "", Sensor::accelerometer, {Sensor::gyroscope}};
+  EXPECT_TRUE(o.validate());
+  o.also = {Sensor::accelerometer};
+  EXPECT_EQ(o.validate().error().message, "the accelerometer is asked for twice");
+  o.also = {Sensor::gyroscope, Sensor::gyroscope};
+  EXPECT_EQ(o.validate().error().message, "the gyroscope is asked for twice");
+  o.also.clear();
+  o.time_limit = -1;
+  EXPECT_FALSE(o.validate());
+  o.time_limit = NAN;
+  EXPECT_FALSE(o.validate());
 }
 
 }  // namespace

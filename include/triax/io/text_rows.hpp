@@ -32,6 +32,9 @@ struct TextRowOptions {
   double time_limit = 0;  // > 0: a stamp beyond +-this is passed over
   // The fields' delimiter, where known (--format); else each line learning the format finds it.
   std::optional<Delimiter> delimiter{};
+
+  // A finite time_limit >= 0; `also` without the sensor or a sensor twice.
+  Status validate() const;
 };
 
 enum class LineOutcome {
@@ -40,12 +43,13 @@ enum class LineOutcome {
   passed_over,  // reason() says why (blank lines and comments are passed over silently)
 };
 
-// --format's names: csv (commas), semicolon, tsv (tabs), whitespace, or auto (nullopt:
-// found from the line); an Error for anything else.
+// A delimiter's name: csv (commas), semicolon, tsv (tabs), whitespace, or auto (nullopt:
+// found from the line); an Error for anything else ("json: expected auto, csv, ...").
 Expected<std::optional<Delimiter>> delimiter_from_format(std::string_view format);
 
 class TextRowReader {
  public:
+  // `options` valid (TextRowOptions::validate).
   explicit TextRowReader(TextRowOptions options);
 
   // One line, without its '\n' (a '\r' before it is ignored).
