@@ -2,14 +2,22 @@
 # Fresh machine to test results: install, build everything, run every test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Each step's time, so that a slow run says where it went.
+step() { echo "== test.sh: $1 (at ${SECONDS} s)"; }
+step "installing"
 bash scripts/install-deps.sh
 # playwright-core for the browser test, as pinned in tests/browser/package-lock.json.
 npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
+step "the release build"
 bash scripts/build.sh -DTRIAX_BUILD_TESTS=ON -DTRIAX_BUILD_BENCHMARKS=ON
 # Hostile input stays fixed: the unit and CLI tests under ASan + UBSan (a build of their own,
 # 10 of the whole run's 22 minutes here, its tests 2.3), then each reader's libFuzzer harness on
 # its seed corpus (about 2.5 minutes with their build).
+step "the sanitized build and its tests"
 bash scripts/sanitize.sh
+step "the fuzzers"
 bash scripts/fuzz.sh
 # Last, so that its summary closes the run.
+step "every test"
 ctest --test-dir build --output-on-failure -j2
+step "done"
