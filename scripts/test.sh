@@ -20,4 +20,3 @@ bash scripts/fuzz.sh
 # Last, so that its summary closes the run.
 step "every test"
 ctest --test-dir build --output-on-failure -j2
-step "done"
