@@ -380,10 +380,12 @@ Command add_live_command(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--columns", f->in.columns,
                   "Name the columns: mx=N,my=N,mz=N, or t=N,ax=N,ay=N,az=N (1-based numbers or header names)");
-  app->add_flag("--until-determined", f->until_determined,
-                "Stop once the model is determined: covered, within the heading-error limit, and no longer moving");
+  app->add_flag(
+      "--until-determined", f->until_determined,
+      "Stop once the model is determined: covered (the sphere, or every face up), within the heading-, tilt- or "
+      "rate-error limit, and no longer moving");
   app->add_option("--timeout", f->timeout_s, "End when nothing arrives for this long, s")->capture_default_str();
-  app->add_option("--save", f->save, "Save the samples received here (CSV), for triax calibrate mag");
+  app->add_option("--save", f->save, "Save the samples received here (CSV), for triax calibrate");
   app->add_option("--field", f->field, "Field strength in the output unit (default: estimated from the fit)")
       ->group(kMagGroup);
   app->add_option("--field-unit", f->field_unit, "Unit of --field (uT, nT, mT, T, G, mG)")->group(kMagGroup);
