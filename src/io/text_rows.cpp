@@ -103,9 +103,10 @@ LineOutcome TextRowReader::learn(std::string_view line) {
     return pass_over(std::move(reason));
   }
   format_ = std::move(format);
-  columns_.emplace();
-  for (Sensor s : sensors_) columns_->insert(columns_->end(), (*map)[s]->begin(), (*map)[s]->end());
   if (options_.time && map->time) time_column_ = *map->time;
+  columns_.emplace();
+  if (time_column_ >= 0) columns_->push_back(time_column_);
+  for (Sensor s : sensors_) columns_->insert(columns_->end(), (*map)[s]->begin(), (*map)[s]->end());
   if (format_.has_header) {
     header_ = line;
     return LineOutcome::format;
@@ -134,11 +135,9 @@ LineOutcome TextRowReader::take_row(std::string_view line) {
                                  format_.names.size()));
   }
   row_fields_.clear();
-  std::vector<int> taken = *columns_;
-  if (time_column_ >= 0) taken.insert(taken.begin(), time_column_);
-  std::array<double, 13> values{};
-  for (std::size_t k = 0; k < taken.size(); ++k) {
-    const auto column = static_cast<std::size_t>(taken[k]);
+  std::array<double, 1 + 3 * 3> values{};  // the time, then up to three sensors' x, y, z
+  for (std::size_t k = 0; k < columns_->size(); ++k) {
+    const auto column = static_cast<std::size_t>((*columns_)[k]);
     const detail::Field& f = fields[column];
     const std::string_view text = line.substr(f.begin, f.end - f.begin);
     const auto status = detail::parse_number(text.data(), text.data() + text.size(), values[k]);

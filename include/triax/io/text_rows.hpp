@@ -83,10 +83,11 @@ class TextRowReader {
 
   TextRowOptions options_;
   TextFormat format_;
-  std::vector<Sensor> sensors_;              // the sensor, then `also`
-  std::optional<std::vector<int>> columns_;  // their fields (x, y, z each), once the format is known
-  int time_column_ = -1;                     // the time's field, where taken
-  std::string header_;                       // the header line, to know it when it comes again
+  std::vector<Sensor> sensors_;  // the sensor, then `also`
+  // The fields taken (the time first where taken, then x, y, z of each), once the format is known.
+  std::optional<std::vector<int>> columns_;
+  int time_column_ = -1;  // the time's field, where taken
+  std::string header_;    // the header line, to know it when it comes again
   // A header without the sensor's columns: the rows under it are not headerless x, y, z.
   struct RejectedHeader {
     std::uint64_t line;
