@@ -30,9 +30,13 @@ class LiveAccelerometer final : public LiveSensor {
         fit.run = rec.error();
         return fit;
       }
-      auto detection = detect_static(*rec, still_options_for(Sensor::accelerometer, options.still));
-      if (detection) fit.detection = std::move(*detection);
       fit.run = calibrate(*rec, Sensor::accelerometer, options);
+      if (fit.run) {
+        fit.detection = fit.run->detection;
+      } else if (auto detection = detect_static(*rec, still_options_for(Sensor::accelerometer, options.still))) {
+        // The poses so far all the same, found as calibrate finds them.
+        fit.detection = std::move(*detection);
+      }
       return fit;
     });
   }
