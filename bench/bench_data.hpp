@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 
 namespace triax::bench {
 
@@ -11,5 +12,7 @@ namespace triax::bench {
 const std::string& imu_csv(int rows);
 // The magnetometer samples of the same tumble.
 const Eigen::Matrix3Xd& tumble_mag(int rows);
+// The accelerometer and the magnetometer of a tumble simulated with both (the same motion).
+const std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>& tumble_accel_mag(int rows);
 
 }  // namespace triax::bench

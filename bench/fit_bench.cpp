@@ -5,8 +5,9 @@
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/imu_calibration.hpp"
 #include "triax/fit/mag_calibrator.hpp"
-#include "triax/sim/simulator.hpp"
 #include "triax/fit/merayo.hpp"
+#include "triax/quality/gravity_field_angle.hpp"
+#include "triax/sim/simulator.hpp"
 
 namespace triax::bench {
 
@@ -66,6 +67,52 @@ static void BM_MagCalibratorStream(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * total);
 }
 BENCHMARK(BM_MagCalibratorStream)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// The two stages of calibrate mag apart, on a 10^6-sample tumble: the per-sample work of
+// `add` (the li sums, the running fit's cells, the thinning), then `finish` on the 20k
+// samples kept (start, screening, three candidate models, the polish, the covariances).
+static void BM_MagCalibratorAdd(benchmark::State& state) {
+  const Eigen::Matrix3Xd& x = tumble_mag(static_cast<int>(state.range(0)));
+  constexpr Eigen::Index kBlock = 65536;
+  for (auto _ : state) {
+    MagCalibrator calibrator;
+    for (Eigen::Index done = 0; done < x.cols(); done += kBlock) {
+      calibrator.add(x.middleCols(done, std::min(kBlock, x.cols() - done)));
+    }
+    benchmark::DoNotOptimize(calibrator.kept());
+  }
+  state.SetItemsProcessed(state.iterations() * x.cols());
+}
+BENCHMARK(BM_MagCalibratorAdd)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_MagCalibratorFinish(benchmark::State& state) {
+  const Eigen::Matrix3Xd& x = tumble_mag(static_cast<int>(state.range(0)));
+  MagCalibrator calibrator;
+  calibrator.add(x);
+  for (auto _ : state) {
+    auto cal = calibrator.finish();
+    if (!cal) state.SkipWithError(cal.error().message.c_str());
+    benchmark::DoNotOptimize(cal);
+  }
+}
+BENCHMARK(BM_MagCalibratorFinish)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// calibrate mag's check of the angle between gravity and the field over a 10^6-sample
+// tumble, for the fit and for li (as the CLI runs it).
+static void BM_GravityFieldAngle(benchmark::State& state) {
+  const auto& [a, h] = tumble_accel_mag(static_cast<int>(state.range(0)));
+  const auto fit = fit_li(Sensor::magnetometer, h, {});
+  if (!fit) {
+    state.SkipWithError(fit.error().message.c_str());
+    return;
+  }
+  for (auto _ : state) {
+    auto angles = gravity_field_angles(a, h, {&*fit, &*fit});
+    if (!angles) state.SkipWithError(angles.error().message.c_str());
+    benchmark::DoNotOptimize(angles);
+  }
+}
+BENCHMARK(BM_GravityFieldAngle)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // calibrate imu on a 10-minute 100 Hz recording (30 s at rest, then 114 poses of 3 s
 // joined by 2 s turns; accelerometer, gyroscope and magnetometer): the sweep of ten

@@ -38,6 +38,17 @@ const Eigen::Matrix3Xd& tumble_mag(int rows) {
   return data[rows] = simulation->readings[2]->leftCols(rows);
 }
 
+const std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>& tumble_accel_mag(int rows) {
+  static std::map<int, std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>> data;
+  auto it = data.find(rows);
+  if (it != data.end()) return it->second;
+  sim::SimulationOptions o = sim::worst_case(sim::Scenario::tumble, 1);
+  o.duration_s = rows / o.rate_hz + 2;
+  o.sensors[1] = false;
+  auto simulation = sim::simulate(o);
+  return data[rows] = {simulation->readings[0]->leftCols(rows), simulation->readings[2]->leftCols(rows)};
+}
+
 static void BM_ReadImuCsv(benchmark::State& state) {
   const std::string& path = imu_csv(static_cast<int>(state.range(0)));
   io::LoadOptions options;
