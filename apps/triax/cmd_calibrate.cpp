@@ -59,12 +59,11 @@ std::optional<MagWithAccel> read_mag_with_accel(const std::string& path, const I
 // `with_accel` where the file has one, else streamed from the file (bounded memory for any
 // length, with the share of the sphere covered in the progress line).
 Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const InputFlags& in, const MagFlags& m,
-                                                const FitOptions& fit, std::optional<io::Recording>& with_accel) {
+                                                const FitOptions& fit, std::optional<MagWithAccel>& with_accel) {
   auto options = mag_options(m, fit);
   if (!options) return options.error();
-  if (auto both = read_mag_with_accel(path, in, *options)) {
-    with_accel = std::move(both->recording);
-    return mag_calibration_run(both->calibrator.finish(), path, fit);
+  if ((with_accel = read_mag_with_accel(path, in, *options))) {
+    return mag_calibration_run(with_accel->calibrator.finish(), path, fit);
   }
   auto load = load_options(in, Sensor::magnetometer, {Sensor::magnetometer});
   if (!load) return load.error();
@@ -175,7 +174,7 @@ struct CalibrateFlags {
 // The outputs of one sensor's calibration: CAL.json (merged with --update), the check of the
 // field against gravity, the summary, and the export.
 int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, const std::string& field_source,
-                  const std::optional<io::Recording>& with_accel, const std::vector<KnownTurn>& found_turns,
+                  const std::optional<MagWithAccel>& with_accel, const std::vector<KnownTurn>& found_turns,
                   bool turns) {
   Calibration& cal = run.calibration;
   cal.options["input"] = f.input;
@@ -196,7 +195,7 @@ int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, c
   }
   if (sensor == Sensor::magnetometer && with_accel) {
     const auto& accel = file[Sensor::accelerometer];
-    add_gravity_field_angle(*with_accel, cal, accel ? &*accel : nullptr);
+    add_gravity_field_angle(with_accel->recording, cal, accel ? &*accel : nullptr, &with_accel->calibrator.scatter());
   } else if (sensor == Sensor::magnetometer) {
     // The accelerometer beside it, when the file has one, checks the fit independently.
     auto both = load_options(f.in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
@@ -258,7 +257,7 @@ int calibrate_sensor(CalibrateFlags& f, const CLI::App& app, Sensor sensor, Meth
   }
   std::vector<KnownTurn> found_turns;
   const bool trusted_mag = sensor == Sensor::magnetometer && (method == Method::automatic || method == Method::ml);
-  std::optional<io::Recording> with_accel;  // the magnetometer's file, read with its accelerometer
+  std::optional<MagWithAccel> with_accel;  // the magnetometer's file, read with its accelerometer
   auto run = [&]() -> Expected<CalibrationRun> {
     if (trusted_mag) return calibrate_mag_streamed(f.input, f.in, f.mag, co.fit, with_accel);
     if (turns) {

@@ -5,7 +5,8 @@
 
 namespace triax::cli {
 
-bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel) {
+bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel,
+                             const QuadricScatter* scatter) {
   if (!mag.magnetometer_quality || !rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
   if (mag.magnetometer_quality->model == MagModel::planar) return false;  // x_hat's third component is no field
   const Eigen::Matrix3Xd& a = rec[Sensor::accelerometer];
@@ -14,9 +15,12 @@ bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const C
   // passes over every sample).
   FitOptions fo;
   fo.reference = mag.reference;
-  QuadricScatter scatter;
-  scatter.add(h);
-  const auto li = li_calibration(Sensor::magnetometer, scatter, fo);
+  QuadricScatter own;
+  if (!scatter) {
+    own.add(h);
+    scatter = &own;
+  }
+  const auto li = li_calibration(Sensor::magnetometer, *scatter, fo);
   if (!li) return false;
   const auto angles = gravity_field_angles(a, h, {&mag, &*li}, accel);
   if (!angles) return false;

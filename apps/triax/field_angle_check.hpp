@@ -5,13 +5,16 @@
 #pragma once
 
 #include "triax/core/calibration.hpp"
+#include "triax/fit/quadric_scatter.hpp"
 #include "triax/io/recording.hpp"
 
 namespace triax::cli {
 
 // Fills mag's quality with the check when `rec` holds both sensors (at the same instants) and
-// enough still samples; `accel` calibrates the accelerometer first when given. Returns
+// enough still samples; `accel` calibrates the accelerometer first when given; `scatter`, li's
+// sums over rec's magnetometer where they were taken already (a calibrator's). Returns
 // whether it was done.
-bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel);
+bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel,
+                             const QuadricScatter* scatter = nullptr);
 
 }  // namespace triax::cli

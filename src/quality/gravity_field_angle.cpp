@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 namespace triax {
@@ -39,30 +40,50 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
   for (Eigen::Index i = 0; i < acc.cols(); ++i) {
     if (std::abs(norms[static_cast<std::size_t>(i)] - median) <= still_tolerance * median) still.push_back(i);
   }
-  std::vector<GravityFieldAngle> out;
-  for (const Calibration* cal : mag_cals) {
-    const Eigen::Matrix3d S = symmetric_part(cal->A);
-    double sum = 0, sum2 = 0;
+  const auto angle_of = [&](const Calibration& cal) {
+    const Eigen::Matrix3d S = symmetric_part(cal.A);
+    // Sums of the angles less the first one's: their spread is 1/60 of their mean on a good
+    // calibration, and sum2 / n - mean^2 of the angles themselves would lose 3-4 digits.
+    double pivot = NAN, sum = 0, sum2 = 0;
     std::size_t n = 0;
     for (const Eigen::Index i : still) {
-      const Eigen::Vector3d h = S * (mag.col(i) - cal->b);
+      const Eigen::Vector3d h = S * (mag.col(i) - cal.b);
       const double a = norms[static_cast<std::size_t>(i)], m = h.norm();
       if (!(m > 0)) continue;
       const double c = std::clamp(gravity(i).dot(h) / (a * m), -1.0, 1.0);
       const double deg = std::acos(c) * 180 / M_PI;
-      sum += deg, sum2 += deg * deg, ++n;
-    }
-    if (n < 100) {
-      return Error{
-          fmt::format("only {} still samples (acceleration within {:g} % of its median): too few for the angle "
-                      "between gravity and the field",
-                      n, 100 * still_tolerance)};
+      if (n == 0) pivot = deg;
+      const double d = deg - pivot;
+      sum += d, sum2 += d * d, ++n;
     }
     GravityFieldAngle angle;
     angle.samples = n;
-    angle.mean_deg = sum / static_cast<double>(n);
-    angle.spread_deg = std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - angle.mean_deg * angle.mean_deg));
-    out.push_back(angle);
+    if (n == 0) return angle;
+    const double mean = sum / static_cast<double>(n);
+    angle.mean_deg = pivot + mean;
+    angle.spread_deg = std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - mean * mean));
+    return angle;
+  };
+  // The calibrations are independent: the first on another core when there are more (an
+  // arccosine a still sample each), every sum in the same order as on one.
+  std::vector<GravityFieldAngle> out(mag_cals.size());
+  std::thread first;
+  const bool parallel = mag_cals.size() > 1 && still.size() >= 10000 && std::thread::hardware_concurrency() > 1;
+  for (std::size_t k = 0; k < mag_cals.size(); ++k) {
+    if (k == 0 && parallel) {
+      first = std::thread([&] { out[0] = angle_of(*mag_cals[0]); });
+    } else {
+      out[k] = angle_of(*mag_cals[k]);
+    }
+  }
+  if (first.joinable()) first.join();
+  for (const GravityFieldAngle& angle : out) {
+    if (angle.samples < 100) {
+      return Error{
+          fmt::format("only {} still samples (acceleration within {:g} % of its median): too few for the angle "
+                      "between gravity and the field",
+                      angle.samples, 100 * still_tolerance)};
+    }
   }
   return out;
 }

@@ -71,6 +71,8 @@ class MagCalibrator {
   void add(const Samples& block);
   std::size_t seen() const { return scatter_.count(); }
   std::size_t kept() const { return kept_.size(); }
+  // li's power sums over every sample added (what a li fit of the whole recording needs).
+  const QuadricScatter& scatter() const { return scatter_; }
   // Cells holding samples, as the running fit sees their directions (0 before it exists).
   int covered_cells() const;
   // The same cells with their empty regions named (all empty before the running fit exists).
