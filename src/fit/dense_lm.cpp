@@ -29,6 +29,7 @@ void correct_for_loss(Eigen::VectorXd& r, Eigen::MatrixXd& J, const ceres::LossF
     const double sqrt_rho1 = std::sqrt(rho[1]);
     double alpha = 0;
     if (s > 0 && rho[2] > 0) alpha = 1 - std::sqrt(1 + 2 * s * rho[2] / rho[1]);
+    if (sqrt_rho1 == 1 && alpha == 0) continue;  // where the loss is the square (Huber's inliers)
     r[i] *= sqrt_rho1 / (1 - alpha);
     J.row(i) *= sqrt_rho1 * (1 - alpha);
   }
@@ -41,7 +42,7 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
   const Eigen::Index n = x.size();
   DenseLmSummary summary;
   Eigen::VectorXd r(residuals), trial_r(residuals);
-  Eigen::MatrixXd J(residuals, n);
+  Eigen::MatrixXd J(residuals, n), trial_J(residuals, n);
   evaluate(x, r, &J);
   summary.cost = cost_of(r, loss);
   if (!std::isfinite(summary.cost)) {
@@ -63,8 +64,12 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
       return summary;
     }
     ++summary.iterations;
-    const Eigen::VectorXd scale = (1.0 + J.colwise().norm().array()).inverse().matrix();
-    const Eigen::MatrixXd information = scale.asDiagonal() * (J.transpose() * J) * scale.asDiagonal();
+    // J^T J from its lower half (a symmetric rank update: half the products of J^T * J).
+    Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(n, n);
+    JtJ.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+    JtJ = JtJ.selfadjointView<Eigen::Lower>();
+    const Eigen::VectorXd scale = (1.0 + JtJ.diagonal().array().sqrt()).inverse().matrix();
+    const Eigen::MatrixXd information = scale.asDiagonal() * JtJ * scale.asDiagonal();
     const Eigen::VectorXd g = scale.cwiseProduct(gradient);
     Eigen::MatrixXd damped = information;
     damped.diagonal() += information.diagonal().cwiseMax(1e-6).cwiseMin(1e32) / radius;
@@ -81,7 +86,8 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
     Eigen::VectorXd trial = x + step;
     double trial_cost = INFINITY;
     if (ldlt.info() == Eigen::Success && step.allFinite()) {
-      evaluate(trial, trial_r, nullptr);
+      // The rows too: most steps are taken, and then they are the next iteration's.
+      evaluate(trial, trial_r, &trial_J);
       trial_cost = cost_of(trial_r, loss);
     }
     const double quality = (summary.cost - trial_cost) / predicted;
@@ -91,7 +97,8 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
       summary.cost = trial_cost;
       radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1 - std::pow(2 * quality - 1, 3)));
       decrease = 2;
-      evaluate(x, r, &J);
+      r.swap(trial_r);
+      J.swap(trial_J);
       correct_for_loss(r, J, loss);
       if (std::abs(change) <= options.function_tolerance * (summary.cost + change)) {
         summary.converged = true;

@@ -405,12 +405,14 @@ Expected<Calibration> MagCalibrator::finish() const {
   // theirs. A misfit model (hard on soft iron) converges slowly, so the candidates stop
   // at a relative cost change of 1e-8 (1e-4 sigma^2 in the test's statistic for 10^4
   // samples) and the chosen one is polished.
+  // The candidates' jackknife would go unused: the chosen one's errors are the polish's.
   if (models.size() > 1) ml.tolerance = 1e-8;
+  const std::span<const int> candidate_blocks = models.size() > 1 ? std::span<const int>{} : block;
   std::vector<MlFit> fits(models.size());
   for (std::size_t k = models.size(); k-- > 0;) {
     ml.model = models[k];
     const bool from_larger = k + 1 < models.size() && fits[k + 1].determined;
-    auto fit = fit_ml(x, from_larger ? fits[k + 1].calibration : *start, ml, block);
+    auto fit = fit_ml(x, from_larger ? fits[k + 1].calibration : *start, ml, candidate_blocks);
     if (!fit) return fit.error();
     fits[k] = std::move(*fit);
   }

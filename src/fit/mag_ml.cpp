@@ -49,17 +49,6 @@ void expand(MagModel model, const T* p, T* upper) {
   upper[1] = upper[2] = upper[4] = T(0);
 }
 
-struct ModelResidual {
-  GeometricResidual geometric;
-  MagModel model;
-  template <class T>
-  bool operator()(const T* p, const T* b, T* r) const {
-    T upper[6];
-    expand(model, p, upper);
-    return geometric(upper, b, r);
-  }
-};
-
 // GeometricResidual for every sample over q = (the model's matrix parameters, b), and its
 // gradient as J's rows. With x = h - b, y = U x:
 //   r = |x| (1 - H / |y|),   dr/dU_jk = H |x| y_j x_k / |y|^3,
@@ -190,20 +179,15 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
   if (!cal.stats.converged) cal.warnings.push_back("ml: the solver stopped before converging: " + summary.message);
   fit.cost = summary.cost;
 
-  // The sandwich covariance from each residual's value and gradient (Jets).
-  using Jet = ceres::Jet<double, 9>;
-  Jet pj[6], bj[3], r;
-  for (int k = 0; k < m; ++k) pj[k] = Jet(p[k], k);
-  for (int k = 0; k < 3; ++k) bj[k] = Jet(b[k], m + k);
+  // The sandwich covariance from each residual's value and gradient at the optimum.
   const int blocks = block.empty() ? 0 : *std::max_element(block.begin(), block.end()) + 1;
   detail::SandwichCovariance sandwich(np, loss.get(), blocks);
-  std::vector<double> res(static_cast<std::size_t>(x.cols()));
-  for (Eigen::Index i = 0; i < x.cols(); ++i) {
-    ModelResidual{{x.col(i), H}, options.model}(pj, bj, &r);
-    sandwich.add(r.a, r.v.head(np), blocks ? block[static_cast<std::size_t>(i)] : -1);
-    res[static_cast<std::size_t>(i)] = r.a;
-    if (loss && std::abs(r.a) > fit.loss_scale) ++fit.downweighted;
-  }
+  Eigen::VectorXd r(x.cols());
+  Eigen::MatrixXd J(x.cols(), np);
+  geometric_rows(x, H, options.model, parameters, r, &J);
+  sandwich.add_rows(r, J, block);
+  std::vector<double> res(r.data(), r.data() + r.size());
+  if (loss) fit.downweighted = static_cast<std::size_t>((r.array().abs() > fit.loss_scale).count());
   fit.sigma = detail::robust_sigma(res);
 
   // Determined: the information, scaled to unit diagonal, must be well conditioned.
