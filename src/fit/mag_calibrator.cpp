@@ -246,7 +246,13 @@ void MagCalibrator::add(const Samples& block) {
         seen_cells_[static_cast<std::size_t>(cell)] = true;
       }
       const std::uint64_t index = first + static_cast<std::size_t>(k);
-      kept_.push_back({h, index, priority_of(index), cell});
+      const std::uint64_t priority = priority_of(index);
+      if (thinning_) {
+        // Most samples of a long recording lose to their full cell's largest priority.
+        const auto& heap = cells_[static_cast<std::size_t>(cell)];
+        if (heap.size() >= options_.per_cell && priority >= kept_[heap.front()].priority) continue;
+      }
+      kept_.push_back({h, index, priority, cell});
       if (thinning_) {
         place(kept_.size() - 1);
       } else if (kept_.size() >= capacity(options_) && running_) {

@@ -63,6 +63,35 @@ SphereGrid::SphereGrid() {
       centres_[c] = (cells[s][0] + cells[s][1] + cells[s][2]).normalized();
     }
   }
+  // The four centres in the first octant, and every centre made exactly their reflection
+  // (the sums above round in their own vertex order), so that a reflected centre's dot
+  // with d is the same products as the first-octant one's with |d|.
+  std::size_t found = 0;
+  for (const Face& face : faces_) {
+    if (face.centre.minCoeff() > -1e-9 && found < octant_centres_.size()) {
+      octant_centres_[found++] = face.centre.cwiseMax(0.0);
+    }
+  }
+  for (std::size_t fi = 0; fi < faces_.size(); ++fi) {
+    Eigen::Vector3d& c = faces_[fi].centre;
+    for (std::size_t j = 0; j < found; ++j) {
+      if (!same_point(c.cwiseAbs(), octant_centres_[j])) continue;
+      int octant = 0;
+      for (int k = 0; k < 3; ++k) {
+        c[k] = c[k] < -1e-9 ? -octant_centres_[j][k] : octant_centres_[j][k];
+        if (c[k] < 0) octant |= 1 << k;
+      }
+      // The octants that reflect the first-octant centre onto this one: those agreeing in
+      // every coordinate the centre has (a coordinate of 0 takes either sign).
+      for (int o = 0; o < 8; ++o) {
+        bool agrees = true;
+        for (int k = 0; k < 3; ++k) {
+          if (octant_centres_[j][k] != 0 && ((o >> k) & 1) != ((octant >> k) & 1)) agrees = false;
+        }
+        if (agrees) reflected_face_[j][static_cast<std::size_t>(o)] = static_cast<std::uint8_t>(fi);
+      }
+    }
+  }
   for (int a = 0; a < kCells; ++a) {
     for (int b = 0; b < kCells; ++b) {
       if (a == b) continue;
@@ -75,7 +104,7 @@ SphereGrid::SphereGrid() {
   }
 }
 
-int SphereGrid::cell(const Eigen::Vector3d& d) const {
+int SphereGrid::cell_by_search(const Eigen::Vector3d& d) const {
   std::size_t best = 0;
   double best_dot = -2;
   for (std::size_t f = 0; f < faces_.size(); ++f) {
@@ -85,11 +114,30 @@ int SphereGrid::cell(const Eigen::Vector3d& d) const {
       best = f;
     }
   }
-  const Face& face = faces_[best];
-  for (std::size_t c = 0; c < 3; ++c) {
-    if (face.cut[c].dot(d) > 0) return static_cast<int>(4 * best + c);
+  return cell_in_face(best, d);
+}
+
+int SphereGrid::cell(const Eigen::Vector3d& d) const {
+  const Eigen::Vector3d a = d.cwiseAbs();
+  // A coordinate this small leaves the other octant's face as near to within rounding.
+  if (!(a.minCoeff() > 1e-12 * a.sum())) return cell_by_search(d);
+  double dots[4];
+  for (std::size_t j = 0; j < 4; ++j) dots[j] = octant_centres_[j].dot(a);
+  std::size_t best = 0;
+  for (std::size_t j = 1; j < 4; ++j) best = dots[j] > dots[best] ? j : best;
+  for (std::size_t j = 0; j < 4; ++j) {
+    if (j != best && dots[j] == dots[best]) return cell_by_search(d);  // which comes first decides
   }
-  return static_cast<int>(4 * best + 3);
+  const auto octant = static_cast<std::size_t>((d.x() < 0 ? 1 : 0) | (d.y() < 0 ? 2 : 0) | (d.z() < 0 ? 4 : 0));
+  return cell_in_face(reflected_face_[best][octant], d);
+}
+
+int SphereGrid::cell_in_face(std::size_t f, const Eigen::Vector3d& d) const {
+  const Face& face = faces_[f];
+  for (std::size_t c = 0; c < 3; ++c) {
+    if (face.cut[c].dot(d) > 0) return static_cast<int>(4 * f + c);
+  }
+  return static_cast<int>(4 * f + 3);
 }
 
 double SphereGrid::solid_angle(int cell) const {

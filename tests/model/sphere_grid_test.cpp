@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "test_helpers.hpp"
 #include "triax/quality/coverage.hpp"
@@ -36,6 +37,45 @@ TEST(SphereGrid, CellIsTheContainingTriangle) {
     EXPECT_GE(s * a.cross(b).dot(d), -1e-12);
     EXPECT_GE(s * b.cross(c).dot(d), -1e-12);
     EXPECT_GE(s * c.cross(a).dot(d), -1e-12);
+  }
+}
+
+// The cell from the four first-octant centres is the cell of the nearest of all twenty,
+// the first of equals: over random directions, and where it is hardest to tell (the cells'
+// corners and edges, the axes, coordinates of 0 and next to 0, both signs, any length).
+TEST(SphereGrid, CellEqualsTheSearchOfEveryFace) {
+  const auto& grid = SphereGrid::instance();
+  sim::Random rng(11);
+  std::vector<Eigen::Vector3d> hard;
+  for (int c = 0; c < SphereGrid::kCells; ++c) {
+    const auto& [a, b, e] = grid.corners(c);
+    for (const Eigen::Vector3d& p : {a, b, e, Eigen::Vector3d(a + b), Eigen::Vector3d(b + e), Eigen::Vector3d(e + a)}) {
+      hard.push_back(p);
+      hard.push_back(p + 1e-15 * rng.unit_vector());
+    }
+  }
+  for (int x = -1; x <= 1; ++x) {
+    for (int y = -1; y <= 1; ++y) {
+      for (int z = -1; z <= 1; ++z) {
+        if (x != 0 || y != 0 || z != 0) hard.emplace_back(x, y, z);
+      }
+    }
+  }
+  for (double tiny : {1e-300, 1e-20, 1e-13, 1e-12, 1e-11, -1e-13}) {
+    for (int i = 0; i < 200; ++i) {
+      Eigen::Vector3d d = rng.unit_vector();
+      d[i % 3] = tiny;
+      hard.push_back(d);
+    }
+  }
+  for (const Eigen::Vector3d& d : hard) {
+    for (double scale : {1.0, -1.0, 48.0, 1e-5}) {
+      ASSERT_EQ(grid.cell(scale * d), grid.cell_by_search(scale * d)) << (scale * d).transpose();
+    }
+  }
+  for (int i = 0; i < 1000000; ++i) {
+    const Eigen::Vector3d d = rng.unit_vector() * std::exp(rng.uniform(-5, 5));
+    ASSERT_EQ(grid.cell(d), grid.cell_by_search(d)) << d.transpose();
   }
 }
 

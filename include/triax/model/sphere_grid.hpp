@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ class SphereGrid {
   SphereGrid();
   // The cell of direction `d` (any length > 0).
   int cell(const Eigen::Vector3d& d) const;
+  // The same by its definition: the face of the nearest of the 20 centres (the first of
+  // equals), then its cuts. cell() finds that face among four (below), and asks this where
+  // the four cannot tell: an exact tie, a coordinate too small to give the octant.
+  int cell_by_search(const Eigen::Vector3d& d) const;
   // Unit vector at the cell's centroid, the cell's corners and its solid angle (sr).
   const Eigen::Vector3d& centre(int cell) const { return centres_[static_cast<std::size_t>(cell)]; }
   const std::array<Eigen::Vector3d, 3>& corners(int cell) const { return corners_[static_cast<std::size_t>(cell)]; }
@@ -37,7 +42,15 @@ class SphereGrid {
     std::array<Eigen::Vector3d, 3> cut;  // normals of the great circles cutting off corner k
     Eigen::Vector3d centre;
   };
+  int cell_in_face(std::size_t face, const Eigen::Vector3d& d) const;
+
   std::array<Face, 20> faces_;
+  // The icosahedron is symmetric under each coordinate's reflection: every face centre is
+  // one of the four with no negative coordinate, its signs those of the directions nearest
+  // it. The nearest face of d is then the nearest of the four to |d| (d's components'
+  // magnitudes), reflected into d's octant (bit k: d_k < 0).
+  std::array<Eigen::Vector3d, 4> octant_centres_;
+  std::array<std::array<std::uint8_t, 8>, 4> reflected_face_{};
   std::array<Eigen::Vector3d, kCells> centres_;
   std::array<std::array<Eigen::Vector3d, 3>, kCells> corners_;
   std::array<std::vector<int>, kCells> neighbours_;
