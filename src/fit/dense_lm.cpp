@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "triax/core/two_halves.hpp"
+
 namespace triax::detail {
 namespace {
 
@@ -19,20 +21,25 @@ double cost_of(const Eigen::VectorXd& r, const ceres::LossFunction* loss) {
   return 0.5 * sum;
 }
 
-// The residuals and rows as the Gauss-Newton model of the robust cost sees them.
+// One residual and its row (J's row i) as the Gauss-Newton model of the robust cost sees them.
+void correct_row(double& r, Eigen::MatrixXd& J, Eigen::Index i, const ceres::LossFunction* loss) {
+  const double s = r * r;
+  double rho[3];
+  loss->Evaluate(s, rho);
+  const double sqrt_rho1 = std::sqrt(rho[1]);
+  double alpha = 0;
+  if (s > 0 && rho[2] > 0) alpha = 1 - std::sqrt(1 + 2 * s * rho[2] / rho[1]);
+  if (sqrt_rho1 == 1 && alpha == 0) return;  // where the loss is the square (Huber's inliers)
+  r *= sqrt_rho1 / (1 - alpha);
+  J.row(i) *= sqrt_rho1 * (1 - alpha);
+}
+
+// Every residual and row, each alone (both cores, the same bits as on one).
 void correct_for_loss(Eigen::VectorXd& r, Eigen::MatrixXd& J, const ceres::LossFunction* loss) {
   if (!loss) return;
-  for (Eigen::Index i = 0; i < r.size(); ++i) {
-    const double s = r[i] * r[i];
-    double rho[3];
-    loss->Evaluate(s, rho);
-    const double sqrt_rho1 = std::sqrt(rho[1]);
-    double alpha = 0;
-    if (s > 0 && rho[2] > 0) alpha = 1 - std::sqrt(1 + 2 * s * rho[2] / rho[1]);
-    if (sqrt_rho1 == 1 && alpha == 0) continue;  // where the loss is the square (Huber's inliers)
-    r[i] *= sqrt_rho1 / (1 - alpha);
-    J.row(i) *= sqrt_rho1 * (1 - alpha);
-  }
+  in_two_halves(r.size(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
+    for (Eigen::Index i = first; i < end; ++i) correct_row(r[i], J, i, loss);
+  });
 }
 
 }  // namespace
