@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(triax_tests
   test_helpers.cpp
+  core/two_halves_test.cpp
   io/text_table_test.cpp
   io/text_rows_test.cpp
   io/line_fields_test.cpp
