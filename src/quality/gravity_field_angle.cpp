@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "triax/core/two_halves.hpp"
+
 namespace triax {
 namespace {
 
@@ -31,7 +33,9 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
   const auto gravity = [&](Eigen::Index i) { return (A_g * (acc.col(i) - b_g)).eval(); };
   // The still samples: acceleration within the tolerance of its median norm.
   std::vector<double> norms(static_cast<std::size_t>(acc.cols()));
-  for (Eigen::Index i = 0; i < acc.cols(); ++i) norms[static_cast<std::size_t>(i)] = gravity(i).norm();
+  in_two_halves(acc.cols(), Eigen::Index{100000}, [&](Eigen::Index first, Eigen::Index end) {
+    for (Eigen::Index i = first; i < end; ++i) norms[static_cast<std::size_t>(i)] = gravity(i).norm();
+  });
   if (norms.empty()) return Error{"no samples for the angle between gravity and the field"};
   std::vector<double> sorted = norms;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
