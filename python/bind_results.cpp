@@ -65,6 +65,13 @@ void bind_results(py::module_& m) {
           "honest ones (a dict), else None")
       .def_property_readonly("norm_rms_before", [](const Calibration& c) { return c.stats.norm_rms_before; })
       .def_property_readonly("norm_rms_after", [](const Calibration& c) { return c.stats.norm_rms_after; })
+      .def_property_readonly(
+          "turn_misfit_rad",
+          [](const Calibration& c) -> py::object {
+            if (!c.stats.turn_misfit) return py::none();
+            return py::make_tuple(c.stats.turn_misfit->before_rad, c.stats.turn_misfit->after_rad);
+          },
+          "the gyroscope from turns: the RMS gravity-direction misfit (before, after) in rad, else None")
       .def(
           "apply",
           [](const Calibration& c, const py::handle& x) {

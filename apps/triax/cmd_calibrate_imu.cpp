@@ -204,7 +204,7 @@ void print_imu_calibration(const ImuCalibration& cal, const io::Recording& rec, 
   print_sensor(
       cal.gyroscope, "gyroscope (rad/s, in the accelerometer's frame)",
       fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad{}", cal.gyroscope.intervals,
-                  cal.gyroscope.stats.norm_rms_after,
+                  cal.gyroscope.stats.turn_misfit ? cal.gyroscope.stats.turn_misfit->after_rad : 0.0,
                   cal.gyroscope.options.count("known_turns")
                       ? fmt::format("; and {} revolutions of a known angle", cal.gyroscope.options.at("known_turns"))
                       : ""));

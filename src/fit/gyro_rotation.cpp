@@ -231,10 +231,9 @@ Expected<Calibration> fit_gyro_rotations(const Eigen::Matrix3Xd& gyro, const std
   cal.stats.iterations = static_cast<int>(summary.iterations.size());
   cal.stats.converged = summary.termination_type == ceres::CONVERGENCE;
   const double rss = 2 * summary.final_cost;
-  // RMS angle (rad) between the predicted and the measured gravity direction.
-  cal.stats.norm_rms_after = std::sqrt(cost_of(residuals, A) / static_cast<double>(turns.size()));
   const double start[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  cal.stats.norm_rms_before = std::sqrt(cost_of(residuals, start) / static_cast<double>(turns.size()));
+  cal.stats.turn_misfit = TurnMisfit{std::sqrt(cost_of(residuals, start) / static_cast<double>(turns.size())),
+                                     std::sqrt(cost_of(residuals, A) / static_cast<double>(turns.size()))};
   // Standard errors: the delete-a-turn jackknife, floored at the covariance at the optimum
   // scaled by the residual variance (2 degrees of freedom a turn: the direction's error).
   const double dof = 2.0 * static_cast<double>(turns.size()) + 3.0 * static_cast<double>(known.size()) - 9;

@@ -259,6 +259,9 @@ json calibration_json(const Calibration& c) {
   stats["norm_rms_before"] = c.stats.norm_rms_before;
   stats["norm_rms_after"] = c.stats.norm_rms_after;
   if (c.stats.axis_rms_after) stats["axis_rms_after"] = vector_json(*c.stats.axis_rms_after);
+  if (c.stats.turn_misfit) {
+    stats["turn_misfit_rad"] = {{"before", c.stats.turn_misfit->before_rad}, {"after", c.stats.turn_misfit->after_rad}};
+  }
   stats["iterations"] = c.stats.iterations;
   stats["converged"] = c.stats.converged;
   if (c.stats.condition > 0) stats["condition"] = c.stats.condition;
@@ -384,6 +387,16 @@ struct Reader {
       c.stats.iterations = typed.get(s, name + ".statistics", "iterations", 0);
       c.stats.converged = typed.get(s, name + ".statistics", "converged", true);
       c.stats.condition = typed.get(s, name + ".statistics", "condition", 0.0);
+      if (s.contains("turn_misfit_rad") && s["turn_misfit_rad"].is_object()) {
+        const json& m = s["turn_misfit_rad"];
+        const std::string where = name + ".statistics.turn_misfit_rad";
+        c.stats.turn_misfit = TurnMisfit{typed.get(m, where, "before", 0.0), typed.get(m, where, "after", 0.0)};
+      } else if (c.sensor == Sensor::gyroscope && (c.method == "turns" || c.method == "imu") &&
+                 c.stats.norm_rms_after > 0) {
+        // Written before 2026-12-21, the turns' misfit in the norm's place.
+        c.stats.turn_misfit = TurnMisfit{c.stats.norm_rms_before, c.stats.norm_rms_after};
+        c.stats.norm_rms_before = c.stats.norm_rms_after = 0;
+      }
     }
     if (j.contains("options") && j["options"].is_object()) {
       for (const auto& [k, v] : j["options"].items()) c.options[k] = v.is_string() ? v.get<std::string>() : v.dump();

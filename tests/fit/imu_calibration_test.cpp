@@ -371,6 +371,10 @@ TEST(ImuCalibration, RealXsensExcerpt) {
     EXPECT_NEAR(1 / cal->gyroscope.A(k, k), gyro_ds[k], 0.01 * gyro_ds[k]);
   }
   EXPECT_LT(cal->accelerometer.stats.norm_rms_after, 1e-3);
+  // The gyroscope's figure is the turns' misfit, in its own place: the fit lowers it.
+  ASSERT_TRUE(cal->gyroscope.stats.turn_misfit);
+  EXPECT_LT(cal->gyroscope.stats.turn_misfit->after_rad, cal->gyroscope.stats.turn_misfit->before_rad);
+  EXPECT_EQ(cal->gyroscope.stats.norm_rms_after, 0.0);
 }
 
 // ImuOptions out of range are refused with their value (and the magnetometer's too).

@@ -40,6 +40,35 @@ TEST(CalibrationJson, RoundTripsEveryField) {
   EXPECT_EQ(r.options.at("input"), "x.csv");
 }
 
+// The gyroscope's turn misfit has its own place; a file written before it was kept in the
+// norm's place reads into it.
+TEST(CalibrationJson, TheTurnMisfitHasItsOwnPlace) {
+  CalibrationFile file;
+  Calibration g;
+  g.sensor = Sensor::gyroscope;
+  g.method = "imu";
+  g.stats.turn_misfit = TurnMisfit{0.031, 0.0042};
+  file[Sensor::gyroscope] = g;
+  const std::string text = to_json(file);
+  EXPECT_NE(text.find("\"turn_misfit_rad\""), std::string::npos) << text;
+  auto back = calibration_from_json(text, "cal.json");
+  ASSERT_TRUE(back) << back.error().message;
+  const Calibration& r = *(*back)[Sensor::gyroscope];
+  ASSERT_TRUE(r.stats.turn_misfit);
+  EXPECT_EQ(r.stats.turn_misfit->before_rad, 0.031);
+  EXPECT_EQ(r.stats.turn_misfit->after_rad, 0.0042);
+  EXPECT_EQ(r.stats.norm_rms_after, 0.0);
+
+  const std::string old_text = R"({"gyroscope": {"A": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "b": [0, 0, 0],
+    "method": "imu", "statistics": {"norm_rms_before": 0.031, "norm_rms_after": 0.0042}}})";
+  auto old = calibration_from_json(old_text, "old.json");
+  ASSERT_TRUE(old) << old.error().message;
+  const Calibration& o = *(*old)[Sensor::gyroscope];
+  ASSERT_TRUE(o.stats.turn_misfit);
+  EXPECT_EQ(o.stats.turn_misfit->after_rad, 0.0042);
+  EXPECT_EQ(o.stats.norm_rms_after, 0.0);
+}
+
 TEST(CalibrationJson, ErrorsNameTheFileAndWhere) {
   EXPECT_EQ(calibration_from_json("{\n  \"accelerometer\": [1,\n}", "c.json").error().message.substr(0, 23),
             "c.json:3:1: not valid J");

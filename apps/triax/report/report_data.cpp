@@ -117,10 +117,10 @@ json summary_of(Sensor s, const Calibration* cal, const std::string& failure) {
     const auto it = cal->options.find(key);
     return it == cal->options.end() ? std::string() : it->second;
   };
-  if (s == Sensor::gyroscope && cal->method == "imu") {
+  if (s == Sensor::gyroscope && cal->stats.turn_misfit) {
     const std::string known = option("known_turns");
     reasons.push_back(fmt::format("RMS gravity-direction misfit over {} turns: {:.3g} rad{}", cal->intervals,
-                                  cal->stats.norm_rms_after,
+                                  cal->stats.turn_misfit->after_rad,
                                   known.empty() ? "" : fmt::format("; and {} revolutions of a known angle", known)));
   }
   if (s == Sensor::gyroscope && cal->method == "known-turns") {

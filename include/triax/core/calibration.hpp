@@ -20,10 +20,19 @@
 namespace triax {
 
 // How well a fit explains its own data.
+// The gyroscope's fit from the turns between still poses (fit/gyro_rotation): the RMS angle
+// between the gravity direction each turn predicts and the one measured after it.
+struct TurnMisfit {
+  double before_rad = 0.0;  // with A = I
+  double after_rad = 0.0;   // with the fitted A
+};
+
 struct FitStatistics {
-  // RMS of 1 - |x_hat| / reference over the samples used, before and after.
+  // RMS of 1 - |x_hat| / reference over the samples used, before and after (0 where the
+  // sensor has no reference norm: the gyroscope).
   double norm_rms_before = 0.0;
   double norm_rms_after = 0.0;
+  std::optional<TurnMisfit> turn_misfit;  // the gyroscope from turns only
   // Six-position only: RMS of x_hat - expected over the static samples, per axis.
   std::optional<Eigen::Vector3d> axis_rms_after;
   int iterations = 0;      // 0 for closed-form methods
