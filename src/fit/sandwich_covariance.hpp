@@ -37,16 +37,13 @@ class SandwichCovariance {
 
   // `block`: the residual's time block, 0 .. blocks - 1 (ignored without blocks).
   void add(double r, const Eigen::VectorXd& g, int block = -1) {
-    const double s = r * r;
-    double rho[3] = {s, 1, 0};
-    if (loss_) loss_->Evaluate(s, rho);
-    const double psi = rho[1] * r, dpsi = rho[1] + 2 * rho[2] * s;
-    bread_.noalias() += dpsi * g * g.transpose();
-    information_.noalias() += rho[1] * g * g.transpose();
-    meat_.noalias() += psi * psi * g * g.transpose();
+    const Weights w = weights(r);
+    bread_.noalias() += w.dpsi * g * g.transpose();
+    information_.noalias() += w.rho1 * g * g.transpose();
+    meat_.noalias() += w.psi * w.psi * g * g.transpose();
     if (block >= 0 && static_cast<std::size_t>(block) < block_score_.size()) {
-      block_bread_[static_cast<std::size_t>(block)].noalias() += dpsi * g * g.transpose();
-      block_score_[static_cast<std::size_t>(block)].noalias() += psi * g;
+      block_bread_[static_cast<std::size_t>(block)].noalias() += w.dpsi * g * g.transpose();
+      block_score_[static_cast<std::size_t>(block)].noalias() += w.psi * g;
     }
   }
 
@@ -57,12 +54,8 @@ class SandwichCovariance {
     const Eigen::Index n = r.size();
     Eigen::VectorXd dpsi(n), rho1(n), psi(n);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double s = r[i] * r[i];
-      double rho[3] = {s, 1, 0};
-      if (loss_) loss_->Evaluate(s, rho);
-      psi[i] = rho[1] * r[i];
-      dpsi[i] = rho[1] + 2 * rho[2] * s;
-      rho1[i] = rho[1];
+      const Weights w = weights(r[i]);
+      psi[i] = w.psi, dpsi[i] = w.dpsi, rho1[i] = w.rho1;
     }
     Eigen::MatrixXd weighted = dpsi.asDiagonal() * J;
     bread_.noalias() += J.transpose() * weighted;
@@ -144,6 +137,17 @@ class SandwichCovariance {
   }
 
  private:
+  // A residual's psi(r), psi'(r) and rho'(r^2) under the loss.
+  struct Weights {
+    double psi, dpsi, rho1;
+  };
+  Weights weights(double r) const {
+    const double s = r * r;
+    double rho[3] = {s, 1, 0};
+    if (loss_) loss_->Evaluate(s, rho);
+    return {rho[1] * r, rho[1] + 2 * rho[2] * s, rho[1]};
+  }
+
   static Eigen::MatrixXd inverse_of(const Eigen::MatrixXd& m, const Eigen::MatrixXd& fallback) {
     const auto n = m.rows();
     Eigen::LDLT<Eigen::MatrixXd> ldlt(m);

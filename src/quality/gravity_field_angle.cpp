@@ -5,7 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <thread>
+#include <cstdint>
 #include <vector>
 
 #include "triax/core/two_halves.hpp"
@@ -68,19 +68,13 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
     angle.spread_deg = std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - mean * mean));
     return angle;
   };
-  // The calibrations are independent: the first on another core when there are more (an
-  // arccosine a still sample each), every sum in the same order as on one.
+  // The calibrations are independent: half of them on another core when there are 10^4
+  // still samples (an arccosine each), every sum in the same order as on one.
   std::vector<GravityFieldAngle> out(mag_cals.size());
-  std::thread first;
-  const bool parallel = mag_cals.size() > 1 && still.size() >= 10000 && std::thread::hardware_concurrency() > 1;
-  for (std::size_t k = 0; k < mag_cals.size(); ++k) {
-    if (k == 0 && parallel) {
-      first = std::thread([&] { out[0] = angle_of(*mag_cals[0]); });
-    } else {
-      out[k] = angle_of(*mag_cals[k]);
-    }
-  }
-  if (first.joinable()) first.join();
+  const std::size_t min_parallel = still.size() >= 10000 ? 2 : SIZE_MAX;
+  in_two_halves(mag_cals.size(), min_parallel, [&](std::size_t first, std::size_t end) {
+    for (std::size_t k = first; k < end; ++k) out[k] = angle_of(*mag_cals[k]);
+  });
   for (const GravityFieldAngle& angle : out) {
     if (angle.samples < 100) {
       return Error{
