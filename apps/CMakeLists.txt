@@ -46,6 +46,7 @@ add_library(triax_commands STATIC
   triax/run_cli.cpp
   triax/output_streams.cpp
   triax/cli_common.cpp
+  triax/cli_words.cpp
   triax/cmd_static.cpp
   triax/cmd_inspect.cpp
   triax/cmd_convert.cpp

@@ -22,9 +22,13 @@ namespace py = pybind11;
 
 namespace triax::python {
 
+// An error's message with the options it mentions said as this module's keywords
+// (error_words.cpp).
+std::string python_words(const Error& error);
+
 template <class T>
 T unwrap(Expected<T> e) {
-  if (!e) throw py::value_error(e.error().message);
+  if (!e) throw py::value_error(python_words(e.error()));
   return std::move(*e);
 }
 

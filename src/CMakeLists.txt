@@ -38,6 +38,7 @@ endfunction()
 
 triax_layer(core
   SOURCES
+    core/error.cpp
     core/sensor.cpp
     core/thermal.cpp
     core/mag_model.cpp)

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(triax_tests
   test_helpers.cpp
   core/two_halves_test.cpp
+  core/error_test.cpp
   io/text_table_test.cpp
   io/text_rows_test.cpp
   io/line_fields_test.cpp
@@ -100,3 +101,7 @@ add_test(NAME layers_refuse_upward_includes
   COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
           "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:triax_quality,INCLUDE_DIRECTORIES>,|>"
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layers -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/upward_include.cmake)
+
+# The library's messages name its options, not the command line's flags.
+add_test(NAME library_names_no_cli_flags
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/no_cli_flags.cmake)

@@ -56,4 +56,11 @@ int run(const std::string& command, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+bool mentions(const Error& error, std::string_view option, std::string_view value) {
+  for (const OptionMention& m : error.mentions) {
+    if (m.option == option && m.value == value && error.message.find(m.text) != std::string::npos) return true;
+  }
+  return false;
+}
+
 }  // namespace triax::test

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "triax/core/error.hpp"
 #include "triax/sim/random.hpp"
 
 namespace triax::test {
@@ -33,5 +34,9 @@ double metric_error(const Eigen::Matrix3d& A1, const Eigen::Matrix3d& A2);
 
 // Runs a command line, returns its exit status; stdout and stderr go to `output`.
 int run(const std::string& command, std::string* output = nullptr);
+
+// Whether `error` mentions `option` with `value`: how a test checks what a library error asks
+// the caller to set, rather than its wording.
+bool mentions(const Error& error, std::string_view option, std::string_view value = {});
 
 }  // namespace triax::test

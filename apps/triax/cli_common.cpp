@@ -115,7 +115,7 @@ void add_static_flags(CLI::App* app, StaticOptions& o) {
 }
 
 int fail(const Error& error) {
-  std::fprintf(err_stream(), "triax: error: %s\n", error.message.c_str());
+  std::fprintf(err_stream(), "triax: error: %s\n", cli_words(error).c_str());
   return kExitInput;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "cli_words.hpp"
 #include "output_streams.hpp"
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"

@@ -35,7 +35,7 @@ Command add_apply_command(CLI::App& root) {
             if (!options) return fail(options.error());
             auto result = io::apply_to_file(*cal, f->input, f->output, *options);
             if (!result) return fail(result.error());
-            for (const auto& w : result->warnings) warn(w);
+            for (const auto& w : result->warnings) warn(cli_words(w));
             std::string names;
             for (Sensor s : result->applied) {
               const bool thermal =

@@ -125,7 +125,7 @@ Expected<CalibrationRun> calibrate_gyro_turns(const std::string& path, const Inp
     options.sections = std::move(*list);
   }
   auto fit = calibrate_gyro_known_turns(*rec, options);
-  if (!fit) return Error{fmt::format("{}: {}", path, fit.error().message)};
+  if (!fit) return fit.error().prefixed(path + ": ");
   CalibrationRun run;
   run.calibration = std::move(fit->gyroscope);
   run.detection = std::move(fit->detection);

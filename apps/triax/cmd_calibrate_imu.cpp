@@ -190,7 +190,7 @@ void print_imu_calibration(const ImuCalibration& cal, const io::Recording& rec, 
   const io::ImuSummary summary = imu_summary(rec, cal);
   fmt::print(out_stream(), "IMU of {}: {} samples, {:.1f} s\n", source, rec.size(), rec.time_s(rec.size() - 1));
   fmt::print(out_stream(), "  initial still period {:.1f}-{:.1f} s ({})\n", summary.initial_start_s,
-             summary.initial_end_s, summary.initial_source);
+             summary.initial_end_s, initial_source_words(summary.initial_source));
   fmt::print(out_stream(), "  still threshold {} x the noise variance (sweep: ", cal.threshold_factor);
   for (std::size_t k = 0; k < cal.sweep.size(); ++k) {
     const auto& t = cal.sweep[k];
@@ -227,7 +227,7 @@ int calibrate_imu_command(const ImuRequest& r) {
   if (!cal && !loaded->magnetometer_stream.empty() && cal.error().message.rfind("magnetometer: ", 0) == 0) {
     // The log's magnetometer was taken unasked: the IMU is calibrated without it, and the user told why.
     warn(fmt::format("{}: the magnetometer stream {} left out: {}", r.input, loaded->magnetometer_stream,
-                     cal.error().message));
+                     cli_words(cal.error())));
     loaded->magnetometer.reset();
     loaded->magnetometer_stream.clear();
     cal = calibrate_imu(rec, *o, nullptr);

@@ -76,7 +76,7 @@ std::string comparison_text(const Comparison& cmp) {
   }
   for (const auto& o : cmp.outcomes) {
     if (!o.calibration)
-      out += fmt::format("  {} ({}): {}\n", o.method, o.centered ? "centred" : "not centred", o.failure);
+      out += fmt::format("  {} ({}): {}\n", o.method, o.centered ? "centred" : "not centred", cli_words(o.failure));
   }
   return out;
 }
@@ -101,7 +101,7 @@ nlohmann::json comparison_json(const Comparison& cmp) {
         m["A"].push_back({o.calibration->A(r, 0), o.calibration->A(r, 1), o.calibration->A(r, 2)});
       m["b"] = {o.calibration->b[0], o.calibration->b[1], o.calibration->b[2]};
     } else {
-      m["failure"] = o.failure;
+      m["failure"] = cli_words(o.failure);
     }
     j["methods"].push_back(m);
   }

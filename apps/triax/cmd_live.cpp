@@ -226,7 +226,7 @@ int run_live(LiveFlags& f, const CLI::App& app) {
   if (auto s = check_flags(f, app); !s) return fail(s.error());
   if (auto s = f.limits.validate(); !s) return fail(s.error());
   const auto delimiter = io::delimiter_from_format(f.format);
-  if (!delimiter) return fail(Error{"--format " + delimiter.error().message});
+  if (!delimiter) return fail(delimiter.error().prefixed("--format "));
   auto source = LineSource::open(f.input, f.baud);
   if (!source) return fail(source.error());
   const std::string name = (*source)->name();
@@ -271,11 +271,13 @@ int run_live(LiveFlags& f, const CLI::App& app) {
         if (auto s = sensor.add(reader); !s) return fail(s.error());
         if (auto s = saved.add(reader); !s) return fail(s.error());
       } else if (outcome == io::LineOutcome::passed_over && !reader.reason().empty()) {
-        state.last_passed_over = reader.reason();
+        state.last_passed_over = cli_words(reader.why());
         // Before any format: a stream that never names the sensor's columns is refused.
         if (!reader.has_format() && reader.passed_over() >= 100) {
-          return fail(Error{fmt::format("{}: no line among the first {} names the {}'s columns; the last: {}", name,
-                                        reader.lines(), to_string(sensor.sensor()), reader.reason())});
+          return fail(
+              reader.why().prefixed(fmt::format("{}: no line among the first {} names the {}'s columns; the "
+                                                "last: ",
+                                                name, reader.lines(), to_string(sensor.sensor()))));
         }
       }
     } else if (got == LineSource::Got::end) {
@@ -341,7 +343,7 @@ int run_live(LiveFlags& f, const CLI::App& app) {
   if (final_judgement.determined) {
     fmt::print(out_stream(), "  determined\n");
   } else {
-    for (const auto& l : final_judgement.lacking) fmt::print(out_stream(), "  not determined: {}\n", l);
+    for (const auto& l : final_judgement.lacking) fmt::print(out_stream(), "  not determined: {}\n", cli_words(l));
     if (!final_judgement.advice.empty()) fmt::print(out_stream(), "  still missing: {}\n", final_judgement.advice);
   }
   fmt::print(out_stream(), "  written to {}\n", f.output);

@@ -199,7 +199,7 @@ Command add_report_command(CLI::App& root) {
           } else {
             // The report of a failed IMU calibration shows why: the reason, and the
             // recording with the still intervals that were found.
-            for (auto& why : in.failures) why = "the IMU calibration failed: " + cal.error().message;
+            for (auto& why : in.failures) why = "the IMU calibration failed: " + cli_words(cal.error());
           }
         }
         for (Sensor s : kAllSensors) {
@@ -214,7 +214,7 @@ Command add_report_command(CLI::App& root) {
           if (run) {
             in.calibrations[s] = run->calibration;
           } else {
-            in.failures[static_cast<std::size_t>(s)] = run.error().message;
+            in.failures[static_cast<std::size_t>(s)] = cli_words(run.error());
           }
         }
         // The angle between gravity and the field checks the magnetometer where both were

@@ -58,7 +58,7 @@ class LiveAccelerometer final : public LiveSensor {
     auto rec = rows_.recording(input);
     if (!rec) return rec.error();
     auto run = calibrate(*rec, Sensor::accelerometer, setup_.calibrate);
-    if (!run) return Error{fmt::format("{}: {}", input, run.error().message)};
+    if (!run) return run.error().prefixed(input + ": ");
     Calibration& cal = run->calibration;
     cal.options["min_static_s"] = fmt::format("{}", setup_.calibrate.still.min_static_s);
     cal.options["static_threshold"] = fmt::format("{}", setup_.calibrate.still.threshold_factor);

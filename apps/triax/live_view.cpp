@@ -47,7 +47,7 @@ std::vector<std::string> LiveView::lines(const LiveState& s) const {
     }
     if (!line.empty()) out.push_back(line);
   } else if (s.run) {
-    out.push_back("no fit yet: " + s.run->error().message);
+    out.push_back("no fit yet: " + cli_words(s.run->error()));
   } else {
     out.push_back("no fit yet");
   }
@@ -55,7 +55,7 @@ std::vector<std::string> LiveView::lines(const LiveState& s) const {
     if (s.judgement->determined) {
       out.push_back("determined");
     } else {
-      for (const auto& l : s.judgement->lacking) out.push_back("not yet: " + l);
+      for (const auto& l : s.judgement->lacking) out.push_back("not yet: " + cli_words(l));
     }
     if (!s.judgement->advice.empty()) out.push_back("next: " + s.judgement->advice);
   } else if (!s.first_advice.empty()) {
@@ -87,10 +87,10 @@ void LiveView::show(const LiveState& s, bool judged) {
   std::string line = fmt::format("live: {} samples, coverage {}/80 cells", s.samples, s.coverage.covered_cells);
   if (!s.summary.empty()) line += ", " + s.summary;
   if (s.judgement) {
-    line +=
-        s.judgement->determined
-            ? ", determined"
-            : fmt::format(", not yet: {}", s.judgement->lacking.empty() ? std::string() : s.judgement->lacking.front());
+    line += s.judgement->determined
+                ? ", determined"
+                : fmt::format(", not yet: {}",
+                              s.judgement->lacking.empty() ? std::string() : cli_words(s.judgement->lacking.front()));
     if (!s.judgement->determined && !s.judgement->advice.empty()) line += "; next: " + s.judgement->advice;
   }
   if (line == last_plain_ && now - last_ < std::chrono::seconds(5)) return;
@@ -114,9 +114,12 @@ std::string live_state_json(const LiveState& s) {
   for (auto& row : j["map"]) row = row.get<std::string>().substr(5);  // without the elevation's label
   j["judged"] = s.judgement.has_value();
   j["determined"] = s.judgement && s.judgement->determined;
-  j["lacking"] = s.judgement ? s.judgement->lacking : std::vector<std::string>{};
+  j["lacking"] = nlohmann::json::array();
+  if (s.judgement) {
+    for (const auto& l : s.judgement->lacking) j["lacking"].push_back(cli_words(l));
+  }
   j["advice"] = s.judgement ? s.judgement->advice : s.first_advice;
-  j["fit_error"] = s.run && !*s.run ? s.run->error().message : std::string();
+  j["fit_error"] = s.run && !*s.run ? cli_words(s.run->error()) : std::string();
   j["coverage_line"] = s.coverage_line;
   j["cloud_of"] = s.cloud_of;
   nlohmann::json figures = nlohmann::json::array();

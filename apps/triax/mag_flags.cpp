@@ -23,9 +23,9 @@ Expected<std::pair<double, std::string>> field_from_wmm(const std::vector<std::s
     }
   }
   auto year = geo::decimal_year(args[3]);
-  if (!year) return Error{"--field-from-wmm DATE: " + year.error().message};
+  if (!year) return year.error().prefixed("--field-from-wmm DATE: ");
   auto field = geo::wmm_field(number[0], number[1], number[2] / 1000, *year);
-  if (!field) return Error{"--field-from-wmm: " + field.error().message};
+  if (!field) return field.error().prefixed("--field-from-wmm: ");
   const MagBounds probe = default_mag_bounds(unit);
   if (!(probe.field_max > 0)) {
     return Error{
@@ -132,7 +132,7 @@ Expected<MagCalibratorOptions> mag_options(const MagFlags& m, const FitOptions& 
 
 Expected<CalibrationRun> mag_calibration_run(Expected<Calibration> finished, const std::string& input,
                                              const FitOptions& fit) {
-  if (!finished) return Error{fmt::format("{}: {}", input, finished.error().message)};
+  if (!finished) return finished.error().prefixed(input + ": ");
   finished->reference_estimated = !(fit.reference > 0);
   if (auto finite = check_finite(*finished); !finite) return finite.error();
   CalibrationRun run;

@@ -132,7 +132,8 @@ def test_bad_shapes_and_nan_are_clear_errors():
     bad[17, 2] = np.nan
     with pytest.raises(ValueError, match="mag: row 17 column 2 is nan, expected finite numbers"):
         triax.calibrate_mag(bad)
-    with pytest.raises(ValueError, match="the samples lie close to a plane"):
+    # The remedy is said in this module's words: the keyword, not the command line's flag.
+    with pytest.raises(ValueError, match=r'the samples lie close to a plane.*model="planar" calibrates'):
         a = np.linspace(0, 2 * np.pi, 400)
         triax.calibrate_mag(np.column_stack([np.cos(a), np.sin(a), np.zeros_like(a)]))
     with pytest.raises(ValueError, match="cannot open"):
@@ -172,6 +173,8 @@ def test_allan_white_noise():
     y = np.random.default_rng(3).normal(scale=0.01, size=(200_000, 3))
     out = triax.allan(y, 100.0)
     assert len(out["adev"]) == 3
+    with pytest.raises(ValueError, match="needs the sample rate: a time column or rate=HZ"):
+        triax.allan(y, 0.0)
     n = out["parameters"][0]["random_walk"]
     assert n["present"] and n["ci95"][0] <= 0.001 <= n["ci95"][1]
     axis = out["parameters"][0]
@@ -190,6 +193,14 @@ def test_imu_matches_the_cli(tmp):
         np.testing.assert_allclose(out[key].A, A, rtol=0, atol=1e-9)
         np.testing.assert_allclose(out[key].b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
     assert out["poses"] >= 36 and abs(out["dip_deg"] - 62.0) < 0.1
+    # The gyroscope's misfit over the turns, before and after its fit, as the CLI wrote it.
+    with open(cal_path) as f:
+        written = json.load(f)
+    misfit = written["gyroscope"]["statistics"]["turn_misfit_rad"]
+    before, after = out["gyro"].turn_misfit_rad
+    assert (before, after) == pytest.approx((misfit["before"], misfit["after"]), rel=1e-12)
+    assert after < before
+    assert out["accel"].turn_misfit_rad is None
 
     # A magnetometer at a fifth of the rate, apart: as `calibrate imu FILE --mag MAG`.
     n = rec.accel.shape[0]

@@ -56,7 +56,7 @@ Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, co
   raw.sensor = sensor;
   raw.method = "none";
   raw.reference = fit.reference;
-  cmp.outcomes.push_back({"none", false, raw, "", figures_of(raw, samples, expected_ptr)});
+  cmp.outcomes.push_back({"none", false, raw, Error{}, figures_of(raw, samples, expected_ptr)});
 
   for (bool center : {false, true}) {
     FitOptions f = fit;
@@ -73,7 +73,7 @@ Expected<Comparison> compare_methods(const io::Recording& rec, Sensor sensor, co
         outcome.figures = figures_of(*cal, samples, expected_ptr);
         outcome.calibration = std::move(*cal);
       } else {
-        outcome.failure = cal.error().message;
+        outcome.failure = cal.error();
       }
       cmp.outcomes.push_back(std::move(outcome));
     }

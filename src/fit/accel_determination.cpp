@@ -50,22 +50,23 @@ Determination judge_accel_determination(const Expected<CalibrationRun>& run, con
   Determination d;
   d.advice = pose_advice(means);
   const std::string missing = means.empty() ? std::string("+x, -x, +y, -y, +z, -z") : assign_axes(means).missing();
-  if (!missing.empty()) d.lacking.push_back(fmt::format("no still pose with {} pointing up", missing));
+  if (!missing.empty()) d.lacking.push_back(Error{fmt::format("no still pose with {} pointing up", missing)});
   if (!run) {
-    d.lacking.push_back(run.error().message);
+    d.lacking.push_back(run.error());
     return d;
   }
   const Calibration& cal = run->calibration;
   if (!cal.A_std || !cal.b_std) {
-    d.lacking.emplace_back("the fit has no standard errors (too few poses for them)");
+    d.lacking.push_back(Error{"the fit has no standard errors (too few poses for them)"});
     return d;
   }
   const double tilt = predicted_tilt_error_deg(cal);
   if (!(tilt <= limits.tilt_error_deg)) {
-    d.lacking.push_back(fmt::format("predicted tilt error {:.3g} deg, above {:.3g} deg", tilt, limits.tilt_error_deg));
+    d.lacking.push_back(
+        Error{fmt::format("predicted tilt error {:.3g} deg, above {:.3g} deg", tilt, limits.tilt_error_deg)});
   }
   if (auto l = settle_lacking(cal, means.size(), history, limits, "poses", method_of, true); !l.empty()) {
-    d.lacking.push_back(std::move(l));
+    d.lacking.push_back(Error{std::move(l)});
   }
   d.determined = d.lacking.empty();
   if (d.determined) d.advice.clear();  // nothing more to hold

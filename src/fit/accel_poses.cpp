@@ -37,7 +37,7 @@ Expected<Calibration> fit_accel_poses(const std::vector<Eigen::Vector3d>& means,
   fo.reference = options.gravity;
   fo.unit = options.unit;
   auto start = fit_li(Sensor::accelerometer, m, fo);
-  if (!start) return Error{"the still poses do not determine an ellipsoid: " + start.error().message};
+  if (!start) return start.error().prefixed("the still poses do not determine an ellipsoid: ");
   const Eigen::Matrix3d U = model::upper_cholesky(start->A.transpose() * start->A);
   double upper[6] = {U(0, 0), U(0, 1), U(0, 2), U(1, 1), U(1, 2), U(2, 2)};
   double b[3] = {start->b[0], start->b[1], start->b[2]};

@@ -221,7 +221,9 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
   }
   if (auto valid = options.validate(); !valid) return valid.error();
   if (!(rec.rate_hz > 0)) {
-    return Error{"the turns are integrated over time: they need a time column or --rate"};
+    return (Message{} << "the turns are integrated over time: they need a time column or "
+                      << mention("LoadOptions::rate_hz"))
+        .error(ErrorCode::bad_input);
   }
   const double to_rad = *radians_per(options.unit);  // validate() checked it
   KnownTurnCalibration out;
@@ -323,10 +325,11 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
     for (const auto& t : turns) {
       const double deg = t.integral.norm() * *input_rad / kDeg;
       if (std::abs(deg - magnitude / kDeg) > options.far_fraction * magnitude / kDeg) {
-        return Error{fmt::format(
-            "the turn at {:.1f}-{:.1f} s integrates to {:.0f} deg, not {:g} deg: a slow turn lost in the still "
-            "detection, or the wrong --turn-angle",
-            t.begin_s, t.end_s, deg, std::abs(options.angle_deg))};
+        return (Message{} << fmt::format("the turn at {:.1f}-{:.1f} s integrates to {:.0f} deg, not {:g} deg: a "
+                                         "slow turn lost in the still detection, or the wrong ",
+                                         t.begin_s, t.end_s, deg, std::abs(options.angle_deg))
+                          << mention("KnownTurnOptions::angle_deg"))
+            .error(ErrorCode::bad_input);
       }
     }
   }

@@ -92,16 +92,17 @@ Status find_initial_still(const io::Recording& rec, const ImuOptions& o, ImuCali
     std::size_t end = 0;
     while (end < rec.size() && rec.time_s(end) < o.init_static_s) ++end;
     out.initial = {0, end};
-    out.initial_source = "--init-static";
+    out.initial_source = "given";
   } else if (first->initial) {
     const auto trim = first->window + static_cast<std::size_t>(std::lround(o.still.trim_s * rec.rate_hz));
     out.initial = {first->initial->first, first->initial->second > trim ? first->initial->second - trim : 0};
     out.initial_source = "detected";
   } else {
-    return Error{fmt::format(
-        "{}: no initial still period: the recording must start with the sensor at rest (imu_tk asks for 30-50 s), "
-        "or give --init-static SECONDS",
-        rec.path)};
+    return (Message{} << rec.path
+                      << ": no initial still period: the recording must start with the sensor at rest (imu_tk asks "
+                         "for 30-50 s), or give "
+                      << ask_for("ImuOptions::init_static_s", "SECONDS"))
+        .error(ErrorCode::not_determined);
   }
   const std::size_t n_init = out.initial.second - out.initial.first;
   const double init_s = rec.time_s(out.initial.second - 1) - rec.time_s(out.initial.first);
@@ -131,7 +132,7 @@ Expected<std::vector<StaticInterval>> sweep_thresholds(const io::Recording& rec,
   std::size_t most_poses = 0;
   std::vector<StaticInterval> strictest;  // at the smallest multiple: the poses' quiet cores
   double smallest = INFINITY;
-  std::string fit_error;  // why the accelerometer could not be fitted, where it could not
+  std::optional<Error> fit_error;  // why the accelerometer could not be fitted, where it could not
   for (double factor : o.threshold_factors) {
     StaticOptions so = o.still;
     so.threshold_factor = factor;
@@ -142,7 +143,7 @@ Expected<std::vector<StaticInterval>> sweep_thresholds(const io::Recording& rec,
     most_poses = std::max(most_poses, trial.poses);
     if (trial.poses >= o.min_poses) {
       auto cal = fit_accel_poses(interval_means(det->intervals, Sensor::accelerometer), pf);
-      if (!cal) fit_error = cal.error().message;
+      if (!cal) fit_error = cal.error();
       if (cal) {
         trial.residual = cal->stats.norm_rms_after;
         if (!best || trial.residual < best->stats.norm_rms_after) {
@@ -154,7 +155,7 @@ Expected<std::vector<StaticInterval>> sweep_thresholds(const io::Recording& rec,
     }
     out.sweep.push_back(trial);
   }
-  if (!best && !fit_error.empty()) return Error{fmt::format("{}: {}", rec.path, fit_error)};
+  if (!best && fit_error) return fit_error->prefixed(rec.path + ": ");
   if (!best) {
     return Error{
         fmt::format("{}: found at most {} still poses over the threshold sweep; the calibration needs at "
@@ -329,9 +330,12 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
     return Error{fmt::format("{}: an IMU calibration needs accelerometer and gyroscope columns", rec.path)};
   }
   if (o.magnetometer.planar) {
-    return Error{
-        "the IMU's poses turn the sensor every way: the planar magnetometer model is for turns about one "
-        "axis (calibrate mag --model planar)"};
+    return (Message{} << "the IMU's poses turn the sensor every way: the planar magnetometer model is for turns "
+                         "about one axis ("
+                      << mention("MagCalibratorOptions::planar", "alone",
+                                 "a MagCalibrator of the magnetometer alone, MagCalibratorOptions::planar = true")
+                      << ")")
+        .error(ErrorCode::invalid_option);
   }
   if (magnetometer) {
     if (!magnetometer->has(Sensor::magnetometer)) {
@@ -346,7 +350,7 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
     }
   }
   if (rec.t_ns.empty() && !(rec.rate_hz > 0)) {
-    return Error{fmt::format("{}: no time column and no --rate: the turns must be integrated in time", rec.path)};
+    return io::no_sample_rate(rec.path, ": the turns must be integrated in time");
   }
   const Eigen::Matrix3Xd& acc = rec[Sensor::accelerometer];
   const Eigen::Matrix3Xd& gyr = rec[Sensor::gyroscope];
@@ -385,7 +389,7 @@ Expected<ImuCalibration> calibrate_imu(const io::Recording& rec, const ImuOption
   if (auto s = calibrate_gyroscope(rec, o, *strictest, out); !s) return s.error();
   if (mag_rec) {
     mag_thread.join();
-    if (!*mag_fit) return Error{"magnetometer: " + mag_fit->error().message};
+    if (!*mag_fit) return mag_fit->error().prefixed("magnetometer: ");
     if (auto s = rotate_magnetometer(rec, *mag_rec, std::move(**mag_fit), out); !s) return s.error();
   }
   return out;

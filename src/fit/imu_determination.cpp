@@ -46,10 +46,10 @@ Determination judge_imu_determination(const Expected<ImuCalibration>& imu, const
   const double rate = predicted_rate_error(gyro);
   if (!(rate <= limits.rate_error)) {
     const char axis = static_cast<char>('x' + worst_rate_axis(gyro));
-    d.lacking.push_back(gyro.A_std
-                            ? fmt::format("predicted rate error {:.3g} % about the gyroscope's {} axis, above {:.3g} %",
-                                          100 * rate, axis, 100 * limits.rate_error)
-                            : std::string("the gyroscope has no standard errors (too few turns for them)"));
+    d.lacking.push_back(
+        Error{gyro.A_std ? fmt::format("predicted rate error {:.3g} % about the gyroscope's {} axis, above {:.3g} %",
+                                       100 * rate, axis, 100 * limits.rate_error)
+                         : std::string("the gyroscope has no standard errors (too few turns for them)")});
     // A face still missing comes first: the turn to it serves the gyroscope too.
     if (d.advice.rfind("rest it still with ", 0) != 0) {
       d.advice = fmt::format("turn it about its {} axis to a new pose, and rest it still there", axis);

@@ -358,10 +358,11 @@ Expected<Calibration> MagCalibrator::finish() const {
   // ring, and the coverage names the two caps the turn never reached.
   if (const Status spread = check_ellipsoid_samples(scatter_); !spread) {
     const Eigen::Vector3d centre = all.rowwise().mean();
-    return Error{spread.error().message + "; the samples cover " +
-                 coverage_of_directions(all.colwise() - centre).describe() +
-                 "; or, for a turn about the vertical only (a table, a ground vehicle), --model planar calibrates "
-                 "the horizontal field"};
+    return (Message{} << spread.error().message << "; the samples cover "
+                      << coverage_of_directions(all.colwise() - centre).describe()
+                      << "; or, for a turn about the vertical only (a table, a ground vehicle), "
+                      << mention("MagCalibratorOptions::planar", "true") << " calibrates the horizontal field")
+        .error(ErrorCode::not_determined);
   }
   // A driver that normalises its output (the SparkFun Razor's ROS driver publishes vectors of
   // norm 1e-4 T) leaves the direction only: no offset can be recovered from it.
@@ -436,13 +437,18 @@ Expected<Calibration> MagCalibrator::finish() const {
   }
   MlFit& fit = fits[chosen];
   if (!fit.determined) {
-    std::string hint = "turn the sensor through all orientations";
+    Message why;
+    why << fmt::format("{}; the samples cover {}: turn the sensor through all orientations", fit.undetermined,
+                       start_coverage.describe());
     if (fit.model != MagModel::hard) {
       ml.model = MagModel::hard;
       auto hard = fit_ml(x, *start, ml);
-      if (hard && hard->determined) hint += ", or use --model hard (an offset only), which these samples do determine";
+      if (hard && hard->determined) {
+        why << ", or use " << mention("MagCalibratorOptions::model", "hard")
+            << " (an offset only), which these samples do determine";
+      }
     }
-    return Error{fmt::format("{}; the samples cover {}: {}", fit.undetermined, start_coverage.describe(), hint)};
+    return why.error(ErrorCode::not_determined);
   }
 
   // 3. The calibration, its checks and what it reports.
@@ -505,9 +511,10 @@ std::vector<int> MagCalibrator::time_blocks(const std::vector<std::uint64_t>& in
 
 Expected<Calibration> MagCalibrator::finish_planar(const Eigen::Matrix3Xd& all) const {
   if (options_.fit.reference > 0) {
-    return Error{
-        "--model planar calibrates the horizontal field only, whose size it estimates in the input's unit: "
-        "drop --field (and --field-from-wmm)"};
+    return (Message{} << mention("MagCalibratorOptions::planar", "true")
+                      << " calibrates the horizontal field only, whose size it estimates in the input's unit: drop "
+                      << mention("MagCalibratorOptions::fit.reference"))
+        .error(ErrorCode::invalid_option);
   }
   PlanarOptions po;
   po.loss = options_.loss;

@@ -87,24 +87,24 @@ Determination judge_determination(const Expected<Calibration>& fit, std::size_t 
   Determination d;
   if (!coverage.missing.empty()) d.advice = turn_advice(coverage.missing.front());
   if (!fit) {
-    d.lacking.push_back(fit.error().message);
+    d.lacking.push_back(fit.error());
     return d;
   }
   const MagnetometerQuality* q = fit->magnetometer_quality ? &*fit->magnetometer_quality : nullptr;
   if (q == nullptr || !fit->b_std) {
-    d.lacking.emplace_back("the fit has no standard errors");
+    d.lacking.push_back(Error{"the fit has no standard errors"});
     return d;
   }
   if (q->coverage < limits.coverage) {
-    d.lacking.push_back(
-        fmt::format("coverage {:.0f} % of the sphere, below {:.0f} %", 100 * q->coverage, 100 * limits.coverage));
+    d.lacking.push_back(Error{
+        fmt::format("coverage {:.0f} % of the sphere, below {:.0f} %", 100 * q->coverage, 100 * limits.coverage)});
   }
   if (!(q->heading_error_deg <= limits.heading_error_deg)) {
-    d.lacking.push_back(fmt::format("predicted heading error {:.3g} deg, above {:.3g} deg", q->heading_error_deg,
-                                    limits.heading_error_deg));
+    d.lacking.push_back(Error{fmt::format("predicted heading error {:.3g} deg, above {:.3g} deg", q->heading_error_deg,
+                                          limits.heading_error_deg)});
   }
   if (auto l = settle_lacking(*fit, samples, history, limits, "samples", magnetometer_model, false); !l.empty()) {
-    d.lacking.push_back(std::move(l));
+    d.lacking.push_back(Error{std::move(l)});
   }
   d.determined = d.lacking.empty();
   return d;

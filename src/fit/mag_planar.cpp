@@ -200,7 +200,7 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options, s
   // 2. The ellipse: the algebraic start, then the geometric fit, refitted once without
   // the samples beyond 5 robust sigmas of its residual.
   auto start = conic_start(q);
-  if (!start) return Error{"planar: " + start.error().message};
+  if (!start) return start.error().prefixed("planar: ");
   // det S = 1: R is the geometric mean of the semi-axes.
   const double R = 1 / std::sqrt(start->first.determinant());
   double p[5] = {start->first(0, 0) * R, start->first(0, 1) * R, start->first(1, 1) * R, start->second[0],
@@ -208,11 +208,12 @@ Expected<PlanarFit> fit_planar(const Samples& x, const PlanarOptions& options, s
   // Far from a plane the samples are no turn about one axis: tilts of tens of degrees
   // (the headings would err by as much or more), or turns every way.
   if (plane.spread_across > options.max_tilt_spread * R) {
-    return Error{
-        fmt::format("planar: the samples stray from a plane by {:.0f} % of the turn's radius (RMS): this "
-                    "is not a turn about one axis (tilted by tens of degrees, or turned every way): use "
-                    "the full model (--model auto)",
-                    100 * plane.spread_across / R)};
+    return (Message{} << fmt::format("planar: the samples stray from a plane by {:.0f} % of the turn's radius "
+                                     "(RMS): this is not a turn about one axis (tilted by tens of degrees, or "
+                                     "turned every way): use the full model (",
+                                     100 * plane.spread_across / R)
+                      << mention("MagCalibratorOptions::model", "auto") << ")")
+        .error(ErrorCode::not_determined);
   }
   const auto residuals = [&] {
     Eigen::VectorXd r(q.cols());

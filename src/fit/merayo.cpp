@@ -42,7 +42,7 @@ Expected<Calibration> fit_merayo(Sensor sensor, const Samples& x, const FitOptio
   Q << p[0], p[3] / 2, p[4] / 2, p[3] / 2, p[1], p[5] / 2, p[4] / 2, p[5] / 2, p[2];
   // Q x.x + L.x + p10 = 0 is the quadric of model/ellipsoid.hpp with n = L / 2.
   auto unit = model::ellipsoid_from_quadric(Q, Eigen::Vector3d(p[6], p[7], p[8]) / 2, p[9]);
-  if (!unit) return Error{"merayo: " + unit.error().message};
+  if (!unit) return unit.error().prefixed("merayo: ");
   model::Ellipsoid e = *unit;
   e.centre = origin + scale * unit->centre;
   e.M = unit->M / (scale * scale);

@@ -19,10 +19,11 @@ Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::v
   }
   const AxisAssignment assignment = assign_axes(interval_means(intervals, Sensor::accelerometer));
   if (const std::string missing = assignment.missing(); !missing.empty()) {
-    return Error{
-        fmt::format("six-position needs every axis up and down; no still pose shows {} "
-                    "(found {} intervals); use --method norm for arbitrary poses",
-                    missing, intervals.size())};
+    return (Message{} << fmt::format("six-position needs every axis up and down; no still pose shows {} "
+                                     "(found {} intervals); use ",
+                                     missing, intervals.size())
+                      << mention("CalibrateOptions::method", "norm") << " for arbitrary poses")
+        .error(ErrorCode::not_determined);
   }
   Eigen::Matrix3Xd samples, expected;
   six_position_samples(acc, intervals, g, samples, expected);
@@ -67,7 +68,7 @@ Expected<Calibration> fit_six_position(const Eigen::Matrix3Xd& acc, const std::v
     if (assignment.off_axis_deg[i] > 10.0) {
       cal.warnings.push_back(
           fmt::format("still interval {} is {:.1f} deg off its axis ({}): six-position assumes "
-                      "axis-aligned poses; --method norm does not",
+                      "axis-aligned poses; the norm method does not",
                       i + 1, assignment.off_axis_deg[i], axis_name(assignment.direction[i])));
     }
   }

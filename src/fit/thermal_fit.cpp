@@ -204,9 +204,12 @@ std::optional<std::string> orientation_step(const std::vector<Bin>& bins, Sensor
 }  // namespace
 
 Status ThermalOptions::validate() const {
-  if (order < 0 || order > kMaxOrder) return Error{fmt::format("--order {}: expected auto, 1, 2 or 3", order)};
+  if (order < 0 || order > kMaxOrder) {
+    return invalid_option("ThermalOptions::order", std::to_string(order), "0 (auto), 1, 2 or 3");
+  }
   if (reference_temperature && !std::isfinite(*reference_temperature)) {
-    return Error{"--reference-temperature: expected a finite temperature in deg C"};
+    return invalid_option("ThermalOptions::reference_temperature", fmt::format("{}", *reference_temperature),
+                          "a finite temperature in deg C");
   }
   if (!(min_span_c > 0) || !(bin_s > 0) || !(hysteresis_min_overlap_c > 0)) {
     return Error{"thermal options: span, bin and overlap must be > 0"};
@@ -221,10 +224,12 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
   if (sensors.empty()) return Error{"thermal calibration: no sensor asked for"};
   const std::size_t n = rec.size();
   if (rec.temperature.size() != n || n == 0) {
-    return Error{fmt::format(
-        "{}: found no temperature column, expected one named temp, temperature, temp_c or imu_temp (or given "
-        "with --columns temp=N): a thermal calibration fits the bias against the sensor's temperature",
-        rec.path)};
+    return (Message{} << rec.path
+                      << ": found no temperature column, expected one named temp, temperature, temp_c or imu_temp "
+                         "(or given with "
+                      << mention("LoadOptions::columns", "temp=N")
+                      << "): a thermal calibration fits the bias against the sensor's temperature")
+        .error(ErrorCode::bad_input);
   }
   for (Sensor s : sensors) {
     if (!rec.has(s)) return Error{fmt::format("{}: the recording has no {}", rec.path, to_string(s))};
@@ -240,7 +245,7 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
           rec.path, i + 1, rec.time_s(i), T, kColdest, kHottest)};
     }
   }
-  if (!(rec.rate_hz > 0)) return Error{fmt::format("{}: no time column and no sample rate: give --rate HZ", rec.path)};
+  if (!(rec.rate_hz > 0)) return io::no_sample_rate(rec.path);
 
   // 1. The still samples: movement is left out.
   std::vector<StaticInterval> intervals;

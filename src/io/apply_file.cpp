@@ -34,10 +34,12 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
     if (!(*map)[s]) continue;
     const SensorCorrection correction(calibration, s);
     if (correction.has_thermal() && !map->temperature) {
-      result.warnings.push_back(fmt::format(
-          "{}: the {}'s thermal calibration is left out: the file has no temperature column (name it temp, or "
-          "--columns temp=N)",
-          input, to_string(s)));
+      result.warnings.push_back(
+          (Message{} << fmt::format("{}: the {}'s thermal calibration is left out: the file has no temperature "
+                                    "column (name it temp, or ",
+                                    input, to_string(s))
+                     << mention("LoadOptions::columns", "temp=N") << ")")
+              .error(ErrorCode::bad_input));
       if (!correction.has_static()) continue;
     }
     if (correction.empty()) continue;
@@ -45,12 +47,13 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
     if (correction.has_thermal() && map->temperature) result.thermal.push_back(s);
     corrections[static_cast<int>(s)] = correction;
   }
-  if (result.applied.empty() && !result.warnings.empty()) return Error{result.warnings.front()};
+  if (result.applied.empty() && !result.warnings.empty()) return result.warnings.front();
   if (result.applied.empty()) {
-    return Error{
-        fmt::format("{}: none of the calibrated sensors has columns in this file (columns: {}); "
-                    "name them with --columns",
-                    input, fmt::join(format->names, ", "))};
+    return (Message{} << fmt::format("{}: none of the calibrated sensors has columns in this file (columns: {}); "
+                                     "name them with ",
+                                     input, fmt::join(format->names, ", "))
+                      << mention("LoadOptions::columns"))
+        .error(ErrorCode::bad_input);
   }
   std::ifstream in(input, std::ios::binary);
   if (!in) return Error{fmt::format("{}: cannot open", input)};

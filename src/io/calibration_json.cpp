@@ -205,6 +205,7 @@ ImuSummary imu_from_json(const json& j, TypedFields& typed) {
     s.initial_start_s = typed.get(j["initial_still"], "imu.initial_still", "start_s", 0.0);
     s.initial_end_s = typed.get(j["initial_still"], "imu.initial_still", "end_s", 0.0);
     s.initial_source = typed.get(j["initial_still"], "imu.initial_still", "source", std::string());
+    if (s.initial_source == "--init-static") s.initial_source = "given";  // the word of older files
   }
   s.threshold_factor = typed.get(j, "imu", "threshold_factor", 0.0);
   if (j.contains("threshold_sweep") && j["threshold_sweep"].is_array()) {

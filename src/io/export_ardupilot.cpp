@@ -41,7 +41,7 @@ std::string name(Sensor sensor, const char* what, int instance, char axis) {
 
 Status ardupilot_hold(TargetSensor& s, const ExportOptions& options) {
   if (options.instance < 0 || options.instance > 2) {
-    return Error{fmt::format("--instance {}: ArduPilot has sensor slots 0, 1 and 2", options.instance)};
+    return instance_out_of_range(options.instance, "ArduPilot has sensor slots 0, 1 and 2");
   }
   switch (s.sensor) {
     case Sensor::accelerometer:

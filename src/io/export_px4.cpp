@@ -38,8 +38,8 @@ std::string line(const std::string& name, double value) {
 Status px4_hold(TargetSensor& s, const ExportOptions& options) {
   const int slots = s.sensor == Sensor::magnetometer ? 4 : 3;
   if (options.instance < 0 || options.instance >= slots) {
-    return Error{fmt::format("--instance {}: PX4 has {} calibration slots for the {} (0-{})", options.instance, slots,
-                             to_string(s.sensor), slots - 1)};
+    return instance_out_of_range(options.instance, fmt::format("PX4 has {} calibration slots for the {} (0-{})", slots,
+                                                               to_string(s.sensor), slots - 1));
   }
   switch (s.sensor) {
     case Sensor::accelerometer:

@@ -58,6 +58,8 @@ void hold_offset(TargetSensor& s, const char* target);
 // The magnetometer as a symmetric matrix and an offset (ArduPilot, PX4): A's rotation is
 // dropped, or, for a magnetometer fitted alone, moved into s.frame as the fit's convention.
 Status hold_symmetric(TargetSensor& s, const char* target);
+// "ExportOptions::instance = N: {slots}" (the slot asked for is not one the target has).
+Error instance_out_of_range(int instance, std::string_view slots);
 // The angle of a rotation, in degrees.
 double rotation_deg(const Eigen::Matrix3d& R);
 

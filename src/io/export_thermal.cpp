@@ -80,7 +80,7 @@ Status thermal_hold(TargetSensor& s, ExportTarget target, const ExportOptions& o
       return Ok{};
     case ExportTarget::ardupilot: {
       if (options.instance < 0 || options.instance > 2) {
-        return Error{fmt::format("--instance {}: ArduPilot has sensor slots 0, 1 and 2", options.instance)};
+        return instance_out_of_range(options.instance, "ArduPilot has sensor slots 0, 1 and 2");
       }
       if (s.sensor == Sensor::magnetometer) {
         s.notes.push_back(
@@ -118,8 +118,8 @@ Status thermal_hold(TargetSensor& s, ExportTarget target, const ExportOptions& o
     case ExportTarget::px4: {
       const int slots = s.sensor == Sensor::magnetometer ? 4 : 3;
       if (options.instance < 0 || options.instance >= slots) {
-        return Error{fmt::format("--instance {}: PX4 has {} thermal slots for the {} (0-{})", options.instance, slots,
-                                 to_string(s.sensor), slots - 1)};
+        return instance_out_of_range(options.instance, fmt::format("PX4 has {} thermal slots for the {} (0-{})", slots,
+                                                                   to_string(s.sensor), slots - 1));
       }
       if (!s.device_id) {
         return Error{fmt::format(

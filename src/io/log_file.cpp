@@ -72,9 +72,9 @@ Expected<ChosenStream> choose_stream(const std::string& path, const LoadOptions&
   request.instance = options.instance;
   request.needed = options.required;
   if (request.needed.empty() && request.name.empty()) request.needed = {Sensor::accelerometer, Sensor::gyroscope};
-  std::string why;
+  Error why;
   const LogStream* stream = find_stream(*contents, request, &why);
-  if (!stream) return Error{why};
+  if (!stream) return why;
   if (options.warning) {
     for (const std::string& w : contents->warnings) options.warning(w);
     if (stream->skipped > 0) {

@@ -31,7 +31,7 @@ std::string sensor_list(const std::vector<Sensor>& sensors) {
 
 }  // namespace
 
-const LogStream* find_stream(const LogContents& contents, const StreamRequest& request, std::string* why) {
+const LogStream* find_stream(const LogContents& contents, const StreamRequest& request, Error* why) {
   const auto holds_all = [&](const LogStream& s) {
     return std::all_of(request.needed.begin(), request.needed.end(), [&](Sensor x) { return s.has(x); });
   };
@@ -42,11 +42,15 @@ const LogStream* find_stream(const LogContents& contents, const StreamRequest& r
       int n = -1;
       const auto [end, ec] = std::from_chars(topic.data() + open + 1, topic.data() + topic.size() - 1, n);
       if (ec != std::errc() || end != topic.data() + topic.size() - 1 || n < 0) {
-        *why = fmt::format("--stream {}: expected NAME or NAME[N] with N an instance number", request.name);
+        *why = (Message{} << mention("LoadOptions::stream", request.name)
+                          << ": expected NAME or NAME[N] with N an instance number")
+                   .error(ErrorCode::invalid_option);
         return nullptr;
       }
       if (instance >= 0 && instance != n) {
-        *why = fmt::format("--stream {} names instance {}, --instance {}", request.name, n, instance);
+        *why = (Message{} << mention("LoadOptions::stream", request.name) << fmt::format(" names instance {}, ", n)
+                          << mention("LoadOptions::instance", std::to_string(instance)))
+                   .error(ErrorCode::invalid_option);
         return nullptr;
       }
       instance = n;
@@ -56,17 +60,18 @@ const LogStream* find_stream(const LogContents& contents, const StreamRequest& r
     for (const LogStream& s : contents.streams) {
       if (s.topic != topic || s.instance != instance) continue;
       if (!holds_all(s)) {
-        *why = fmt::format("{}: stream {} holds the {}, not the {}", contents.path, s.name, sensor_list(s.sensors),
-                           sensor_list(request.needed));
+        *why = Error{fmt::format("{}: stream {} holds the {}, not the {}", contents.path, s.name,
+                                 sensor_list(s.sensors), sensor_list(request.needed))};
         return nullptr;
       }
       if (s.count == 0) {
-        *why = fmt::format("{}: stream {} has no samples", contents.path, s.name);
+        *why = Error{fmt::format("{}: stream {} has no samples", contents.path, s.name)};
         return nullptr;
       }
       return &s;
     }
-    *why = fmt::format("{}: no stream {}[{}]; the log has: {}", contents.path, topic, instance, listing(contents));
+    *why =
+        Error{fmt::format("{}: no stream {}[{}]; the log has: {}", contents.path, topic, instance, listing(contents))};
     return nullptr;
   }
   const LogStream* best = nullptr;
@@ -75,8 +80,8 @@ const LogStream* find_stream(const LogContents& contents, const StreamRequest& r
     if (!best || s.rate_hz > best->rate_hz || (s.rate_hz == best->rate_hz && s.count > best->count)) best = &s;
   }
   if (!best) {
-    *why = fmt::format("{}: no stream holds the {}; the log has: {}", contents.path, sensor_list(request.needed),
-                       listing(contents));
+    *why = Error{fmt::format("{}: no stream holds the {}; the log has: {}", contents.path, sensor_list(request.needed),
+                             listing(contents))};
   }
   return best;
 }

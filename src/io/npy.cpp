@@ -246,8 +246,10 @@ Status NpyTimeCheck::check(const std::vector<double>& t, std::size_t rows, std::
   for (std::size_t i = 0; i < rows; ++i) {
     const double v = t[i];
     if (!(std::abs(v) <= limit_)) {
-      return Error{fmt::format("{}: row {}: time {:g} is beyond +-{:g}, the clock's range (check --time-unit)", path_,
-                               first_row + i + 1, v, limit_)};
+      return (Message{} << fmt::format("{}: row {}: time {:g} is beyond +-{:g}, the clock's range (check ", path_,
+                                       first_row + i + 1, v, limit_)
+                        << mention("LoadOptions::time_unit") << ")")
+          .error(ErrorCode::bad_input);
     }
     if (seen_ && !(v > last_)) {
       return Error{fmt::format("{}: row {}: time {:g} does not increase (the row before: {:g})", path_,

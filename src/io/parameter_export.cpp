@@ -73,12 +73,25 @@ std::string target_unit(ExportTarget target, Sensor sensor) {
   }
 }
 
-// The option a user gives the raw unit with.
-std::string unit_flag(Sensor s) {
-  return s == Sensor::accelerometer ? "--accel-raw-unit"
-         : s == Sensor::gyroscope   ? "--gyro-raw-unit"
-                                    : "--mag-raw-unit";
+}  // namespace
+
+namespace detail {
+
+Error instance_out_of_range(int instance, std::string_view slots) {
+  Error e = (Message{} << mention("ExportOptions::instance", std::to_string(instance)) << ": " << slots)
+                .error(ErrorCode::invalid_option);
+  e.field = "ExportOptions::instance";
+  e.value = std::to_string(instance);
+  e.limit = slots;
+  return e;
 }
+
+}  // namespace detail
+
+namespace {
+
+// The option the raw unit is given with.
+std::string raw_unit_option(Sensor s) { return fmt::format("ExportOptions::raw_units[{}]", to_string(s)); }
 
 }  // namespace
 
@@ -148,14 +161,15 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
     const std::string recorded = cal ? cal->input_unit : thermal->unit;
     const std::string raw_name = given.empty() ? recorded : given;
     if (raw_name.empty()) {
-      return Error{fmt::format(
-          "the {}'s raw unit is not known (the calibration does not record it): give {} ({}), the unit of the "
-          "readings it was fitted to",
-          to_string(sensor), unit_flag(sensor), known_units(sensor))};
+      return (Message{} << fmt::format("the {}'s raw unit is not known (the calibration does not record it): give ",
+                                       to_string(sensor))
+                        << mention(raw_unit_option(sensor))
+                        << fmt::format(" ({}), the unit of the readings it was fitted to", known_units(sensor)))
+          .error(ErrorCode::bad_input);
     }
     const auto raw = si_per_unit(sensor, raw_name);
     if (!raw) {
-      return Error{fmt::format("{} {}: expected one of {}", unit_flag(sensor), raw_name, known_units(sensor))};
+      return invalid_option(raw_unit_option(sensor), raw_name, fmt::format("one of {}", known_units(sensor)));
     }
     const double unit = *si_per_unit(sensor, s.unit);
     s.raw_to_unit = *raw / unit;

@@ -76,21 +76,32 @@ std::optional<std::array<int, 3>> find_axes(const std::vector<std::string>& norm
   return std::nullopt;
 }
 
+// "LoadOptions::columns = ITEM: WHAT" (the option alone where no one item is at fault).
+Error spec_error(std::string item, std::string what) {
+  Error e = (Message{} << mention("LoadOptions::columns", item) << ": " << what).error(ErrorCode::invalid_option);
+  e.field = "LoadOptions::columns";
+  e.value = std::move(item);
+  e.limit = std::move(what);
+  return e;
+}
+
 // Keys of the explicit spec: t, ax..az, gx..gz, mx..mz.
 Expected<int> parse_spec_value(const TextFormat& format, std::string_view key, std::string_view value) {
   int number = 0;
   const auto [ptr, ec] = std::from_chars(value.data(), value.data() + value.size(), number);
   if (ec == std::errc() && ptr == value.data() + value.size()) {
     if (number < 1 || static_cast<std::size_t>(number) > format.names.size()) {
-      return Error{fmt::format("--columns {}={}: the file has columns 1..{}", key, value, format.names.size())};
+      return spec_error(fmt::format("{}={}", key, value),
+                        fmt::format("the file has columns 1..{}", format.names.size()));
     }
     return number - 1;
   }
   for (std::size_t c = 0; c < format.names.size(); ++c) {
     if (format.names[c] == value) return static_cast<int>(c);
   }
-  return Error{fmt::format("--columns {}={}: expected a 1-based column number or a header name ({})", key, value,
-                           fmt::join(format.names, ", "))};
+  return spec_error(fmt::format("{}={}", key, value), fmt::format("expected a 1-based column number or a header "
+                                                                  "name ({})",
+                                                                  fmt::join(format.names, ", ")));
 }
 
 Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& map) {
@@ -104,7 +115,7 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
     if (item.empty()) continue;
     const std::size_t eq = item.find('=');
     if (eq == std::string_view::npos) {
-      return Error{fmt::format("--columns: found \"{}\", expected KEY=COLUMN such as ax=2", item)};
+      return spec_error({}, fmt::format("found \"{}\", expected KEY=COLUMN such as ax=2", item));
     }
     const std::string_view key = item.substr(0, eq);
     auto column = parse_spec_value(format, key, item.substr(eq + 1));
@@ -127,8 +138,8 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
       }
     }
     if (!known) {
-      return Error{
-          fmt::format("--columns: unknown key \"{}\", expected t, ax, ay, az, gx, gy, gz, mx, my, mz or temp", key)};
+      return spec_error({},
+                        fmt::format("unknown key \"{}\", expected t, ax, ay, az, gx, gy, gz, mx, my, mz or temp", key));
     }
   }
   for (Sensor s : kAllSensors) {
@@ -137,15 +148,15 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
     if (given == 0) continue;
     if (given != 3) {
       const char p = column_prefix(s);
-      return Error{fmt::format("--columns: give all three of {0}x, {0}y, {0}z for the {1}", p, to_string(s))};
+      return spec_error({}, fmt::format("give all three of {0}x, {0}y, {0}z for the {1}", p, to_string(s)));
     }
     for (int i = 0; i < 3; ++i) {
       for (int j = i + 1; j < 3; ++j) {
         if (*a[static_cast<std::size_t>(i)] == *a[static_cast<std::size_t>(j)]) {
           const char p = column_prefix(s);
-          return Error{fmt::format("--columns: {0}{1} and {0}{2} are both column {3}: each axis needs its own", p,
-                                   static_cast<char>('x' + i), static_cast<char>('x' + j),
-                                   *a[static_cast<std::size_t>(i)] + 1)};
+          return spec_error({}, fmt::format("{0}{1} and {0}{2} are both column {3}: each axis needs its own", p,
+                                            static_cast<char>('x' + i), static_cast<char>('x' + j),
+                                            *a[static_cast<std::size_t>(i)] + 1));
         }
       }
     }
@@ -302,19 +313,27 @@ Status finish_timing(Recording& rec, const LoadOptions& options) {
 
 Error missing_columns(const TextFormat& format, Sensor sensor) {
   const char p = column_prefix(sensor);
-  return Error{
-      fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style names); "
-                  "the file's columns are: {cols}; name them with --columns {p}x=N,{p}y=N,{p}z=N",
-                  format.path, to_string(sensor), fmt::arg("p", p), fmt::arg("cols", fmt::join(format.names, ", ")))};
+  return (Message{} << fmt::format("{}: found no {} columns, expected {p}x,{p}y,{p}z (or acc_x/gyro_x/mag_x style "
+                                   "names); the file's columns are: {cols}; name them with ",
+                                   format.path, to_string(sensor), fmt::arg("p", p),
+                                   fmt::arg("cols", fmt::join(format.names, ", ")))
+                    << mention("LoadOptions::columns", fmt::format("{p}x=N,{p}y=N,{p}z=N", fmt::arg("p", p))))
+      .error(ErrorCode::bad_input);
+}
+
+Error no_sample_rate(const std::string& path, std::string_view why) {
+  return (Message{} << path << ": no time column and no sample rate" << why << ": give "
+                    << ask_for("LoadOptions::rate_hz", "HZ"))
+      .error(ErrorCode::bad_input);
 }
 
 Expected<double> rate_from_steps(MedianStep& steps, const std::string& path) {
   const std::int64_t median = steps.median();
   if (median <= 0) {
-    return Error{
-        fmt::format("{}: the timestamps do not advance at --time-unit resolution (median step {} ns); "
-                    "check the time column and --time-unit",
-                    path, median)};
+    return (Message{} << fmt::format("{}: the timestamps do not advance at ", path) << mention("LoadOptions::time_unit")
+                      << fmt::format(" resolution (median step {} ns); check the time column and ", median)
+                      << mention("LoadOptions::time_unit"))
+        .error(ErrorCode::bad_input);
   }
   return 1e9 / static_cast<double>(median);
 }

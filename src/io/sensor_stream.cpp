@@ -22,8 +22,10 @@ Expected<ColumnMap> npy_columns(const NpyHeader& header, const std::string& spec
   if (!map) return map.error();
   if (!(*map)[sensor]) {
     const char p = column_prefix(sensor);
-    return Error{fmt::format("{}: an array of {} columns; name the {} columns with --columns {p}x=N,{p}y=N,{p}z=N",
-                             header.path, header.cols, to_string(sensor), fmt::arg("p", p))};
+    return (Message{} << fmt::format("{}: an array of {} columns; name the {} columns with ", header.path, header.cols,
+                                     to_string(sensor))
+                      << mention("LoadOptions::columns", fmt::format("{p}x=N,{p}y=N,{p}z=N", fmt::arg("p", p))))
+        .error(ErrorCode::bad_input);
   }
   return map;
 }

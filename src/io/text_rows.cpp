@@ -54,9 +54,9 @@ TextRowReader::TextRowReader(TextRowOptions options) : options_(std::move(option
   for (auto& v : row_) v.setZero();
 }
 
-LineOutcome TextRowReader::pass_over(std::string reason) {
+LineOutcome TextRowReader::pass_over(const Error& reason) {
   ++passed_over_;
-  reason_ = fmt::format("line {}: {}", lines_, reason);
+  reason_ = reason.prefixed(fmt::format("line {}: ", lines_));
   return LineOutcome::passed_over;
 }
 
@@ -64,7 +64,7 @@ LineOutcome TextRowReader::feed(std::string_view line) {
   ++lines_;
   line = without_cr(without_bom(line));
   if (detail::classify(line) != detail::LineKind::data) {
-    reason_.clear();
+    reason_ = Error{};
     return LineOutcome::passed_over;
   }
   return has_format() ? take_row(line) : learn(line);
@@ -91,14 +91,14 @@ LineOutcome TextRowReader::learn(std::string_view line) {
   format.header_line = all_numbers ? 0 : lines_;
   format.names = all_numbers ? detail::generated_names(fields.size()) : detail::header_names(line, fields);
   if (all_numbers && rejected_ && rejected_->fields == fields.size() && rejected_->delimiter == format.delimiter) {
-    return pass_over(fmt::format("a row under the header of line {}: {}", rejected_->line, rejected_->reason));
+    return pass_over(rejected_->reason.prefixed(fmt::format("a row under the header of line {}: ", rejected_->line)));
   }
   auto map = resolve_columns(format, options_.columns, options_.sensor);
   const auto absent =
       !map ? sensors_.end()
            : std::find_if(sensors_.begin(), sensors_.end(), [&](Sensor s) { return !(*map)[s].has_value(); });
   if (!map || absent != sensors_.end()) {
-    std::string reason = map ? missing_columns(format, *absent).message : map.error().message;
+    Error reason = map ? missing_columns(format, *absent) : map.error();
     if (!all_numbers) rejected_ = RejectedHeader{lines_, fields.size(), format.delimiter, reason};
     return pass_over(std::move(reason));
   }
@@ -169,7 +169,7 @@ LineOutcome TextRowReader::take_row(std::string_view line) {
     row_[static_cast<int>(sensors_[k])] = Eigen::Vector3d(values[at], values[at + 1], values[at + 2]);
   }
   ++rows_;
-  reason_.clear();
+  reason_ = Error{};
   return LineOutcome::row;
 }
 

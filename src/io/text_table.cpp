@@ -482,10 +482,10 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
                         : line.compare(0, 12, "#ROSBAG V2.0") == 0  ? "a ROS 1 bag"
                                                                     : nullptr;
       if (log) {
-        return Error{
-            fmt::format("{}: {}, where a text recording was expected (this command rewrites text); write "
-                        "the stream as CSV first: triax convert {} --stream NAME -o REC.csv",
-                        path, log, path)};
+        return (Message{} << fmt::format("{}: {}, where a text recording was expected ", path, log)
+                          << mention("io::write_recording", path,
+                                     "(a text table is read here); write the stream as a text recording first"))
+            .error(ErrorCode::bad_input);
       }
     }
     // A UTF-8 byte order mark is no part of the first line.
@@ -546,8 +546,9 @@ Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_line
   }
   if (!any_bytes) return Error{fmt::format("{}: the file is empty, expected a header or rows of numbers", path)};
   if (line_no <= skip_lines) {
-    return Error{
-        fmt::format("{}: the file has only {} lines, all skipped by --skip-lines {}", path, line_no, skip_lines)};
+    return (Message{} << fmt::format("{}: the file has only {} lines, all skipped by ", path, line_no)
+                      << mention("LoadOptions::skip_lines", std::to_string(skip_lines)))
+        .error(ErrorCode::bad_input);
   }
   if (!format.preamble.empty()) {
     return Error{

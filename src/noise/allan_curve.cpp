@@ -40,14 +40,20 @@ bool too_many_sums(std::size_t samples, const AllanOptions& options) {
 
 Status check_inputs(std::size_t samples, double rate_hz, const AllanOptions& options) {
   if (auto valid = options.validate(); !valid) return valid;
-  if (!(rate_hz > 0)) return Error{"the Allan deviation needs the sample rate: a time column or --rate HZ"};
+  if (!(rate_hz > 0)) {
+    return (Message{} << "the Allan deviation needs the sample rate: a time column or "
+                      << ask_for("LoadOptions::rate_hz", "HZ"))
+        .error(ErrorCode::bad_input);
+  }
   if (samples < 5) return Error{fmt::format("only {} samples; the Allan deviation needs at least 5", samples)};
   if (too_many_sums(samples, options)) {
     const std::size_t top = largest_factor(samples, options);
-    return Error{
-        fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of work: cap the "
-                    "factors (--max-factor) or space them (octave, decade, or a count per decade)",
-                    top, samples, static_cast<double>(top) * static_cast<double>(samples))};
+    return (Message{} << fmt::format("every averaging factor up to {} over {} samples is {:.1e} sums, hours of "
+                                     "work: cap the factors (",
+                                     top, samples, static_cast<double>(top) * static_cast<double>(samples))
+                      << mention("AllanOptions::max_factor")
+                      << ") or space them (octave, decade, or a count per decade)")
+        .error(ErrorCode::invalid_option);
   }
   return Ok{};
 }

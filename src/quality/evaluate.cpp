@@ -153,10 +153,11 @@ Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFil
     out.sensors.back().drift = drift;
   }
   if (!any) {
-    return Error{
-        fmt::format("{}: has no columns of a sensor that the calibration file calibrates; "
-                    "for a headerless x y z file name the sensor with --sensor",
-                    rec.path)};
+    return (Message{} << rec.path
+                      << ": has no columns of a sensor that the calibration file calibrates; "
+                         "for a headerless x y z file name the sensor with "
+                      << mention("LoadOptions::primary"))
+        .error(ErrorCode::bad_input);
   }
   return out;
 }

@@ -42,9 +42,11 @@ double temperature_at(const ThermalSimulationOptions& o, double t) {
 }  // namespace
 
 Status ThermalSimulationOptions::validate() const {
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) return Error{fmt::format("--rate {}: expected > 0", rate_hz)};
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) {
+    return invalid_option("ThermalSimulationOptions::rate_hz", fmt::format("{}", rate_hz), "> 0");
+  }
   if (!(duration_s > 0) || !std::isfinite(duration_s)) {
-    return Error{fmt::format("--duration {}: expected > 0 s", duration_s)};
+    return invalid_option("ThermalSimulationOptions::duration_s", fmt::format("{}", duration_s), "> 0 s");
   }
   if (duration_s * rate_hz > 2e8) return Error{"the simulated recording would have more than 2e8 samples"};
   if (!std::isfinite(T_start) || !std::isfinite(T_peak) || T_start == T_peak) {

@@ -44,7 +44,8 @@ double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 Status StaticOptions::validate() const {
   if (!(window_s > 0)) return Error{fmt::format("static window {} s: expected > 0", window_s)};
-  if (!(min_static_s > 0)) return Error{fmt::format("--min-static {} s: expected > 0", min_static_s)};
+  if (!(min_static_s > 0))
+    return invalid_option("StaticOptions::min_static_s", fmt::format("{}", min_static_s), "> 0", "s");
   if (!(threshold_factor > 1)) return Error{fmt::format("threshold factor {}: expected > 1", threshold_factor)};
   if (!(merge_gap_s >= 0) || !(trim_s >= 0) || !(merge_angle_deg >= 0)) {
     return Error{"merge gap, merge angle and trim must be >= 0"};
@@ -70,9 +71,7 @@ Eigen::Vector3d interval_mean(const Eigen::Matrix3Xd& x, std::size_t begin, std:
 
 Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOptions& options) {
   if (auto s = options.validate(); !s) return s.error();
-  if (!(rec.rate_hz > 0)) {
-    return Error{fmt::format("{}: no time column and no sample rate: give --rate HZ", rec.path)};
-  }
+  if (!(rec.rate_hz > 0)) return io::no_sample_rate(rec.path);
   std::vector<Sensor> detectors;
   if (rec.has(Sensor::accelerometer)) detectors.push_back(Sensor::accelerometer);
   if (rec.has(Sensor::gyroscope) && (options.use_gyro || detectors.empty())) detectors.push_back(Sensor::gyroscope);

@@ -38,6 +38,34 @@ nlohmann::json report_data(const std::string& html) {
   return nlohmann::json::parse(text);
 }
 
+// The library's errors name its options (LoadOptions::columns = ax=99); the command line
+// says each as the flag that sets it, and never in the library's words.
+TEST(Cli, LibraryErrorsAreSaidWithTheFlags) {
+  TempDir dir;
+  const auto rec = dir.file("six.csv"), cal = dir.file("cal.json");
+  std::string out;
+  ASSERT_EQ(run(kTriax + " simulate six-position --seed 4 -o " + rec, &out), 0) << out;
+  ASSERT_EQ(run(kTriax + " calibrate accel " + rec + " -o " + cal, &out), 0) << out;
+  const std::pair<std::string, std::string> cases[] = {
+      {" calibrate accel " + rec + " --columns ax=99,ay=3,az=4 -o " + dir.file("x.json"),
+       "triax: error: --columns ax=99: the file has columns 1..10"},
+      {" calibrate accel " + rec + " --columns ax=2,ay=2,az=4 -o " + dir.file("x.json"),
+       "triax: error: --columns: ax and ay are both column 2: each axis needs its own"},
+      {" export ardupilot " + cal,
+       "the accelerometer's raw unit is not known (the calibration does not record it): give --accel-raw-unit "
+       "(m/s^2, g, mg)"},
+      {" export ardupilot " + cal + " --instance 3 --accel-raw-unit g",
+       "triax: error: --instance 3: ArduPilot has sensor slots 0, 1 and 2"},
+      {" static " + rec + " --skip-lines 100000", "lines, all skipped by --skip-lines 100000"},
+      {" static " + rec + " --min-static 0", "triax: error: --min-static 0 s: expected > 0"},
+  };
+  for (const auto& [args, said] : cases) {
+    EXPECT_EQ(run(kTriax + args, &out), 2) << args << "\n" << out;
+    EXPECT_NE(out.find(said), std::string::npos) << args << "\n" << out;
+    EXPECT_EQ(out.find("Options::"), std::string::npos) << args << "\n" << out;
+  }
+}
+
 TEST(Cli, SimulateCalibrateEvaluateApply) {
   TempDir dir;
   const auto rec = dir.file("six.csv"), truth = dir.file("truth.json"), cal = dir.file("cal.json");

@@ -20,7 +20,7 @@ TEST(Compare, PaperTableTwoShape) {
     if (o.method == "frosio" && !o.centered) {
       EXPECT_FALSE(o.calibration) << "the paper's 'did not converge'";
     } else if (o.method != "none") {
-      ASSERT_TRUE(o.calibration) << o.method << ": " << o.failure;
+      ASSERT_TRUE(o.calibration) << o.method << ": " << o.failure.message;
       EXPECT_LT(o.figures.norm_rms, 1.25 * 0.2 / 47.95) << o.method;
     }
   }

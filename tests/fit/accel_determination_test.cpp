@@ -84,7 +84,7 @@ TEST(AccelDetermination, ThirtyRandomPosesBecomeDeterminedWhereTheTruthIs) {
     }
     EXPECT_FALSE(j.determination.lacking.empty());
   }
-  ASSERT_NE(when, nullptr) << judged.back().determination.lacking.front();
+  ASSERT_NE(when, nullptr) << judged.back().determination.lacking.front().message;
   EXPECT_GE(when->poses, 12u) << "the settling check needs a fit on 3/4 of the poses, and the norm fit 9";
   EXPECT_TRUE(when->determination.advice.empty()) << "nothing more to hold: " << when->determination.advice;
   const Calibration& cal = when->run->calibration;
@@ -126,7 +126,7 @@ TEST(AccelDetermination, AFaceNeverUpIsNeverDeterminedAndIsNamed) {
   const Determination d = judge_accel_determination(run, means, history, limits);
   EXPECT_FALSE(d.determined);
   ASSERT_FALSE(d.lacking.empty());
-  EXPECT_EQ(d.lacking.front(), "no still pose with -z pointing up");
+  EXPECT_EQ(d.lacking.front().message, "no still pose with -z pointing up");
   EXPECT_EQ(d.advice, "rest it still with -z pointing up");
 }
 
@@ -142,7 +142,8 @@ TEST(AccelDetermination, TooFewPosesSayWhyAndWhichToHoldNext) {
   const DeterminationLimits limits;
   const Determination d = judge_accel_determination(run, means, FitHistory(limits.settle_share), limits);
   EXPECT_FALSE(d.determined);
-  EXPECT_NE(d.lacking.back().find("needs at least 9 still poses"), std::string::npos) << d.lacking.back();
+  EXPECT_NE(d.lacking.back().message.find("needs at least 9 still poses"), std::string::npos)
+      << d.lacking.back().message;
   EXPECT_NE(d.advice.find("rest it still with "), std::string::npos) << d.advice;
   EXPECT_EQ(pose_advice({}), "hold it still, then turn it to another face and hold it still again");
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "test_helpers.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax {
@@ -140,7 +141,7 @@ TEST(GyroKnownTurns, WithoutTheSampleTimesItSaysSo) {
   run.rec.rate_hz = 0;
   auto cal = calibrate_gyro_known_turns(run.rec, {});
   ASSERT_FALSE(cal);
-  EXPECT_NE(cal.error().message.find("a time column or --rate"), std::string::npos) << cal.error().message;
+  EXPECT_TRUE(test::mentions(cal.error(), "LoadOptions::rate_hz")) << cal.error().message;
 }
 
 TEST(GyroKnownTurns, SectionsThatDoNotFitTheRecordingAreNamed) {

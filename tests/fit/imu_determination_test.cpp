@@ -45,7 +45,7 @@ TEST(ImuDetermination, TheIssuesScenarioBecomesDeterminedWhereTheTruthIs) {
     const auto means = imu ? interval_means(imu->poses, Sensor::accelerometer) : std::vector<Eigen::Vector3d>{};
     const Determination d = judge_imu_determination(imu, means, history, limits);
     if (imu) history.add(means.size(), imu->accelerometer);
-    last = d.lacking.empty() ? "" : d.lacking.front();
+    last = d.lacking.empty() ? "" : d.lacking.front().message;
     if (d.determined) when = *imu;
   }
   ASSERT_TRUE(when) << last;
@@ -88,7 +88,7 @@ TEST(ImuDetermination, AFailedFitSaysWhyAndWhatToDo) {
   const Determination d =
       judge_imu_determination(Error{"rec: no initial still period"}, {}, FitHistory(limits.settle_share), limits);
   EXPECT_FALSE(d.determined);
-  EXPECT_EQ(d.lacking.back(), "rec: no initial still period");
+  EXPECT_EQ(d.lacking.back().message, "rec: no initial still period");
   EXPECT_EQ(d.advice, "hold it still, then turn it to another face and hold it still again");
 }
 

@@ -97,8 +97,8 @@ TEST(MagDetermination, AMissingHemisphereIsNeverDeterminedAndIsNamed) {
     // The fit itself calibrates: what is lacking is the coverage.
     ASSERT_TRUE(judged.back().fit) << judged.back().fit.error().message;
     ASSERT_FALSE(judged.back().determination.lacking.empty());
-    EXPECT_NE(judged.back().determination.lacking.front().find("coverage"), std::string::npos)
-        << judged.back().determination.lacking.front();
+    EXPECT_NE(judged.back().determination.lacking.front().message.find("coverage"), std::string::npos)
+        << judged.back().determination.lacking.front().message;
   }
 }
 
@@ -111,7 +111,7 @@ TEST(MagDetermination, AFitThatFailsSaysWhyAndWhereToTurn) {
   const auto d = judge_determination(fit, 5, FitHistory(0.75), calibrator.running_coverage(), {});
   EXPECT_FALSE(d.determined);
   ASSERT_EQ(d.lacking.size(), 1u);
-  EXPECT_EQ(d.lacking.front(), fit.error().message);
+  EXPECT_EQ(d.lacking.front().message, fit.error().message);
   EXPECT_NE(d.advice.find("a band around the sphere"), std::string::npos) << d.advice;  // nothing seen yet
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "test_helpers.hpp"
 #include "triax/fit/imu_calibration.hpp"
 #include "triax/fit/mag_calibrator.hpp"
 #include "triax/sim/random.hpp"
@@ -184,7 +185,8 @@ TEST(MagPlanar, ThroughTheCalibrator) {
   automatic.add(t.raw);
   auto refused = automatic.finish();
   ASSERT_FALSE(refused);
-  EXPECT_NE(refused.error().message.find("--model planar"), std::string::npos) << refused.error().message;
+  EXPECT_EQ(refused.error().code, ErrorCode::not_determined);
+  EXPECT_TRUE(test::mentions(refused.error(), "MagCalibratorOptions::planar", "true")) << refused.error().message;
 
   MagCalibratorOptions o;
   o.planar = true;
@@ -234,7 +236,7 @@ TEST(MagPlanar, ThroughTheCalibrator) {
   given.add(t.raw);
   auto with_field = given.finish();
   ASSERT_FALSE(with_field);
-  EXPECT_NE(with_field.error().message.find("drop --field"), std::string::npos) << with_field.error().message;
+  EXPECT_TRUE(test::mentions(with_field.error(), "MagCalibratorOptions::fit.reference")) << with_field.error().message;
 }
 
 TEST(MagPlanar, NotForTheImu) {

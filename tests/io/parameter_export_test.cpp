@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 
+#include "test_helpers.hpp"
 #include "triax/io/sensor_correction.hpp"
 #include "triax/sim/random.hpp"
 
@@ -444,17 +445,22 @@ TEST(ParameterExport, RefusalsSayWhy) {
   file[Sensor::accelerometer]->input_unit.clear();
   auto unit = target_sensors(file, ExportTarget::px4, {});
   ASSERT_FALSE(unit);
-  EXPECT_NE(unit.error().message.find("give --accel-raw-unit"), std::string::npos) << unit.error().message;
+  EXPECT_TRUE(test::mentions(unit.error(), "ExportOptions::raw_units[accelerometer]")) << unit.error().message;
   ExportOptions options;
   options.raw_units[0] = "furlongs";
   auto unknown = target_sensors(file, ExportTarget::px4, options);
   ASSERT_FALSE(unknown);
-  EXPECT_NE(unknown.error().message.find("--accel-raw-unit furlongs: expected one of"), std::string::npos);
+  EXPECT_EQ(unknown.error().code, ErrorCode::invalid_option);
+  EXPECT_EQ(unknown.error().field, "ExportOptions::raw_units[accelerometer]");
+  EXPECT_EQ(unknown.error().value, "furlongs");
+  EXPECT_EQ(unknown.error().limit.rfind("one of ", 0), 0u) << unknown.error().message;
   options.raw_units[0] = "m/s^2";
   options.instance = 3;
   auto slot = target_sensors(file, ExportTarget::ardupilot, options);
   ASSERT_FALSE(slot);
-  EXPECT_NE(slot.error().message.find("ArduPilot has sensor slots 0, 1 and 2"), std::string::npos);
+  EXPECT_EQ(slot.error().field, "ExportOptions::instance");
+  EXPECT_EQ(slot.error().value, "3");
+  EXPECT_EQ(slot.error().limit, "ArduPilot has sensor slots 0, 1 and 2");
 }
 
 TEST(ParameterExport, OptionsOutOfRangeAreRefusedByValidate) {

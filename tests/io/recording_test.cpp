@@ -105,15 +105,24 @@ TEST(Recording, ShortNamesAndExplicitColumns) {
   EXPECT_EQ(rec->rate_hz, 50.0);
   LoadOptions bad;
   bad.columns = "ax=2,ay=3";
-  EXPECT_EQ(load_recording(p, bad).error().message, "--columns: give all three of ax, ay, az for the accelerometer");
+  // The option at fault, the item of it and what was expected.
+  const auto spec_error = [&](std::string_view value, std::string_view limit) {
+    const Error e = load_recording(p, bad).error();
+    EXPECT_EQ(e.code, ErrorCode::invalid_option) << e.message;
+    EXPECT_EQ(e.field, "LoadOptions::columns") << e.message;
+    EXPECT_EQ(e.value, value) << e.message;
+    EXPECT_EQ(e.limit, limit) << e.message;
+    EXPECT_TRUE(test::mentions(e, "LoadOptions::columns", value)) << e.message;
+  };
+  spec_error("", "give all three of ax, ay, az for the accelerometer");
   bad.columns = "ax=9,ay=3,az=4";
-  EXPECT_EQ(load_recording(p, bad).error().message, "--columns ax=9: the file has columns 1..4");
+  spec_error("ax=9", "the file has columns 1..4");
   bad.columns = "qx=1";
   EXPECT_NE(load_recording(p, bad).error().message.find("unknown key \"qx\""), std::string::npos);
   // One column for two axes was read as one axis and zeros for the other (the streamed path's
   // second slot never filled): refused.
   bad.columns = "mx=2,my=b,mz=3";
-  EXPECT_EQ(load_recording(p, bad).error().message, "--columns: my and mz are both column 3: each axis needs its own");
+  spec_error("", "my and mz are both column 3: each axis needs its own");
   bad.rate_hz = 50;
   EXPECT_FALSE(stream_sensor(p, Sensor::magnetometer, bad, [](const SampleBlock&) {}));
 }
@@ -169,9 +178,13 @@ TEST(Recording, MissingSensorColumnsAreAClearError) {
   o.required = {Sensor::magnetometer};
   auto rec = load_recording(p, o);
   ASSERT_FALSE(rec);
-  EXPECT_EQ(rec.error().message,
-            p + ": found no magnetometer columns, expected mx,my,mz (or acc_x/gyro_x/mag_x style names); the file's "
-                "columns are: t, foo, bar; name them with --columns mx=N,my=N,mz=N");
+  EXPECT_EQ(rec.error().code, ErrorCode::bad_input);
+  EXPECT_EQ(rec.error().message.rfind(p + ": found no magnetometer columns, expected mx,my,mz (or acc_x/gyro_x/mag_x "
+                                          "style names); the file's columns are: t, foo, bar; name them with ",
+                                      0),
+            0u)
+      << rec.error().message;
+  EXPECT_TRUE(test::mentions(rec.error(), "LoadOptions::columns", "mx=N,my=N,mz=N")) << rec.error().message;
 }
 
 TEST(Recording, TimeUnits) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "test_helpers.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax {
@@ -97,7 +98,9 @@ TEST(StaticDetector, NeedsARate) {
   io::Recording rec;
   rec.path = "r.csv";
   rec.sensors[0] = Eigen::Matrix3Xd::Zero(3, 100);
-  EXPECT_EQ(detect_static(rec, {}).error().message, "r.csv: no time column and no sample rate: give --rate HZ");
+  const Error e = detect_static(rec, {}).error();
+  EXPECT_EQ(e.message.rfind("r.csv: no time column and no sample rate: give ", 0), 0u) << e.message;
+  EXPECT_TRUE(test::mentions(e, "LoadOptions::rate_hz", "HZ")) << e.message;
 }
 
 }  // namespace

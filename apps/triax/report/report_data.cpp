@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 
+#include "../cli_words.hpp"
 #include "triax/compare/compare_methods.hpp"
 #include "triax/core/version.hpp"
 #include "triax/fit/accel_norm.hpp"
@@ -191,7 +192,7 @@ void add_comparison(json& sensor, const io::Recording& rec, Sensor s, const Eige
   co.still = still;
   auto cmp = compare_methods(rec, s, co);
   if (!cmp) {
-    sensor["comparison_failure"] = cmp.error().message;
+    sensor["comparison_failure"] = cli_words(cmp.error());
     return;
   }
   json index = json::array();
@@ -200,7 +201,7 @@ void add_comparison(json& sensor, const io::Recording& rec, Sensor s, const Eige
   json rows = json::array();
   for (const MethodOutcome& o : cmp->outcomes) {
     const std::string label = o.method + (o.centered ? "" : " (no mean removal)");
-    json row = {label, o.calibration ? fmt::format("{:.6f}", o.figures.norm_rms) : "failed: " + o.failure};
+    json row = {label, o.calibration ? fmt::format("{:.6f}", o.figures.norm_rms) : "failed: " + cli_words(o.failure)};
     if (cmp->six_position) row.push_back(o.figures.overall_rms ? fmt::format("{:.6f}", *o.figures.overall_rms) : "-");
     rows.push_back(row);
     if (!o.calibration || o.method == "none") continue;
@@ -429,7 +430,7 @@ json report_data(const ReportInput& in) {
     json sweep = json::array();
     for (const auto& t : imu->sweep) sweep.push_back({t.factor, t.poses, t.residual});
     j["imu"] = {{"initial", {imu->initial_start_s, imu->initial_end_s}},
-                {"initial_source", imu->initial_source},
+                {"initial_source", initial_source_words(imu->initial_source)},
                 {"threshold_factor", imu->threshold_factor},
                 {"sweep", sweep},
                 {"poses", imu->poses_s.size()},

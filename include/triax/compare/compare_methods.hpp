@@ -19,7 +19,7 @@ struct MethodOutcome {
   std::string method;  // "none" for the raw readings
   bool centered = true;
   std::optional<Calibration> calibration;
-  std::string failure;  // why there is no calibration
+  Error failure;  // why there is no calibration (no message where there is one)
   Figures figures;
 };
 

@@ -3,15 +3,12 @@
 // across its public API and never prints.
 #pragma once
 
-#include <string>
 #include <utility>
 #include <variant>
 
-namespace triax {
+#include "triax/core/error.hpp"
 
-struct Error {
-  std::string message;
-};
+namespace triax {
 
 template <class T>
 class [[nodiscard]] Expected {

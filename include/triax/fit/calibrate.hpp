@@ -1,5 +1,5 @@
 // One entry point per sensor: finds the still intervals where the method needs them,
-// picks the method for --method auto, fits, and says what it did.
+// picks the method for Method::automatic, fits, and says what it did.
 #pragma once
 
 #include <optional>

@@ -60,7 +60,7 @@ struct ImuCalibration {
   std::optional<Calibration> magnetometer;
   std::optional<MagAlignment> alignment;
   std::pair<std::size_t, std::size_t> initial;  // samples [begin, end) of the initial still period
-  std::string initial_source;                   // "detected" or "--init-static"
+  std::string initial_source;                   // "detected" or "given" (init_static_s)
   double threshold_factor = 0;
   std::vector<ThresholdTrial> sweep;
   std::vector<StaticInterval> poses;

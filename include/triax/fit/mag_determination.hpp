@@ -48,8 +48,8 @@ struct DeterminationLimits {
 
 struct Determination {
   bool determined = false;
-  std::vector<std::string> lacking;  // what keeps it from being determined, in words
-  std::string advice;                // where to turn next (empty when the sphere is covered)
+  std::vector<Error> lacking;  // what keeps it from being determined, in words
+  std::string advice;          // where to turn next (empty when the sphere is covered)
 };
 
 // The fits of a growing recording, each with the samples it saw, for the fit on the first

@@ -16,7 +16,7 @@ struct ApplyResult {
   std::vector<Sensor> applied;  // sensors present in both the file and the calibration
   std::vector<Sensor> thermal;  // of those, the ones corrected for temperature too
   std::size_t rows = 0;
-  std::vector<std::string> warnings;  // a thermal calibration the file has no temperature for
+  std::vector<Error> warnings;  // a thermal calibration the file has no temperature for
 };
 
 Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const std::string& input,

@@ -23,7 +23,7 @@ namespace triax::io {
 // What `calibrate imu` adds beside the three sensors: how it read the recording.
 struct ImuSummary {
   double initial_start_s = 0, initial_end_s = 0;  // the initial still period
-  std::string initial_source;                     // "detected" or "--init-static"
+  std::string initial_source;                     // "detected" or "given" (older files: "--init-static")
   double threshold_factor = 0;                    // the chosen multiple of the noise variance
   struct Trial {
     double factor = 0;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "triax/core/error.hpp"
 #include "triax/core/sensor.hpp"
 
 namespace triax::io {
@@ -66,7 +67,7 @@ struct StreamRequest {
   int instance = -1;  // -1: from the name, else 0
   std::vector<Sensor> needed;
 };
-const LogStream* find_stream(const LogContents& contents, const StreamRequest& request, std::string* why);
+const LogStream* find_stream(const LogContents& contents, const StreamRequest& request, Error* why);
 
 // The magnetometer stream beside an IMU stream: one calibrated by the firmware, or not, as
 // `imu` is (PX4's sensor_combined goes with vehicle_magnetometer, sensor_accel with

@@ -83,6 +83,10 @@ struct LoadOptions {
 // "FILE: found no magnetometer columns, expected mx,my,mz ...; the file's columns are: ...".
 Error missing_columns(const TextFormat& format, Sensor sensor);
 
+// "FILE: no time column and no sample rate{why}: give LoadOptions::rate_hz" (a rate to give,
+// or a time column, is what the caller can do about it).
+Error no_sample_rate(const std::string& path, std::string_view why = {});
+
 // The rate of a median step, or why there is none ("FILE: the timestamps do not advance").
 Expected<double> rate_from_steps(MedianStep& steps, const std::string& path);
 

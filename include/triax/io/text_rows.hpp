@@ -1,7 +1,7 @@
 // Rows of a text recording that arrive one line at a time (a serial port, a pipe, a file
 // still being written), for live calibration. The format is learnt from the first line
 // that names the sensor's columns: a header, or a row of numbers (named as inspect_text
-// names them: "x y z" for 3 fields, "t x y z" for 4, else by --columns). Then each line
+// names them: "x y z" for 3 fields, "t x y z" for 4, else by the columns option). Then each line
 // gives the sensor's x, y, z (and the time, where asked for), or is passed over with the reason: nothing is fatal,
 // since a live stream has garbled lines (a board reset mid-line, its banner, its header again). Values are parsed as
 // the file reader parses them (fast_float), so a saved stream read back gives the same doubles.
@@ -68,7 +68,9 @@ class TextRowReader {
   const std::vector<std::string_view>& row_fields() const { return row_fields_; }
   std::vector<std::string> field_names() const;
   // Why the last line was passed over: "line 12: found 2 fields, expected 10".
-  const std::string& reason() const { return reason_; }
+  const std::string& reason() const { return reason_.message; }
+  // The same as an error, with the options it mentions (a front end names them its own way).
+  const Error& why() const { return reason_; }
 
   std::uint64_t lines() const { return lines_; }
   std::uint64_t rows() const { return rows_; }
@@ -77,7 +79,8 @@ class TextRowReader {
   std::uint64_t passed_over() const { return passed_over_; }
 
  private:
-  LineOutcome pass_over(std::string reason);
+  LineOutcome pass_over(const Error& reason);
+  LineOutcome pass_over(std::string reason) { return pass_over(Error{std::move(reason)}); }
   LineOutcome learn(std::string_view line);
   LineOutcome take_row(std::string_view line);
 
@@ -93,14 +96,14 @@ class TextRowReader {
     std::uint64_t line;
     std::size_t fields;
     Delimiter delimiter;
-    std::string reason;
+    Error reason;
   };
   std::optional<RejectedHeader> rejected_;
   std::array<Eigen::Vector3d, 3> row_{};  // indexed by Sensor
   double time_ = 0.0;
   std::optional<double> last_time_;  // of the last row taken
   std::vector<std::string_view> row_fields_;
-  std::string reason_;
+  Error reason_;
   std::uint64_t lines_ = 0;
   std::uint64_t rows_ = 0;
   std::uint64_t passed_over_ = 0;
