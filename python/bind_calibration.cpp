@@ -22,20 +22,11 @@ void bind_calibration(py::module_& m) {
         const io::Recording rec =
             recording_of({{Sensor::accelerometer, &a}, {Sensor::gyroscope, g ? &*g : nullptr}}, rate);
         const StaticDetection det = unwrap(detect_static(rec, still_of(min_static, window, threshold)));
-        py::list out;
-        for (const auto& iv : det.intervals) {
-          py::dict d;
-          d["begin"] = iv.begin;
-          d["end"] = iv.end;
-          d["samples"] = iv.size();
-          d["mean"] = Eigen::Vector3d(*iv.mean[0]);
-          out.append(d);
-        }
-        return out;
+        return det.intervals;
       },
       py::arg("acc"), py::arg("rate"), py::arg("gyro") = py::none(), py::arg("min_static") = 1.0,
       py::arg("window") = 0.5, py::arg("threshold") = 4.0,
-      "Still intervals [begin, end) (sample indices) with their mean accelerometer reading.");
+      "Still intervals (StaticInterval: [begin, end) sample indices, samples, the mean accelerometer reading).");
 
   m.def(
       "calibrate_accel",
@@ -127,22 +118,13 @@ void bind_calibration(py::module_& m) {
         o.init_static_s = init_static;
         o.magnetometer.fit.reference = field;
         o.magnetometer.fit.unit = field > 0 ? "units of field" : "input units";
-        const ImuCalibration cal =
-            unwrap(without_gil([&] { return calibrate_imu(rec, o, own_mag ? &*own_mag : nullptr); }));
-        py::dict out;
-        out["accel"] = cal.accelerometer;
-        out["gyro"] = cal.gyroscope;
-        out["mag"] = cal.magnetometer ? py::cast(*cal.magnetometer) : py::none();
-        out["threshold_factor"] = cal.threshold_factor;
-        out["poses"] = cal.poses.size();
-        out["dip_deg"] = cal.alignment ? py::cast(cal.alignment->dip_deg) : py::none();
-        out["warnings"] = cal.warnings;
-        return out;
+        return unwrap(without_gil([&] { return calibrate_imu(rec, o, own_mag ? &*own_mag : nullptr); }));
       },
       py::arg("acc"), py::arg("gyro"), py::arg("rate"), py::arg("mag") = py::none(), py::arg("gravity") = 1.0,
       py::arg("field") = 0.0, py::arg("init_static") = 0.0, py::arg("mag_rate") = 0.0,
       "All sensors from one multi-pose recording (initial rest, 12 or more still poses), as `triax calibrate imu`: "
-      "a dict with accel, gyro, mag (Calibration or None), threshold_factor, poses, dip_deg, warnings. mag_rate: "
+      "an ImuCalibration: accel, gyro, mag (Calibration or None), threshold_factor, poses, dip_deg, warnings. "
+      "mag_rate: "
       "the magnetometer's own rate when it was sampled apart (its rows then need not match; both start at t = 0), "
       "as `calibrate imu --mag`.");
 
@@ -177,23 +159,13 @@ void bind_calibration(py::module_& m) {
         for (Sensor s : kAllSensors) {
           if (rec.has(s)) sensors.push_back(s);
         }
-        const ThermalFit fit = unwrap(without_gil([&] { return fit_thermal(rec, sensors, o); }));
-        py::dict out;
-        out["accel"] = py::none();
-        out["gyro"] = py::none();
-        out["mag"] = py::none();
-        for (const ThermalCalibration& t : fit.sensors) {
-          out[t.sensor == Sensor::accelerometer ? "accel" : t.sensor == Sensor::gyroscope ? "gyro" : "mag"] = t;
-        }
-        out["still_samples"] = fit.still_samples;
-        out["moving_samples"] = fit.moving_samples;
-        return out;
+        return unwrap(without_gil([&] { return fit_thermal(rec, sensors, o); }));
       },
       py::arg("temperature"), py::arg("rate"), py::arg("acc") = py::none(), py::arg("gyro") = py::none(),
       py::arg("mag") = py::none(), py::arg("order") = "auto", py::arg("reference_temperature") = py::none(),
       py::arg("min_static") = 1.0,
-      "Bias against temperature from a still warm-up or cool-down, as `triax calibrate thermal`: a dict with "
-      "accel, gyro, mag (ThermalCalibration or None), still_samples, moving_samples. temperature: deg C per row.");
+      "Bias against temperature from a still warm-up or cool-down, as `triax calibrate thermal`: a ThermalFit "
+      "with accel, gyro, mag (ThermalCalibration or None), still_samples, moving_samples. temperature: deg C per row.");
 }
 
 }  // namespace triax::python

@@ -11,7 +11,70 @@
 
 namespace triax::python {
 
+namespace {
+
+// What allan() returns: the curve and, per axis, its noise terms.
+struct AllanResult {
+  AllanCurve curve;
+  std::vector<NoiseFit> fits;
+};
+
+}  // namespace
+
 void bind_noise(py::module_& m) {
+  result_class<NoiseParameter>(m, "NoiseParameter", "One IEEE 952 noise term of one axis.")
+      .def_readonly("present", &NoiseParameter::present, "False: the curve shows no region of it")
+      .def_readonly("value", &NoiseParameter::value, "the coefficient, e.g. N in unit / sqrt(Hz)")
+      .def_property_readonly("ci95", [](const NoiseParameter& p) { return py::make_tuple(p.lower, p.upper); })
+      .def_property_readonly("region_s", [](const NoiseParameter& p) { return py::make_tuple(p.tau_from, p.tau_to); });
+
+  result_class<ConventionalNoise>(m, "ConventionalNoise", "The figures read off the curve as datasheets do.")
+      .def_readonly("white_noise", &ConventionalNoise::white_noise)
+      .def_readonly("bias_instability", &ConventionalNoise::bias_instability)
+      .def_readonly("bias_instability_tau_s", &ConventionalNoise::bias_instability_tau_s)
+      .def_readonly("rate_random_walk", &ConventionalNoise::rate_random_walk);
+
+  result_class<GoodnessOfFit>(m, "GoodnessOfFit", "The noise model against the curve.")
+      .def_readonly("chi_square", &GoodnessOfFit::chi_square)
+      .def_readonly("dof", &GoodnessOfFit::dof)
+      .def_readonly("p_value", &GoodnessOfFit::p_value)
+      .def_property_readonly(
+          "unexplained",
+          [](const GoodnessOfFit& g) {
+            py::list out;
+            for (const UnexplainedRange& r : g.unexplained) out.append(py::make_tuple(r.tau_from, r.tau_to));
+            return out;
+          },
+          "(tau_from, tau_to) ranges the model does not explain");
+
+  auto fit = result_class<NoiseFit>(m, "NoiseFit", "One axis's noise terms, with the conventional figures.");
+  fit.def_readonly("conventional", &NoiseFit::conventional)
+      .def_readonly("filtered_to_s", &NoiseFit::filtered_to_s)
+      .def_property_readonly("fit_region_s", [](const NoiseFit& f) { return py::make_tuple(f.fit_from_s, f.fit_to_s); })
+      .def_readonly("goodness_of_fit", &NoiseFit::goodness);
+  for (std::size_t k = 0; k < std::size(kNoiseTerms); ++k) {
+    fit.def_property_readonly(
+        std::string(to_string(kNoiseTerms[k])).c_str(),
+        [k](const NoiseFit& f) -> const NoiseParameter& { return f.parameters.at(k); },
+        py::return_value_policy::reference_internal);
+  }
+
+  result_class<AllanResult>(m, "AllanDeviation", "The overlapping Allan deviation of each axis, with its noise terms.")
+      .def_property_readonly(
+          "tau", [](const AllanResult& r) { return r.curve.tau; }, "seconds")
+      .def_property_readonly(
+          "m", [](const AllanResult& r) { return r.curve.m; }, "averaging factors")
+      .def_property_readonly("pairs", [](const AllanResult& r) { return r.curve.pairs; })
+      .def_property_readonly(
+          "adev",
+          [](const AllanResult& r) {
+            py::list adev;
+            for (const auto& axis : r.curve.adev) adev.append(py::array_t<double>(py::cast(axis)));
+            return adev;
+          },
+          "per axis, in the input's unit")
+      .def_readonly("parameters", &AllanResult::fits, "per axis, a NoiseFit");
+
   m.def(
       "allan",
       [](const py::handle& x, double rate, int per_decade, std::size_t max_factor) {
@@ -20,47 +83,14 @@ void bind_noise(py::module_& m) {
         AllanOptions o;
         o.per_decade = per_decade;
         o.max_factor = max_factor;
-        const AllanCurve c = unwrap(without_gil([&] { return allan_of_recording(rec, Sensor::gyroscope, o); }));
-        py::dict out;
-        out["tau"] = c.tau;
-        out["m"] = c.m;
-        out["pairs"] = c.pairs;
-        py::list adev, params;
-        for (int k = 0; k < 3; ++k) {
-          adev.append(py::array_t<double>(py::cast(c.adev[static_cast<std::size_t>(k)])));
-          py::dict axis;
-          const NoiseFit fit = fit_noise(c.tau, c.adev[static_cast<std::size_t>(k)], c.m, c.samples);
-          const auto maybe = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::none(); };
-          py::dict conventional;
-          conventional["white_noise"] = maybe(fit.conventional.white_noise);
-          conventional["bias_instability"] = maybe(fit.conventional.bias_instability);
-          conventional["bias_instability_tau_s"] = maybe(fit.conventional.bias_instability_tau_s);
-          conventional["rate_random_walk"] = maybe(fit.conventional.rate_random_walk);
-          axis["conventional"] = conventional;
-          axis["filtered_to_s"] = fit.filtered_to_s;
-          axis["fit_region_s"] = py::make_tuple(fit.fit_from_s, fit.fit_to_s);
-          py::list unexplained;
-          for (const UnexplainedRange& r : fit.goodness.unexplained)
-            unexplained.append(py::make_tuple(r.tau_from, r.tau_to));
-          axis["goodness_of_fit"] =
-              py::dict(py::arg("chi_square") = fit.goodness.chi_square, py::arg("dof") = fit.goodness.dof,
-                       py::arg("p_value") = fit.goodness.p_value, py::arg("unexplained") = unexplained);
-          for (const NoiseParameter& p : fit.parameters) {
-            py::dict e;
-            e["present"] = p.present;
-            e["value"] = p.value;
-            e["ci95"] = py::make_tuple(p.lower, p.upper);
-            e["region_s"] = py::make_tuple(p.tau_from, p.tau_to);
-            axis[py::str(std::string(to_string(p.term)))] = e;
-          }
-          params.append(axis);
+        AllanResult out{unwrap(without_gil([&] { return allan_of_recording(rec, Sensor::gyroscope, o); })), {}};
+        for (const auto& axis : out.curve.adev) {
+          out.fits.push_back(fit_noise(out.curve.tau, axis, out.curve.m, out.curve.samples));
         }
-        out["adev"] = adev;
-        out["parameters"] = params;
         return out;
       },
       py::arg("x"), py::arg("rate"), py::arg("per_decade") = 10, py::arg("max_factor") = 0,
-      "Overlapping Allan deviation of each column, with the IEEE 952 noise terms.");
+      "Overlapping Allan deviation of each column, with the IEEE 952 noise terms (an AllanDeviation).");
 }
 
 }  // namespace triax::python

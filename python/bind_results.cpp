@@ -1,4 +1,5 @@
-// The result classes: Calibration and ThermalCalibration.
+// The result classes: Calibration (with its MagnetometerQuality), ThermalCalibration, and the
+// results of static_intervals, calibrate_imu and calibrate_thermal.
 #include "binding.hpp"
 #include "triax/core/version.hpp"
 #include "triax/fit/imu_calibration.hpp"
@@ -10,8 +11,49 @@
 #include "triax/quality/residuals.hpp"
 
 namespace triax::python {
+namespace {
+
+std::optional<ThermalCalibration> thermal_of(const ThermalFit& fit, Sensor s) {
+  for (const ThermalCalibration& t : fit.sensors) {
+    if (t.sensor == s) return t;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 void bind_results(py::module_& m) {
+  // Before Calibration, whose quality it is.
+  result_class<MagnetometerQuality>(m, "MagnetometerQuality",
+                                    "How a magnetometer calibration was made and how far to trust it.")
+      .def_property_readonly("model", [](const MagnetometerQuality& q) { return std::string(to_string(q.model)); })
+      .def_readonly("model_reason", &MagnetometerQuality::model_reason)
+      .def_property_readonly("loss", [](const MagnetometerQuality& q) { return std::string(to_string(q.loss)); })
+      .def_readonly("loss_scale", &MagnetometerQuality::loss_scale)
+      .def_readonly("samples_seen", &MagnetometerQuality::samples_seen)
+      .def_readonly("thinned", &MagnetometerQuality::thinned)
+      .def_readonly("screened", &MagnetometerQuality::screened)
+      .def_readonly("samples_fitted", &MagnetometerQuality::samples_fitted)
+      .def_readonly("downweighted", &MagnetometerQuality::downweighted)
+      .def_readonly("residual_sigma", &MagnetometerQuality::residual_sigma)
+      .def_readonly("coverage", &MagnetometerQuality::coverage, "share of the sphere's direction cells reached")
+      .def_readonly("covered_cells", &MagnetometerQuality::covered_cells)
+      .def_readonly("missing_regions", &MagnetometerQuality::missing)
+      .def_readonly("heading_error_deg", &MagnetometerQuality::heading_error_deg)
+      .def_readonly("heading_error_white_deg", &MagnetometerQuality::heading_error_white_deg)
+      .def_property_readonly("A_std_white", [](const MagnetometerQuality& q) { return optional_matrix(q.A_std_white); })
+      .def_property_readonly(
+          "b_std_white", [](const MagnetometerQuality& q) -> std::optional<Eigen::Vector3d> { return q.b_std_white; })
+      .def_readonly("jackknife_blocks", &MagnetometerQuality::jackknife_blocks)
+      .def_readonly("uncertainty_ratio", &MagnetometerQuality::uncertainty_ratio)
+      .def_readonly("residual_correlation_samples", &MagnetometerQuality::residual_correlation)
+      .def_readonly("model_error_ratio", &MagnetometerQuality::model_error_ratio)
+      .def_readonly("uncertainty_reason", &MagnetometerQuality::uncertainty_reason)
+      .def("__repr__", [](const MagnetometerQuality& q) {
+        return fmt::format("<triax.MagnetometerQuality model={} coverage={:.2f} heading_error_deg={:.3g}>",
+                           to_string(q.model), q.coverage, q.heading_error_deg);
+      });
+
   py::class_<Calibration>(m, "Calibration", "One sensor's calibration: x_hat = A (x_m - b).")
       .def_property_readonly("sensor", [](const Calibration& c) { return std::string(to_string(c.sensor)); })
       .def_property_readonly(
@@ -32,37 +74,9 @@ void bind_results(py::module_& m) {
       .def_readonly("centered", &Calibration::centered)
       .def_readonly("warnings", &Calibration::warnings)
       .def_property_readonly(
-          "quality",
-          [](const Calibration& c) -> py::object {
-            if (!c.magnetometer_quality) return py::none();
-            const MagnetometerQuality& q = *c.magnetometer_quality;
-            py::dict d;
-            d["model"] = std::string(to_string(q.model));
-            d["model_reason"] = q.model_reason;
-            d["loss"] = std::string(to_string(q.loss));
-            d["loss_scale"] = q.loss_scale;
-            d["samples_seen"] = q.samples_seen;
-            d["thinned"] = q.thinned;
-            d["screened"] = q.screened;
-            d["samples_fitted"] = q.samples_fitted;
-            d["downweighted"] = q.downweighted;
-            d["residual_sigma"] = q.residual_sigma;
-            d["coverage"] = q.coverage;
-            d["covered_cells"] = q.covered_cells;
-            d["missing_regions"] = q.missing;
-            d["heading_error_deg"] = q.heading_error_deg;
-            d["heading_error_white_deg"] = q.heading_error_white_deg;
-            d["A_std_white"] = optional_matrix(q.A_std_white);
-            d["b_std_white"] = q.b_std_white ? py::object(py::cast(Eigen::Vector3d(*q.b_std_white))) : py::none();
-            d["jackknife_blocks"] = q.jackknife_blocks;
-            d["uncertainty_ratio"] = q.uncertainty_ratio;
-            d["residual_correlation_samples"] = q.residual_correlation;
-            d["model_error_ratio"] = q.model_error_ratio;
-            d["uncertainty_reason"] = q.uncertainty_reason;
-            return d;
-          },
-          "magnetometer ml: model, coverage, thinning, outliers, heading error, the white-noise errors beside the "
-          "honest ones (a dict), else None")
+          "quality", [](const Calibration& c) { return c.magnetometer_quality; },
+          "the magnetometer's (MagnetometerQuality: model, coverage, thinning, outliers, heading error, the "
+          "white-noise errors beside the honest ones), else None")
       .def_property_readonly("norm_rms_before", [](const Calibration& c) { return c.stats.norm_rms_before; })
       .def_property_readonly("norm_rms_after", [](const Calibration& c) { return c.stats.norm_rms_after; })
       .def_property_readonly(
@@ -160,6 +174,42 @@ void bind_results(py::module_& m) {
         return fmt::format("<triax.ThermalCalibration {} order={} T={:.1f}..{:.1f} deg C>", to_string(t.sensor),
                            t.order, t.T_min, t.T_max);
       });
+
+  result_class<StaticInterval>(m, "StaticInterval", "A still interval [begin, end) of sample indices.")
+      .def_readonly("begin", &StaticInterval::begin)
+      .def_readonly("end", &StaticInterval::end)
+      .def_property_readonly("samples", &StaticInterval::size)
+      .def_property_readonly(
+          "mean", [](const StaticInterval& iv) { return iv.mean[static_cast<int>(Sensor::accelerometer)]; },
+          "the accelerometer's mean reading over it")
+      .def("__repr__",
+           [](const StaticInterval& iv) { return fmt::format("<triax.StaticInterval [{}, {})>", iv.begin, iv.end); });
+
+  result_class<ImuCalibration>(m, "ImuCalibration", "All sensors from one multi-pose recording.")
+      .def_readonly("accel", &ImuCalibration::accelerometer)
+      .def_readonly("gyro", &ImuCalibration::gyroscope)
+      .def_readonly("mag", &ImuCalibration::magnetometer, "a Calibration, or None without a magnetometer")
+      .def_readonly("threshold_factor", &ImuCalibration::threshold_factor,
+                    "the still detector's threshold the sweep chose, x the noise variance")
+      .def_property_readonly("poses", [](const ImuCalibration& c) { return c.poses.size(); })
+      .def_property_readonly(
+          "dip_deg",
+          [](const ImuCalibration& c) -> std::optional<double> {
+            if (!c.alignment) return std::nullopt;
+            return c.alignment->dip_deg;
+          },
+          "the field's dip below the horizontal, or None without a magnetometer")
+      .def_readonly("warnings", &ImuCalibration::warnings)
+      .def("__repr__", [](const ImuCalibration& c) {
+        return fmt::format("<triax.ImuCalibration poses={} mag={}>", c.poses.size(), c.magnetometer ? "yes" : "no");
+      });
+
+  result_class<ThermalFit>(m, "ThermalFit", "Bias against temperature of each sensor asked for.")
+      .def_property_readonly("accel", [](const ThermalFit& f) { return thermal_of(f, Sensor::accelerometer); })
+      .def_property_readonly("gyro", [](const ThermalFit& f) { return thermal_of(f, Sensor::gyroscope); })
+      .def_property_readonly("mag", [](const ThermalFit& f) { return thermal_of(f, Sensor::magnetometer); })
+      .def_readonly("still_samples", &ThermalFit::still_samples)
+      .def_readonly("moving_samples", &ThermalFit::moving_samples);
 }
 
 }  // namespace triax::python

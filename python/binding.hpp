@@ -32,6 +32,21 @@ T unwrap(Expected<T> e) {
   return std::move(*e);
 }
 
+// A result class, read by attribute (r.poses) and, as when results were dicts, by key
+// (r["poses"]): code written against those keeps working.
+template <class T>
+py::class_<T> result_class(py::module_& m, const char* name, const char* doc) {
+  py::class_<T> c(m, name, doc);
+  c.def(
+      "__getitem__",
+      [](const py::object& self, const std::string& key) -> py::object {
+        if (key.empty() || key[0] == '_' || !py::hasattr(self, key.c_str())) throw py::key_error(key);
+        return self.attr(key.c_str());
+      },
+      py::arg("key"));
+  return c;
+}
+
 // An (N, 3) array seen as samples: float64 C-order is viewed in place, anything else
 // (float32, Fortran order, a list) is converted once.
 class SampleArray {

@@ -50,14 +50,14 @@ def test_magnetometer_matches_the_cli(tmp):
         np.testing.assert_allclose(cal.A, A, rtol=0, atol=1e-12)
         np.testing.assert_allclose(cal.b, b, rtol=0, atol=1e-12 * np.abs(b).max())
     assert cal.norm_rms_after < cal.norm_rms_before
-    assert cal.quality["model"] == "full" and cal.quality["coverage"] > 0.9
-    assert cal.quality["samples_seen"] == mag.shape[0]
+    assert cal.quality.model == "full" and cal.quality.coverage > 0.9
+    assert cal.quality.samples_seen == mag.shape[0]
     # The honest errors (jackknife over time blocks) beside the white-noise ones, never below them.
-    assert cal.quality["jackknife_blocks"] == 20
-    assert np.all(cal.b_std >= cal.quality["b_std_white"] * (1 - 1e-12))
-    assert cal.quality["uncertainty_ratio"] >= 1 - 1e-12 and cal.quality["uncertainty_reason"]
+    assert cal.quality.jackknife_blocks == 20
+    assert np.all(cal.b_std >= cal.quality.b_std_white * (1 - 1e-12))
+    assert cal.quality.uncertainty_ratio >= 1 - 1e-12 and cal.quality.uncertainty_reason
     hard = triax.calibrate_mag(rec.mag, model="hard", loss="cauchy")
-    assert hard.quality["model"] == "hard" and hard.quality["loss"] == "cauchy"
+    assert hard.quality.model == "hard" and hard.quality.loss == "cauchy"
     assert triax.calibrate_mag(rec.mag, method="li").quality is None
     with pytest.raises(ValueError, match="model"):
         triax.calibrate_mag(rec.mag, model="round")
@@ -74,7 +74,7 @@ def test_planar_magnetometer_matches_the_cli(tmp):
     run("calibrate", "mag", path, "--model", "planar", "-o", cal_path)
     A, b = cli_calibration(path, "magnetometer", cal_path)
     cal = triax.calibrate_mag(mag, model="planar")
-    assert cal.method == "planar" and cal.quality["model"] == "planar"
+    assert cal.method == "planar" and cal.quality.model == "planar"
     np.testing.assert_allclose(cal.A, A, rtol=0, atol=1e-9)
     np.testing.assert_allclose(cal.b, b, rtol=0, atol=1e-9 * np.abs(b).max())
     np.testing.assert_allclose(cal.b[:2], [10, 20], atol=0.05)
@@ -114,7 +114,7 @@ def test_apply_and_float32_input(tmp, six_position):
     assert h.shape == mag.shape
     np.testing.assert_allclose(h, (cal.A @ (mag - cal.b).T).T, rtol=1e-12, atol=1e-12)
     intervals = triax.static_intervals(triax.read(six_position).accel, 100.0)
-    assert len(intervals) == 6 and intervals[0]["samples"] > 100
+    assert len(intervals) == 6 and intervals[0].samples > 100
 
 
 def test_options_out_of_range_are_refused_not_repaired(six_position):
@@ -140,6 +140,27 @@ def test_bad_shapes_and_nan_are_clear_errors():
         triax.read("/nonexistent.csv")
     with pytest.raises(ValueError, match="method bogus"):
         triax.calibrate_mag(np.zeros((10, 3)), method="bogus")
+
+
+def test_results_are_classes_also_read_by_key(six_position):
+    rec = triax.read(six_position)
+    intervals = triax.static_intervals(rec.accel, rec.rate, gyro=rec.gyro)
+    first = intervals[0]
+    assert isinstance(first, triax.StaticInterval)
+    assert first.samples == first.end - first.begin and first.mean.shape == (3,)
+    # As the dicts of earlier versions: by key, and a key it lacks is a KeyError.
+    assert first["samples"] == first.samples and (first["mean"] == first.mean).all()
+    with pytest.raises(KeyError):
+        first["nonesuch"]
+    with pytest.raises(KeyError):
+        first["__class__"]
+    y = np.random.default_rng(4).normal(scale=0.01, size=(20_000, 3))
+    curve = triax.allan(y, 100.0)
+    assert isinstance(curve, triax.AllanDeviation) and isinstance(curve.parameters[1], triax.NoiseFit)
+    assert len(curve.tau) == len(curve.m) == len(curve.pairs) == len(curve.adev[2])
+    assert curve["parameters"][0]["random_walk"]["present"] == curve.parameters[0].random_walk.present
+    for term in ("quantization", "random_walk", "bias_instability", "rate_random_walk", "rate_ramp"):
+        assert isinstance(getattr(curve.parameters[0], term), triax.NoiseParameter)
 
 
 def test_the_gil_is_released_during_long_fits():
@@ -172,14 +193,14 @@ def test_the_gil_is_released_during_long_fits():
 def test_allan_white_noise():
     y = np.random.default_rng(3).normal(scale=0.01, size=(200_000, 3))
     out = triax.allan(y, 100.0)
-    assert len(out["adev"]) == 3
+    assert len(out.adev) == 3
     with pytest.raises(ValueError, match="needs the sample rate: a time column or rate=HZ"):
         triax.allan(y, 0.0)
-    n = out["parameters"][0]["random_walk"]
-    assert n["present"] and n["ci95"][0] <= 0.001 <= n["ci95"][1]
-    axis = out["parameters"][0]
-    assert abs(axis["conventional"]["white_noise"] / 0.001 - 1) < 0.05
-    assert axis["filtered_to_s"] == 0 and axis["goodness_of_fit"]["unexplained"] == []
+    n = out.parameters[0].random_walk
+    assert n.present and n.ci95[0] <= 0.001 <= n.ci95[1]
+    axis = out.parameters[0]
+    assert abs(axis.conventional.white_noise / 0.001 - 1) < 0.05
+    assert axis.filtered_to_s == 0 and axis.goodness_of_fit.unexplained == []
 
 
 def test_imu_matches_the_cli(tmp):
@@ -190,17 +211,17 @@ def test_imu_matches_the_cli(tmp):
     out = triax.calibrate_imu(rec.accel, rec.gyro, rec.rate, mag=rec.mag)
     for sensor, key in (("accelerometer", "accel"), ("gyroscope", "gyro"), ("magnetometer", "mag")):
         A, b = cli_calibration(rec_path, sensor, cal_path)
-        np.testing.assert_allclose(out[key].A, A, rtol=0, atol=1e-9)
-        np.testing.assert_allclose(out[key].b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
-    assert out["poses"] >= 36 and abs(out["dip_deg"] - 62.0) < 0.1
+        np.testing.assert_allclose(getattr(out, key).A, A, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(getattr(out, key).b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
+    assert out.poses >= 36 and abs(out.dip_deg - 62.0) < 0.1
     # The gyroscope's misfit over the turns, before and after its fit, as the CLI wrote it.
     with open(cal_path) as f:
         written = json.load(f)
     misfit = written["gyroscope"]["statistics"]["turn_misfit_rad"]
-    before, after = out["gyro"].turn_misfit_rad
+    before, after = out.gyro.turn_misfit_rad
     assert (before, after) == pytest.approx((misfit["before"], misfit["after"]), rel=1e-12)
     assert after < before
-    assert out["accel"].turn_misfit_rad is None
+    assert out.accel.turn_misfit_rad is None
 
     # A magnetometer at a fifth of the rate, apart: as `calibrate imu FILE --mag MAG`.
     n = rec.accel.shape[0]
@@ -213,9 +234,9 @@ def test_imu_matches_the_cli(tmp):
     run("calibrate", "imu", acc_gyr_path, "--mag", mag_path, "-o", os.path.join(tmp, "apart.json"))
     apart = triax.calibrate_imu(rec.accel, rec.gyro, rec.rate, mag=rec.mag[::5], mag_rate=rec.rate / 5)
     A, b = cli_calibration(acc_gyr_path, "magnetometer", os.path.join(tmp, "apart.json"))
-    np.testing.assert_allclose(apart["mag"].A, A, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(apart["mag"].b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
-    assert apart["mag"].quality["samples_seen"] == rec.mag[::5].shape[0]
+    np.testing.assert_allclose(apart.mag.A, A, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(apart.mag.b, b, rtol=0, atol=1e-9 * max(1.0, np.abs(b).max()))
+    assert apart.mag.quality.samples_seen == rec.mag[::5].shape[0]
     with pytest.raises(ValueError, match="mag_rate"):
         triax.calibrate_imu(rec.accel, rec.gyro, rec.rate, mag=rec.mag, mag_rate=-1)
     with pytest.raises(ValueError, match="still poses"):
@@ -263,16 +284,16 @@ def test_thermal_matches_the_cli(tmp):
         cli = json.load(f)["thermal"]
     rec = triax.read(rec_path)
     out = triax.calibrate_thermal(rec.temperature, rec.rate, acc=rec.accel, gyro=rec.gyro)
-    assert out["mag"] is None
+    assert out.mag is None
     for key, name in (("accel", "accelerometer"), ("gyro", "gyroscope")):
-        t = out[key]
+        t = getattr(out, key)
         assert t.order == cli[name]["order"]
         assert t.T_ref == pytest.approx(cli[name]["T_ref"], rel=1e-12)
         np.testing.assert_allclose(t.coefficients, cli[name]["coefficients"], rtol=1e-9, atol=1e-15)
         change = t.bias_change(np.array([t.T_min, t.T_ref, t.T_max]))
         assert change.shape == (3, 3)
         np.testing.assert_allclose(change[1], 0, atol=1e-15)
-    assert not out["accel"].constant_is_bias and out["gyro"].constant_is_bias
+    assert not out.accel.constant_is_bias and out.gyro.constant_is_bias
     with pytest.raises(ValueError, match="expected at least 10 deg C"):
         triax.calibrate_thermal(np.full(len(rec.temperature), 25.0), rec.rate, gyro=rec.gyro)
     with pytest.raises(ValueError, match="temperature: 3 values"):

@@ -11,10 +11,12 @@ messages.
     h = cal.apply(rec.mag)
     print(cal.A, cal.b, cal.norm_rms_after)
 """
-from ._triax import (CONVENTION, Calibration, Recording, ThermalCalibration, __version__, allan, calibrate_accel,
-                     calibrate_gyro, calibrate_imu, calibrate_mag, calibrate_thermal, inspect, read, run_command,
-                     static_intervals)
+from ._triax import (CONVENTION, AllanDeviation, Calibration, ConventionalNoise, GoodnessOfFit, ImuCalibration,
+                     MagnetometerQuality, NoiseFit, NoiseParameter, Recording, StaticInterval, ThermalCalibration,
+                     ThermalFit, __version__, allan, calibrate_accel, calibrate_gyro, calibrate_imu, calibrate_mag,
+                     calibrate_thermal, inspect, read, run_command, static_intervals)
 
-__all__ = ["CONVENTION", "Calibration", "Recording", "ThermalCalibration", "__version__", "allan", "calibrate_accel",
-           "calibrate_gyro", "calibrate_imu", "calibrate_mag", "calibrate_thermal", "inspect", "read",
-           "run_command", "static_intervals"]
+__all__ = ["CONVENTION", "AllanDeviation", "Calibration", "ConventionalNoise", "GoodnessOfFit", "ImuCalibration",
+           "MagnetometerQuality", "NoiseFit", "NoiseParameter", "Recording", "StaticInterval", "ThermalCalibration",
+           "ThermalFit", "__version__", "allan", "calibrate_accel", "calibrate_gyro", "calibrate_imu",
+           "calibrate_mag", "calibrate_thermal", "inspect", "read", "run_command", "static_intervals"]
