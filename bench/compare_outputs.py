@@ -2,7 +2,7 @@
 # Two triax binaries on the same inputs: the CAL.json numbers must agree to 1e-12 relative
 # (a speed change must not change an answer), the exit codes and printed text the same.
 #   /usr/bin/python3 bench/compare_outputs.py OLD_TRIAX NEW_TRIAX [CASE ...]
-# Inputs: /tmp/tumble9g.csv, /tmp/mag9g.csv and /tmp/imu10.csv as bench/README.md makes them,
+# Inputs: /tmp/tumble9g.csv, /tmp/mag9g.csv, /tmp/imu10.csv and /tmp/planar.csv as bench/README.md makes them,
 # and the real recordings in ../shared/data. The gravity check's spreads get 2e-10: before
 # 2026-12-21 their sum2/n - mean^2 lost digits at that level.
 import json, os, subprocess, sys, math
@@ -19,6 +19,7 @@ cases = [
  ('ck', ['calibrate','mag',S+'/ck_explorer_accmag/acc_mag_log.csv']),
  ('bazhin', ['calibrate','mag',S+'/bazhin_mag/mag_out.txt']),
  ('imu', ['calibrate','imu','/tmp/imu10.csv']),
+ ('planar', ['calibrate','mag','--model','planar','/tmp/planar.csv']),
 ]
 def walk(a, b, path, bad):
     if isinstance(a, dict):

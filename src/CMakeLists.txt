@@ -56,6 +56,7 @@ triax_layer(io
   DEPENDS core
   SOURCES
     io/text_table.cpp
+    io/file_blocks.cpp
     io/text_rows.cpp
     io/recording.cpp
     io/recording_writer.cpp

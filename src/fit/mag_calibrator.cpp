@@ -345,14 +345,16 @@ Eigen::Matrix3Xd MagCalibrator::kept_samples() const {
   return x;
 }
 
-Expected<Calibration> MagCalibrator::finish() const {
-  if (!valid_) return valid_.error();
-  const Eigen::Matrix3Xd all = kept_samples();
-  if (all.cols() < 10) {
-    return Error{
-        fmt::format("only {} magnetometer samples; a calibration needs thousands over all orientations", all.cols())};
-  }
-  if (options_.planar) return finish_planar(all);
+// What finish fits: the kept samples thinned in the start's cells, without those far from
+// it; how many the thinning kept; each fitted sample's place in the recording and its time block.
+struct MagCalibrator::Fitted {
+  Eigen::Matrix3Xd x;
+  Eigen::Index balanced = 0;
+  std::vector<std::uint64_t> index;
+  std::vector<int> block;
+};
+
+Status MagCalibrator::check_ellipsoid(const Eigen::Matrix3Xd& all) const {
   // A turn about one axis cannot separate the offset along it from the field's size,
   // whatever the model. Seen from the samples' centre (no sphere fits them) they are a
   // ring, and the coverage names the two caps the turn never reached.
@@ -373,6 +375,83 @@ Expected<Calibration> MagCalibrator::finish() const {
         "sensor's raw readings",
         seen(), norm_max_)};
   }
+  return Ok{};
+}
+
+MagCalibrator::Fitted MagCalibrator::fitted_samples(Calibration& start) const {
+  MagCalibrator thinned = *this;
+  thinned.rebuild_cells(start);
+  const Eigen::Matrix3Xd balanced = thinned.kept_samples();
+  Fitted out;
+  out.x = balanced;
+  out.balanced = balanced.cols();
+  std::vector<Eigen::Index> kept(static_cast<std::size_t>(balanced.cols()));
+  for (std::size_t i = 0; i < kept.size(); ++i) kept[i] = static_cast<Eigen::Index>(i);
+  for (int pass = 0; pass < 3; ++pass) {
+    std::vector<Eigen::Index> in = inliers(balanced, start);
+    const bool same = in.size() == kept.size();
+    kept = std::move(in);
+    out.x = balanced(Eigen::all, kept);
+    if (same) break;
+    if (auto li = fit_li(Sensor::magnetometer, out.x, options_.fit)) start = std::move(*li);
+  }
+  // Each fitted sample's place in time, and its block: G contiguous stretches of the
+  // recording, each at least 100 samples long.
+  out.index.resize(kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) out.index[i] = thinned.kept_[static_cast<std::size_t>(kept[i])].index;
+  out.block = time_blocks(out.index);
+  return out;
+}
+
+Expected<Calibration> MagCalibrator::calibration_of(MlFit& fit, const std::string& reason, const Eigen::Matrix3Xd& all,
+                                                    const Fitted& fitted) const {
+  Calibration cal = std::move(fit.calibration);
+  cal.method = "ml";
+  cal.samples = seen();
+  cal.reference_estimated = !(options_.fit.reference > 0);
+  cal.stats.norm_rms_before = norm_rms(all, cal.reference);
+  cal.stats.norm_rms_after = norm_rms(all, cal);
+  const double spread = std::sqrt(scatter_.covariance().trace() / 3);
+  const double noise =
+      std::sqrt(difference_squares_ / (2.0 * 3.0 * static_cast<double>(std::max<std::size_t>(seen(), 2) - 1)));
+  if (auto s = check_fits_an_ellipsoid(cal.stats.norm_rms_after, spread, noise); !s) return s.error();
+  if (auto s = apply_mag_bounds(cal, options_.bounds); !s) return s.error();
+  const Coverage cov = coverage(all, cal);
+  MagnetometerQuality q;
+  q.model = fit.model;
+  q.model_reason = reason;
+  q.loss = options_.loss;
+  q.loss_scale = fit.loss_scale;
+  q.downweighted = fit.downweighted;
+  q.thinned = seen() - static_cast<std::size_t>(fitted.balanced);
+  q.screened = static_cast<std::size_t>(fitted.balanced - fitted.x.cols());
+  q.samples_seen = seen();
+  q.samples_fitted = static_cast<std::size_t>(fitted.x.cols());
+  q.residual_sigma = fit.sigma;
+  q.coverage = cov.share;
+  q.covered_cells = cov.covered_cells;
+  for (const auto& m : cov.missing) {
+    q.missing.push_back(fmt::format("{} ({} cell{})", m.direction, m.cells, m.cells == 1 ? "" : "s"));
+  }
+  q.heading_error_deg = predict_heading_error(cal, fit.covariance).deg;
+  describe_uncertainty(fit, geometric_residuals(fitted.x, cal), fitted.index, q);
+  if (cov.share < options_.coverage_warning) {
+    cal.warnings.push_back(
+        fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));
+  }
+  cal.magnetometer_quality = std::move(q);
+  return cal;
+}
+
+Expected<Calibration> MagCalibrator::finish() const {
+  if (!valid_) return valid_.error();
+  const Eigen::Matrix3Xd all = kept_samples();
+  if (all.cols() < 10) {
+    return Error{
+        fmt::format("only {} magnetometer samples; a calibration needs thousands over all orientations", all.cols())};
+  }
+  if (options_.planar) return finish_planar(all);
+  if (auto s = check_ellipsoid(all); !s) return s.error();
 
   // 1. The start; the kept samples thinned in its cells (so a long still pose weighs
   // as much as a quick sweep), and those near it.
@@ -380,25 +459,8 @@ Expected<Calibration> MagCalibrator::finish() const {
   if (!start) start = running_fit();
   if (!start) start = sphere_start(all, options_.fit);
   if (!start) return start.error();
-  MagCalibrator thinned = *this;
-  thinned.rebuild_cells(*start);
-  const Eigen::Matrix3Xd balanced = thinned.kept_samples();
-  Eigen::Matrix3Xd x = balanced;
-  std::vector<Eigen::Index> kept(static_cast<std::size_t>(balanced.cols()));
-  for (std::size_t i = 0; i < kept.size(); ++i) kept[i] = static_cast<Eigen::Index>(i);
-  for (int pass = 0; pass < 3; ++pass) {
-    std::vector<Eigen::Index> in = inliers(balanced, *start);
-    const bool same = in.size() == kept.size();
-    kept = std::move(in);
-    x = balanced(Eigen::all, kept);
-    if (same) break;
-    if (auto li = fit_li(Sensor::magnetometer, x, options_.fit)) start = std::move(*li);
-  }
-  // Each fitted sample's place in time, and its block: G contiguous stretches of the
-  // recording, each at least 100 samples long.
-  std::vector<std::uint64_t> index(kept.size());
-  for (std::size_t i = 0; i < kept.size(); ++i) index[i] = thinned.kept_[static_cast<std::size_t>(kept[i])].index;
-  const std::vector<int> block = time_blocks(index);
+  const Fitted fitted = fitted_samples(*start);
+  const Eigen::Matrix3Xd& x = fitted.x;
 
   // 2. The geometric fit for each candidate model.
   MlOptions ml;
@@ -414,7 +476,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   // samples) and the chosen one is polished.
   // The candidates' jackknife would go unused: the chosen one's errors are the polish's.
   if (models.size() > 1) ml.tolerance = 1e-8;
-  const std::span<const int> candidate_blocks = models.size() > 1 ? std::span<const int>{} : block;
+  const std::span<const int> candidate_blocks = models.size() > 1 ? std::span<const int>{} : fitted.block;
   std::vector<MlFit> fits(models.size());
   for (std::size_t k = models.size(); k-- > 0;) {
     ml.model = models[k];
@@ -427,11 +489,10 @@ Expected<Calibration> MagCalibrator::finish() const {
   const auto choice = choose_model(fits, options_, start_coverage);
   if (!choice) return choice.error();
   const std::size_t chosen = choice->chosen;
-  const std::string& reason = choice->reason;
   if (models.size() > 1 && fits[chosen].determined) {
     ml.model = fits[chosen].model;
     ml.tolerance = MlOptions{}.tolerance;
-    auto polished = fit_ml(x, fits[chosen].calibration, ml, block);
+    auto polished = fit_ml(x, fits[chosen].calibration, ml, fitted.block);
     if (!polished) return polished.error();
     fits[chosen] = std::move(*polished);
   }
@@ -452,42 +513,7 @@ Expected<Calibration> MagCalibrator::finish() const {
   }
 
   // 3. The calibration, its checks and what it reports.
-  Calibration cal = std::move(fit.calibration);
-  cal.method = "ml";
-  cal.samples = seen();
-  cal.reference_estimated = !(options_.fit.reference > 0);
-  cal.stats.norm_rms_before = norm_rms(all, cal.reference);
-  cal.stats.norm_rms_after = norm_rms(all, cal);
-  const double spread = std::sqrt(scatter_.covariance().trace() / 3);
-  const double noise =
-      std::sqrt(difference_squares_ / (2.0 * 3.0 * static_cast<double>(std::max<std::size_t>(seen(), 2) - 1)));
-  if (auto s = check_fits_an_ellipsoid(cal.stats.norm_rms_after, spread, noise); !s) return s.error();
-  if (auto s = apply_mag_bounds(cal, options_.bounds); !s) return s.error();
-  const Coverage cov = coverage(all, cal);
-  MagnetometerQuality q;
-  q.model = fit.model;
-  q.model_reason = reason;
-  q.loss = options_.loss;
-  q.loss_scale = fit.loss_scale;
-  q.downweighted = fit.downweighted;
-  q.thinned = seen() - static_cast<std::size_t>(balanced.cols());
-  q.screened = static_cast<std::size_t>(balanced.cols() - x.cols());
-  q.samples_seen = seen();
-  q.samples_fitted = static_cast<std::size_t>(x.cols());
-  q.residual_sigma = fit.sigma;
-  q.coverage = cov.share;
-  q.covered_cells = cov.covered_cells;
-  for (const auto& m : cov.missing) {
-    q.missing.push_back(fmt::format("{} ({} cell{})", m.direction, m.cells, m.cells == 1 ? "" : "s"));
-  }
-  q.heading_error_deg = predict_heading_error(cal, fit.covariance).deg;
-  describe_uncertainty(fit, geometric_residuals(x, cal), index, q);
-  if (cov.share < options_.coverage_warning) {
-    cal.warnings.push_back(
-        fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));
-  }
-  cal.magnetometer_quality = std::move(q);
-  return cal;
+  return calibration_of(fit, choice->reason, all, fitted);
 }
 
 bool set_mag_model(MagCalibratorOptions& o, std::string_view name) {

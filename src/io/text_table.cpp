@@ -1,19 +1,15 @@
 #include "triax/io/text_table.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -21,6 +17,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "file_blocks.hpp"
 #include "huge_pages.hpp"
 #include "line_fields.hpp"
 
@@ -578,6 +575,101 @@ Status ReadOptions::validate() const {
   return Ok{};
 }
 
+namespace {
+
+// Taking up the parsed blocks in file order: an error placed in the file, the time order
+// across blocks, the rows stored (in the table, or given to the sink) and the progress.
+class TableAssembly {
+ public:
+  TableAssembly(Table& table, const ReadOptions& options, const BlockParser& parser, std::uint64_t total_bytes,
+                std::uint64_t lines_before)
+      : table_(table), options_(options), parser_(parser), total_bytes_(total_bytes), lines_done_(lines_before) {}
+
+  // False once the file is known to be bad (failure() says why).
+  bool take_up(const detail::FileBlock& block, const BlockResult& part) {
+    if (!block.error.empty()) {
+      failure_ = Error{block.error};
+      return false;
+    }
+    if (auto s = check(part); !s) {
+      failure_ = s.error();
+      return false;
+    }
+    lines_done_ += part.lines;
+    const std::size_t offset = table_.rows;
+    table_.rows += part.rows;
+    if (options_.sink) {
+      options_.sink.reserve(table_.rows, std::max(expected_rows_, table_.rows));
+      options_.sink.store(part.values, part.rows, offset);
+    } else {
+      append(part);
+    }
+    if (options_.progress) options_.progress(block.end_offset, total_bytes_);
+    return true;
+  }
+  const std::optional<Error>& failure() const { return failure_; }
+
+ private:
+  Status check(const BlockResult& part) {
+    const TextFormat& format = table_.format;
+    if (part.failed) {
+      return Error{fmt::format("{}: {}", location(format.path, lines_done_ + part.error_line, part.error_column),
+                               part.error_text)};
+    }
+    if (part.rows == 0) return Ok{};
+    if (expected_rows_ == 0) {
+      // The density of rows in the first block predicts the whole file.
+      const double rows_per_byte =
+          static_cast<double>(part.rows) / static_cast<double>(std::max<std::uint64_t>(part.bytes, 1));
+      expected_rows_ = static_cast<std::size_t>(rows_per_byte * static_cast<double>(total_bytes_) * 1.02) + 16;
+      if (!options_.sink) {
+        for (auto& v : table_.values) v.reserve(expected_rows_);
+      }
+    }
+    const int slot = parser_.increasing_slot();
+    if (slot >= 0) {
+      const double first_time = part.values[static_cast<std::size_t>(slot)][0];
+      if (have_last_increasing_ && !(first_time > last_increasing_)) {
+        // Worded and placed as within a block.
+        std::vector<Field> fields;
+        detail::split_fields(part.first_row, format.delimiter, fields);
+        const Field f = fields[static_cast<std::size_t>(options_.increasing_column)];
+        return Error{fmt::format("{}: found time {} after {}, expected strictly increasing timestamps",
+                                 location(format.path, lines_done_ + part.first_row_line, f.begin + 1),
+                                 detail::describe_token(part.first_row.substr(f.begin, f.end - f.begin)),
+                                 last_increasing_)};
+      }
+      last_increasing_ = part.values[static_cast<std::size_t>(slot)][part.rows - 1];
+      have_last_increasing_ = true;
+    }
+    return Ok{};
+  }
+  void append(const BlockResult& part) {
+    for (std::size_t k = 0; k < part.values.size(); ++k) {
+      const auto& v = part.values[k];
+      table_.values[k].insert(table_.values[k].end(), v.begin(), v.begin() + static_cast<std::ptrdiff_t>(part.rows));
+    }
+  }
+
+  Table& table_;
+  const ReadOptions& options_;
+  const BlockParser& parser_;
+  std::uint64_t total_bytes_;
+  std::uint64_t lines_done_;  // before the block to be taken up next
+  std::size_t expected_rows_ = 0;
+  double last_increasing_ = 0.0;
+  bool have_last_increasing_ = false;
+  std::optional<Error> failure_;
+};
+
+// A worker's own: its block's bytes and what it parsed of them.
+struct BlockWork {
+  detail::FileBlock block;
+  BlockResult part;
+};
+
+}  // namespace
+
 Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& options) {
   if (auto valid = options.validate(); !valid) return valid.error();
   auto opened = open_file(format.path);
@@ -598,16 +690,11 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   table.format = format;
   table.columns = options.columns;
   table.values.assign(options.columns.size(), {});
-  const std::size_t expected_fields = format.names.size();
-  const BlockParser parser(format, options, expected_fields);
+  const BlockParser parser(format, options, format.names.size());
   const int threads = options.threads > 0 ? options.threads : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
 
-  // The file in blocks of block_bytes: each holds the lines that start in its bytes. A
-  // worker reads its block itself (from one byte before, to see whether a line starts at
-  // its first, to the end of the line its last byte is in), parses it, and takes it up
-  // when the blocks before it have been (the errors, the time order, the rows' place all
-  // in file order). Blocks small enough that a file of a few MB still feeds both cores; a
-  // small file is read, parsed and taken up on this thread.
+  // Blocks small enough that a file of a few MB still feeds both cores; a small file is
+  // read, parsed and taken up on this thread.
   constexpr std::size_t kBlock = 4u << 20;
   constexpr std::size_t kParallelMin = 1u << 20;
   const int workers = threads > 1 && total_bytes >= kParallelMin ? threads : 1;
@@ -615,204 +702,21 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
       workers > 1 ? static_cast<std::size_t>(std::clamp<std::uint64_t>(
                         total_bytes / (8 * static_cast<std::uint64_t>(workers)), 256u << 10, kBlock))
                   : kBlock;
-  std::uint64_t lines_done = 0;  // before the block to be taken up next
+  detail::FileBlocks blocks(file, format.path, total_bytes, block_bytes, kPadding);
   // The preamble (and the header with the comments above it) is passed over once.
-  const std::size_t preamble_lines = format.has_header ? format.header_line : format.skip_lines;
-  double last_increasing = 0.0;
-  std::size_t expected_rows = 0;
-  bool have_last_increasing = false;
+  const auto preamble = blocks.skip_lines(format.has_header ? format.header_line : format.skip_lines);
+  if (!preamble) return preamble.error();
 
-  // Errors and the time order across blocks; the rows' place in the file.
-  auto check = [&](const BlockResult& part, std::uint64_t line_offset) -> Status {
-    if (part.failed) {
-      return Error{fmt::format("{}: {}", location(format.path, line_offset + part.error_line, part.error_column),
-                               part.error_text)};
-    }
-    if (part.rows == 0) return Ok{};
-    if (expected_rows == 0) {
-      // The density of rows in the first block predicts the whole file.
-      const double rows_per_byte =
-          static_cast<double>(part.rows) / static_cast<double>(std::max<std::uint64_t>(part.bytes, 1));
-      expected_rows = static_cast<std::size_t>(rows_per_byte * static_cast<double>(total_bytes) * 1.02) + 16;
-      if (!options.sink) {
-        for (auto& v : table.values) v.reserve(expected_rows);
-      }
-    }
-    const int slot = parser.increasing_slot();
-    if (slot >= 0) {
-      const double first_time = part.values[static_cast<std::size_t>(slot)][0];
-      if (have_last_increasing && !(first_time > last_increasing)) {
-        // Worded and placed as within a block.
-        std::vector<Field> fields;
-        detail::split_fields(part.first_row, format.delimiter, fields);
-        const Field f = fields[static_cast<std::size_t>(options.increasing_column)];
-        return Error{fmt::format("{}: found time {} after {}, expected strictly increasing timestamps",
-                                 location(format.path, line_offset + part.first_row_line, f.begin + 1),
-                                 detail::describe_token(part.first_row.substr(f.begin, f.end - f.begin)),
-                                 last_increasing)};
-      }
-      last_increasing = part.values[static_cast<std::size_t>(slot)][part.rows - 1];
-      have_last_increasing = true;
-    }
-    return Ok{};
-  };
-  auto append = [&](const BlockResult& part) {
-    for (std::size_t k = 0; k < part.values.size(); ++k) {
-      const auto& v = part.values[k];
-      table.values[k].insert(table.values[k].end(), v.begin(), v.begin() + static_cast<std::ptrdiff_t>(part.rows));
-    }
-  };
-
-  // One block read into `buffer` (kPadding bytes more than its size): the bytes of its
-  // lines are [begin, end); false with `error` set when the file cannot be read.
-  struct Block {
-    std::vector<char> buffer;
-    std::size_t begin = 0, end = 0;
-    std::uint64_t end_offset = 0;  // in the file, for the progress
-    std::string error;
-  };
-  const int fd = fileno(file);
-  // Bytes [from, from + n) of the file into buffer[at..]; how many there were (fewer at the end).
-  auto read_at = [&](Block& b, std::uint64_t from, std::size_t n, std::size_t at) -> std::optional<std::size_t> {
-    if (b.buffer.size() < at + n + kPadding) b.buffer.resize(at + n + kPadding);
-    std::size_t got = 0;
-    while (got < n) {
-      const ssize_t r = ::pread(fd, b.buffer.data() + at + got, n - got, static_cast<off_t>(from + got));
-      if (r < 0 && errno == EINTR) continue;
-      if (r < 0) {
-        b.error = fmt::format("{}: read error: {}", format.path, std::strerror(errno));
-        return std::nullopt;
-      }
-      if (r == 0) break;
-      got += static_cast<std::size_t>(r);
-    }
-    return got;
-  };
-  // Where the rows begin: past a UTF-8 byte order mark (inspect_text drops it too) and the
-  // preamble and header lines.
-  std::uint64_t data_start = 0;
-  {
-    Block head;
-    std::size_t size = 0;
-    std::size_t at = 0;
-    bool ended = false;
-    auto more = [&] {
-      const auto got = read_at(head, size, std::max<std::size_t>(size, 64u << 10), size);
-      if (!got) return false;
-      ended = *got == 0;
-      size += *got;
-      return true;
-    };
-    if (!more()) return Error{head.error};
-    if (size >= 3 && std::memcmp(head.buffer.data(), "\xEF\xBB\xBF", 3) == 0) at = 3;
-    while (lines_done < preamble_lines && !ended) {
-      const void* nl = std::memchr(head.buffer.data() + at, '\n', size - at);
-      if (!nl) {
-        if (!more()) return Error{head.error};
-        if (ended) at = size;
-        continue;
-      }
-      at = static_cast<std::size_t>(static_cast<const char*>(nl) - head.buffer.data()) + 1;
-      ++lines_done;
-    }
-    data_start = at;
-  }
-  const std::uint64_t blocks =
-      std::max<std::uint64_t>(1, (std::max(total_bytes, data_start) - data_start + block_bytes - 1) / block_bytes);
-
-  auto read_block = [&](std::uint64_t k, Block& b) -> bool {
-    b.begin = b.end = 0;
-    const std::uint64_t first = data_start + k * block_bytes;
-    const bool last_block = k + 1 == blocks;
-    // From the byte before, where the block's first byte may not start a line.
-    const std::uint64_t from = first > data_start ? first - 1 : first;
-    const auto last = static_cast<std::size_t>(first - from) + block_bytes - 1;  // the block's last byte
-    std::size_t size = 0;
-    std::size_t want = last + 1 + (64u << 10);
-    // A small file needs no large buffer: one byte more than it has tells its end.
-    if (total_bytes > from) want = static_cast<std::size_t>(std::min<std::uint64_t>(want, total_bytes - from + 1));
-    while (true) {
-      const auto got = read_at(b, from + size, want, size);
-      if (!got) return false;
-      size += *got;
-      if (*got < want) break;  // the end of the file (the last block reads to it, however it grew)
-      if (!last_block && size > last && std::memchr(b.buffer.data() + last, '\n', size - last)) break;
-      want = size;  // a long line: read as much again
-    }
-    const char* data = b.buffer.data();
-    // The first line starting in the block: at its first byte, or after a '\n'.
-    std::size_t begin = 0;
-    if (first > data_start) {
-      const void* nl = std::memchr(data, '\n', size);
-      if (!nl) return true;  // inside one long line that started before: none of its own
-      begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
-      if (begin > last) return true;
-    }
-    // To the end of the line its last byte is in (the file's end for the last block).
-    std::size_t end = size;
-    if (!last_block && last < size) {
-      if (const void* nl = std::memchr(data + last, '\n', size - last)) {
-        end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
-      }
-    }
-    b.begin = begin;
-    b.end = std::max(begin, end);
-    b.end_offset = from + end;
-    return true;
-  };
-
-  // Taking up one parsed block, in file order; false once the file is known to be bad.
-  std::optional<Error> failure;
-  auto take_up = [&](const Block& block, const BlockResult& part) {
-    if (!block.error.empty()) {
-      failure = Error{block.error};
-      return false;
-    }
-    if (auto s = check(part, lines_done); !s) {
-      failure = s.error();
-      return false;
-    }
-    lines_done += part.lines;
-    const std::size_t offset = table.rows;
-    table.rows += part.rows;
-    if (options.sink) {
-      options.sink.reserve(table.rows, std::max(expected_rows, table.rows));
-      options.sink.store(part.values, part.rows, offset);
-    } else {
-      append(part);
-    }
-    if (options.progress) options.progress(block.end_offset, total_bytes);
-    return true;
-  };
-
-  std::atomic<std::uint64_t> next_block{0};
-  std::mutex turn_mutex;
-  std::condition_variable turn_changed;
-  std::uint64_t next_turn = 0;  // the block to be taken up next
-  bool stop = false;            // under turn_mutex: a block was bad, the rest is not needed
-  auto worker = [&] {
-    Block block;
-    BlockResult part;
-    while (true) {
-      const std::uint64_t k = next_block.fetch_add(1);
-      if (k >= blocks) return;
-      // A block that cannot be read, or holds no line of its own, is parsed as empty.
-      if (!read_block(k, block)) block.begin = block.end = 0;
-      parser.parse(block.buffer.data() + block.begin, block.buffer.data() + block.end, part);
-      std::unique_lock turn(turn_mutex);
-      turn_changed.wait(turn, [&] { return next_turn == k || stop; });
-      if (stop) return;
-      if (!take_up(block, part)) stop = true;
-      ++next_turn;
-      turn.unlock();
-      turn_changed.notify_all();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < workers; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) return *failure;
+  TableAssembly assembly(table, options, parser, total_bytes, *preamble);
+  detail::for_each_block_in_order<BlockWork>(
+      workers, blocks.count(),
+      [&](std::uint64_t k, BlockWork& w) {
+        // A block that cannot be read, or holds no line of its own, is parsed as empty.
+        if (!blocks.read(k, w.block)) w.block.begin = w.block.end = 0;
+        parser.parse(w.block.buffer.data() + w.block.begin, w.block.buffer.data() + w.block.end, w.part);
+      },
+      [&](std::uint64_t, const BlockWork& w) { return assembly.take_up(w.block, w.part); });
+  if (assembly.failure()) return *assembly.failure();
   if (table.rows == 0) {
     if (format.has_header) {
       return Error{fmt::format("{}:{}: found a header but no data rows, expected rows of numbers below it", format.path,

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -97,6 +98,13 @@ class MagCalibrator {
   void rebuild_cells(const Calibration& cal);
   Eigen::Matrix3Xd kept_samples() const;
   Expected<Calibration> finish_planar(const Eigen::Matrix3Xd& all) const;
+  // finish's steps (fit/mag_calibrator.cpp): samples that cannot be an ellipsoid refused;
+  // the samples fitted; the calibration of the chosen fit, with its checks and its quality.
+  struct Fitted;
+  Status check_ellipsoid(const Eigen::Matrix3Xd& all) const;
+  Fitted fitted_samples(Calibration& start) const;
+  Expected<Calibration> calibration_of(MlFit& fit, const std::string& reason, const Eigen::Matrix3Xd& all,
+                                       const Fitted& fitted) const;
   // Each sample's time block (index in the recording * G / seen), for the jackknife; empty
   // when the recording is too short for two blocks of 100 samples.
   std::vector<int> time_blocks(const std::vector<std::uint64_t>& index) const;

@@ -1,0 +1,110 @@
+#include "file_blocks.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+namespace triax::io::detail {
+
+FileBlocks::FileBlocks(std::FILE* file, std::string path, std::uint64_t total_bytes, std::size_t block_bytes,
+                       std::size_t padding)
+    : fd_(fileno(file)),
+      path_(std::move(path)),
+      total_bytes_(total_bytes),
+      block_bytes_(block_bytes),
+      padding_(padding) {
+  count_ = std::max<std::uint64_t>(1, (total_bytes_ + block_bytes_ - 1) / block_bytes_);
+}
+
+std::optional<std::size_t> FileBlocks::read_at(FileBlock& b, std::uint64_t from, std::size_t n, std::size_t at) const {
+  if (b.buffer.size() < at + n + padding_) b.buffer.resize(at + n + padding_);
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd_, b.buffer.data() + at + got, n - got, static_cast<off_t>(from + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) {
+      b.error = fmt::format("{}: read error: {}", path_, std::strerror(errno));
+      return std::nullopt;
+    }
+    if (r == 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  return got;
+}
+
+Expected<std::uint64_t> FileBlocks::skip_lines(std::uint64_t lines) {
+  FileBlock head;
+  std::size_t size = 0;
+  std::size_t at = 0;
+  bool ended = false;
+  auto more = [&] {
+    const auto got = read_at(head, size, std::max<std::size_t>(size, 64u << 10), size);
+    if (!got) return false;
+    ended = *got == 0;
+    size += *got;
+    return true;
+  };
+  if (!more()) return Error{head.error};
+  if (size >= 3 && std::memcmp(head.buffer.data(), "\xEF\xBB\xBF", 3) == 0) at = 3;
+  std::uint64_t passed = 0;
+  while (passed < lines && !ended) {
+    const void* nl = std::memchr(head.buffer.data() + at, '\n', size - at);
+    if (!nl) {
+      if (!more()) return Error{head.error};
+      if (ended) at = size;
+      continue;
+    }
+    at = static_cast<std::size_t>(static_cast<const char*>(nl) - head.buffer.data()) + 1;
+    ++passed;
+  }
+  data_start_ = at;
+  count_ =
+      std::max<std::uint64_t>(1, (std::max(total_bytes_, data_start_) - data_start_ + block_bytes_ - 1) / block_bytes_);
+  return passed;
+}
+
+bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
+  b.begin = b.end = 0;
+  const std::uint64_t first = data_start_ + k * block_bytes_;
+  const bool last_block = k + 1 == count_;
+  // From the byte before, where the block's first byte may not start a line.
+  const std::uint64_t from = first > data_start_ ? first - 1 : first;
+  const auto last = static_cast<std::size_t>(first - from) + block_bytes_ - 1;  // the block's last byte
+  std::size_t size = 0;
+  std::size_t want = last + 1 + (64u << 10);
+  // A small file needs no large buffer: one byte more than it has tells its end.
+  if (total_bytes_ > from) want = static_cast<std::size_t>(std::min<std::uint64_t>(want, total_bytes_ - from + 1));
+  while (true) {
+    const auto got = read_at(b, from + size, want, size);
+    if (!got) return false;
+    size += *got;
+    if (*got < want) break;  // the end of the file (the last block reads to it, however it grew)
+    if (!last_block && size > last && std::memchr(b.buffer.data() + last, '\n', size - last)) break;
+    want = size;  // a long line: read as much again
+  }
+  const char* data = b.buffer.data();
+  // The first line starting in the block: at its first byte, or after a '\n'.
+  std::size_t begin = 0;
+  if (first > data_start_) {
+    const void* nl = std::memchr(data, '\n', size);
+    if (!nl) return true;  // inside one long line that started before: none of its own
+    begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+    if (begin > last) return true;
+  }
+  // To the end of the line its last byte is in (the file's end for the last block).
+  std::size_t end = size;
+  if (!last_block && last < size) {
+    if (const void* nl = std::memchr(data + last, '\n', size - last)) {
+      end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+    }
+  }
+  b.begin = begin;
+  b.end = std::max(begin, end);
+  b.end_offset = from + end;
+  return true;
+}
+
+}  // namespace triax::io::detail

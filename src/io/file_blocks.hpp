@@ -1,0 +1,91 @@
+// A text file as blocks of whole lines, for parsing on several cores: block k holds the lines
+// that start in its bytes. Each worker reads its block itself (from one byte before, to see
+// whether a line starts at its first, to the end of the line its last byte is in), parses
+// it, and takes it up when the blocks before it have been, so that what depends on order
+// (the errors, the time order, the rows' place) is done in file order. Internal header.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "triax/core/expected.hpp"
+
+namespace triax::io::detail {
+
+// One block read into `buffer` (`padding` bytes more than it holds): its lines' bytes are
+// [begin, end); `error` says why it could not be read.
+struct FileBlock {
+  std::vector<char> buffer;
+  std::size_t begin = 0, end = 0;
+  std::uint64_t end_offset = 0;  // in the file, for the progress
+  std::string error;
+};
+
+class FileBlocks {
+ public:
+  // `padding`: the bytes every buffer has beyond what it holds (for word-wide reads).
+  FileBlocks(std::FILE* file, std::string path, std::uint64_t total_bytes, std::size_t block_bytes,
+             std::size_t padding);
+
+  // Passes over a UTF-8 byte order mark and the first `lines` lines (a preamble, a header):
+  // the blocks start after them. How many there were (fewer in a file that ends first).
+  Expected<std::uint64_t> skip_lines(std::uint64_t lines);
+
+  std::uint64_t count() const { return count_; }
+  // Block k into `b`; false with b.error set when the file cannot be read. A block inside a
+  // line that started before it holds nothing (begin == end).
+  bool read(std::uint64_t k, FileBlock& b) const;
+
+ private:
+  // Bytes [from, from + n) of the file into b.buffer[at..]; how many there were (fewer at its end).
+  std::optional<std::size_t> read_at(FileBlock& b, std::uint64_t from, std::size_t n, std::size_t at) const;
+
+  int fd_;
+  std::string path_;
+  std::uint64_t total_bytes_;
+  std::size_t block_bytes_;
+  std::size_t padding_;
+  std::uint64_t data_start_ = 0;
+  std::uint64_t count_ = 1;
+};
+
+// Blocks 0..count-1 on `workers` threads (this one among them): work(k, state) for each,
+// in any order and at once, then take_up(k, state) one at a time in order of k; a take_up
+// that returns false stops the blocks not yet begun. `State` is each worker's own (its
+// buffers, kept between its blocks).
+template <class State, class Work, class TakeUp>
+void for_each_block_in_order(int workers, std::uint64_t count, Work work, TakeUp take_up) {
+  std::atomic<std::uint64_t> next_block{0};
+  std::mutex turn_mutex;
+  std::condition_variable turn_changed;
+  std::uint64_t next_turn = 0;  // the block to be taken up next
+  bool stop = false;            // under turn_mutex: a block was bad, the rest is not needed
+  auto worker = [&] {
+    State state;
+    while (true) {
+      const std::uint64_t k = next_block.fetch_add(1);
+      if (k >= count) return;
+      work(k, state);
+      std::unique_lock turn(turn_mutex);
+      turn_changed.wait(turn, [&] { return next_turn == k || stop; });
+      if (stop) return;
+      if (!take_up(k, state)) stop = true;
+      ++next_turn;
+      turn.unlock();
+      turn_changed.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < workers; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace triax::io::detail
