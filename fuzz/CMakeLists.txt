@@ -21,10 +21,12 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/../cmake/triaxLogDependencies.cmake)
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_library(triax_readers STATIC
+  ${root}/src/core/error.cpp
   ${root}/src/core/sensor.cpp
   ${root}/src/core/thermal.cpp
   ${root}/src/core/mag_model.cpp
   ${root}/src/io/text_table.cpp
+  ${root}/src/io/file_blocks.cpp
   ${root}/src/io/recording.cpp
   ${root}/src/io/atomic_file.cpp
   ${root}/src/io/calibration_json.cpp
