@@ -11,6 +11,7 @@ import tempfile
 import pytest
 
 distributed = pytest.importorskip("distributed")
+pandas = pytest.importorskip("pandas")
 
 import triax  # noqa: E402
 import triax.fleet  # noqa: E402
@@ -150,6 +151,13 @@ def test_every_sensor_kind_gives_its_rows(client, tmp_path):
     cli = cli_cal(str(units / "imu-1.csv"), "imu", [], str(tmp_path / "imu.json"))
     row = imu[(imu["unit"] == "imu-1") & (imu["sensor"] == "gyro")].iloc[0]
     assert [row["b_x"], row["b_y"], row["b_z"]] == cli["gyroscope"]["b"]
+    # The gyroscope's figure is its misfit over the turns, not a norm it does not have.
+    misfit = cli["gyroscope"]["statistics"]["turn_misfit_rad"]
+    assert [row["turn_misfit_before_rad"], row["turn_misfit_after_rad"]] == [misfit["before"], misfit["after"]]
+    assert pandas.isna(row["rms_before"]) and pandas.isna(row["rms_after"])
+    accel = imu[(imu["unit"] == "imu-1") & (imu["sensor"] == "accel")].iloc[0]
+    assert accel["rms_after"] == cli["accelerometer"]["statistics"]["norm_rms_after"] > 0
+    assert pandas.isna(accel["turn_misfit_after_rad"])
 
     warm = triax.fleet.calibrate(str(units / "warm-*.csv"), "thermal", client)
     assert set(warm["sensor"]) == {"accel", "gyro"} and (warm["status"] != "failed").all()

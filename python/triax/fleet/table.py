@@ -10,7 +10,8 @@ MAX_THERMAL_ORDER = 3
 
 COLUMNS = (["unit", "sensor", "status", "reason"] + [f"b_{a}" for a in AXES] + [f"b_std_{a}" for a in AXES]
            + [f"A_{i}{j}" for i in range(3) for j in range(3)]
-           + ["rms_before", "rms_after", "coverage", "heading_error_deg"]
+           + ["rms_before", "rms_after", "turn_misfit_before_rad", "turn_misfit_after_rad", "coverage",
+              "heading_error_deg"]
            + ["T_ref", "T_min", "T_max", "order"]
            + [f"c{k}_{a}" for k in range(MAX_THERMAL_ORDER + 1) for a in AXES]
            + ["outlier", "outlier_reason", "input"])
@@ -30,7 +31,7 @@ def _warnings(section: dict) -> list[str]:
     return [str(w) for w in section.get("warnings", [])]
 
 
-def _calibration_row(section: dict) -> dict[str, Any]:
+def _calibration_row(section: dict, key: str) -> dict[str, Any]:
     row: dict[str, Any] = {}
     for k, a in enumerate(AXES):
         row[f"b_{a}"] = section["b"][k]
@@ -40,8 +41,14 @@ def _calibration_row(section: dict) -> dict[str, Any]:
         for j in range(3):
             row[f"A_{i}{j}"] = section["A"][i][j]
     stats = section.get("statistics", {})
-    row["rms_before"] = stats.get("norm_rms_before")
-    row["rms_after"] = stats.get("norm_rms_after")
+    # A gyroscope has no reference norm (its norm_rms_* are 0): its figure is the misfit over
+    # the turns, where it was fitted from them; the rms columns stay empty.
+    if key != "gyroscope":
+        row["rms_before"] = stats.get("norm_rms_before")
+        row["rms_after"] = stats.get("norm_rms_after")
+    misfit = stats.get("turn_misfit_rad") or {}
+    row["turn_misfit_before_rad"] = misfit.get("before")
+    row["turn_misfit_after_rad"] = misfit.get("after")
     quality = section.get("quality", {})
     row["coverage"] = quality.get("coverage")
     row["heading_error_deg"] = quality.get("heading_error_deg")
@@ -74,7 +81,7 @@ def unit_rows(unit: str, path: str, sensor: str, exit_status: int, cal_text: Opt
         warnings = shared + _warnings(section)
         row = {"unit": unit, "sensor": SENSOR_KEYS[key], "status": "warn" if warnings else "ok",
                "reason": "; ".join(warnings), "input": path}
-        row.update(_thermal_row(section) if sensor == "thermal" else _calibration_row(section))
+        row.update(_thermal_row(section) if sensor == "thermal" else _calibration_row(section, key))
         rows.append(row)
     if not rows:
         return [{"unit": unit, "sensor": sensor, "status": "failed", "reason": "the CAL.json holds no calibration",
