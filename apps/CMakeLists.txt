@@ -84,6 +84,7 @@ target_link_libraries(triax_commands PUBLIC triax::triax CLI11::CLI11 fmt::fmt n
                       PRIVATE triax_warnings)
 # Every command includes CLI11, nlohmann/json, fmt and Eigen: compiled once, not per command
 # (they were three quarters of each command's compile time).
+triax_unity_build(triax_commands)
 target_precompile_headers(triax_commands PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <fmt/format.h> <Eigen/Core>)
 
 add_executable(triax_cli triax/main.cpp)

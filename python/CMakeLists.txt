@@ -1,6 +1,7 @@
 # NO_EXTRAS: no link-time optimisation (its late warnings drown the build log).
 pybind11_add_module(_triax MODULE NO_EXTRAS triax_module.cpp bind_results.cpp bind_reading.cpp bind_calibration.cpp
                     bind_noise.cpp bind_commands.cpp error_words.cpp)
+triax_unity_build(_triax)
 target_link_libraries(_triax PRIVATE triax_commands triax::triax fmt::fmt triax_warnings)
 # The package in the build tree: build/python/triax/{__init__.py, __init__.pyi, py.typed, _triax*.so}.
 set(TRIAX_PY_DIR ${PROJECT_BINARY_DIR}/python/triax)

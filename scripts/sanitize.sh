@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 # derivatives being most of it, and the reports name the file and line.
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTRIAX_WERROR=ON \
-  -DTRIAX_BUILD_TESTS=ON \
+  -DTRIAX_BUILD_TESTS=ON -DTRIAX_UNITY_BUILD=ON \
   -DTRIAX_BUILD_BENCHMARKS=OFF -DTRIAX_PYTHON=OFF -DTRIAX_FITS_WITHOUT_UBSAN=ON \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
 cmake --build build-sanitize -j2 --target triax_tests triax_cli

@@ -62,6 +62,11 @@ add_executable(triax_tests
 )
 target_link_libraries(triax_tests PRIVATE triax::triax Ceres::ceres fmt::fmt GTest::gtest GTest::gtest_main ${TRIAX_LOG_LIBRARIES} triax_warnings)
 # gtest, Eigen and fmt in every test: compiled once.
+triax_unity_build(triax_tests)
+# Batched with its neighbours, GCC 12 at -O3 inlines its std::string sums far enough to
+# warn of a memcpy out of bounds that is not there (-Warray-bounds, a false positive of GCC
+# 12's libstdc++ strings): a file of its own.
+set_source_files_properties(io/ulog_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_precompile_headers(triax_tests PRIVATE <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>)
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(triax_tests PRIVATE

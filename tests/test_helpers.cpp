@@ -63,4 +63,15 @@ bool mentions(const Error& error, std::string_view option, std::string_view valu
   return false;
 }
 
+io::Recording first_rows(const io::Recording& rec, std::size_t n) {
+  io::Recording out;
+  out.path = rec.path;
+  out.rate_hz = rec.rate_hz;
+  out.t_ns.assign(rec.t_ns.begin(), rec.t_ns.begin() + static_cast<std::ptrdiff_t>(n));
+  for (Sensor s : kAllSensors) {
+    if (rec.has(s)) out.sensors[static_cast<int>(s)] = rec[s].leftCols(static_cast<Eigen::Index>(n));
+  }
+  return out;
+}
+
 }  // namespace triax::test

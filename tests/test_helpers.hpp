@@ -6,6 +6,7 @@
 #include <string>
 
 #include "triax/core/error.hpp"
+#include "triax/io/recording.hpp"
 #include "triax/sim/random.hpp"
 
 namespace triax::test {
@@ -34,6 +35,15 @@ double metric_error(const Eigen::Matrix3d& A1, const Eigen::Matrix3d& A2);
 
 // Runs a command line, returns its exit status; stdout and stderr go to `output`.
 int run(const std::string& command, std::string* output = nullptr);
+
+// The built command line (tests/CMakeLists.txt names it).
+inline const std::string kTriax = TRIAX_BINARY;
+
+// The small flight logs of tests/data/logs (their README gives each one's facts).
+inline const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
+
+// The first n rows of a recording: its time stamps and each sensor it has.
+io::Recording first_rows(const io::Recording& rec, std::size_t n);
 
 // Whether `error` mentions `option` with `value`: how a test checks what a library error asks
 // the caller to set, rather than its wording.

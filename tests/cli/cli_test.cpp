@@ -18,7 +18,7 @@ namespace {
 using test::run;
 using test::TempDir;
 
-const std::string kTriax = TRIAX_BINARY;
+using test::kTriax;
 
 // The data a report page carries, as the page's script reads it.
 nlohmann::json report_data(const std::string& html) {

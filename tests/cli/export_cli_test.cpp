@@ -10,8 +10,8 @@ namespace {
 using test::run;
 using test::TempDir;
 
-const std::string kTriax = TRIAX_BINARY;
-const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
+using test::kLogs;
+using test::kTriax;
 
 // A PX4 log's raw gyroscope: its offset, and the slot's device id the log states.
 TEST(ExportCli, CalibrateFromAUlogToPx4Parameters) {

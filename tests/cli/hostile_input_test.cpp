@@ -18,7 +18,7 @@ using test::read_text;
 using test::run;
 using test::TempDir;
 
-const std::string kTriax = TRIAX_BINARY;
+using test::kTriax;
 const std::string kFuzz = std::string(TRIAX_TEST_DATA) + "/fuzz/";
 
 // Runs the command; expects exit 2 and every fragment in its output.

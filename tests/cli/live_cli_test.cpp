@@ -26,7 +26,7 @@ namespace {
 using test::run;
 using test::TempDir;
 
-const std::string kTriax = TRIAX_BINARY;
+using test::kTriax;
 
 std::size_t lines_of(const std::string& path) {
   const std::string text = test::read_text(path);

@@ -12,7 +12,7 @@ namespace {
 using test::run;
 using test::TempDir;
 
-const std::string kTriax = TRIAX_BINARY;
+using test::kTriax;
 const std::string kLog = std::string(TRIAX_TEST_DATA) + "/logs/sample_log_small.ulg";
 
 TEST(LogCli, InspectListsTheStreamsAndTheParameters) {

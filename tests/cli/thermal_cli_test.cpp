@@ -13,7 +13,7 @@ namespace {
 using test::run;
 using test::TempDir;
 
-const std::string kTriax = TRIAX_BINARY;
+using test::kTriax;
 
 // A quarter hour at 50 Hz: the fit's figures hold, the files stay small.
 std::string simulate(const TempDir& dir, const std::string& extra = "") {

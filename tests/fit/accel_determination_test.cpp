@@ -11,18 +11,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "test_helpers.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax {
 namespace {
 
-struct Poses {
+struct PoseRecording {
   io::Recording rec;
   Calibration truth;
   std::vector<std::pair<std::size_t, std::size_t>> still;
 };
 
-Poses random_poses(std::uint64_t seed, int poses) {
+PoseRecording random_poses(std::uint64_t seed, int poses) {
   sim::SimulationOptions o;
   o.scenario = sim::Scenario::multi_position;
   o.poses = poses;
@@ -30,7 +31,7 @@ Poses random_poses(std::uint64_t seed, int poses) {
   o.sensors[1] = o.sensors[2] = false;
   auto s = sim::simulate(o);
   EXPECT_TRUE(s) << s.error().message;
-  Poses p;
+  PoseRecording p;
   p.rec.path = "poses";
   p.rec.t_ns = s->t_ns;
   p.rec.rate_hz = o.rate_hz;
@@ -40,28 +41,19 @@ Poses random_poses(std::uint64_t seed, int poses) {
   return p;
 }
 
-io::Recording first(const io::Recording& rec, std::size_t n) {
-  io::Recording out;
-  out.path = rec.path;
-  out.rate_hz = rec.rate_hz;
-  out.t_ns.assign(rec.t_ns.begin(), rec.t_ns.begin() + static_cast<std::ptrdiff_t>(n));
-  out.sensors[0] = rec.sensors[0]->leftCols(static_cast<Eigen::Index>(n));
-  return out;
-}
-
-struct Judged {
+struct JudgedPoses {
   std::size_t poses;
   Expected<CalibrationRun> run;
   Determination determination;
 };
 
 // Calibrated and judged at the end of each still pose, as triax live does as rows arrive.
-std::vector<Judged> judge_pose_by_pose(const Poses& p) {
+std::vector<JudgedPoses> judge_pose_by_pose(const PoseRecording& p) {
   const DeterminationLimits limits;
   FitHistory history(limits.settle_share);
-  std::vector<Judged> out;
+  std::vector<JudgedPoses> out;
   for (const auto& [begin, end] : p.still) {
-    const io::Recording rec = first(p.rec, std::min(end + 50, p.rec.size()));
+    const io::Recording rec = test::first_rows(p.rec, std::min(end + 50, p.rec.size()));
     auto run = calibrate(rec, Sensor::accelerometer, {});
     auto detection = detect_static(rec, {});
     const auto means =
@@ -74,9 +66,9 @@ std::vector<Judged> judge_pose_by_pose(const Poses& p) {
 }
 
 TEST(AccelDetermination, ThirtyRandomPosesBecomeDeterminedWhereTheTruthIs) {
-  const Poses p = random_poses(11, 30);
+  const PoseRecording p = random_poses(11, 30);
   const auto judged = judge_pose_by_pose(p);
-  const Judged* when = nullptr;
+  const JudgedPoses* when = nullptr;
   for (const auto& j : judged) {
     if (j.determination.determined) {
       when = &j;
@@ -103,7 +95,7 @@ TEST(AccelDetermination, ThirtyRandomPosesBecomeDeterminedWhereTheTruthIs) {
 }
 
 TEST(AccelDetermination, AFaceNeverUpIsNeverDeterminedAndIsNamed) {
-  Poses p = random_poses(5, 30);
+  PoseRecording p = random_poses(5, 30);
   // Every sample with -z within 60 deg of up removed: no pose is nearer -z than another axis.
   const Eigen::Matrix3Xd& a = *p.rec.sensors[0];
   std::vector<Eigen::Index> keep;
@@ -131,8 +123,8 @@ TEST(AccelDetermination, AFaceNeverUpIsNeverDeterminedAndIsNamed) {
 }
 
 TEST(AccelDetermination, TooFewPosesSayWhyAndWhichToHoldNext) {
-  const Poses p = random_poses(2, 30);
-  const io::Recording rec = first(p.rec, p.still[3].second + 50);  // four poses
+  const PoseRecording p = random_poses(2, 30);
+  const io::Recording rec = test::first_rows(p.rec, p.still[3].second + 50);  // four poses
   auto run = calibrate(rec, Sensor::accelerometer, {});
   ASSERT_FALSE(run);
   auto detection = detect_static(rec, {});
@@ -178,7 +170,7 @@ TEST(AccelDetermination, PredictedTiltErrorIsHonest) {
   std::vector<double> ratios;
   int beyond_twice = 0;
   for (std::uint64_t seed = 100; seed < 124; ++seed) {
-    const Poses p = random_poses(seed, 16);
+    const PoseRecording p = random_poses(seed, 16);
     auto run = calibrate(p.rec, Sensor::accelerometer, {});
     ASSERT_TRUE(run) << run.error().message;
     const Calibration& cal = run->calibration;

@@ -9,20 +9,12 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "test_helpers.hpp"
 #include "triax/model/ellipsoid.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax {
 namespace {
-
-io::Recording first(const io::Recording& rec, std::size_t n) {
-  io::Recording out;
-  out.path = rec.path;
-  out.rate_hz = rec.rate_hz;
-  out.t_ns.assign(rec.t_ns.begin(), rec.t_ns.begin() + static_cast<std::ptrdiff_t>(n));
-  for (int s = 0; s < 2; ++s) out.sensors[s] = rec.sensors[s]->leftCols(static_cast<Eigen::Index>(n));
-  return out;
-}
 
 TEST(ImuDetermination, TheIssuesScenarioBecomesDeterminedWhereTheTruthIs) {
   sim::SimulationOptions o;
@@ -40,7 +32,7 @@ TEST(ImuDetermination, TheIssuesScenarioBecomesDeterminedWhereTheTruthIs) {
   std::optional<ImuCalibration> when;
   std::string last;
   for (std::size_t k = 1; k < s->still.size() && !when; ++k) {  // the first still range is the rest
-    const io::Recording part = first(rec, std::min(s->still[k].second + 50, rec.size()));
+    const io::Recording part = test::first_rows(rec, std::min(s->still[k].second + 50, rec.size()));
     auto imu = calibrate_imu(part, {});
     const auto means = imu ? interval_means(imu->poses, Sensor::accelerometer) : std::vector<Eigen::Vector3d>{};
     const Determination d = judge_imu_determination(imu, means, history, limits);

@@ -17,7 +17,7 @@ using log_test::read_means;
 using log_test::samples_named;
 using log_test::stream_named;
 
-const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
+using test::kLogs;
 
 // The facts of ../shared/data/logs/README.md, and the samples of the ROS 1 bag it was made
 // from, to the last bit (header stamps, as there).
@@ -51,7 +51,7 @@ TEST(Mcap, RazorUncompressedHasTheSamplesOfItsBag) {
 }
 
 // An MCAP file's records (opcode, body) between its two magics, to rewrite it.
-struct Record {
+struct McapRecord {
   std::uint8_t op;
   std::string body;
 };
@@ -67,8 +67,8 @@ std::string put(T v) {
   return std::string(reinterpret_cast<const char*>(&v), sizeof(T));
 }
 
-std::vector<Record> records_of(const std::string& file) {
-  std::vector<Record> out;
+std::vector<McapRecord> records_of(const std::string& file) {
+  std::vector<McapRecord> out;
   std::size_t pos = 8;
   while (pos + 9 <= file.size() - 8) {
     const auto length = get<std::uint64_t>(file, pos + 1);
@@ -79,18 +79,18 @@ std::vector<Record> records_of(const std::string& file) {
 }
 
 // The records as a file, the footer's summary offsets moved to where the summary now starts.
-std::string file_of(std::vector<Record> records) {
+std::string file_of(std::vector<McapRecord> records) {
   const std::string magic = "\x89MCAP0\r\n";
   std::size_t offset = magic.size(), summary = 0, summary_offsets = 0;
   bool past_data = false;
-  for (const Record& r : records) {
+  for (const McapRecord& r : records) {
     if (past_data && summary == 0 && r.op != 0x02) summary = offset;
     if (r.op == 0x0E && summary_offsets == 0) summary_offsets = offset;
     if (r.op == 0x0F) past_data = true;
     offset += 9 + r.body.size();
   }
   std::string out = magic;
-  for (Record& r : records) {
+  for (McapRecord& r : records) {
     if (r.op == 0x02)
       r.body = put<std::uint64_t>(summary) + put<std::uint64_t>(summary_offsets) + put<std::uint32_t>(0);
     out += std::string(1, static_cast<char>(r.op)) + put<std::uint64_t>(r.body.size()) + r.body;
@@ -124,7 +124,7 @@ TEST(Mcap, ChunksZstdLz4AndOneFailingItsCrc) {
   for (const std::string variant : {"zstd", "lz4", "damaged"}) {
     auto records = original;
     bool first = true;
-    for (Record& r : records) {
+    for (McapRecord& r : records) {
       if (r.op != 0x06) continue;
       const std::string times = r.body.substr(0, 16);
       const auto crc = get<std::uint32_t>(r.body, 24);

@@ -17,7 +17,7 @@ using log_test::read_means;
 using log_test::samples_named;
 using log_test::stream_named;
 
-const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
+using test::kLogs;
 const std::string kRazor = kLogs + "sparkfun_razor_ros2";
 const std::string kRazorDb = kRazor + "/sparkfun_razor_ros2_0.db3";
 

@@ -18,7 +18,7 @@ using log_test::expect_mean;
 using log_test::read_means;
 using log_test::stream_named;
 
-const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
+using test::kLogs;
 
 // The facts of ../shared/data/logs/README.md (counts and stamps as rosbag reads them).
 TEST(Rosbag, PhidgetsBagHasTheFactsOfItsReadme) {
@@ -63,7 +63,7 @@ TEST(Rosbag, RazorMagnetometerOfUnitVectorsIsRefusedForCalibration) {
 }
 
 // The bag's records: (header fields, data), each behind its uint32 length.
-struct Record {
+struct BagRecord {
   std::map<std::string, std::string> header;
   std::string data;
 };
@@ -76,10 +76,10 @@ std::uint32_t u32(const std::string& s, std::size_t at) {
 
 std::string le32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
 
-std::vector<Record> records_of(const std::string& bytes, std::size_t pos) {
-  std::vector<Record> out;
+std::vector<BagRecord> records_of(const std::string& bytes, std::size_t pos) {
+  std::vector<BagRecord> out;
   while (pos + 4 <= bytes.size()) {
-    Record r;
+    BagRecord r;
     const std::uint32_t hl = u32(bytes, pos);
     std::size_t h = pos + 4;
     while (h < pos + 4 + hl) {
@@ -96,7 +96,7 @@ std::vector<Record> records_of(const std::string& bytes, std::size_t pos) {
   return out;
 }
 
-std::string bytes_of(const Record& r) {
+std::string bytes_of(const BagRecord& r) {
   std::string header;
   for (const auto& [k, v] : r.header) {
     const std::string field = k + "=" + v;
@@ -118,7 +118,7 @@ TEST(Rosbag, Lz4UncompressedAndDamagedChunks) {
   for (const std::string compression : {"lz4", "none", "damaged"}) {
     std::string out = original.substr(0, 13);
     bool first_chunk = true;
-    for (Record r : records) {
+    for (BagRecord r : records) {
       if (r.header["op"] == std::string(1, '\x05')) {
         const std::uint32_t size = u32(r.header["size"], 0);
         std::string plain(size, '\0');
@@ -183,7 +183,7 @@ TEST(Rosbag, AChunkClaimingMoreThanItHoldsIsSkipped) {
   unsigned int n = static_cast<unsigned int>(packed.size());
   ASSERT_EQ(BZ2_bzBuffToBuffCompress(packed.data(), &n, plain.data(), static_cast<unsigned int>(plain.size()), 9, 0, 0),
             BZ_OK);
-  Record chunk;
+  BagRecord chunk;
   chunk.header["op"] = std::string(1, '\x05');
   chunk.header["compression"] = "bz2";
   chunk.header["size"] = le32(2'000'000'000u);

@@ -15,7 +15,7 @@
 namespace triax::io {
 namespace {
 
-const std::string kLogs = std::string(TRIAX_TEST_DATA) + "/logs/";
+using test::kLogs;
 
 const LogStream& stream(const LogContents& c, const std::string& name) { return log_test::stream_named(c, name); }
 
