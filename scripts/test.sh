@@ -10,9 +10,10 @@ bash scripts/install-deps.sh
 npm ci --prefix tests/browser --no-audit --no-fund --loglevel=error
 step "the release build"
 bash scripts/build.sh -DTRIAX_BUILD_TESTS=ON -DTRIAX_BUILD_BENCHMARKS=ON
-# Hostile input stays fixed: the unit and CLI tests under ASan + UBSan (a build of their own,
-# 10 of the whole run's 22 minutes here, its tests 2.3), then each reader's libFuzzer harness on
-# its seed corpus (about 2.5 minutes with their build).
+# Hostile input stays fixed: the unit and CLI tests under ASan + UBSan (a build of their own
+# and its tests, 21 of the whole run's 37 minutes on a fresh 2-core machine, 2026-12-21; the
+# release build before it 10), then each reader's libFuzzer harness on its seed corpus (4.5
+# minutes with their build).
 step "the sanitized build and its tests"
 bash scripts/sanitize.sh
 step "the fuzzers"
