@@ -47,7 +47,8 @@ find_package(Threads REQUIRED)
 include(cmake/triaxLogDependencies.cmake)
 
 add_library(triax_warnings INTERFACE)
-target_compile_options(triax_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null
+# -Wconversion: every narrowing or int-to-double conversion said with a cast.
+target_compile_options(triax_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wconversion-null
   $<$<BOOL:${TRIAX_WERROR}>:-Werror>)
 
 add_subdirectory(src)

@@ -412,7 +412,8 @@ TEST(LiveCli, AccelFaceNeverUpIsNamed) {
   std::string text = "t,ax,ay,az\n";
   for (Eigen::Index i = 0; i < a.cols(); ++i) {
     if (t.apply(a.col(i)).z() > -0.5) {
-      text += fmt::format("{},{},{},{}\n", r->t_ns[static_cast<std::size_t>(i)] * 1e-9, a(0, i), a(1, i), a(2, i));
+      text += fmt::format("{},{},{},{}\n", static_cast<double>(r->t_ns[static_cast<std::size_t>(i)]) * 1e-9, a(0, i),
+                          a(1, i), a(2, i));
     }
   }
   const auto cut = dir.write("cut.csv", text);

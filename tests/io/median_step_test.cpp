@@ -32,7 +32,8 @@ TEST(MedianStep, EqualsTheMedianOfEveryStep) {
       std::int64_t t = 1'700'000'000'000'000'000;  // a ROS epoch stamp
       median.add(t);
       for (std::size_t i = 1; i < n; ++i) {
-        std::int64_t step = 5'000'000 + static_cast<std::int64_t>(rng.uniform(0.0, 1.0) * c.jitter_ns);
+        std::int64_t step =
+            5'000'000 + static_cast<std::int64_t>(rng.uniform(0.0, 1.0) * static_cast<double>(c.jitter_ns));
         if (rng.uniform() < c.gap_share) step += 7'000'000'000;  // a 7 s gap: beyond 32 bits
         t += step;
         median.add(t);
