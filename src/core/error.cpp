@@ -10,19 +10,6 @@ Error Error::prefixed(std::string_view prefix) const {
   return out;
 }
 
-Error Error::followed_by(const Error& tail) const {
-  Error out = *this;
-  out.message += tail.message;
-  out.mentions.insert(out.mentions.end(), tail.mentions.begin(), tail.mentions.end());
-  return out;
-}
-
-Error Error::followed_by(std::string_view tail) const {
-  Error out = *this;
-  out.message += tail;
-  return out;
-}
-
 OptionMention mention(std::string option, std::string value) {
   std::string text = value.empty() ? option : option + " = " + value;
   return {std::move(option), std::move(value), std::move(text)};
@@ -63,6 +50,14 @@ Error invalid_option(std::string field, std::string value, std::string limit, st
   out.field = std::move(field);
   out.value = std::move(value);
   out.limit = std::move(limit);
+  return out;
+}
+
+Error refused_option(std::string field, std::string value, std::string reason) {
+  Error out = (Message{} << mention(field, value) << ": " << reason).error(ErrorCode::invalid_option);
+  out.field = std::move(field);
+  out.value = std::move(value);
+  out.limit = std::move(reason);
   return out;
 }
 

@@ -36,12 +36,23 @@ TEST(Error, AnInvalidOptionSaysFieldValueAndLimit) {
   EXPECT_EQ(reworded(e, words), "--min-static 0 s: expected > 0");
 }
 
-TEST(Error, PrefixesAndTailsKeepTheMentions) {
+TEST(Error, ARefusedOptionSaysFieldValueAndReason) {
+  const Error e = refused_option("ExportOptions::instance", "3", "ArduPilot has sensor slots 0, 1 and 2");
+  EXPECT_EQ(e.message, "ExportOptions::instance = 3: ArduPilot has sensor slots 0, 1 and 2");
+  EXPECT_EQ(e.code, ErrorCode::invalid_option);
+  EXPECT_EQ(e.field, "ExportOptions::instance");
+  EXPECT_EQ(e.value, "3");
+  EXPECT_EQ(e.limit, "ArduPilot has sensor slots 0, 1 and 2");
+  // No one value at fault: the option alone.
+  EXPECT_EQ(refused_option("LoadOptions::columns", "", "give all three of ax, ay, az").message,
+            "LoadOptions::columns: give all three of ax, ay, az");
+}
+
+TEST(Error, APrefixKeepsTheMentions) {
   const Error head = (Message{} << "use " << mention("MagCalibratorOptions::model", "hard")).error();
-  const Error tail = (Message{} << " or give " << ask_for("LoadOptions::rate_hz", "HZ")).error();
-  const Error e = head.prefixed("rec.csv: ").followed_by(tail).followed_by(".");
-  EXPECT_EQ(e.message, "rec.csv: use MagCalibratorOptions::model = hard or give LoadOptions::rate_hz.");
-  EXPECT_EQ(reworded(e, flag_of), "rec.csv: use --model hard or give --rate HZ.");
+  const Error e = head.prefixed("rec.csv: ");
+  EXPECT_EQ(e.message, "rec.csv: use MagCalibratorOptions::model = hard");
+  EXPECT_EQ(reworded(e, flag_of), "rec.csv: use --model hard");
 }
 
 TEST(Error, MentionsAreFoundInOrderAndOnlyOnce) {

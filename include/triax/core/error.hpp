@@ -38,10 +38,6 @@ struct Error {
 
   // The same error, its message led by `prefix` ("path: "); the mentions stay valid.
   Error prefixed(std::string_view prefix) const;
-  // The same error, `tail` added to its message, with the mentions of `tail` (an error whose
-  // message continues this one, or a remedy built by `mention`).
-  Error followed_by(const Error& tail) const;
-  Error followed_by(std::string_view tail) const;
 };
 
 // An option named in a message: the text "option = value" ("option" when the value is empty),
@@ -67,6 +63,10 @@ class Message {
 // An option out of range: "StaticOptions::min_static_s = 0: expected > 0", with code, field,
 // value and limit set. `unit` follows the value ("0 s"); `limit` is what it must be.
 Error invalid_option(std::string field, std::string value, std::string limit, std::string_view unit = {});
+// An option refused for a reason that is not a range: "ExportOptions::instance = 3: ArduPilot
+// has sensor slots 0, 1 and 2", with code, field, value and limit (the reason) set. An empty
+// value names the option alone (no one part of it is at fault).
+Error refused_option(std::string field, std::string value, std::string reason);
 
 // `message` with each mention's text replaced by words(mention): how a front end says an error
 // its own way. The mentions are found in order, each after the one before; one whose text is
