@@ -33,9 +33,9 @@ const Eigen::Matrix3Xd& tumble_mag(int rows) {
   if (it != data.end()) return it->second;
   sim::SimulationOptions o = sim::worst_case(sim::Scenario::tumble, 1);
   o.duration_s = rows / o.rate_hz + 2;
-  o.sensors[0] = o.sensors[1] = false;
+  o.sensors[Sensor::accelerometer] = o.sensors[Sensor::gyroscope] = false;
   auto simulation = sim::simulate(o);
-  return data[rows] = simulation->readings[2]->leftCols(rows);
+  return data[rows] = simulation->readings[Sensor::magnetometer]->leftCols(rows);
 }
 
 const std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>& tumble_accel_mag(int rows) {
@@ -44,9 +44,10 @@ const std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>& tumble_accel_mag(int rows) 
   if (it != data.end()) return it->second;
   sim::SimulationOptions o = sim::worst_case(sim::Scenario::tumble, 1);
   o.duration_s = rows / o.rate_hz + 2;
-  o.sensors[1] = false;
+  o.sensors[Sensor::gyroscope] = false;
   auto simulation = sim::simulate(o);
-  return data[rows] = {simulation->readings[0]->leftCols(rows), simulation->readings[2]->leftCols(rows)};
+  return data[rows] = {simulation->readings[Sensor::accelerometer]->leftCols(rows),
+                       simulation->readings[Sensor::magnetometer]->leftCols(rows)};
 }
 
 static void BM_ReadImuCsv(benchmark::State& state) {

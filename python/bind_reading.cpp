@@ -86,7 +86,7 @@ void bind_reading(py::module_& m) {
           x["topic"] = s.topic;
           x["instance"] = s.instance;
           py::dict sensors;
-          for (Sensor k : s.sensors) sensors[py::str(std::string(to_string(k)))] = s.units[static_cast<std::size_t>(k)];
+          for (Sensor k : s.sensors) sensors[py::str(std::string(to_string(k)))] = s.units[k];
           x["sensors"] = sensors;
           x["temperature"] = s.temperature;
           x["device_id"] = s.device_id ? py::object(py::int_(*s.device_id)) : py::object(py::none());

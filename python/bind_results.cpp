@@ -166,7 +166,7 @@ void bind_results(py::module_& m) {
           "to_json",
           [](const ThermalCalibration& t) {
             io::CalibrationFile f;
-            f.thermal[static_cast<int>(t.sensor)] = t;
+            f.thermal[t.sensor] = t;
             return io::to_json(f);
           },
           "The CAL.json text with this thermal calibration.")
@@ -180,7 +180,7 @@ void bind_results(py::module_& m) {
       .def_readonly("end", &StaticInterval::end)
       .def_property_readonly("samples", &StaticInterval::size)
       .def_property_readonly(
-          "mean", [](const StaticInterval& iv) { return iv.mean[static_cast<int>(Sensor::accelerometer)]; },
+          "mean", [](const StaticInterval& iv) { return iv.mean[Sensor::accelerometer]; },
           "the accelerometer's mean reading over it")
       .def("__repr__",
            [](const StaticInterval& iv) { return fmt::format("<triax.StaticInterval [{}, {})>", iv.begin, iv.end); });

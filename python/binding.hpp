@@ -97,7 +97,7 @@ inline io::Recording recording_of(std::initializer_list<std::pair<Sensor, const 
     if (!array) continue;
     if (n && array->rows() != n) throw py::value_error("the arrays must have the same number of rows");
     n = array->rows();
-    rec.sensors[static_cast<int>(sensor)] = Eigen::Matrix3Xd(array->view());
+    rec.sensors[sensor] = Eigen::Matrix3Xd(array->view());
   }
   return rec;
 }

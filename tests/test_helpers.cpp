@@ -69,7 +69,7 @@ io::Recording first_rows(const io::Recording& rec, std::size_t n) {
   out.rate_hz = rec.rate_hz;
   out.t_ns.assign(rec.t_ns.begin(), rec.t_ns.begin() + static_cast<std::ptrdiff_t>(n));
   for (Sensor s : kAllSensors) {
-    if (rec.has(s)) out.sensors[static_cast<int>(s)] = rec[s].leftCols(static_cast<Eigen::Index>(n));
+    if (rec.has(s)) out.sensors[s] = rec[s].leftCols(static_cast<Eigen::Index>(n));
   }
   return out;
 }

@@ -147,7 +147,7 @@ nlohmann::json intervals_json(const io::Recording& rec, const StaticDetection& d
     j["end_sample"] = iv.end;
     j["samples"] = iv.size();
     for (Sensor s : kAllSensors) {
-      const auto& m = iv.mean[static_cast<std::size_t>(s)];
+      const auto& m = iv.mean[s];
       if (m) j["mean"][std::string(to_string(s))] = {(*m)[0], (*m)[1], (*m)[2]};
     }
     list.push_back(j);

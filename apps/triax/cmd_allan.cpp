@@ -212,7 +212,7 @@ Command add_allan_command(CLI::App& root) {
             nlohmann::json j;
             j["triax_version"] = kVersion;
             j["file"] = f->input;
-            std::array<std::optional<std::array<NoiseFit, 3>>, 3> fits;
+            PerSensor<std::optional<std::array<NoiseFit, 3>>> fits;
             std::string summary;
             double rate = 0;
             for (Sensor sensor : sensors) {
@@ -220,7 +220,7 @@ Command add_allan_command(CLI::App& root) {
               if (!curve) return fail(curve.error());
               rate = curve->rate_hz;
               const auto axes = fit_axes(*curve);
-              fits[static_cast<std::size_t>(sensor)] = axes;
+              fits[sensor] = axes;
               nlohmann::json c = curve_json(*curve);
               c["parameters"] = parameters_json(axes);
               const auto warnings = curve_warnings(axes, sensor);
@@ -250,8 +250,8 @@ Command add_allan_command(CLI::App& root) {
               summary += conventional + "\n";
             }
             if (!f->kalibr.empty()) {
-              const auto& gyro = fits[static_cast<std::size_t>(Sensor::gyroscope)];
-              const auto& acc = fits[static_cast<std::size_t>(Sensor::accelerometer)];
+              const auto& gyro = fits[Sensor::gyroscope];
+              const auto& acc = fits[Sensor::accelerometer];
               if (!gyro || !acc) return fail(Error{"--kalibr needs both sensors: --sensor gyro,accel"});
               std::string why[4];
               const double values[4] = {kalibr_value(*acc, NoiseTerm::random_walk, &why[0]),

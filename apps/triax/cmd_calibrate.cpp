@@ -178,7 +178,7 @@ int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, c
                   bool turns) {
   Calibration& cal = run.calibration;
   cal.options["input"] = f.input;
-  cal.input_unit = f.exported.raw_units[static_cast<int>(sensor)];
+  cal.input_unit = f.exported.raw_units[sensor];
   if (cal.input_unit.empty()) record_log_sensor(f.input, f.in, sensor, cal);
   cal.options["method_requested"] = f.method;
   if (!field_source.empty()) cal.options["field_source"] = field_source;
@@ -211,7 +211,7 @@ int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, c
   file[sensor] = cal;
   ExportRecording recording;
   recording.in.fill(f.in);
-  recording.paths[static_cast<int>(sensor)] = f.input;
+  recording.paths[sensor] = f.input;
   if (f.output.empty()) {
     for (const auto& w : cal.warnings) warn(w);
     if (!f.exported.target.empty()) return run_export(file, f.exported, recording, f.input);
@@ -266,7 +266,7 @@ int calibrate_sensor(CalibrateFlags& f, const CLI::App& app, Sensor sensor, Meth
       k.angle_std_deg = f.turn_angle_std;
       k.still = f.still;
       k.unit = app.count("--gyro-unit") > 0 ? f.gyro_unit : "rad/s";
-      k.input_unit = f.exported.raw_units[static_cast<int>(Sensor::gyroscope)];
+      k.input_unit = f.exported.raw_units[Sensor::gyroscope];
       if (f.turn_axes != "measured" && f.turn_axes != "ideal") {
         return Error{fmt::format("--turn-axes {}: expected measured or ideal", f.turn_axes)};
       }

@@ -167,8 +167,8 @@ ImuFile imu_calibration_file(const ImuRequest& r, const ImuRecording& loaded, Im
   ExportRecording recording;
   recording.in.fill(r.in);
   if (!loaded.magnetometer_stream.empty()) {
-    recording.in[static_cast<int>(Sensor::magnetometer)].stream = loaded.magnetometer_stream;
-    recording.in[static_cast<int>(Sensor::magnetometer)].instance = -1;
+    recording.in[Sensor::magnetometer].stream = loaded.magnetometer_stream;
+    recording.in[Sensor::magnetometer].instance = -1;
   }
   for (Sensor s : kAllSensors) {
     auto& c = file[s];
@@ -177,9 +177,9 @@ ImuFile imu_calibration_file(const ImuRequest& r, const ImuRecording& loaded, Im
                              : !r.input.empty()           ? r.input
                              : s == Sensor::accelerometer ? r.imu.accel
                                                           : r.imu.gyro;
-    recording.paths[static_cast<int>(s)] = path;
-    c->input_unit = r.exported.raw_units[static_cast<int>(s)];
-    if (c->input_unit.empty()) record_log_sensor(path, recording.in[static_cast<int>(s)], s, *c);
+    recording.paths[s] = path;
+    c->input_unit = r.exported.raw_units[s];
+    if (c->input_unit.empty()) record_log_sensor(path, recording.in[s], s, *c);
   }
   io::ImuSummary summary = imu_summary(rec, cal);
   file.imu = summary;

@@ -175,10 +175,10 @@ int calibrate_thermal_command(const ThermalRequest& r) {
   for (ThermalCalibration& t : fit->sensors) {
     Calibration stated;  // what a log says of the stream: its unit and device id
     record_log_sensor(r.input, r.in, t.sensor, stated);
-    const std::string& given = r.exported.raw_units[static_cast<int>(t.sensor)];
+    const std::string& given = r.exported.raw_units[t.sensor];
     t.unit = given.empty() ? stated.input_unit : given;
     t.device_id = stated.device_id;
-    file.thermal[static_cast<int>(t.sensor)] = t;
+    file.thermal[t.sensor] = t;
   }
   if (r.output.empty()) {
     for (const auto& t : fit->sensors) {

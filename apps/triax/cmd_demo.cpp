@@ -33,9 +33,9 @@ Command add_demo_command(CLI::App& root) {
         // Accelerometer and gyroscope: the paper's six positions. Magnetometer: a tumble
         // with the paper's worst case of 150 uT hard iron and +-25 % soft iron.
         sim::SimulationOptions six = sim::worst_case(sim::Scenario::six_position, f->seed);
-        six.sensors[2] = false;
+        six.sensors[Sensor::magnetometer] = false;
         sim::SimulationOptions tumble = sim::worst_case(sim::Scenario::tumble, f->seed + 1);
-        tumble.sensors[0] = tumble.sensors[1] = false;
+        tumble.sensors[Sensor::accelerometer] = tumble.sensors[Sensor::gyroscope] = false;
         auto six_sim = sim::simulate(six);
         if (!six_sim) return fail(six_sim.error());
         auto tumble_sim = sim::simulate(tumble);
@@ -70,9 +70,9 @@ Command add_demo_command(CLI::App& root) {
         fmt::print(out_stream(), "Table 2: magnetometer, tumble ({} s)\n{}", tumble_rec.size() / 100,
                    comparison_text(*table2));
 
-        const auto& ta = *six_sim->truth[0];
-        const auto& tg = *six_sim->truth[1];
-        const auto& tm = *tumble_sim->truth[2];
+        const auto& ta = *six_sim->truth[Sensor::accelerometer];
+        const auto& tg = *six_sim->truth[Sensor::gyroscope];
+        const auto& tm = *tumble_sim->truth[Sensor::magnetometer];
         const auto& ca = *cal[Sensor::accelerometer];
         const auto& cg = *cal[Sensor::gyroscope];
         const auto& cm = *cal[Sensor::magnetometer];

@@ -31,19 +31,19 @@ Command add_evaluate_command(CLI::App& root) {
             if (!f->sensor.empty()) {
               const auto only = sensor_from_string(f->sensor);
               if (!only) return fail(Error{fmt::format("--sensor {}: expected accel, gyro or mag", f->sensor)});
-              if (!(*cal)[*only] && !cal->thermal[static_cast<int>(*only)]) {
+              if (!(*cal)[*only] && !cal->thermal[*only]) {
                 return fail(Error{fmt::format("{}: has no {} calibration", f->calibration, to_string(*only))});
               }
               for (Sensor s : kAllSensors) {
                 if (s == *only) continue;
                 (*cal)[s].reset();
-                cal->thermal[static_cast<int>(s)].reset();
+                cal->thermal[s].reset();
               }
             }
             std::optional<Sensor> primary;
             int count = 0;
             for (Sensor s : kAllSensors) {
-              if ((*cal)[s] || cal->thermal[static_cast<int>(s)]) {
+              if ((*cal)[s] || cal->thermal[s]) {
                 primary = s;
                 ++count;
               }

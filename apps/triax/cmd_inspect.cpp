@@ -14,7 +14,7 @@ std::string sensors_text(const io::LogStream& s) {
   std::string out;
   for (Sensor x : s.sensors) {
     if (!out.empty()) out += " + ";
-    out += fmt::format("{} ({})", to_string(x), s.units[static_cast<std::size_t>(x)]);
+    out += fmt::format("{} ({})", to_string(x), s.units[x]);
   }
   if (s.temperature) out += out.empty() ? "temperature (deg C)" : " + temperature (deg C)";
   return out;
@@ -26,7 +26,7 @@ nlohmann::json stream_json(const io::LogStream& s) {
   j["topic"] = s.topic;
   j["instance"] = s.instance;
   nlohmann::json sensors = nlohmann::json::object();
-  for (Sensor x : s.sensors) sensors[std::string(to_string(x))] = s.units[static_cast<std::size_t>(x)];
+  for (Sensor x : s.sensors) sensors[std::string(to_string(x))] = s.units[x];
   j["sensors"] = sensors;
   j["temperature"] = s.temperature;
   j["device_id"] = s.device_id ? nlohmann::json(*s.device_id) : nlohmann::json();

@@ -203,7 +203,7 @@ Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std:
     if (!load) return load.error();
     setup.time_unit = load->time_unit;
     setup.rate_hz = load->rate_hz;
-    setup.raw_unit = f.exported.raw_units[static_cast<int>(Sensor::accelerometer)];
+    setup.raw_unit = f.exported.raw_units[Sensor::accelerometer];
     setup.limits = f.limits;
     return live_accelerometer(setup);
   }
@@ -217,7 +217,7 @@ Expected<std::unique_ptr<LiveSensor>> live_sensor(const LiveFlags& f, const std:
   auto options = mag_options(f.mag, setup.fit);
   if (!options) return options.error();
   setup.options = *options;
-  setup.raw_unit = f.exported.raw_units[static_cast<int>(Sensor::magnetometer)];
+  setup.raw_unit = f.exported.raw_units[Sensor::magnetometer];
   setup.limits = f.limits;
   return live_magnetometer(setup);
 }

@@ -204,7 +204,7 @@ Command add_report_command(CLI::App& root) {
         }
         for (Sensor s : kAllSensors) {
           const io::Recording& r = s == Sensor::magnetometer && mag ? *mag : rec;
-          if (!r.has(s) || in.calibrations[s] || !in.failures[static_cast<std::size_t>(s)].empty()) continue;
+          if (!r.has(s) || in.calibrations[s] || !in.failures[s].empty()) continue;
           CalibrateOptions co;
           co.still = f->still;
           co.fit.reference = s == Sensor::accelerometer ? f->gravity : s == Sensor::magnetometer ? f->field : 0.0;
@@ -214,7 +214,7 @@ Command add_report_command(CLI::App& root) {
           if (run) {
             in.calibrations[s] = run->calibration;
           } else {
-            in.failures[static_cast<std::size_t>(s)] = cli_words(run.error());
+            in.failures[s] = cli_words(run.error());
           }
         }
         // The angle between gravity and the field checks the magnetometer where both were

@@ -60,7 +60,7 @@ int simulate_noise_file(const Flags& f, double duration_s) {
     rec.path = f.output;
     rec.rate_hz = o.rate_hz;
     for (std::size_t i = 0; i < n; ++i) rec.t_ns.push_back(std::llround(static_cast<double>(i) * 1e9 / o.rate_hz));
-    rec.sensors[static_cast<int>(s)] = std::move(*y);
+    rec.sensors[s] = std::move(*y);
     if (auto status = io::write_recording_csv(f.output, rec); !status) return fail(status.error());
   }
   if (!f.truth.empty()) {
@@ -90,8 +90,8 @@ int simulate_thermal_file(const sim::ThermalSimulationOptions& o, const std::str
     file[Sensor::gyroscope] = simulation->gyro_truth;
     file[Sensor::accelerometer]->temperature = simulation->accel_thermal.T_ref;
     file[Sensor::gyroscope]->temperature = simulation->gyro_thermal.T_ref;
-    file.thermal[static_cast<int>(Sensor::accelerometer)] = simulation->accel_thermal;
-    file.thermal[static_cast<int>(Sensor::gyroscope)] = simulation->gyro_thermal;
+    file.thermal[Sensor::accelerometer] = simulation->accel_thermal;
+    file.thermal[Sensor::gyroscope] = simulation->gyro_thermal;
     if (auto s = io::write_calibration(truth, file); !s) return fail(s.error());
   }
   fmt::print(out_stream(),
@@ -225,7 +225,7 @@ Command add_simulate_command(CLI::App& root) {
               if (name.empty()) continue;
               const auto s = sensor_from_string(name);
               if (!s) return fail(Error{fmt::format("--sensors: \"{}\" is not accel, gyro or mag", name)});
-              o.sensors[static_cast<int>(*s)] = true;
+              o.sensors[*s] = true;
             }
             auto simulation = sim::simulate(o);
             if (!simulation) return fail(simulation.error());

@@ -35,10 +35,9 @@ Command add_static_command(CLI::App& root) {
               j["window_samples"] = det->window;
               j["noise_source"] = det->noise_source;
               for (Sensor s : kAllSensors) {
-                const auto k = static_cast<std::size_t>(s);
-                if (!det->used[k]) continue;
-                j["noise_variance"][std::string(to_string(s))] = det->noise_variance[k];
-                j["threshold"][std::string(to_string(s))] = det->threshold[k];
+                if (!det->used[s]) continue;
+                j["noise_variance"][std::string(to_string(s))] = det->noise_variance[s];
+                j["threshold"][std::string(to_string(s))] = det->threshold[s];
               }
               if (det->initial) {
                 j["initial_still"] = {rec->time_s(det->initial->first), rec->time_s(det->initial->second - 1)};
@@ -60,7 +59,7 @@ Command add_static_command(CLI::App& root) {
                        "samples", to_string(shown));
             int k = 0;
             for (const auto& iv : det->intervals) {
-              const auto& m = *iv.mean[static_cast<std::size_t>(shown)];
+              const auto& m = *iv.mean[shown];
               fmt::print(out_stream(), "{:>4} {:>10.3f} {:>10.3f} {:>8}   {:12.6g} {:12.6g} {:12.6g}\n", ++k,
                          rec->time_s(iv.begin), rec->time_s(iv.end - 1), iv.size(), m[0], m[1], m[2]);
             }

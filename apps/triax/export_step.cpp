@@ -11,11 +11,11 @@ namespace triax::cli {
 void add_export_flags(CLI::App* app, ExportFlags& flags, const std::string& instance_flag) {
   app->add_option(instance_flag, flags.instance, "The autopilot's sensor slot: ArduPilot 0-2, PX4 0-3")
       ->capture_default_str();
-  app->add_option("--accel-raw-unit", flags.raw_units[0],
+  app->add_option("--accel-raw-unit", flags.raw_units[Sensor::accelerometer],
                   "Unit of the accelerometer readings fitted (m/s^2, g, mg; default: as the calibration records)");
-  app->add_option("--gyro-raw-unit", flags.raw_units[1],
+  app->add_option("--gyro-raw-unit", flags.raw_units[Sensor::gyroscope],
                   "Unit of the gyroscope readings fitted (rad/s, deg/s; default: as the calibration records)");
-  app->add_option("--mag-raw-unit", flags.raw_units[2],
+  app->add_option("--mag-raw-unit", flags.raw_units[Sensor::magnetometer],
                   "Unit of the magnetometer readings fitted (T, uT, nT, gauss, mGauss; default: as the calibration "
                   "records)");
   app->add_option("--rostopic", flags.rostopic, "Kalibr's rostopic")->capture_default_str();
@@ -33,12 +33,12 @@ int run_export(const io::CalibrationFile& file, const ExportFlags& flags, const 
   if (!sensors) return fail(sensors.error());
   std::vector<io::DroppedError> errors;
   for (const io::TargetSensor& s : *sensors) {
-    const std::string& path = recording.paths[static_cast<int>(s.sensor)];
+    const std::string& path = recording.paths[s.sensor];
     if (path.empty()) {
       errors.push_back(io::error_over_orientations(s));
       continue;
     }
-    auto load = load_options(recording.in[static_cast<int>(s.sensor)], s.sensor, {s.sensor});
+    auto load = load_options(recording.in[s.sensor], s.sensor, {s.sensor});
     if (!load) return fail(load.error());
     load->only_required = true;
     load->read_time = false;
@@ -85,7 +85,7 @@ void record_log_sensor(const std::string& path, const InputFlags& in, Sensor sen
   if (!options) return;
   auto chosen = io::choose_stream(path, *options);
   if (!chosen) return;
-  const std::string unit = chosen->stream.units[static_cast<int>(sensor)];
+  const std::string unit = chosen->stream.units[sensor];
   if (!unit.empty()) cal.input_unit = unit;
   if (chosen->stream.device_id) cal.device_id = chosen->stream.device_id;
   // Parameters fitted to what the firmware had calibrated would be applied to raw readings.

@@ -15,7 +15,7 @@ struct ExportFlags {
   std::string target;  // ardupilot, px4, kalibr, ros
   std::string output;  // the file; "-" or empty: standard output
   int instance = 0;
-  std::array<std::string, 3> raw_units;  // --accel-raw-unit, ...
+  PerSensor<std::string> raw_units;  // --accel-raw-unit, ...
   std::string rostopic = "/imu0";
 };
 // The slot (named `instance_flag`), --accel-raw-unit, --gyro-raw-unit, --mag-raw-unit, --rostopic.
@@ -24,8 +24,8 @@ void add_export_flags(CLI::App* app, ExportFlags& flags, const std::string& inst
 // The recording the error of what is dropped is measured on, per sensor (empty: over all
 // orientations instead).
 struct ExportRecording {
-  std::array<std::string, 3> paths;
-  std::array<InputFlags, 3> in;  // how each is read (a log's stream)
+  PerSensor<std::string> paths;
+  PerSensor<InputFlags> in;  // how each is read (a log's stream)
 };
 
 // Writes the target's file and prints, per sensor, what it drops and the error.

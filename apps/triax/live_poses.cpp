@@ -54,7 +54,7 @@ Expected<io::Recording> PoseRows::recording(const std::string& path) const {
   rec.path = path;
   rec.t_ns = t_ns_;
   for (std::size_t k = 0; k < sensors_.size(); ++k) {
-    rec.sensors[static_cast<int>(sensors_[k])] =
+    rec.sensors[sensors_[k]] =
         Eigen::Map<const Eigen::Matrix3Xd>(x_[k].data(), 3, static_cast<Eigen::Index>(x_[k].size() / 3));
   }
   if (rec.t_ns.empty()) {

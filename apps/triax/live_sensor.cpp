@@ -12,7 +12,7 @@ LiveResult single_sensor_result(CalibrationRun run, const std::string& input, co
   cal.options["method_requested"] = "auto";
   LiveResult result;
   result.file[cal.sensor] = cal;
-  result.recording.paths[static_cast<int>(cal.sensor)] = input;
+  result.recording.paths[cal.sensor] = input;
   result.judgement = std::move(judgement);
   result.print_summary = [run = std::move(run), input] { print_calibration_summary(run, input); };
   return result;

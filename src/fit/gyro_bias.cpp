@@ -31,7 +31,7 @@ Expected<Calibration> fit_gyro_bias(const Eigen::Matrix3Xd& gyro, const std::vec
   // A bias that wanders between still intervals (temperature) is worth knowing about.
   double worst = 0;
   for (const auto& iv : intervals) {
-    const Eigen::Vector3d m = *iv.mean[static_cast<std::size_t>(Sensor::gyroscope)];
+    const Eigen::Vector3d m = *iv.mean[Sensor::gyroscope];
     const double k = std::sqrt(static_cast<double>(iv.size()));
     worst = std::max(worst, ((m - cal.b).cwiseAbs().array() / (sd.array() / k).max(1e-300)).maxCoeff());
   }

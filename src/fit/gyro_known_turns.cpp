@@ -57,7 +57,7 @@ Eigen::Vector3d rate_noise(const Eigen::Matrix3Xd& w, const std::vector<StaticIn
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   std::size_t n = 0;
   for (const auto& iv : still) {
-    const Eigen::Vector3d m = *iv.mean[static_cast<std::size_t>(Sensor::gyroscope)];
+    const Eigen::Vector3d m = *iv.mean[Sensor::gyroscope];
     for (std::size_t i = iv.begin; i < iv.end; ++i) sum += (w.col(static_cast<Eigen::Index>(i)) - m).cwiseAbs2();
     n += iv.size() > 0 ? iv.size() - 1 : 0;
   }
@@ -140,7 +140,7 @@ Expected<Annotated> read_sections(const io::Recording& rec, const std::vector<io
     iv.begin = s->begin;
     iv.end = s->end;
     for (Sensor sensor : {Sensor::accelerometer, Sensor::gyroscope}) {
-      iv.mean[static_cast<std::size_t>(sensor)] = interval_mean(rec[sensor], iv.begin, iv.end);
+      iv.mean[sensor] = interval_mean(rec[sensor], iv.begin, iv.end);
     }
     out.faces.push_back(iv);
   }
@@ -171,7 +171,7 @@ std::vector<KnownTurn> find_vertical_turns(const io::Recording& rec, const std::
                                            const Calibration& accel, const Eigen::Vector3d& bias,
                                            double same_pose_deg) {
   std::vector<Eigen::Vector3d> up;
-  for (const auto& iv : still) up.push_back(accel.apply(*iv.mean[static_cast<std::size_t>(Sensor::accelerometer)]));
+  for (const auto& iv : still) up.push_back(accel.apply(*iv.mean[Sensor::accelerometer]));
   std::vector<KnownTurn> turns;
   for (std::size_t first = 0; first < still.size();) {
     std::size_t last = first;
@@ -255,7 +255,7 @@ Expected<KnownTurnCalibration> calibrate_gyro_known_turns(const io::Recording& r
       t.begin_s = rec.time_s(t.begin);
       t.end_s = rec.time_s(t.end - 1);
       const auto& face = annotated->faces[static_cast<std::size_t>(2 * axis)];  // x_p, y_p, z_p
-      t.axis = accel.apply(*face.mean[static_cast<std::size_t>(Sensor::accelerometer)]).normalized();
+      t.axis = accel.apply(*face.mean[Sensor::accelerometer]).normalized();
       t.integral = integrated_rate(rec, bias->b, t.begin, t.end);
       turns.push_back(t);
     }

@@ -20,8 +20,8 @@ struct Bin {
   double t_s = 0.0;                // mid time
   double temperature = 0.0;
   std::size_t n = 0;
-  std::array<Eigen::Vector3d, 3> mean{};
-  std::array<Eigen::Vector3d, 3> variance{};
+  PerSensor<Eigen::Vector3d> mean;
+  PerSensor<Eigen::Vector3d> variance;
   int interval = 0;
 };
 
@@ -54,9 +54,8 @@ std::vector<Bin> make_bins(const io::Recording& rec, const std::vector<StaticInt
         if (!rec.has(s)) continue;
         const auto part = rec[s].middleCols(static_cast<Eigen::Index>(bin.begin), static_cast<Eigen::Index>(bin.n));
         const Eigen::Vector3d mean = part.rowwise().mean();
-        const auto si = static_cast<std::size_t>(s);
-        bin.mean[si] = mean;
-        bin.variance[si] = (part.colwise() - mean).rowwise().squaredNorm() / static_cast<double>(bin.n - 1);
+        bin.mean[s] = mean;
+        bin.variance[s] = (part.colwise() - mean).rowwise().squaredNorm() / static_cast<double>(bin.n - 1);
       }
       bins.push_back(bin);
     }
@@ -149,7 +148,6 @@ std::vector<double> temperature_slopes(const std::vector<Bin>& bins) {
 // The largest angle (deg) between a bin's mean accelerometer reading and the median one of its
 // still interval: a still device's drift moves it by a few degrees at most, a moving one's by tens.
 double accelerometer_wander_deg(const std::vector<Bin>& bins) {
-  const auto si = static_cast<std::size_t>(Sensor::accelerometer);
   double worst = 0.0;
   for (std::size_t first = 0; first < bins.size();) {
     std::size_t last = first;
@@ -157,12 +155,12 @@ double accelerometer_wander_deg(const std::vector<Bin>& bins) {
     Eigen::Vector3d reference;
     for (int axis = 0; axis < 3; ++axis) {
       std::vector<double> v;
-      for (std::size_t i = first; i < last; ++i) v.push_back(bins[i].mean[si][axis]);
+      for (std::size_t i = first; i < last; ++i) v.push_back(bins[i].mean[Sensor::accelerometer][axis]);
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
       reference[axis] = v[v.size() / 2];
     }
     for (std::size_t i = first; i < last; ++i) {
-      const Eigen::Vector3d& m = bins[i].mean[si];
+      const Eigen::Vector3d& m = bins[i].mean[Sensor::accelerometer];
       worst = std::max(worst, std::atan2(m.cross(reference).norm(), m.dot(reference)) * 180.0 / 3.14159265358979323846);
     }
     first = last;
@@ -175,7 +173,6 @@ std::string format_vector(const Eigen::Vector3d& v) { return fmt::format("{:.3g}
 // A reading that steps across a movement, by more than noise and the drift beside it explain,
 // means the device was turned or shifted: its constant changed under the fit.
 std::optional<std::string> orientation_step(const std::vector<Bin>& bins, Sensor s, const Eigen::Vector3d& sigma2) {
-  const auto si = static_cast<std::size_t>(s);
   for (std::size_t i = 1; i < bins.size(); ++i) {
     if (bins[i].interval == bins[i - 1].interval) continue;
     const Bin& a = bins[i - 1];
@@ -184,18 +181,18 @@ std::optional<std::string> orientation_step(const std::vector<Bin>& bins, Sensor
     Eigen::Vector3d drift = Eigen::Vector3d::Zero();
     for (std::size_t j = i - 1; j-- > 0 && bins[j].interval == a.interval;) {
       if (a.t_s - bins[j].t_s >= 60.0 || j == 0 || bins[j - 1].interval != a.interval) {
-        if (a.t_s > bins[j].t_s) drift = (a.mean[si] - bins[j].mean[si]).cwiseAbs() / (a.t_s - bins[j].t_s);
+        if (a.t_s > bins[j].t_s) drift = (a.mean[s] - bins[j].mean[s]).cwiseAbs() / (a.t_s - bins[j].t_s);
         break;
       }
     }
     const Eigen::Vector3d noise = (sigma2 / static_cast<double>(a.n) + sigma2 / static_cast<double>(b.n)).cwiseSqrt();
-    const Eigen::Vector3d step = (b.mean[si] - a.mean[si]).cwiseAbs();
+    const Eigen::Vector3d step = (b.mean[s] - a.mean[s]).cwiseAbs();
     const Eigen::Vector3d allowed = 8.0 * noise + 2.0 * drift * (b.t_s - a.t_s);
     if ((step.array() > allowed.array()).any()) {
       return fmt::format(
           "the {} stepped by {} across the movement at {:.1f} s (more than the {} that noise and drift explain): "
           "the device was turned or shifted; a thermal recording lies still in one orientation throughout",
-          to_string(s), format_vector(b.mean[si] - a.mean[si]), 0.5 * (a.t_s + b.t_s), format_vector(allowed));
+          to_string(s), format_vector(b.mean[s] - a.mean[s]), 0.5 * (a.t_s + b.t_s), format_vector(allowed));
     }
   }
   return std::nullopt;
@@ -308,13 +305,12 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
   const std::vector<double> slope = temperature_slopes(bins);
 
   for (Sensor s : sensors) {
-    const auto si = static_cast<std::size_t>(s);
     // 2. The white-noise variance per axis: the median within the bins.
     Eigen::Vector3d sigma2;
     for (int axis = 0; axis < 3; ++axis) {
       std::vector<double> v;
       v.reserve(bins.size());
-      for (const Bin& b : bins) v.push_back(b.variance[si][axis]);
+      for (const Bin& b : bins) v.push_back(b.variance[s][axis]);
       sigma2[axis] = median(std::move(v));
       if (!(sigma2[axis] > 0)) {
         return Error{fmt::format(
@@ -344,7 +340,7 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
       Eigen::VectorXd y(nb), w(nb);
       for (Eigen::Index i = 0; i < nb; ++i) {
         const Bin& b = bins[static_cast<std::size_t>(i)];
-        y[i] = b.mean[si][axis];
+        y[i] = b.mean[s][axis];
         w[i] = static_cast<double>(b.n) / sigma2[axis];
       }
       weights[static_cast<std::size_t>(axis)] = w;
@@ -438,7 +434,7 @@ Expected<ThermalFit> fit_thermal(const io::Recording& rec, const std::vector<Sen
             for (Eigen::Index i = 0; i < m; ++i) {
               const std::size_t b = phase[p][static_cast<std::size_t>(i)];
               pu[i] = u[static_cast<Eigen::Index>(b)];
-              py[i] = bins[b].mean[si][axis];
+              py[i] = bins[b].mean[s][axis];
               pw[i] = weights[static_cast<std::size_t>(axis)][static_cast<Eigen::Index>(b)];
               phase_bins.push_back(bins[b]);
             }

@@ -20,7 +20,7 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
   std::optional<Sensor> primary = options.primary;
   int calibrated = 0;
   for (Sensor s : kAllSensors) {
-    if (calibration[s] || calibration.thermal[static_cast<int>(s)]) {
+    if (calibration[s] || calibration.thermal[s]) {
       ++calibrated;
       if (!primary) primary = s;
     }
@@ -29,7 +29,7 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
   auto map = resolve_columns(*format, options.columns, primary);
   if (!map) return map.error();
   ApplyResult result;
-  std::array<std::optional<SensorCorrection>, 3> corrections;
+  PerSensor<std::optional<SensorCorrection>> corrections;
   for (Sensor s : kAllSensors) {
     if (!(*map)[s]) continue;
     const SensorCorrection correction(calibration, s);
@@ -45,7 +45,7 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
     if (correction.empty()) continue;
     result.applied.push_back(s);
     if (correction.has_thermal() && map->temperature) result.thermal.push_back(s);
-    corrections[static_cast<int>(s)] = correction;
+    corrections[s] = correction;
   }
   if (result.applied.empty() && !result.warnings.empty()) return result.warnings.front();
   if (result.applied.empty()) {
@@ -111,7 +111,7 @@ Expected<ApplyResult> apply_to_file(const CalibrationFile& calibration, const st
                                    status == detail::NumberStatus::not_finite ? "a finite number" : "a number")};
         }
       }
-      const Eigen::Vector3d value = (*corrections[static_cast<int>(s)])(raw, temperature);
+      const Eigen::Vector3d value = (*corrections[s])(raw, temperature);
       for (int k = 0; k < 3; ++k) replace.emplace_back(cols[static_cast<std::size_t>(k)], fmt::format("{}", value[k]));
     }
     std::sort(replace.begin(), replace.end());

@@ -542,8 +542,8 @@ std::string to_json(const CalibrationFile& file, int indent) {
     if (file[s]) j[std::string(to_string(s))] = calibration_json(*file[s]);
   }
   for (Sensor s : kAllSensors) {
-    if (file.thermal[static_cast<int>(s)]) {
-      j["thermal"][std::string(to_string(s))] = thermal_json(*file.thermal[static_cast<int>(s)]);
+    if (file.thermal[s]) {
+      j["thermal"][std::string(to_string(s))] = thermal_json(*file.thermal[s]);
     }
   }
   if (file.imu) j["imu"] = imu_json(*file.imu);
@@ -595,7 +595,7 @@ Expected<CalibrationFile> calibration_from_json(const std::string& text, const s
       if (!j["thermal"].contains(name)) continue;
       auto t = reader.thermal(j["thermal"][name], s);
       if (!t) return t.error();
-      file.thermal[static_cast<int>(s)] = std::move(*t);
+      file.thermal[s] = std::move(*t);
       any = true;
     }
   }

@@ -137,8 +137,8 @@ std::string text(const std::uint8_t* message, const Column& c) {
 // The IMU and compass messages, by name: which columns hold what.
 struct Kind {
   std::vector<Sensor> sensors;
-  std::array<std::array<const Column*, 3>, 3> value{};
-  const Column* time = nullptr;  // SampleUS, else TimeUS (µs), else TimeMS (ms)
+  PerSensor<std::array<const Column*, 3>> value;  // x y z
+  const Column* time = nullptr;                   // SampleUS, else TimeUS (µs), else TimeMS (ms)
   double time_to_ns = 1000.0;
   const Column* instance = nullptr;
   const Column* temperature = nullptr;
@@ -165,7 +165,7 @@ std::optional<Kind> kind_of(const Format& f) {
     const Column* y = f.find(p + "Y");
     const Column* z = f.find(p + "Z");
     if (!x || !y || !z) return false;
-    k.value[static_cast<int>(s)] = {x, y, z};
+    k.value[s] = {x, y, z};
     k.sensors.push_back(s);
     return true;
   };
@@ -243,11 +243,11 @@ class Parser {
   void batch_data(const Format& f, const std::uint8_t* m);
   StreamCollector& collector(const std::string& topic, int instance, const std::vector<Sensor>& sensors,
                              bool temperature, const std::string& note,
-                             const std::array<std::string, 3>& units = {"m/s^2", "rad/s", "mGauss"});
+                             const PerSensor<std::string>& units = {"m/s^2", "rad/s", "mGauss"});
   std::map<int, Batch> batches_;  // by ISBH.N
   // FMTU/UNIT/MULT: each format's columns' unit and multiplier ids, and what the ids mean.
   void units_message(const Format& f, const std::uint8_t* m);
-  std::array<std::string, 3> stream_units(std::uint8_t type, const Format& f, const Kind& k) const;
+  PerSensor<std::string> stream_units(std::uint8_t type, const Format& f, const Kind& k) const;
   std::map<std::uint8_t, std::pair<std::string, std::string>> column_units_;  // by format type
   std::map<char, std::string> unit_labels_;
   std::map<char, double> multipliers_;
@@ -422,12 +422,12 @@ void Parser::units_message(const Format& f, const std::uint8_t* m) {
   }
 }
 
-std::array<std::string, 3> Parser::stream_units(std::uint8_t type, const Format& f, const Kind& k) const {
-  std::array<std::string, 3> units{"m/s^2", "rad/s", "mGauss"};
+PerSensor<std::string> Parser::stream_units(std::uint8_t type, const Format& f, const Kind& k) const {
+  PerSensor<std::string> units{"m/s^2", "rad/s", "mGauss"};
   auto ids = column_units_.find(type);
   if (ids == column_units_.end()) return units;  // an older log: the units ArduPilot has always used
   for (Sensor s : k.sensors) {
-    const Column* column = k.value[static_cast<int>(s)][0];
+    const Column* column = k.value[s][0];
     const auto index = static_cast<std::size_t>(column - f.columns.data());
     if (index >= ids->second.first.size() || index >= ids->second.second.size()) continue;
     auto label = unit_labels_.find(ids->second.first[index]);
@@ -443,7 +443,7 @@ std::array<std::string, 3> Parser::stream_units(std::uint8_t type, const Format&
         name = fmt::format("{} x {}", name, mult->second);
       }
     }
-    units[static_cast<int>(s)] = name;
+    units[s] = name;
   }
   return units;
 }
@@ -487,11 +487,10 @@ void Parser::batch_data(const Format& f, const std::uint8_t* m) {
                                  "sensor's rate: the batch sampler (ISBH/ISBD)");
   if (wanted && !c.wanted()) return;
   const double first_sample = 32.0 * number(m, *seqno).value_or(0);
-  std::array<Eigen::Vector3d, 3> v;
+  PerSensor<Eigen::Vector3d> v;
   for (int k = 0; k < 32; ++k) {
     for (int a = 0; a < 3; ++a) {
-      v[static_cast<int>(sensor)][a] =
-          little<std::int16_t>(m + 3 + axes[static_cast<std::size_t>(a)]->offset + 2 * k) / b.multiplier;
+      v[sensor][a] = little<std::int16_t>(m + 3 + axes[static_cast<std::size_t>(a)]->offset + 2 * k) / b.multiplier;
     }
     const double t_ns = b.first_us * 1e3 + (first_sample + k) * 1e9 / b.rate_hz;
     if (!(t_ns < 4.5e18)) {
@@ -503,7 +502,7 @@ void Parser::batch_data(const Format& f, const std::uint8_t* m) {
 }
 
 StreamCollector& Parser::collector(const std::string& topic, int instance, const std::vector<Sensor>& sensors,
-                                   bool temperature, const std::string& note, const std::array<std::string, 3>& units) {
+                                   bool temperature, const std::string& note, const PerSensor<std::string>& units) {
   auto key = std::make_pair(topic, instance);
   auto it = streams_.find(key);
   if (it == streams_.end()) {
@@ -580,15 +579,11 @@ void Parser::sample(const Format& f, const Kind& k, const std::uint8_t* m) {
     c.skip();
     return;
   }
-  std::array<Eigen::Vector3d, 3> v;
+  PerSensor<Eigen::Vector3d> v;
   for (Sensor s : k.sensors) {
-    const int i = static_cast<int>(s);
-    for (int a = 0; a < 3; ++a) v[i][a] = number(m, *k.value[i][a]).value_or(std::nan(""));
+    for (int a = 0; a < 3; ++a) v[s][a] = number(m, *k.value[s][static_cast<std::size_t>(a)]).value_or(std::nan(""));
   }
-  if (k.compass) {
-    const int i = static_cast<int>(Sensor::magnetometer);
-    v[i] = raw_field(k, instance, m, v[i]);
-  }
+  if (k.compass) v[Sensor::magnetometer] = raw_field(k, instance, m, v[Sensor::magnetometer]);
   std::optional<double> temperature;
   if (k.temperature) temperature = number(m, *k.temperature);
   c.add(static_cast<std::int64_t>(std::llround(*stamp * k.time_to_ns)), v, temperature, sink);

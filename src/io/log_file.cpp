@@ -110,7 +110,7 @@ Expected<Recording> load_log(const std::string& path, const LoadOptions& options
   Recording rec;
   rec.path = path;
   rec.t_ns.reserve(stream.count);
-  for (Sensor s : kept) rec.sensors[static_cast<int>(s)] = Eigen::Matrix3Xd(3, static_cast<Eigen::Index>(stream.count));
+  for (Sensor s : kept) rec.sensors[s] = Eigen::Matrix3Xd(3, static_cast<Eigen::Index>(stream.count));
   if (stream.temperature) rec.temperature.reserve(stream.count);
   std::size_t row = 0;
   auto s = read_chosen(
@@ -120,8 +120,7 @@ Expected<Recording> load_log(const std::string& path, const LoadOptions& options
         if (row + n > stream.count) return;  // the file changed between the passes
         rec.t_ns.insert(rec.t_ns.end(), b.t_ns.begin(), b.t_ns.end());
         for (Sensor sensor : kept) {
-          rec[sensor].middleCols(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(n)) =
-              *b.sensors[static_cast<int>(sensor)];
+          rec[sensor].middleCols(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(n)) = *b.sensors[sensor];
         }
         if (stream.temperature)
           rec.temperature.insert(rec.temperature.end(), b.temperature.begin(), b.temperature.end());

@@ -78,12 +78,7 @@ std::string target_unit(ExportTarget target, Sensor sensor) {
 namespace detail {
 
 Error instance_out_of_range(int instance, std::string_view slots) {
-  Error e = (Message{} << mention("ExportOptions::instance", std::to_string(instance)) << ": " << slots)
-                .error(ErrorCode::invalid_option);
-  e.field = "ExportOptions::instance";
-  e.value = std::to_string(instance);
-  e.limit = slots;
-  return e;
+  return refused_option("ExportOptions::instance", std::to_string(instance), std::string(slots));
 }
 
 }  // namespace detail
@@ -141,7 +136,7 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
   std::vector<TargetSensor> out;
   for (Sensor sensor : kAllSensors) {
     const auto& cal = file[sensor];
-    const auto& thermal = file.thermal[static_cast<int>(sensor)];
+    const auto& thermal = file.thermal[sensor];
     if (!cal && !thermal) continue;
     if (target == ExportTarget::kalibr && sensor == Sensor::magnetometer) continue;  // no magnetometer model
     const bool autopilot = target == ExportTarget::ardupilot || target == ExportTarget::px4;
@@ -157,7 +152,7 @@ Expected<std::vector<TargetSensor>> target_sensors(const CalibrationFile& file, 
     TargetSensor s;
     s.sensor = sensor;
     s.unit = target_unit(target, sensor);
-    const std::string given = options.raw_units[static_cast<int>(sensor)];
+    const std::string given = options.raw_units[sensor];
     const std::string recorded = cal ? cal->input_unit : thermal->unit;
     const std::string raw_name = given.empty() ? recorded : given;
     if (raw_name.empty()) {

@@ -78,11 +78,7 @@ std::optional<std::array<int, 3>> find_axes(const std::vector<std::string>& norm
 
 // "LoadOptions::columns = ITEM: WHAT" (the option alone where no one item is at fault).
 Error spec_error(std::string item, std::string what) {
-  Error e = (Message{} << mention("LoadOptions::columns", item) << ": " << what).error(ErrorCode::invalid_option);
-  e.field = "LoadOptions::columns";
-  e.value = std::move(item);
-  e.limit = std::move(what);
-  return e;
+  return refused_option("LoadOptions::columns", std::move(item), std::move(what));
 }
 
 // Keys of the explicit spec: t, ax..az, gx..gz, mx..mz.
@@ -105,7 +101,7 @@ Expected<int> parse_spec_value(const TextFormat& format, std::string_view key, s
 }
 
 Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& map) {
-  std::array<std::array<std::optional<int>, 3>, 3> axes{};
+  PerSensor<std::array<std::optional<int>, 3>> axes;
   std::size_t pos = 0;
   while (pos < spec.size()) {
     std::size_t comma = spec.find(',', pos);
@@ -132,7 +128,7 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
     if (key.size() == 2 && key[1] >= 'x' && key[1] <= 'z') {
       for (Sensor s : kAllSensors) {
         if (key[0] == column_prefix(s)) {
-          axes[static_cast<std::size_t>(s)][static_cast<std::size_t>(key[1] - 'x')] = *column;
+          axes[s][static_cast<std::size_t>(key[1] - 'x')] = *column;
           known = true;
         }
       }
@@ -143,7 +139,7 @@ Status apply_spec(const TextFormat& format, const std::string& spec, ColumnMap& 
     }
   }
   for (Sensor s : kAllSensors) {
-    const auto& a = axes[static_cast<std::size_t>(s)];
+    const auto& a = axes[s];
     const int given = (a[0] ? 1 : 0) + (a[1] ? 1 : 0) + (a[2] ? 1 : 0);
     if (given == 0) continue;
     if (given != 3) {
@@ -234,7 +230,7 @@ class RecordingBuilder {
       if (!map[s]) continue;
       const auto& cols = *map[s];
       sensors_.push_back({s, {slot(cols[0]), slot(cols[1]), slot(cols[2])}});
-      rec_.sensors[static_cast<int>(s)] = Eigen::Matrix3Xd();
+      rec_.sensors[s] = Eigen::Matrix3Xd();
     }
   }
 
@@ -246,7 +242,7 @@ class RecordingBuilder {
     if (time_slot_ >= 0) rec_.t_ns.resize(capacity_);
     if (temperature_slot_ >= 0) rec_.temperature.resize(capacity_);
     for (const auto& entry : sensors_) {
-      Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(entry.first)];
+      Eigen::Matrix3Xd& x = *rec_.sensors[entry.first];
       const auto old_cols = static_cast<std::size_t>(x.cols());
       x.conservativeResize(3, static_cast<Eigen::Index>(capacity_));
       detail::advise_huge_pages(x.data() + 3 * old_cols, 3 * (capacity_ - old_cols) * sizeof(double));
@@ -265,7 +261,7 @@ class RecordingBuilder {
                 rec_.temperature.begin() + static_cast<std::ptrdiff_t>(offset));
     }
     for (const auto& [sensor, slots] : sensors_) {
-      Eigen::Matrix3Xd& x = *rec_.sensors[static_cast<int>(sensor)];
+      Eigen::Matrix3Xd& x = *rec_.sensors[sensor];
       const std::vector<double>& vx = block[slots[0]];
       const std::vector<double>& vy = block[slots[1]];
       const std::vector<double>& vz = block[slots[2]];
@@ -282,7 +278,7 @@ class RecordingBuilder {
     if (time_slot_ >= 0) rec_.t_ns.resize(size_);
     if (temperature_slot_ >= 0) rec_.temperature.resize(size_);
     for (const auto& entry : sensors_) {
-      rec_.sensors[static_cast<int>(entry.first)]->conservativeResize(3, static_cast<Eigen::Index>(size_));
+      rec_.sensors[entry.first]->conservativeResize(3, static_cast<Eigen::Index>(size_));
     }
   }
 

@@ -47,7 +47,7 @@ Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recor
   out.t_ns.assign(base.t_ns.begin() + static_cast<std::ptrdiff_t>(first),
                   base.t_ns.begin() + static_cast<std::ptrdiff_t>(last));
   for (Sensor s : kAllSensors) {
-    if (base.has(s)) out.sensors[static_cast<int>(s)] = base[s].middleCols(static_cast<Eigen::Index>(first), n);
+    if (base.has(s)) out.sensors[s] = base[s].middleCols(static_cast<Eigen::Index>(first), n);
   }
   // The temperature: the base's own, else the first other file's, interpolated like its sensors.
   const bool own_temperature = !base.temperature.empty() && base.temperature.size() == base.t_ns.size();
@@ -72,7 +72,7 @@ Expected<Recording> merge_by_time(const Recording& base, const std::vector<Recor
         const auto [j, w] = at[static_cast<std::size_t>(i)];
         x.col(i) = (1 - w) * r[s].col(static_cast<Eigen::Index>(j)) + w * r[s].col(static_cast<Eigen::Index>(j + 1));
       }
-      out.sensors[static_cast<int>(s)] = std::move(x);
+      out.sensors[s] = std::move(x);
     }
   }
   return out;

@@ -137,18 +137,18 @@ void RosTopics::message(int handle, RosEncoding encoding, Bytes data, std::int64
   Wire w(encoding, data);
   std::int64_t t_ns = w.header_stamp_ns();
   if (t_ns == 0) t_ns = receive_ns;  // no stamp: the time the bag recorded the message
-  std::array<Eigen::Vector3d, 3> v{};
+  PerSensor<Eigen::Vector3d> v;
   std::optional<double> temperature;
   switch (topic.type) {
     case RosType::imu:
       // orientation (4), its covariance (9), angular_velocity, its covariance, linear_acceleration.
       w.skip_doubles(13);
-      v[static_cast<int>(Sensor::gyroscope)] = w.vector3();
+      v[Sensor::gyroscope] = w.vector3();
       w.skip_doubles(9);
-      v[static_cast<int>(Sensor::accelerometer)] = w.vector3();
+      v[Sensor::accelerometer] = w.vector3();
       break;
     case RosType::magnetic_field:
-      v[static_cast<int>(Sensor::magnetometer)] = w.vector3();
+      v[Sensor::magnetometer] = w.vector3();
       break;
     case RosType::temperature:
       temperature = w.get<double>();

@@ -3,7 +3,7 @@
 namespace triax::io {
 
 SensorCorrection::SensorCorrection(const CalibrationFile& file, Sensor sensor)
-    : static_(file[sensor]), thermal_(file.thermal[static_cast<int>(sensor)]) {}
+    : static_(file[sensor]), thermal_(file.thermal[sensor]) {}
 
 Eigen::Vector3d SensorCorrection::operator()(const Eigen::Vector3d& raw, std::optional<double> temperature) const {
   Eigen::Vector3d x = raw;

@@ -85,7 +85,7 @@ Status stream_log(const std::string& path, Sensor sensor, const LoadOptions& opt
   return read_chosen(
       path, *chosen,
       [&](const LogBlock& b) {
-        sink({*b.sensors[static_cast<int>(sensor)], options.read_time ? b.t_ns : std::span<const std::int64_t>()});
+        sink({*b.sensors[sensor], options.read_time ? b.t_ns : std::span<const std::int64_t>()});
       },
       options.progress);
 }

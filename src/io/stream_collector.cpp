@@ -5,10 +5,10 @@
 
 namespace triax::io::detail {
 
-void StreamCollector::add(std::int64_t t_ns, const std::array<Eigen::Vector3d, 3>& values,
+void StreamCollector::add(std::int64_t t_ns, const PerSensor<Eigen::Vector3d>& values,
                           std::optional<double> temperature, const LogSink& sink) {
   for (Sensor s : stream_.sensors) {
-    if (!values[static_cast<int>(s)].allFinite()) {
+    if (!values[s].allFinite()) {
       ++stream_.skipped;
       return;
     }
@@ -26,9 +26,9 @@ void StreamCollector::add(std::int64_t t_ns, const std::array<Eigen::Vector3d, 3
   const auto row = static_cast<Eigen::Index>(t_ns_.size());
   t_ns_.push_back(t_ns);
   for (Sensor s : stream_.sensors) {
-    Eigen::Matrix3Xd& x = x_[static_cast<int>(s)];
+    Eigen::Matrix3Xd& x = x_[s];
     if (x.cols() == 0) x.resize(3, kBlockRows);
-    x.col(row) = values[static_cast<int>(s)];
+    x.col(row) = values[s];
   }
   if (stream_.temperature) temperature_.push_back(temperature ? *temperature : std::nan(""));
   if (static_cast<Eigen::Index>(t_ns_.size()) == kBlockRows) flush(sink);
@@ -37,13 +37,12 @@ void StreamCollector::add(std::int64_t t_ns, const std::array<Eigen::Vector3d, 3
 void StreamCollector::flush(const LogSink& sink) {
   if (t_ns_.empty()) return;
   const auto rows = static_cast<Eigen::Index>(t_ns_.size());
-  std::array<Eigen::Matrix3Xd, 3> parts;
+  PerSensor<Eigen::Matrix3Xd> parts;
   LogBlock b;
   b.t_ns = t_ns_;
   for (Sensor s : stream_.sensors) {
-    const int k = static_cast<int>(s);
-    parts[k] = x_[k].leftCols(rows);
-    b.sensors[k] = &parts[k];
+    parts[s] = x_[s].leftCols(rows);
+    b.sensors[s] = &parts[s];
   }
   if (!temperature_.empty()) b.temperature = temperature_;
   if (sink) sink(b);

@@ -20,7 +20,7 @@ class StreamCollector {
   bool wanted() const { return wanted_; }
 
   // One sample of the stream's sensors (the others' entries are ignored).
-  void add(std::int64_t t_ns, const std::array<Eigen::Vector3d, 3>& values, std::optional<double> temperature,
+  void add(std::int64_t t_ns, const PerSensor<Eigen::Vector3d>& values, std::optional<double> temperature,
            const LogSink& sink);
   void skip() { ++stream_.skipped; }
   // The last block, and the rate.
@@ -34,7 +34,7 @@ class StreamCollector {
   bool wanted_;
   MedianStep steps_;
   std::vector<std::int64_t> t_ns_;
-  std::array<Eigen::Matrix3Xd, 3> x_;
+  PerSensor<Eigen::Matrix3Xd> x_;
   std::vector<double> temperature_;
 };
 

@@ -77,12 +77,12 @@ std::optional<std::uint64_t> u64_at(std::span<const std::uint8_t> payload, const
 // Copies of the fields: a format defined again later must not change a subscription's.
 struct Layout {
   std::vector<Sensor> sensors;
-  std::array<std::array<Field, 3>, 3> value{};        // per Sensor, x y z
-  std::array<std::array<std::size_t, 3>, 3> index{};  // element of an array field
-  Field time;                                         // timestamp_sample, else timestamp
+  PerSensor<std::array<Field, 3>> value;        // x y z
+  PerSensor<std::array<std::size_t, 3>> index;  // element of an array field
+  Field time;                                   // timestamp_sample, else timestamp
   std::optional<Field> temperature;
   std::optional<Field> device_id;
-  std::array<std::string, 3> units;
+  PerSensor<std::string> units;
   std::string note;
   bool px4_mag = false;  // vehicle_magnetometer: PX4's correction undone with the parameters
 };
@@ -109,15 +109,15 @@ std::optional<Layout> layout_of(const Format& f) {
     const Field* b = field(f, y);
     const Field* c = field(f, z);
     if (!a || !b || !c) return false;
-    l.value[static_cast<int>(s)] = {*a, *b, *c};
+    l.value[s] = {*a, *b, *c};
     l.sensors.push_back(s);
     return true;
   };
   const auto array3 = [&](Sensor s, const char* name) {
     const Field* a = field(f, name);
     if (!a || a->count != 3) return false;
-    l.value[static_cast<int>(s)] = {*a, *a, *a};
-    l.index[static_cast<int>(s)] = {0, 1, 2};
+    l.value[s] = {*a, *a, *a};
+    l.index[s] = {0, 1, 2};
     l.sensors.push_back(s);
     return true;
   };
@@ -517,18 +517,17 @@ void Parser::data(std::span<const std::uint8_t> body) {
       l.device_id->offset + 4 <= payload.size()) {
     c.stream().device_id = little<std::uint32_t>(payload.data() + l.device_id->offset);
   }
-  std::array<Eigen::Vector3d, 3> v;
+  PerSensor<Eigen::Vector3d> v;
   for (Sensor sensor : l.sensors) {
-    const int k = static_cast<int>(sensor);
-    for (int a = 0; a < 3; ++a) {
-      const auto value = number_at(payload, l.value[k][a], l.index[k][a]);
-      v[k][a] = value ? *value : std::nan("");
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto value = number_at(payload, l.value[sensor][a], l.index[sensor][a]);
+      v[sensor][static_cast<Eigen::Index>(a)] = value ? *value : std::nan("");
     }
   }
   if (l.px4_mag) {
     const bool had = s.correction.has_value();
     if (!s.correction_found) find_correction(s);
-    auto& mag = v[static_cast<int>(Sensor::magnetometer)];
+    auto& mag = v[Sensor::magnetometer];
     if (s.correction) {
       mag = s.correction->raw(mag);
     } else if (had) {

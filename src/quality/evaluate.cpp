@@ -64,7 +64,7 @@ ThermalDrift thermal_drift(const io::Recording& rec, const io::CalibrationFile& 
   ThermalDrift d;
   const io::SensorCorrection full(file, s);
   io::CalibrationFile without = file;
-  without.thermal[static_cast<int>(s)].reset();
+  without.thermal[s].reset();
   const io::SensorCorrection static_only(without, s);
   const Eigen::Matrix3Xd& x = rec[s];
   const auto minute = static_cast<std::size_t>(std::max(1.0, std::round(60.0 * rec.rate_hz)));
@@ -109,7 +109,7 @@ Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFil
   Evaluation out;
   bool any = false;
   for (Sensor s : kAllSensors) {
-    const bool thermal = file.thermal[static_cast<int>(s)] && rec.temperature.size() == rec.size();
+    const bool thermal = file.thermal[s] && rec.temperature.size() == rec.size();
     if (!rec.has(s) || (!file[s] && !thermal)) continue;
     any = true;
     std::vector<StaticInterval> intervals;
@@ -129,7 +129,7 @@ Expected<Evaluation> evaluate(const io::Recording& rec, const io::CalibrationFil
     if (thermal) {
       drift = thermal_drift(rec, file, s, intervals);
       corrected = rec[s];
-      const ThermalCalibration& t = *file.thermal[static_cast<int>(s)];
+      const ThermalCalibration& t = *file.thermal[s];
       for (Eigen::Index i = 0; i < corrected->cols(); ++i) {
         const double T = rec.temperature[static_cast<std::size_t>(i)];
         if (std::isfinite(T)) corrected->col(i) -= t.correction(T, true, file[s] ? file[s]->temperature : std::nullopt);

@@ -263,17 +263,17 @@ Expected<Simulation> simulate(const SimulationOptions& o) {
 
   const std::string acc_unit =
       o.gravity == 1.0 ? "g" : (std::abs(o.gravity - 9.80665) < 1e-9 ? "m/s^2" : "gravity units");
-  if (o.sensors[0]) {
-    sim.readings[0] = std::move(acc);
-    sim.truth[0] = make_truth(Sensor::accelerometer, acc_inv, acc_b, o.gravity, acc_unit);
+  if (o.sensors[Sensor::accelerometer]) {
+    sim.readings[Sensor::accelerometer] = std::move(acc);
+    sim.truth[Sensor::accelerometer] = make_truth(Sensor::accelerometer, acc_inv, acc_b, o.gravity, acc_unit);
   }
-  if (o.sensors[1]) {
-    sim.readings[1] = std::move(gyr);
-    sim.truth[1] = make_truth(Sensor::gyroscope, gyr_inv, gyr_b, 0.0, "rad/s");
+  if (o.sensors[Sensor::gyroscope]) {
+    sim.readings[Sensor::gyroscope] = std::move(gyr);
+    sim.truth[Sensor::gyroscope] = make_truth(Sensor::gyroscope, gyr_inv, gyr_b, 0.0, "rad/s");
   }
-  if (o.sensors[2]) {
-    sim.readings[2] = std::move(mag);
-    sim.truth[2] = make_truth(Sensor::magnetometer, mag_inv, mag_b, o.field, "uT");
+  if (o.sensors[Sensor::magnetometer]) {
+    sim.readings[Sensor::magnetometer] = std::move(mag);
+    sim.truth[Sensor::magnetometer] = make_truth(Sensor::magnetometer, mag_inv, mag_b, o.field, "uT");
   }
   return sim;
 }

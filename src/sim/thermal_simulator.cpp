@@ -126,8 +126,8 @@ Expected<ThermalSimulation> simulate_thermal(const ThermalSimulationOptions& o) 
                  rng.normal3(o.accel_noise);
     gyr.col(i) = omega + sim.gyro_truth.b + sim.gyro_thermal.bias_change(T_true) + rng.normal3(o.gyro_noise);
   }
-  rec.sensors[static_cast<int>(Sensor::accelerometer)] = std::move(acc);
-  rec.sensors[static_cast<int>(Sensor::gyroscope)] = std::move(gyr);
+  rec.sensors[Sensor::accelerometer] = std::move(acc);
+  rec.sensors[Sensor::gyroscope] = std::move(gyr);
   return sim;
 }
 

@@ -56,7 +56,7 @@ Status StaticOptions::validate() const {
 std::vector<Eigen::Vector3d> interval_means(const std::vector<StaticInterval>& intervals, Sensor sensor) {
   std::vector<Eigen::Vector3d> means;
   means.reserve(intervals.size());
-  for (const auto& iv : intervals) means.push_back(*iv.mean[static_cast<std::size_t>(sensor)]);
+  for (const auto& iv : intervals) means.push_back(*iv.mean[sensor]);
   return means;
 }
 
@@ -94,12 +94,11 @@ Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOp
   for (Sensor s : detectors) {
     variances.push_back(moving_variance(rec[s], w));
     const auto& var = variances.back();
-    const auto k = static_cast<std::size_t>(s);
-    det.used[k] = true;
-    det.noise_variance[k] = quantile(var, 0.10);
-    det.threshold[k] = options.threshold_factor * det.noise_variance[k];
+    det.used[s] = true;
+    det.noise_variance[s] = quantile(var, 0.10);
+    det.threshold[s] = options.threshold_factor * det.noise_variance[s];
     std::size_t init = 0;
-    while (init < nw && var[init] < det.threshold[k]) ++init;
+    while (init < nw && var[init] < det.threshold[s]) ++init;
     initial_windows = std::min(initial_windows, init);
   }
   const double initial_s = static_cast<double>(initial_windows + w - 1) / rec.rate_hz;
@@ -107,17 +106,17 @@ Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOp
     det.initial = std::make_pair<std::size_t, std::size_t>(0, initial_windows + w - 1);
     det.noise_source = "initial still period";
     for (std::size_t d = 0; d < detectors.size(); ++d) {
-      const auto k = static_cast<std::size_t>(detectors[d]);
+      const Sensor s = detectors[d];
       std::vector<double> head(variances[d].begin(),
                                variances[d].begin() + static_cast<std::ptrdiff_t>(initial_windows));
-      det.noise_variance[k] = quantile(std::move(head), 0.5);
-      det.threshold[k] = options.threshold_factor * det.noise_variance[k];
+      det.noise_variance[s] = quantile(std::move(head), 0.5);
+      det.threshold[s] = options.threshold_factor * det.noise_variance[s];
     }
   } else {
     det.noise_source = "robust estimate (10th percentile of the windowed variance)";
   }
   for (std::size_t d = 0; d < detectors.size(); ++d) {
-    const double thr = det.threshold[static_cast<std::size_t>(detectors[d])];
+    const double thr = det.threshold[detectors[d]];
     for (std::size_t i = 0; i < nw; ++i) {
       if (!(variances[d][i] < thr)) still_window[i] = 0;
     }
@@ -159,7 +158,7 @@ Expected<StaticDetection> detect_static(const io::Recording& rec, const StaticOp
     interval.begin = begin;
     interval.end = end;
     for (Sensor s : kAllSensors) {
-      if (rec.has(s)) interval.mean[static_cast<std::size_t>(s)] = interval_mean(rec[s], begin, end);
+      if (rec.has(s)) interval.mean[s] = interval_mean(rec[s], begin, end);
     }
     det.intervals.push_back(std::move(interval));
   }

@@ -37,13 +37,13 @@ TEST(ThermalCli, CalibrateApplyAndEvaluate) {
   EXPECT_NE(out.find("c0 holds gravity"), std::string::npos) << out;
   auto cal = io::read_calibration(dir.file("cal.json"));
   ASSERT_TRUE(cal) << cal.error().message;
-  ASSERT_TRUE(cal->thermal[static_cast<int>(Sensor::gyroscope)]);
-  EXPECT_FALSE(cal->thermal[static_cast<int>(Sensor::magnetometer)]);
+  ASSERT_TRUE(cal->thermal[Sensor::gyroscope]);
+  EXPECT_FALSE(cal->thermal[Sensor::magnetometer]);
   const auto truth = io::read_calibration(dir.file("truth.json"));
   ASSERT_TRUE(truth) << truth.error().message;
   // The CLI writes what the library fits: the gyroscope's change against the truth, within 6 sigma.
-  const ThermalCalibration& fitted = *cal->thermal[static_cast<int>(Sensor::gyroscope)];
-  const ThermalCalibration& known = *truth->thermal[static_cast<int>(Sensor::gyroscope)];
+  const ThermalCalibration& fitted = *cal->thermal[Sensor::gyroscope];
+  const ThermalCalibration& known = *truth->thermal[Sensor::gyroscope];
   for (double T : {20.0, 30.0, 50.0, 60.0}) {
     const Eigen::Vector3d error = fitted.bias_change(T) - (known.bias_change(T) - known.bias_change(fitted.T_ref));
     EXPECT_LT((error.cwiseAbs().array() / fitted.bias_change_std(T).array()).maxCoeff(), 6.0) << T;
@@ -109,13 +109,13 @@ TEST(ThermalCli, UpdateKeepsTheStaticCalibrationAndApplyRefersToItsTemperature) 
   ASSERT_TRUE(cal);
   ASSERT_TRUE((*cal)[Sensor::gyroscope]);
   EXPECT_EQ((*cal)[Sensor::gyroscope]->temperature, 30.0);
-  ASSERT_TRUE(cal->thermal[static_cast<int>(Sensor::gyroscope)]);
-  EXPECT_FALSE(cal->thermal[static_cast<int>(Sensor::accelerometer)]);
-  EXPECT_EQ(cal->thermal[static_cast<int>(Sensor::gyroscope)]->order, 2);
+  ASSERT_TRUE(cal->thermal[Sensor::gyroscope]);
+  EXPECT_FALSE(cal->thermal[Sensor::accelerometer]);
+  EXPECT_EQ(cal->thermal[Sensor::gyroscope]->order, 2);
   // Applied: the raw reading brought to the static calibration's 30 deg C, then A and b.
   const std::string one = dir.write("one.csv", "t,gx,gy,gz,temp\n0,0.1,0.2,0.3,55\n");
   ASSERT_EQ(run(kTriax + " apply " + dir.file("cal.json") + " " + one + " -o " + dir.file("o.csv"), &out), 0) << out;
-  const ThermalCalibration& t = *cal->thermal[static_cast<int>(Sensor::gyroscope)];
+  const ThermalCalibration& t = *cal->thermal[Sensor::gyroscope];
   const Calibration& g = *(*cal)[Sensor::gyroscope];
   const Eigen::Vector3d expected =
       g.A * (Eigen::Vector3d(0.1, 0.2, 0.3) - (t.bias_change(55) - t.bias_change(30)) - g.b);

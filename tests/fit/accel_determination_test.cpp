@@ -28,15 +28,15 @@ PoseRecording random_poses(std::uint64_t seed, int poses) {
   o.scenario = sim::Scenario::multi_position;
   o.poses = poses;
   o.seed = seed;
-  o.sensors[1] = o.sensors[2] = false;
+  o.sensors[Sensor::gyroscope] = o.sensors[Sensor::magnetometer] = false;
   auto s = sim::simulate(o);
   EXPECT_TRUE(s) << s.error().message;
   PoseRecording p;
   p.rec.path = "poses";
   p.rec.t_ns = s->t_ns;
   p.rec.rate_hz = o.rate_hz;
-  p.rec.sensors[0] = *s->readings[0];
-  p.truth = *s->truth[0];
+  p.rec.sensors[Sensor::accelerometer] = *s->readings[Sensor::accelerometer];
+  p.truth = *s->truth[Sensor::accelerometer];
   p.still = s->still;
   return p;
 }
@@ -97,7 +97,7 @@ TEST(AccelDetermination, ThirtyRandomPosesBecomeDeterminedWhereTheTruthIs) {
 TEST(AccelDetermination, AFaceNeverUpIsNeverDeterminedAndIsNamed) {
   PoseRecording p = random_poses(5, 30);
   // Every sample with -z within 60 deg of up removed: no pose is nearer -z than another axis.
-  const Eigen::Matrix3Xd& a = *p.rec.sensors[0];
+  const Eigen::Matrix3Xd& a = *p.rec.sensors[Sensor::accelerometer];
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < a.cols(); ++i) {
     if (p.truth.apply(a.col(i)).z() > -0.5) keep.push_back(i);
@@ -106,7 +106,7 @@ TEST(AccelDetermination, AFaceNeverUpIsNeverDeterminedAndIsNamed) {
   io::Recording cut;
   cut.path = "cut";
   cut.rate_hz = p.rec.rate_hz;
-  cut.sensors[0] = Eigen::Matrix3Xd(a(Eigen::all, keep));
+  cut.sensors[Sensor::accelerometer] = Eigen::Matrix3Xd(a(Eigen::all, keep));
   for (Eigen::Index i : keep) cut.t_ns.push_back(p.rec.t_ns[static_cast<std::size_t>(i)]);
   auto run = calibrate(cut, Sensor::accelerometer, {});
   auto detection = detect_static(cut, {});

@@ -36,7 +36,7 @@ TEST(AccelNorm, RecoversTheMetricAndBiasFromRandomPoses) {
     const Calibration& cal = run->calibration;
     EXPECT_EQ(cal.method, "norm") << "auto picks norm for arbitrary poses";
     EXPECT_TRUE(cal.stats.converged);
-    const Calibration& truth = *simulation->truth[0];
+    const Calibration& truth = *simulation->truth[Sensor::accelerometer];
     const double tol = 8 * o.accel_noise * std::sqrt(9.0 / static_cast<double>(cal.samples));
     EXPECT_LT(test::metric_error(cal.A, truth.A), 2 * tol) << seed;  // A^T A: two factors of A
     EXPECT_LT((cal.b - truth.b).cwiseAbs().maxCoeff(), tol) << seed;
@@ -103,7 +103,7 @@ TEST(AccelNorm, RefusesTooFewOrCoplanarPoses) {
     iv.end = iv.begin + 50;
     for (int i = 0; i < 50; ++i)
       acc.col(k * 50 + i) = Eigen::Vector3d(std::cos(a), std::sin(a), 0) + rng.normal3(0.002);
-    iv.mean[0] = acc.middleCols(k * 50, 50).rowwise().mean();
+    iv.mean[Sensor::accelerometer] = acc.middleCols(k * 50, 50).rowwise().mean();
     ring.push_back(iv);
   }
   auto planar = fit_accel_norm(acc, ring, {});
@@ -123,7 +123,7 @@ TEST(AccelNorm, ErrorsCoverPoseErrorsTheModelLacks) {
     auto simulation = sim::simulate(random_poses(seed));
     ASSERT_TRUE(simulation);
     sim::Random rng(seed + 500);
-    Eigen::Matrix3Xd& acc = *simulation->readings[0];
+    Eigen::Matrix3Xd& acc = *simulation->readings[Sensor::accelerometer];
     for (const auto& [begin, end] : simulation->still) {
       const Eigen::Vector3d offset = rng.normal3(0.003);
       for (std::size_t i = begin; i < end; ++i) acc.col(static_cast<Eigen::Index>(i)) += offset;
@@ -135,7 +135,7 @@ TEST(AccelNorm, ErrorsCoverPoseErrorsTheModelLacks) {
     ASSERT_TRUE(run) << run.error().message;
     const Calibration& cal = run->calibration;
     ASSERT_TRUE(cal.A_std && cal.b_std);
-    const Calibration& truth = *simulation->truth[0];
+    const Calibration& truth = *simulation->truth[Sensor::accelerometer];
     const Eigen::Matrix3d U = model::upper_cholesky(truth.A.transpose() * truth.A);
     for (int r = 0; r < 3; ++r) {
       z2 += std::pow((cal.b[r] - truth.b[r]) / (*cal.b_std)[r], 2);

@@ -22,11 +22,9 @@ io::Recording slice(const io::Recording& rec, std::size_t begin, std::size_t end
   out.rate_hz = rec.rate_hz;
   out.t_ns.assign(rec.t_ns.begin() + static_cast<std::ptrdiff_t>(begin),
                   rec.t_ns.begin() + static_cast<std::ptrdiff_t>(end));
-  for (std::size_t s = 0; s < 3; ++s) {
-    if (rec.sensors[s]) {
-      out.sensors[s] =
-          rec.sensors[s]->middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin));
-    }
+  for (Sensor s : kAllSensors) {
+    if (rec.has(s))
+      out.sensors[s] = rec[s].middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin));
   }
   return out;
 }

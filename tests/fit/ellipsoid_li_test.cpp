@@ -63,8 +63,8 @@ TEST(Li, WorstCaseReachesTheNoiseFloor) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     auto simulation = sim::simulate(sim::worst_case(sim::Scenario::tumble, seed));
     ASSERT_TRUE(simulation);
-    const Eigen::Matrix3Xd& x = *simulation->readings[2];
-    const Calibration& truth = *simulation->truth[2];
+    const Eigen::Matrix3Xd& x = *simulation->readings[Sensor::magnetometer];
+    const Calibration& truth = *simulation->truth[Sensor::magnetometer];
     auto cal = fit_li(Sensor::magnetometer, x, {});
     ASSERT_TRUE(cal) << cal.error().message;
     const Eigen::Matrix3Xd h = apply(truth, x);

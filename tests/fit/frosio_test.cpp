@@ -14,14 +14,15 @@ TEST(Frosio, ConvergesFromTheIdentityWhenCentred) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     auto simulation = sim::simulate(sim::worst_case(sim::Scenario::tumble, seed));
     ASSERT_TRUE(simulation);
-    const Calibration& truth = *simulation->truth[2];
+    const Calibration& truth = *simulation->truth[Sensor::magnetometer];
     FitOptions o;
     o.reference = truth.reference;
-    auto cal = fit_frosio(Sensor::magnetometer, *simulation->readings[2], o);
+    auto cal = fit_frosio(Sensor::magnetometer, *simulation->readings[Sensor::magnetometer], o);
     ASSERT_TRUE(cal) << cal.error().message;
     EXPECT_TRUE(cal->stats.converged);
     EXPECT_GT(cal->stats.iterations, 1);
-    const double centre_sd = 1.25 * 0.2 * std::sqrt(3.0 / static_cast<double>(simulation->readings[2]->cols()));
+    const double centre_sd =
+        1.25 * 0.2 * std::sqrt(3.0 / static_cast<double>(simulation->readings[Sensor::magnetometer]->cols()));
     EXPECT_LT((cal->b - truth.b).cwiseAbs().maxCoeff(), 6 * centre_sd);
     EXPECT_LT(cal->stats.norm_rms_after, 1.25 * 0.2 / truth.reference) << seed;
   }
@@ -47,9 +48,9 @@ TEST(Frosio, ReportsNonConvergenceInsteadOfGarbage) {
   auto simulation = sim::simulate(sim::worst_case(sim::Scenario::tumble, 1));
   ASSERT_TRUE(simulation);
   FitOptions o;
-  o.reference = simulation->truth[2]->reference;
+  o.reference = simulation->truth[Sensor::magnetometer]->reference;
   o.center = false;
-  auto cal = fit_frosio(Sensor::magnetometer, *simulation->readings[2], o);
+  auto cal = fit_frosio(Sensor::magnetometer, *simulation->readings[Sensor::magnetometer], o);
   ASSERT_FALSE(cal);
   EXPECT_NE(cal.error().message.find("frosio did not converge"), std::string::npos) << cal.error().message;
 }

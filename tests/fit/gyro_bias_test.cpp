@@ -23,7 +23,7 @@ TEST(GyroBias, IsTheStillMeanWithinTheNoise) {
     EXPECT_EQ(cal.method, "bias");
     EXPECT_EQ(cal.A, Eigen::Matrix3d::Identity());
     const double sd = o.gyro_noise / std::sqrt(static_cast<double>(cal.samples));
-    EXPECT_LT((cal.b - simulation->truth[1]->b).cwiseAbs().maxCoeff(), 6 * sd) << seed;
+    EXPECT_LT((cal.b - simulation->truth[Sensor::gyroscope]->b).cwiseAbs().maxCoeff(), 6 * sd) << seed;
     ASSERT_TRUE(cal.b_std);
     EXPECT_NEAR(cal.b_std->mean() / sd, 1.0, 0.1);
   }

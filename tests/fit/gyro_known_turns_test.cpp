@@ -33,7 +33,7 @@ struct SimulatedRun {
 SimulatedRun simulate_run(const sim::SimulationOptions& o) {
   auto s = sim::simulate(o);
   EXPECT_TRUE(s) << s.error().message;
-  return {sim::to_recording(*s), *s->truth[static_cast<int>(Sensor::gyroscope)]};
+  return {sim::to_recording(*s), *s->truth[Sensor::gyroscope]};
 }
 
 // The turns are found without sections: one per axis, of four steps, about the axis that
@@ -165,7 +165,7 @@ TEST(GyroKnownTurns, SectionsThatDoNotFitTheRecordingAreNamed) {
 // revolution reads about y) is refused, named, not fitted.
 TEST(GyroKnownTurns, ATurnNotAboutTheVerticalIsNamed) {
   SimulatedRun run = simulate_run(ferraris(8));
-  auto& w = *run.rec.sensors[static_cast<int>(Sensor::gyroscope)];
+  auto& w = *run.rec.sensors[Sensor::gyroscope];
   w.row(0).swap(w.row(1));
   auto cal = calibrate_gyro_known_turns(run.rec, {});
   ASSERT_FALSE(cal);
@@ -175,7 +175,7 @@ TEST(GyroKnownTurns, ATurnNotAboutTheVerticalIsNamed) {
 
 TEST(GyroKnownTurns, ASaturatedGyroscopeIsRefused) {
   SimulatedRun run = simulate_run(ferraris(4));
-  auto& w = *run.rec.sensors[static_cast<int>(Sensor::gyroscope)];
+  auto& w = *run.rec.sensors[Sensor::gyroscope];
   w = w.cwiseMin(1.0).cwiseMax(-1.0);  // the revolutions peak near 2.4 rad/s
   auto cal = calibrate_gyro_known_turns(run.rec, {});
   ASSERT_FALSE(cal);

@@ -50,7 +50,8 @@ TEST(ImuCalibration, RecoversTheTruthOfAllThreeSensors) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const ImuRun r = run(scenario(seed));
     ASSERT_TRUE(r.cal.magnetometer && r.cal.alignment);
-    const Calibration &ta = *r.sim.truth[0], &tg = *r.sim.truth[1], &tm = *r.sim.truth[2];
+    const Calibration &ta = *r.sim.truth[Sensor::accelerometer], &tg = *r.sim.truth[Sensor::gyroscope],
+                      &tm = *r.sim.truth[Sensor::magnetometer];
     const Calibration &a = r.cal.accelerometer, &g = r.cal.gyroscope, &m = *r.cal.magnetometer;
     EXPECT_GE(r.cal.poses.size(), 36u);
     EXPECT_LE(test::metric_error(a.A, ta.A), 2e-3) << seed;
@@ -77,7 +78,7 @@ struct ImuZ {
   double accel_A = 0, accel_b = 0, gyro_A = 0, gyro_b = 0;
 
   void add(const sim::Simulation& sim, const ImuCalibration& cal) {
-    const Calibration &ta = *sim.truth[0], &tg = *sim.truth[1];
+    const Calibration &ta = *sim.truth[Sensor::accelerometer], &tg = *sim.truth[Sensor::gyroscope];
     const Calibration &a = cal.accelerometer, &g = cal.gyroscope;
     ASSERT_TRUE(a.A_std && a.b_std && g.A_std && g.b_std);
     const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
@@ -161,7 +162,7 @@ TEST(ImuCalibration, ErrorsCoverPoseErrorsTheModelLacks) {
     auto s = sim::simulate(scenario(seed));
     ASSERT_TRUE(s) << s.error().message;
     sim::Random rng(seed);
-    Eigen::Matrix3Xd& acc = *s->readings[0];
+    Eigen::Matrix3Xd& acc = *s->readings[Sensor::accelerometer];
     for (std::size_t k = 1; k < s->still.size(); ++k) {
       const Eigen::Vector3d offset = rng.normal3(0.003);
       for (std::size_t i = s->still[k].first; i < s->still[k].second; ++i)
@@ -252,8 +253,8 @@ TEST(ImuCalibration, RefusesPosesThatDoNotSpan3D) {
     gyr.col(i) = Eigen::Vector3d(w, 0, 0) + rng.normal3(0.002);
     rec.t_ns.push_back(static_cast<std::int64_t>(i) * 10000000);
   }
-  rec.sensors[0] = acc;
-  rec.sensors[1] = gyr;
+  rec.sensors[Sensor::accelerometer] = acc;
+  rec.sensors[Sensor::gyroscope] = gyr;
   auto cal = calibrate_imu(rec, {});
   ASSERT_FALSE(cal);
   EXPECT_NE(cal.error().message.find("plane"), std::string::npos) << cal.error().message;
@@ -270,7 +271,7 @@ io::Recording every_nth(const io::Recording& joint, Sensor sensor, int step) {
     kept.col(i) = x.col(i * step);
     out.t_ns.push_back(joint.t_ns[static_cast<std::size_t>(i * step)]);
   }
-  out.sensors[static_cast<int>(sensor)] = kept;
+  out.sensors[sensor] = kept;
   out.rate_hz = joint.rate_hz / step;
   return out;
 }
@@ -301,7 +302,8 @@ TEST(ImuCalibration, SeparateFilesAtTheirOwnRates) {
       EXPECT_GE(merged->size(), gyr.size() - 3);
       auto cal = calibrate_imu(*merged, {}, &mag);
       ASSERT_TRUE(cal) << cal.error().message;
-      const Calibration &ta = *s->truth[0], &tg = *s->truth[1], &tm = *s->truth[2];
+      const Calibration &ta = *s->truth[Sensor::accelerometer], &tg = *s->truth[Sensor::gyroscope],
+                        &tm = *s->truth[Sensor::magnetometer];
       const Calibration &g = cal->gyroscope, &m = *cal->magnetometer;
       const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
       const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
@@ -332,10 +334,10 @@ TEST(ImuCalibration, SeparateRecordingsMergedByTime) {
   ASSERT_TRUE(s);
   const io::Recording joint = sim::to_recording(*s);
   io::Recording acc = joint, gyr = joint;
-  acc.sensors[1].reset();
-  acc.sensors[2].reset();
-  gyr.sensors[0].reset();
-  gyr.sensors[2].reset();
+  acc.sensors[Sensor::gyroscope].reset();
+  acc.sensors[Sensor::magnetometer].reset();
+  gyr.sensors[Sensor::accelerometer].reset();
+  gyr.sensors[Sensor::magnetometer].reset();
   auto merged = io::merge_by_time(acc, {gyr});
   ASSERT_TRUE(merged) << merged.error().message;
   EXPECT_EQ((merged->operator[](Sensor::gyroscope) - joint[Sensor::gyroscope]).cwiseAbs().maxCoeff(), 0.0);

@@ -23,7 +23,7 @@ TEST(ImuDetermination, TheIssuesScenarioBecomesDeterminedWhereTheTruthIs) {
   o.init_static_s = 30;
   o.gyro_scale = 0.03;
   o.gyro_misalignment = 0.01;
-  o.sensors[2] = false;
+  o.sensors[Sensor::magnetometer] = false;
   auto s = sim::simulate(o);
   ASSERT_TRUE(s) << s.error().message;
   const io::Recording rec = sim::to_recording(*s);
@@ -45,7 +45,7 @@ TEST(ImuDetermination, TheIssuesScenarioBecomesDeterminedWhereTheTruthIs) {
   EXPECT_LE(predicted_rate_error(when->gyroscope), limits.rate_error);
   // In the calibration's frame (the accelerometer's upper-triangular factor of A^T A), four
   // standard errors: beyond that, one in 16000 per parameter.
-  const Calibration &ta = *s->truth[0], &tg = *s->truth[1];
+  const Calibration &ta = *s->truth[Sensor::accelerometer], &tg = *s->truth[Sensor::gyroscope];
   const Calibration &a = when->accelerometer, &g = when->gyroscope;
   ASSERT_TRUE(a.A_std && a.b_std && g.A_std);
   const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);

@@ -21,10 +21,10 @@ struct MagData {
 };
 
 MagData simulate_mag(sim::SimulationOptions o) {
-  o.sensors[0] = o.sensors[1] = false;
+  o.sensors[Sensor::accelerometer] = o.sensors[Sensor::gyroscope] = false;
   auto s = sim::simulate(o);
   EXPECT_TRUE(s) << s.error().message;
-  return {*s->readings[2], *s->truth[2]};
+  return {*s->readings[Sensor::magnetometer], *s->truth[Sensor::magnetometer]};
 }
 
 // The six still poses of the paper joined by the shortest turns (one yaw for all).

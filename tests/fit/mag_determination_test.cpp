@@ -23,10 +23,10 @@ Tumble tumble(std::uint64_t seed, bool upper_half_only) {
   o.scenario = sim::Scenario::tumble;
   o.duration_s = 300;
   o.seed = seed;
-  o.sensors[0] = o.sensors[1] = false;
+  o.sensors[Sensor::accelerometer] = o.sensors[Sensor::gyroscope] = false;
   auto s = sim::simulate(o);
   EXPECT_TRUE(s) << s.error().message;
-  Tumble t{*s->readings[2], *s->truth[2]};
+  Tumble t{*s->readings[Sensor::magnetometer], *s->truth[Sensor::magnetometer]};
   if (!upper_half_only) return t;
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < t.x.cols(); ++i) {

@@ -243,8 +243,8 @@ TEST(MagPlanar, NotForTheImu) {
   ImuOptions o;
   o.magnetometer.planar = true;
   io::Recording rec;
-  rec.sensors[0] = Eigen::Matrix3Xd::Zero(3, 10);
-  rec.sensors[1] = Eigen::Matrix3Xd::Zero(3, 10);
+  rec.sensors[Sensor::accelerometer] = Eigen::Matrix3Xd::Zero(3, 10);
+  rec.sensors[Sensor::gyroscope] = Eigen::Matrix3Xd::Zero(3, 10);
   auto cal = calibrate_imu(rec, o);
   ASSERT_FALSE(cal);
   EXPECT_NE(cal.error().message.find("planar"), std::string::npos) << cal.error().message;

@@ -32,12 +32,13 @@ TEST(Merayo, WorstCaseTumbleIsNearTheNoiseFloor) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     auto simulation = sim::simulate(sim::worst_case(sim::Scenario::tumble, seed));
     ASSERT_TRUE(simulation);
-    auto cal = fit_merayo(Sensor::magnetometer, *simulation->readings[2], {});
+    auto cal = fit_merayo(Sensor::magnetometer, *simulation->readings[Sensor::magnetometer], {});
     ASSERT_TRUE(cal) << cal.error().message;
     // Radial noise 0.2 uT on a 48 uT field, up to 25 % more through the soft iron.
     EXPECT_LT(cal->stats.norm_rms_after, 1.25 * 0.2 / 47.95);
-    const double centre_sd = 1.25 * 0.2 * std::sqrt(3.0 / static_cast<double>(simulation->readings[2]->cols()));
-    EXPECT_LT((cal->b - simulation->truth[2]->b).cwiseAbs().maxCoeff(), 6 * centre_sd) << seed;
+    const double centre_sd =
+        1.25 * 0.2 * std::sqrt(3.0 / static_cast<double>(simulation->readings[Sensor::magnetometer]->cols()));
+    EXPECT_LT((cal->b - simulation->truth[Sensor::magnetometer]->b).cwiseAbs().maxCoeff(), 6 * centre_sd) << seed;
   }
 }
 

@@ -32,7 +32,7 @@ TEST(SixPosition, RecoversTruthWithinTheNoise) {
     ASSERT_TRUE(cal) << cal.error().message;
     const double sd = o.accel_noise / std::sqrt(2.0 * static_cast<double>(n_min));
     const double tol = std::min(6 * sd, 1e-3);
-    const Calibration& truth = *simulation->truth[0];
+    const Calibration& truth = *simulation->truth[Sensor::accelerometer];
     EXPECT_LT((cal->A - truth.A).cwiseAbs().maxCoeff(), tol) << "seed " << seed;
     EXPECT_LT((cal->b - truth.b).cwiseAbs().maxCoeff(), tol) << "seed " << seed;
     ASSERT_TRUE(cal->A_std);

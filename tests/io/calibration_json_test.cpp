@@ -26,8 +26,8 @@ TEST(CalibrationJson, RoundTripsEveryField) {
   EXPECT_NE(text.find("\"convention\": \"x_hat = A (x_m - b)\""), std::string::npos);
   auto back = calibration_from_json(text, "cal.json");
   ASSERT_TRUE(back) << back.error().message;
-  ASSERT_TRUE(back->sensors[2]);
-  EXPECT_FALSE(back->sensors[0]);
+  ASSERT_TRUE(back->sensors[Sensor::magnetometer]);
+  EXPECT_FALSE(back->sensors[Sensor::accelerometer]);
   const Calibration& r = *(*back)[Sensor::magnetometer];
   EXPECT_EQ(r.A, c.A);
   EXPECT_EQ(r.b, c.b);
@@ -119,11 +119,11 @@ TEST(CalibrationJson, RoundTripsAThermalSection) {
   t.samples = 360000;
   t.left_out = 12;
   t.warnings = {"w"};
-  file.thermal[static_cast<int>(Sensor::gyroscope)] = t;
+  file.thermal[Sensor::gyroscope] = t;
   auto back = calibration_from_json(to_json(file), "c.json");
   ASSERT_TRUE(back) << back.error().message;
-  ASSERT_TRUE(back->thermal[static_cast<int>(Sensor::gyroscope)]);
-  const ThermalCalibration& r = *back->thermal[static_cast<int>(Sensor::gyroscope)];
+  ASSERT_TRUE(back->thermal[Sensor::gyroscope]);
+  const ThermalCalibration& r = *back->thermal[Sensor::gyroscope];
   EXPECT_EQ(r.T_ref, t.T_ref);
   EXPECT_EQ(r.T_min, t.T_min);
   EXPECT_EQ(r.T_max, t.T_max);

@@ -57,20 +57,20 @@ TEST(Dataflash, BackendLogHasTheFactsOfItsReadme) {
   EXPECT_EQ(imu0.last_ns, 140'575'610'000);
   EXPECT_TRUE(imu0.temperature);
   const Means m0 = read_means(kLog, imu0);
-  EXPECT_NEAR(m0.mean[0].x(), 0.603044, 6e-7);
-  EXPECT_NEAR(m0.mean[0].y(), 0.868615, 6e-7);
-  EXPECT_NEAR(m0.mean[0].z(), -9.759360, 6e-7);
-  EXPECT_NEAR(m0.mean[1].x(), 0.004689, 6e-7);
-  EXPECT_NEAR(m0.mean[1].z(), -0.000334, 6e-7);
+  EXPECT_NEAR(m0.mean[Sensor::accelerometer].x(), 0.603044, 6e-7);
+  EXPECT_NEAR(m0.mean[Sensor::accelerometer].y(), 0.868615, 6e-7);
+  EXPECT_NEAR(m0.mean[Sensor::accelerometer].z(), -9.759360, 6e-7);
+  EXPECT_NEAR(m0.mean[Sensor::gyroscope].x(), 0.004689, 6e-7);
+  EXPECT_NEAR(m0.mean[Sensor::gyroscope].z(), -0.000334, 6e-7);
   EXPECT_NEAR(m0.temperature, 37.308687, 6e-7);
-  EXPECT_NEAR(read_means(kLog, stream(*c, "IMU[1]")).mean[0].y(), 0.915751, 6e-7);
+  EXPECT_NEAR(read_means(kLog, stream(*c, "IMU[1]")).mean[Sensor::accelerometer].y(), 0.915751, 6e-7);
 
   // MAG logs M (s (raw + OFS)) + motor (here MO = 0): its mean, from the README, taken back.
   for (int i : {0, 1}) {
     const LogStream& mag = stream(*c, "MAG[" + std::to_string(i) + "]");
     EXPECT_EQ(mag.count, 4u);
     EXPECT_EQ(mag.first_ns, 140'286'214'000);
-    EXPECT_EQ(mag.units[2], "mGauss");
+    EXPECT_EQ(mag.units[Sensor::magnetometer], "mGauss");
     const std::string n = i == 0 ? "" : "2";
     Eigen::Vector3d ofs, dia, odi;
     for (int a = 0; a < 3; ++a) {
@@ -81,7 +81,7 @@ TEST(Dataflash, BackendLogHasTheFactsOfItsReadme) {
     }
     const Eigen::Vector3d logged =
         i == 0 ? Eigen::Vector3d(-47.75, -234.75, 453.75) : Eigen::Vector3d(-71.5, -225.75, 446.75);
-    const Eigen::Vector3d raw = read_means(kLog, mag).mean[2];
+    const Eigen::Vector3d raw = read_means(kLog, mag).mean[Sensor::magnetometer];
     EXPECT_LT((correct_field(raw, ofs, dia, odi, 0.0, Eigen::Vector3d::Zero()) - logged).norm(), 1e-9) << i;
   }
   EXPECT_NEAR(parameter(*c, "COMPASS_DIA2_X"), 1.0230, 1e-4);
@@ -166,8 +166,8 @@ TEST(Dataflash, MagIsGivenBackRawWithTheParametersOfItsTime) {
   std::size_t row = 0;
   // Rounding to whole milligauss moves each axis by 0.5 at most; M^-1 / s grows that by < 1.
   auto s = read_dataflash(path, mag, [&](const LogBlock& b) {
-    for (Eigen::Index i = 0; i < b.sensors[2]->cols(); ++i, ++row) {
-      EXPECT_LT((b.sensors[2]->col(i) - raws[row]).cwiseAbs().maxCoeff(), 1.0) << row;
+    for (Eigen::Index i = 0; i < b.sensors[Sensor::magnetometer]->cols(); ++i, ++row) {
+      EXPECT_LT((b.sensors[Sensor::magnetometer]->col(i) - raws[row]).cwiseAbs().maxCoeff(), 1.0) << row;
     }
   });
   ASSERT_TRUE(s) << s.error().message;
@@ -234,11 +234,11 @@ TEST(Dataflash, UnitsAreTheOnesTheLogStates) {
   auto c = inspect_dataflash(dir.write("units.bin", log.bytes()));
   ASSERT_TRUE(c) << c.error().message;
   // km/s/s x 1e-3 (a made-up unit: said as it is, with the prefix).
-  EXPECT_EQ(stream(*c, "ACC[0]").units[0], "mkm/s/s");
+  EXPECT_EQ(stream(*c, "ACC[0]").units[Sensor::accelerometer], "mkm/s/s");
   auto backend = inspect_dataflash(kLog);
   ASSERT_TRUE(backend);
-  EXPECT_EQ(stream(*backend, "MAG[0]").units[2], "mGauss");
-  EXPECT_EQ(stream(*backend, "IMU[0]").units[0], "m/s^2");
+  EXPECT_EQ(stream(*backend, "MAG[0]").units[Sensor::magnetometer], "mGauss");
+  EXPECT_EQ(stream(*backend, "IMU[0]").units[Sensor::accelerometer], "m/s^2");
 }
 
 // The batch sampler (ISBH/ISBD): the README's 576 of 1024 samples (the log is cut), timed from
@@ -259,9 +259,9 @@ TEST(Dataflash, BatchSamplerGivesTheSensorsRateStream) {
   EXPECT_EQ(batch->sensors, std::vector<Sensor>{Sensor::gyroscope});
   EXPECT_EQ(batch->note.rfind("calibrated by ArduPilot", 0), 0u);
   const auto m = read_means(kLog, *batch);
-  EXPECT_NEAR(m.mean[1][0], 0.004281, 6e-7);
-  EXPECT_NEAR(m.mean[1][1], -0.002134, 6e-7);
-  EXPECT_NEAR(m.mean[1][2], -0.000139, 6e-7);
+  EXPECT_NEAR(m.mean[Sensor::gyroscope][0], 0.004281, 6e-7);
+  EXPECT_NEAR(m.mean[Sensor::gyroscope][1], -0.002134, 6e-7);
+  EXPECT_NEAR(m.mean[Sensor::gyroscope][2], -0.000139, 6e-7);
 }
 
 }  // namespace

@@ -23,7 +23,7 @@ inline const LogStream& stream_named(const LogContents& c, const std::string& na
 
 struct Means {
   std::size_t rows = 0;
-  std::array<Eigen::Vector3d, 3> mean{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  PerSensor<Eigen::Vector3d> mean{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double temperature = 0;
   std::int64_t first_ns = 0, last_ns = 0;
 };
@@ -33,7 +33,7 @@ inline Means read_means(const std::string& path, const LogStream& s) {
   auto status = read_log(path, s, [&](const LogBlock& b) {
     if (m.rows == 0) m.first_ns = b.t_ns.front();
     m.last_ns = b.t_ns.back();
-    for (Sensor x : s.sensors) m.mean[static_cast<int>(x)] += b.sensors[static_cast<int>(x)]->rowwise().sum();
+    for (Sensor x : s.sensors) m.mean[x] += b.sensors[x]->rowwise().sum();
     for (double t : b.temperature) m.temperature += t;
     m.rows += b.t_ns.size();
   });
@@ -61,8 +61,7 @@ inline Samples read_samples(const std::string& path, const LogStream& s) {
     for (std::size_t i = 0; i < b.t_ns.size(); ++i) {
       out.t_ns.push_back(b.t_ns[i]);
       for (Sensor x : s.sensors) {
-        for (int k = 0; k < 3; ++k)
-          out.values.push_back((*b.sensors[static_cast<int>(x)])(k, static_cast<Eigen::Index>(i)));
+        for (int k = 0; k < 3; ++k) out.values.push_back((*b.sensors[x])(k, static_cast<Eigen::Index>(i)));
       }
       if (!b.temperature.empty()) out.values.push_back(b.temperature[i]);
     }

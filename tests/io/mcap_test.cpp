@@ -31,7 +31,7 @@ TEST(Mcap, PhidgetsZstdHasTheFactsOfItsReadmeAndTheSamplesOfItsBag) {
   EXPECT_EQ(imu.count, 13964u);
   EXPECT_EQ(imu.first_ns, 1360242236211312933);
   EXPECT_EQ(imu.last_ns, 1360242292450791812);
-  expect_mean(read_means(path, imu).mean[0], {-0.171874, -0.088937, -9.876403});
+  expect_mean(read_means(path, imu).mean[Sensor::accelerometer], {-0.171874, -0.088937, -9.876403});
   const LogStream& mag = stream_named(*c, "/imu/mag");
   EXPECT_EQ(mag.count, 6974u);
   EXPECT_EQ(mag.skipped, 6990u);

@@ -263,8 +263,8 @@ TEST(ParameterExport, ThermalCalibrationReproducedByBothAutopilots) {
     gt.T_min = at.T_min;  // one IMU, one range (ArduPilot's TMIN/TMAX are shared)
     gt.T_max = at.T_max;
     gt.T_ref = std::clamp(gt.T_ref, gt.T_min, gt.T_max);
-    file.thermal[static_cast<int>(Sensor::accelerometer)] = at;
-    file.thermal[static_cast<int>(Sensor::gyroscope)] = gt;
+    file.thermal[Sensor::accelerometer] = at;
+    file.thermal[Sensor::gyroscope] = gt;
     const SensorCorrection accel(file, Sensor::accelerometer), gyro(file, Sensor::gyroscope);
     const auto ap = ardupilot_params(exported(file, ExportTarget::ardupilot));
     const auto px = px4_params(exported(file, ExportTarget::px4));
@@ -296,8 +296,8 @@ TEST(ParameterExport, ThermalCalibrationReproducedByBothAutopilots) {
 TEST(ParameterExport, ThermalCalibrationAlone) {
   sim::Random rng(22);
   CalibrationFile file;
-  file.thermal[static_cast<int>(Sensor::gyroscope)] = thermal(rng, Sensor::gyroscope, 0.005, "rad/s");
-  const ThermalCalibration& t = *file.thermal[static_cast<int>(Sensor::gyroscope)];
+  file.thermal[Sensor::gyroscope] = thermal(rng, Sensor::gyroscope, 0.005, "rad/s");
+  const ThermalCalibration& t = *file.thermal[Sensor::gyroscope];
   const std::string ap_text = exported(file, ExportTarget::ardupilot);
   const auto ap = ardupilot_params(ap_text);
   EXPECT_EQ(ap.count("INS_GYR1_CALTEMP"), 0u) << ap_text;
@@ -314,7 +314,7 @@ TEST(ParameterExport, ThermalCalibrationAlone) {
   EXPECT_NE(ros.find("the thermal calibration has no place here: leaving it out errs by up to"), std::string::npos)
       << ros;
   // No device id: PX4 could not tell which gyroscope the polynomial is for.
-  file.thermal[static_cast<int>(Sensor::gyroscope)]->device_id.reset();
+  file.thermal[Sensor::gyroscope]->device_id.reset();
   auto refused = target_sensors(file, ExportTarget::px4, {});
   ASSERT_FALSE(refused);
   EXPECT_NE(refused.error().message.find("TC_G0_ID"), std::string::npos) << refused.error().message;
@@ -447,14 +447,14 @@ TEST(ParameterExport, RefusalsSayWhy) {
   ASSERT_FALSE(unit);
   EXPECT_TRUE(test::mentions(unit.error(), "ExportOptions::raw_units[accelerometer]")) << unit.error().message;
   ExportOptions options;
-  options.raw_units[0] = "furlongs";
+  options.raw_units[Sensor::accelerometer] = "furlongs";
   auto unknown = target_sensors(file, ExportTarget::px4, options);
   ASSERT_FALSE(unknown);
   EXPECT_EQ(unknown.error().code, ErrorCode::invalid_option);
   EXPECT_EQ(unknown.error().field, "ExportOptions::raw_units[accelerometer]");
   EXPECT_EQ(unknown.error().value, "furlongs");
   EXPECT_EQ(unknown.error().limit.rfind("one of ", 0), 0u) << unknown.error().message;
-  options.raw_units[0] = "m/s^2";
+  options.raw_units[Sensor::accelerometer] = "m/s^2";
   options.instance = 3;
   auto slot = target_sensors(file, ExportTarget::ardupilot, options);
   ASSERT_FALSE(slot);

@@ -80,7 +80,7 @@ TEST(Recording, MergeByTimeInterpolatesATemperatureStream) {
   Recording gyro;
   gyro.path = "gyro";
   gyro.t_ns = {0, 250'000'000, 500'000'000, 750'000'000, 1'000'000'000};
-  gyro.sensors[static_cast<int>(Sensor::gyroscope)] = Eigen::Matrix3Xd::Zero(3, 5);
+  gyro.sensors[Sensor::gyroscope] = Eigen::Matrix3Xd::Zero(3, 5);
   Recording temperature;
   temperature.path = "temp";
   temperature.t_ns = {0, 1'000'000'000};

@@ -35,7 +35,8 @@ TEST(Rosbag2, InorbitBagHasTheFactsOfItsReadme) {
   EXPECT_EQ(mag.first_ns, 1734119100085674077);
   EXPECT_EQ(mag.last_ns, 1734119116085530704);
   const auto m = read_means(path, mag);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.mean[2][k], (Eigen::Vector3d{-0.6725582, -0.7723937, 1.612948})[k], 6e-7);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(m.mean[Sensor::magnetometer][k], (Eigen::Vector3d{-0.6725582, -0.7723937, 1.612948})[k], 6e-7);
   const LogStream& temperature = stream_named(*c, "/my_temperature");
   EXPECT_TRUE(temperature.temperature);
   EXPECT_TRUE(temperature.sensors.empty());

@@ -33,13 +33,13 @@ TEST(Rosbag, PhidgetsBagHasTheFactsOfItsReadme) {
   EXPECT_EQ(imu.last_ns, 1360242292450791812);
   EXPECT_NEAR(imu.rate_hz, 250.0, 0.01);
   const auto m = read_means(path, imu);
-  expect_mean(m.mean[0], {-0.171874, -0.088937, -9.876403});
-  expect_mean(m.mean[1], {0.000917, 0.000147, 0.060192});
+  expect_mean(m.mean[Sensor::accelerometer], {-0.171874, -0.088937, -9.876403});
+  expect_mean(m.mean[Sensor::gyroscope], {0.000917, 0.000147, 0.060192});
   // Every second magnetometer message is NaN: skipped and counted, not fatal.
   const LogStream& mag = stream_named(*c, "/imu/mag");
   EXPECT_EQ(mag.count, 6974u);
   EXPECT_EQ(mag.skipped, 6990u);
-  expect_mean(read_means(path, mag).mean[2], {4.577151e-06, 1.963257e-05, 3.703930e-05}, 1e-5);
+  expect_mean(read_means(path, mag).mean[Sensor::magnetometer], {4.577151e-06, 1.963257e-05, 3.703930e-05}, 1e-5);
 }
 
 TEST(Rosbag, RazorMagnetometerOfUnitVectorsIsRefusedForCalibration) {
@@ -50,11 +50,11 @@ TEST(Rosbag, RazorMagnetometerOfUnitVectorsIsRefusedForCalibration) {
   EXPECT_EQ(imu.count, 2144u);
   EXPECT_EQ(imu.first_ns, 1352907614798383951);
   EXPECT_EQ(imu.last_ns, 1352907645844156026);
-  expect_mean(read_means(path, imu).mean[0], {-1.789007, 3.324044, 4.867078});
+  expect_mean(read_means(path, imu).mean[Sensor::accelerometer], {-1.789007, 3.324044, 4.867078});
   const LogStream& mag = stream_named(*c, "/imu/mag");
-  expect_mean(read_means(path, mag).mean[2], {1.881704e-05, -3.168949e-05, -6.528387e-05}, 1e-5);
+  expect_mean(read_means(path, mag).mean[Sensor::magnetometer], {1.881704e-05, -3.168949e-05, -6.528387e-05}, 1e-5);
   MagCalibrator calibrator(MagCalibratorOptions{});
-  ASSERT_TRUE(read_rosbag(path, mag, [&](const LogBlock& b) { calibrator.add(*b.sensors[2]); }));
+  ASSERT_TRUE(read_rosbag(path, mag, [&](const LogBlock& b) { calibrator.add(*b.sensors[Sensor::magnetometer]); }));
   auto cal = calibrator.finish();
   ASSERT_FALSE(cal);
   EXPECT_NE(cal.error().message.find("every one of the 2144 magnetometer samples has the norm 0.0001"),
@@ -154,7 +154,8 @@ TEST(Rosbag, Lz4UncompressedAndDamagedChunks) {
     } else {
       EXPECT_EQ(n, all) << compression;
       EXPECT_TRUE(c->warnings.empty()) << compression;
-      expect_mean(read_means(path, stream_named(*c, "/imu/data_raw")).mean[0], {-1.789007, 3.324044, 4.867078});
+      expect_mean(read_means(path, stream_named(*c, "/imu/data_raw")).mean[Sensor::accelerometer],
+                  {-1.789007, 3.324044, 4.867078});
     }
   }
 }

@@ -45,25 +45,25 @@ TEST(Ulog, SampleLogSmallHasTheFactsOfItsReadme) {
   const Means m = read_means(path, combined);
   EXPECT_EQ(m.rows, 1298u);
   EXPECT_EQ(m.first_ns, combined.first_ns);
-  expect_mean(m.mean[0], -0.017123, -0.166935, -9.621495);
-  expect_mean(m.mean[1], 0.004458, 0.000312, 0.001010);
+  expect_mean(m.mean[Sensor::accelerometer], -0.017123, -0.166935, -9.621495);
+  expect_mean(m.mean[Sensor::gyroscope], 0.004458, 0.000312, 0.001010);
 
   const LogStream& accel = stream(*c, "sensor_accel[0]");
   EXPECT_EQ(accel.count, 6u);
   EXPECT_EQ(accel.device_id, 2424842u);
   const Means a = read_means(path, accel);
-  expect_mean(a.mean[0], 0.678418, 0.263326, -9.752327);
+  expect_mean(a.mean[Sensor::accelerometer], 0.678418, 0.263326, -9.752327);
   EXPECT_NEAR(a.temperature, 40.1931, 1e-4);
   EXPECT_EQ(stream(*c, "sensor_accel[1]").device_id, 3670050u);
-  expect_mean(read_means(path, stream(*c, "sensor_gyro[2]")).mean[1], -0.006827, -0.019316, -0.002458);
-  expect_mean(read_means(path, stream(*c, "sensor_mag[1]")).mean[2], 0.429426, -0.117675, -0.057350);
+  expect_mean(read_means(path, stream(*c, "sensor_gyro[2]")).mean[Sensor::gyroscope], -0.006827, -0.019316, -0.002458);
+  expect_mean(read_means(path, stream(*c, "sensor_mag[1]")).mean[Sensor::magnetometer], 0.429426, -0.117675, -0.057350);
   EXPECT_EQ(stream(*c, "sensor_mag[2]").count, 0u);  // subscribed, never written
 
   const LogStream& vm = stream(*c, "vehicle_magnetometer[0]");
   EXPECT_EQ(vm.count, 319u);
   EXPECT_EQ(vm.first_ns, 20'310'847'000);
   EXPECT_EQ(vm.last_ns, 26'810'846'000);
-  expect_mean(read_means(path, vm).mean[2], 0.430329, -0.117659, -0.058629);
+  expect_mean(read_means(path, vm).mean[Sensor::magnetometer], 0.430329, -0.117659, -0.058629);
 
   ASSERT_EQ(c->warnings.size(), 1u);
   EXPECT_NE(c->warnings[0].find("dropped data once (30 ms in all)"), std::string::npos) << c->warnings[0];
@@ -86,10 +86,11 @@ TEST(Ulog, RobologsLayoutsAreBuiltFromTheLogsFormats) {
   EXPECT_EQ(combined.first_ns, 3'271'491'000);
   EXPECT_EQ(combined.last_ns, 12'208'525'000);
   const Means m = read_means(path, combined);
-  expect_mean(m.mean[0], -0.456585, 0.204385, -9.746838);
-  expect_mean(m.mean[1], -0.045783, 0.001245, -0.069258);
+  expect_mean(m.mean[Sensor::accelerometer], -0.456585, 0.204385, -9.746838);
+  expect_mean(m.mean[Sensor::gyroscope], -0.045783, 0.001245, -0.069258);
   EXPECT_EQ(stream(*c, "sensor_gyro[1]").device_id, 4325386u);
-  expect_mean(read_means(path, stream(*c, "sensor_accel[1]")).mean[0], -0.388180, 0.397118, -7.593769);
+  expect_mean(read_means(path, stream(*c, "sensor_accel[1]")).mean[Sensor::accelerometer], -0.388180, 0.397118,
+              -7.593769);
   const LogStream& vm1 = stream(*c, "vehicle_magnetometer[1]");
   EXPECT_EQ(vm1.count, 19u);
   EXPECT_EQ(vm1.device_id, 396809u);
@@ -104,7 +105,7 @@ TEST(Ulog, RobologsLayoutsAreBuiltFromTheLogsFormats) {
       },
       vm1.device_id, &why);
   ASSERT_TRUE(correction) << why;
-  const Eigen::Vector3d raw_mean = read_means(path, vm1).mean[2];
+  const Eigen::Vector3d raw_mean = read_means(path, vm1).mean[Sensor::magnetometer];
   const Eigen::Vector3d logged = correction->rotation * (correction->scale * (raw_mean - correction->offset));
   EXPECT_LT((logged - Eigen::Vector3d(-0.098088, 0.295121, 0.377304)).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(c->parameters.size(), 867u);
@@ -269,7 +270,7 @@ TEST(Ulog, AFormatDefinedAgainLeavesTheSubscriptionsLayout) {
   ASSERT_EQ(c->streams.size(), 1u);
   EXPECT_EQ(c->streams[0].count, 4u);
   const Means m = read_means(path, c->streams[0]);
-  expect_mean(m.mean[1], 0.5, -0.25, 2.0);
+  expect_mean(m.mean[Sensor::gyroscope], 0.5, -0.25, 2.0);
 }
 
 }  // namespace
@@ -379,9 +380,9 @@ TEST(Ulog, VehicleMagnetometerIsGivenBackRawWithTheLogsCalibration) {
     EXPECT_EQ(s.note.rfind("logged calibrated by PX4; given back raw with the log's CAL_MAG1_*", 0), 0u) << s.note;
     std::size_t row = 0;
     ASSERT_TRUE(read_ulog(path, s, [&](const LogBlock& b) {
-      for (Eigen::Index i = 0; i < b.sensors[2]->cols(); ++i, ++row) {
+      for (Eigen::Index i = 0; i < b.sensors[Sensor::magnetometer]->cols(); ++i, ++row) {
         // float32 values of about 1 gauss: 1e-6 gauss.
-        EXPECT_LT((b.sensors[2]->col(i) - raws[row]).norm(), 1e-6) << rot << " " << row;
+        EXPECT_LT((b.sensors[Sensor::magnetometer]->col(i) - raws[row]).norm(), 1e-6) << rot << " " << row;
       }
     }));
     EXPECT_EQ(row, 30u);

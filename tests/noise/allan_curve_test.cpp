@@ -58,7 +58,7 @@ AllanCurve loaded(const std::string& path, TimeWindow window = {}) {
     while (begin < end && rec->time_s(begin) < window.start_s) ++begin;
     std::size_t e = begin;
     while (e < end && rec->time_s(e) < window.end_s) ++e;
-    auto& x = *rec->sensors[static_cast<int>(Sensor::gyroscope)];
+    auto& x = *rec->sensors[Sensor::gyroscope];
     x = x.middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(e - begin)).eval();
   }
   auto c = allan_of_recording(*rec, Sensor::gyroscope, {});
@@ -87,7 +87,7 @@ TEST(AllanOptions, SayWhatIsWrongAndAreRefusedBeforeTheWork) {
   EXPECT_EQ(o.validate().error().message, "-1 threads: expected >= 0 (0: every core)");
   io::Recording rec;
   rec.rate_hz = 100;
-  rec.sensors[static_cast<int>(Sensor::gyroscope)] = Eigen::Matrix3Xd::Zero(3, 1000);
+  rec.sensors[Sensor::gyroscope] = Eigen::Matrix3Xd::Zero(3, 1000);
   auto curve = allan_of_recording(rec, Sensor::gyroscope, o);
   ASSERT_FALSE(curve);
   EXPECT_EQ(curve.error().message, "-1 threads: expected >= 0 (0: every core)");

@@ -17,9 +17,9 @@ TEST(Simulator, SameSeedSameRecordingOtherSeedOtherRecording) {
   o.seed = 2;
   auto c = simulate(o);
   ASSERT_TRUE(a && b && c);
-  EXPECT_EQ(*a->readings[0], *b->readings[0]);
-  EXPECT_EQ(*a->readings[2], *b->readings[2]);
-  EXPECT_NE(*a->readings[0], *c->readings[0]);
+  EXPECT_EQ(*a->readings[Sensor::accelerometer], *b->readings[Sensor::accelerometer]);
+  EXPECT_EQ(*a->readings[Sensor::magnetometer], *b->readings[Sensor::magnetometer]);
+  EXPECT_NE(*a->readings[Sensor::accelerometer], *c->readings[Sensor::accelerometer]);
 }
 
 // A known draw pins the generator: any change to it changes every test's data.
@@ -36,15 +36,15 @@ TEST(Simulator, TruthInvertsTheSensorModel) {
     o.gravity = 9.80665;
     auto sim = simulate(o);
     ASSERT_TRUE(sim) << sim.error().message;
-    EXPECT_LT(norm_rms(*sim->readings[2], *sim->truth[2]), 1e-12);
+    EXPECT_LT(norm_rms(*sim->readings[Sensor::magnetometer], *sim->truth[Sensor::magnetometer]), 1e-12);
     // At rest the accelerometer reads g exactly.
     for (auto [begin, end] : sim->still) {
-      const Eigen::Matrix3Xd a =
-          sim->readings[0]->middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin));
-      EXPECT_LT(norm_rms(a, *sim->truth[0]), 1e-12);
-      const Eigen::Matrix3Xd w =
-          apply(*sim->truth[1],
-                sim->readings[1]->middleCols(static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)));
+      const Eigen::Matrix3Xd a = sim->readings[Sensor::accelerometer]->middleCols(
+          static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin));
+      EXPECT_LT(norm_rms(a, *sim->truth[Sensor::accelerometer]), 1e-12);
+      const Eigen::Matrix3Xd w = apply(*sim->truth[Sensor::gyroscope],
+                                       sim->readings[Sensor::gyroscope]->middleCols(
+                                           static_cast<Eigen::Index>(begin), static_cast<Eigen::Index>(end - begin)));
       EXPECT_LT(w.cwiseAbs().maxCoeff(), 1e-12);
     }
   }

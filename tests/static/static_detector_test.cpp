@@ -58,7 +58,8 @@ TEST(StaticDetector, AccelerometerIntervalsReadTheTruePoses) {
       EXPECT_GT(overlap, (end - begin) * 7 / 10) << "seed " << seed << " pose " << k;
       const Eigen::Vector3d truth = interval_mean(rec[Sensor::accelerometer], begin, end);
       const double sd = o.accel_noise / std::sqrt(static_cast<double>(found.size()));
-      EXPECT_LT((*found.mean[0] - truth).cwiseAbs().maxCoeff(), 6 * sd) << "seed " << seed << " pose " << k;
+      EXPECT_LT((*found.mean[Sensor::accelerometer] - truth).cwiseAbs().maxCoeff(), 6 * sd)
+          << "seed " << seed << " pose " << k;
     }
   }
 }
@@ -77,7 +78,7 @@ TEST(StaticDetector, UsesAnInitialStillPeriodForTheNoiseLevel) {
   EXPECT_EQ(det->noise_source, "initial still period");
   // Accelerometer noise variance summed over axes: 3 sigma^2 (A near I).
   const double expected = 3 * o.accel_noise * o.accel_noise;
-  EXPECT_NEAR(det->noise_variance[0] / expected, 1.0, 0.15);
+  EXPECT_NEAR(det->noise_variance[Sensor::accelerometer] / expected, 1.0, 0.15);
   EXPECT_EQ(det->intervals.size(), 10u);
 }
 
@@ -97,7 +98,7 @@ TEST(StaticDetector, MinStaticDropsShortPoses) {
 TEST(StaticDetector, NeedsARate) {
   io::Recording rec;
   rec.path = "r.csv";
-  rec.sensors[0] = Eigen::Matrix3Xd::Zero(3, 100);
+  rec.sensors[Sensor::accelerometer] = Eigen::Matrix3Xd::Zero(3, 100);
   const Error e = detect_static(rec, {}).error();
   EXPECT_EQ(e.message.rfind("r.csv: no time column and no sample rate: give ", 0), 0u) << e.message;
   EXPECT_TRUE(test::mentions(e, "LoadOptions::rate_hz", "HZ")) << e.message;

@@ -228,8 +228,7 @@ std::optional<json> allan_json(const io::Recording& rec, const StaticDetection& 
   part.path = rec.path;
   part.rate_hz = rec.rate_hz;
   const auto n = static_cast<Eigen::Index>(longest.size());
-  part.sensors[static_cast<int>(Sensor::gyroscope)] =
-      rec[Sensor::gyroscope].middleCols(static_cast<Eigen::Index>(longest.begin), n);
+  part.sensors[Sensor::gyroscope] = rec[Sensor::gyroscope].middleCols(static_cast<Eigen::Index>(longest.begin), n);
   auto curve = allan_of_recording(part, Sensor::gyroscope, {});
   if (!curve || curve->tau.size() < 3) return std::nullopt;
   json adev, model;
@@ -369,7 +368,7 @@ json report_data(const ReportInput& in) {
     if (!source(s).has(s)) continue;
     const Eigen::Matrix3Xd& x = source(s)[s];
     const auto& cal = in.calibrations[s];
-    summary.push_back(summary_of(s, cal ? &*cal : nullptr, in.failures[static_cast<std::size_t>(s)]));
+    summary.push_back(summary_of(s, cal ? &*cal : nullptr, in.failures[s]));
     if (!cal) {
       // No calibration: the raw cloud still shows what went wrong.
       if (s != Sensor::gyroscope) {
@@ -418,7 +417,7 @@ json report_data(const ReportInput& in) {
   // The thermal calibrations, where the recording has the temperatures to show them against.
   json thermal = json::object();
   for (Sensor s : kAllSensors) {
-    const auto& t = in.calibrations.thermal[static_cast<int>(s)];
+    const auto& t = in.calibrations.thermal[s];
     const io::Recording& r = source(s);
     if (!t || !r.has(s) || r.temperature.size() != r.size()) continue;
     std::vector<StaticInterval> still = detection && &r == &rec ? detection->intervals : std::vector<StaticInterval>{};

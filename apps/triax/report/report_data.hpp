@@ -19,7 +19,7 @@ struct ReportInput {
   const io::Recording* recording = nullptr;
   const io::Recording* magnetometer = nullptr;  // recorded apart, at its own rate; else in `recording`
   io::CalibrationFile calibrations;             // the sensors to show; a missing one is calibrated here
-  std::array<std::string, 3> failures;          // why a sensor could not be calibrated, by Sensor
+  PerSensor<std::string> failures;              // why a sensor could not be calibrated
   StaticOptions still;
   std::size_t max_points = 10000;
   std::string command;  // the exact command line

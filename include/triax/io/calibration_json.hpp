@@ -16,6 +16,7 @@
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/per_sensor.hpp"
 #include "triax/core/thermal.hpp"
 
 namespace triax::io {
@@ -38,11 +39,11 @@ struct ImuSummary {
 };
 
 struct CalibrationFile {
-  std::array<std::optional<Calibration>, 3> sensors;         // indexed by Sensor
-  std::array<std::optional<ThermalCalibration>, 3> thermal;  // "thermal": { "gyroscope": ... }
+  PerSensor<std::optional<Calibration>> sensors;
+  PerSensor<std::optional<ThermalCalibration>> thermal;  // "thermal": { "gyroscope": ... }
   std::optional<ImuSummary> imu;
-  std::optional<Calibration>& operator[](Sensor s) { return sensors[static_cast<int>(s)]; }
-  const std::optional<Calibration>& operator[](Sensor s) const { return sensors[static_cast<int>(s)]; }
+  std::optional<Calibration>& operator[](Sensor s) { return sensors[s]; }
+  const std::optional<Calibration>& operator[](Sensor s) const { return sensors[s]; }
 };
 
 std::string to_json(const CalibrationFile& file, int indent = 2);

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "triax/core/error.hpp"
-#include "triax/core/sensor.hpp"
+#include "triax/core/per_sensor.hpp"
 
 namespace triax::io {
 
@@ -23,8 +23,8 @@ struct LogStream {
   std::string topic;  // the name without the instance
   int instance = 0;
   std::vector<Sensor> sensors;
-  std::array<std::string, 3> units;  // per Sensor, in the log's terms after conversion
-  bool temperature = false;          // a temperature field beside the samples
+  PerSensor<std::string> units;  // in the log's terms after conversion
+  bool temperature = false;      // a temperature field beside the samples
   std::optional<std::uint32_t> device_id;
   std::size_t count = 0;      // samples with finite values
   std::size_t skipped = 0;    // samples left out: a value not finite, a stamp not advancing
@@ -54,7 +54,7 @@ struct LogContents {
 // column per sample), the temperature when it has one (NaN where a row lacks it).
 struct LogBlock {
   std::span<const std::int64_t> t_ns;
-  std::array<const Eigen::Matrix3Xd*, 3> sensors{};  // per Sensor, null when absent
+  PerSensor<const Eigen::Matrix3Xd*> sensors;  // null when absent
   std::span<const double> temperature;
 };
 using LogSink = std::function<void(const LogBlock& block)>;

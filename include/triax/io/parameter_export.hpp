@@ -31,7 +31,7 @@ struct ExportOptions {
   int instance = 0;  // the autopilot's sensor slot (ArduPilot 0-2, PX4 0-3)
   // The unit of each sensor's raw readings x_m, where the calibration does not record it
   // (an empty string: the calibration's input_unit).
-  std::array<std::string, 3> raw_units;
+  PerSensor<std::string> raw_units;
   std::string rostopic = "/imu0";  // Kalibr
   double update_rate_hz = 0;       // Kalibr; 0: not known
 

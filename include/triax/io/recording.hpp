@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "triax/core/expected.hpp"
-#include "triax/core/sensor.hpp"
+#include "triax/core/per_sensor.hpp"
 #include "triax/io/median_step.hpp"
 #include "triax/io/text_table.hpp"
 
@@ -21,10 +21,10 @@ namespace triax::io {
 struct ColumnMap {
   std::optional<int> time;
   std::optional<int> temperature;
-  std::array<std::optional<std::array<int, 3>>, 3> sensors;  // indexed by Sensor
+  PerSensor<std::optional<std::array<int, 3>>> sensors;
 
-  std::optional<std::array<int, 3>>& operator[](Sensor s) { return sensors[static_cast<int>(s)]; }
-  const std::optional<std::array<int, 3>>& operator[](Sensor s) const { return sensors[static_cast<int>(s)]; }
+  std::optional<std::array<int, 3>>& operator[](Sensor s) { return sensors[s]; }
+  const std::optional<std::array<int, 3>>& operator[](Sensor s) const { return sensors[s]; }
 };
 
 // Finds columns by header name, case-insensitively and ignoring '_', '.', '-' and a
@@ -41,15 +41,15 @@ std::optional<TimeUnit> time_unit_from_string(std::string_view name);
 
 struct Recording {
   std::string path;
-  std::vector<std::int64_t> t_ns;                          // empty without a time column
-  double rate_hz = 0.0;                                    // from the timestamps, or given; 0: unknown
-  std::array<std::optional<Eigen::Matrix3Xd>, 3> sensors;  // one column per sample
-  std::vector<double> temperature;                         // per sample, deg C (a log's); else empty
+  std::vector<std::int64_t> t_ns;                      // empty without a time column
+  double rate_hz = 0.0;                                // from the timestamps, or given; 0: unknown
+  PerSensor<std::optional<Eigen::Matrix3Xd>> sensors;  // one column per sample
+  std::vector<double> temperature;                     // per sample, deg C (a log's); else empty
 
   std::size_t size() const;
-  bool has(Sensor s) const { return sensors[static_cast<int>(s)].has_value(); }
-  const Eigen::Matrix3Xd& operator[](Sensor s) const { return *sensors[static_cast<int>(s)]; }
-  Eigen::Matrix3Xd& operator[](Sensor s) { return *sensors[static_cast<int>(s)]; }
+  bool has(Sensor s) const { return sensors[s].has_value(); }
+  const Eigen::Matrix3Xd& operator[](Sensor s) const { return *sensors[s]; }
+  Eigen::Matrix3Xd& operator[](Sensor s) { return *sensors[s]; }
   // Seconds since the first sample, from timestamps or the rate.
   double time_s(std::size_t i) const;
 };

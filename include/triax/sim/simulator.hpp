@@ -16,6 +16,7 @@
 
 #include "triax/core/calibration.hpp"
 #include "triax/core/expected.hpp"
+#include "triax/core/per_sensor.hpp"
 
 namespace triax::sim {
 
@@ -57,7 +58,7 @@ struct SimulationOptions {
   double gyro_bias = 0.02;  // rad/s
   double hard_iron = 30.0;  // uT, length of the offset
   double soft_iron = 0.10;  // relative semi-axis deviations, uniform in +-
-  bool sensors[3] = {true, true, true};
+  PerSensor<bool> sensors{true, true, true};
   // ferraris: the revolutions' sense (+1: counterclockwise seen from above, the gyroscope's
   // axis reading positive), their steps, and how far each ends from its start (standard
   // deviation, degrees: a device brought back by eye against an edge).
@@ -71,8 +72,8 @@ struct SimulationOptions {
 
 struct Simulation {
   std::vector<std::int64_t> t_ns;
-  std::array<std::optional<Eigen::Matrix3Xd>, 3> readings;  // indexed by Sensor
-  std::array<std::optional<Calibration>, 3> truth;
+  PerSensor<std::optional<Eigen::Matrix3Xd>> readings;
+  PerSensor<std::optional<Calibration>> truth;
   std::vector<std::pair<std::size_t, std::size_t>> still;  // [begin, end) sample ranges
 };
 

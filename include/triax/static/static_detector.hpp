@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "triax/core/expected.hpp"
+#include "triax/core/per_sensor.hpp"
 #include "triax/io/recording.hpp"
 
 namespace triax {
@@ -40,9 +41,9 @@ struct StaticOptions {
 };
 
 struct StaticInterval {
-  std::size_t begin = 0;                               // first sample
-  std::size_t end = 0;                                 // one past the last sample
-  std::array<std::optional<Eigen::Vector3d>, 3> mean;  // per sensor present, indexed by Sensor
+  std::size_t begin = 0;                           // first sample
+  std::size_t end = 0;                             // one past the last sample
+  PerSensor<std::optional<Eigen::Vector3d>> mean;  // per sensor present
 
   std::size_t size() const { return end - begin; }
 };
@@ -52,9 +53,9 @@ struct StaticDetection {
   std::size_t window = 0;  // samples
   // Per detecting sensor (accelerometer, gyroscope): noise variance and threshold,
   // in squared file units summed over axes.
-  std::array<double, 3> noise_variance{};
-  std::array<double, 3> threshold{};
-  std::array<bool, 3> used{};
+  PerSensor<double> noise_variance;
+  PerSensor<double> threshold;
+  PerSensor<bool> used;
   // The initial still period that set the noise level, if there was one.
   std::optional<std::pair<std::size_t, std::size_t>> initial;
   std::string noise_source;  // "initial still period" or "robust estimate"
