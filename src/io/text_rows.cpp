@@ -166,7 +166,7 @@ LineOutcome TextRowReader::take_row(std::string_view line) {
   }
   for (std::size_t k = 0; k < sensors_.size(); ++k) {
     const std::size_t at = first + 3 * k;
-    row_[static_cast<int>(sensors_[k])] = Eigen::Vector3d(values[at], values[at + 1], values[at + 2]);
+    row_[sensors_[k]] = Eigen::Vector3d(values[at], values[at + 1], values[at + 2]);
   }
   ++rows_;
   reason_ = Error{};

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "triax/core/sensor.hpp"
+#include "triax/core/per_sensor.hpp"
 #include "triax/io/recording.hpp"
 #include "triax/io/text_table.hpp"
 
@@ -57,8 +57,8 @@ class TextRowReader {
 
   bool has_format() const { return columns_.has_value(); }
   const TextFormat& format() const { return format_; }
-  const Eigen::Vector3d& row() const { return row_[static_cast<int>(options_.sensor)]; }
-  const Eigen::Vector3d& row(Sensor s) const { return row_[static_cast<int>(s)]; }
+  const Eigen::Vector3d& row() const { return row_[options_.sensor]; }
+  const Eigen::Vector3d& row(Sensor s) const { return row_[s]; }
   // The row's time, in the stream's unit (with TextRowOptions::time, where the format has a
   // time column).
   bool has_time() const { return time_column_ >= 0; }
@@ -99,7 +99,7 @@ class TextRowReader {
     Error reason;
   };
   std::optional<RejectedHeader> rejected_;
-  std::array<Eigen::Vector3d, 3> row_{};  // indexed by Sensor
+  PerSensor<Eigen::Vector3d> row_;
   double time_ = 0.0;
   std::optional<double> last_time_;  // of the last row taken
   std::vector<std::string_view> row_fields_;
