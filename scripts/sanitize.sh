@@ -21,4 +21,5 @@ statistical="ImuCalibration.StandardErrorsAreHonest|ImuCalibration.ErrorsCoverPo
 statistical+="|NoiseFit.RecoveredCoefficientsLieInTheirOwnIntervals|NoiseFit.WhiteNoiseHoldsBeyondTheSensorsFilter"
 statistical+="|MagCalibrator.FullSphereNoWorseThanLi|ThermalFit.StandardErrorsAreHonest|ThermalFit.ALineIsSeldomMistakenForMore"
 statistical+="|MagDetermination.ATumbleOverEveryOrientationBecomesDetermined"
+statistical+="|ImuCalibration.SeparateFilesAtTheirOwnRatesKeepHonestErrors|ImuCalibration.RevolutionsOfAKnownAngleKeepHonestErrors"
 ctest --test-dir build-sanitize --output-on-failure -j2 -E "browser_|python_tests|$statistical"

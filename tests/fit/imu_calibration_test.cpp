@@ -119,16 +119,37 @@ TEST(ImuCalibration, StandardErrorsAreHonest) {
 // on every seed, the errors still honest over 10 seeds (RMS z 0.83 for A, 1.06 for b), and
 // the scale no worse determined (slightly better, 1.53e-4 against 1.61e-4: a degree of end
 // error in 360 weighs little beside 29 pose turns).
+sim::SimulationOptions ferraris_scenario(std::uint64_t seed) {
+  sim::SimulationOptions o = scenario(seed);
+  o.scenario = sim::Scenario::ferraris;
+  o.poses = 24;
+  o.ferraris_end_error_deg = 1.0;
+  return o;
+}
+
+// One recording: the three revolutions are found and fitted beside the turns between poses.
 TEST(ImuCalibration, RevolutionsOfAKnownAngleJoinThePoseTurns) {
+  auto s = sim::simulate(ferraris_scenario(301));
+  ASSERT_TRUE(s) << s.error().message;
+  ImuOptions options;
+  options.turn_angle_deg = 360.0;
+  auto both = calibrate_imu(sim::to_recording(*s), options);
+  ASSERT_TRUE(both) << both.error().message;
+  ASSERT_EQ(both->gyroscope.options.count("known_turns"), 1u);
+  EXPECT_EQ(both->gyroscope.options.at("known_turns"), "3");
+  auto poses_only = calibrate_imu(sim::to_recording(*s), {});
+  ASSERT_TRUE(poses_only) << poses_only.error().message;
+  EXPECT_EQ(poses_only->gyroscope.options.count("known_turns"), 0u);
+}
+
+// Over 10 seeds the errors with the revolutions stay honest, and smaller than the poses'
+// alone.
+TEST(ImuCalibration, RevolutionsOfAKnownAngleKeepHonestErrors) {
   ImuZ with, without;
   const int seeds = 10;
   double scale_std_with = 0, scale_std_without = 0;
   for (std::uint64_t seed = 301; seed < 301 + static_cast<std::uint64_t>(seeds); ++seed) {
-    sim::SimulationOptions o = scenario(seed);
-    o.scenario = sim::Scenario::ferraris;
-    o.poses = 24;
-    o.ferraris_end_error_deg = 1.0;
-    auto s = sim::simulate(o);
+    auto s = sim::simulate(ferraris_scenario(seed));
     ASSERT_TRUE(s) << s.error().message;
     ImuOptions options;
     options.turn_angle_deg = 360.0;
@@ -277,33 +298,63 @@ io::Recording every_nth(const io::Recording& joint, Sensor sensor, int step) {
 }
 
 // Each sensor in a file of its own at its own rate, the gyroscope slower or faster than the
-// accelerometer (magnetometer 20 Hz): the gyroscope and the magnetometer keep their own
-// samples, so the standard errors stay honest (the magnetometer interpolated at a 50 Hz
+// accelerometer (magnetometer 20 Hz), as every_nth makes them from one 200 Hz simulation.
+struct SeparateFiles {
+  sim::Simulation sim;
+  io::Recording acc, gyr, mag;
+};
+SeparateFiles separate_files(std::uint64_t seed, int acc_step, int gyr_step) {
+  auto o = scenario(seed);
+  o.rate_hz = 200;
+  auto s = sim::simulate(o);
+  EXPECT_TRUE(s) << s.error().message;
+  const io::Recording joint = sim::to_recording(*s);
+  return {*s, every_nth(joint, Sensor::accelerometer, acc_step), every_nth(joint, Sensor::gyroscope, gyr_step),
+          every_nth(joint, Sensor::magnetometer, 10)};
+}
+
+// The files merge on the gyroscope's time base, cut to where both recorded, and calibrate;
+// a magnetometer in the merged file as well as apart is refused, not fitted twice.
+TEST(ImuCalibration, SeparateFilesAtTheirOwnRates) {
+  for (const auto& [acc_step, gyr_step] : {std::pair{4, 1}, std::pair{1, 4}}) {
+    const SeparateFiles f = separate_files(301, acc_step, gyr_step);
+    auto merged = io::merge_imu(f.acc, f.gyr);
+    ASSERT_TRUE(merged);
+    EXPECT_EQ(merged->path, "accelerometer.csv + gyroscope.csv");
+    EXPECT_EQ(merged->t_ns[1] - merged->t_ns[0], f.gyr.t_ns[1] - f.gyr.t_ns[0]);
+    EXPECT_GE(merged->size(), f.gyr.size() - 3);
+    auto cal = calibrate_imu(*merged, {}, &f.mag);
+    ASSERT_TRUE(cal) << cal.error().message;
+    ASSERT_TRUE(cal->magnetometer);
+    EXPECT_TRUE(cal->magnetometer->b_std && cal->gyroscope.A_std && cal->gyroscope.b_std);
+  }
+  auto s = sim::simulate(scenario(7));
+  ASSERT_TRUE(s);
+  const io::Recording joint = sim::to_recording(*s);
+  const io::Recording mag = every_nth(joint, Sensor::magnetometer, 1);
+  auto twice = calibrate_imu(joint, {}, &mag);
+  ASSERT_FALSE(twice);
+  EXPECT_NE(twice.error().message.find("as well"), std::string::npos) << twice.error().message;
+}
+
+// The gyroscope and the magnetometer of separate files keep their own samples, so the
+// standard errors stay honest over 20 seeds (the magnetometer interpolated at a 50 Hz
 // accelerometer's stamps had offset errors of 2.0 standard errors; a 50 Hz gyroscope
 // interpolated at 200 Hz would understate its bias's).
-TEST(ImuCalibration, SeparateFilesAtTheirOwnRates) {
+TEST(ImuCalibration, SeparateFilesAtTheirOwnRatesKeepHonestErrors) {
   for (const auto& [acc_step, gyr_step] : {std::pair{4, 1}, std::pair{1, 4}}) {
     double zm = 0, zg = 0, zgb = 0;
     const int seeds = 20;
     for (std::uint64_t seed = 301; seed < 301 + static_cast<std::uint64_t>(seeds); ++seed) {
-      auto o = scenario(seed);
-      o.rate_hz = 200;
-      auto s = sim::simulate(o);
-      ASSERT_TRUE(s);
-      const io::Recording joint = sim::to_recording(*s);
-      const io::Recording acc = every_nth(joint, Sensor::accelerometer, acc_step),
-                          gyr = every_nth(joint, Sensor::gyroscope, gyr_step),
-                          mag = every_nth(joint, Sensor::magnetometer, 10);
-      auto merged = io::merge_imu(acc, gyr);
+      const SeparateFiles f = separate_files(seed, acc_step, gyr_step);
+      auto merged = io::merge_imu(f.acc, f.gyr);
       ASSERT_TRUE(merged);
-      EXPECT_EQ(merged->path, "accelerometer.csv + gyroscope.csv");
-      // On the gyroscope's time base, cut to where the accelerometer recorded too.
-      EXPECT_EQ(merged->t_ns[1] - merged->t_ns[0], gyr.t_ns[1] - gyr.t_ns[0]);
-      EXPECT_GE(merged->size(), gyr.size() - 3);
-      auto cal = calibrate_imu(*merged, {}, &mag);
+      EXPECT_EQ(merged->t_ns[1] - merged->t_ns[0], f.gyr.t_ns[1] - f.gyr.t_ns[0]);
+      EXPECT_GE(merged->size(), f.gyr.size() - 3);
+      auto cal = calibrate_imu(*merged, {}, &f.mag);
       ASSERT_TRUE(cal) << cal.error().message;
-      const Calibration &ta = *s->truth[Sensor::accelerometer], &tg = *s->truth[Sensor::gyroscope],
-                        &tm = *s->truth[Sensor::magnetometer];
+      const Calibration &ta = *f.sim.truth[Sensor::accelerometer], &tg = *f.sim.truth[Sensor::gyroscope],
+                        &tm = *f.sim.truth[Sensor::magnetometer];
       const Calibration &g = cal->gyroscope, &m = *cal->magnetometer;
       const Eigen::Matrix3d U = model::upper_cholesky(ta.A.transpose() * ta.A);
       const Eigen::Matrix3d G = U * ta.A.inverse() * tg.A;
@@ -319,14 +370,6 @@ TEST(ImuCalibration, SeparateFilesAtTheirOwnRates) {
       EXPECT_LT(rms, 1.5) << name << ", accelerometer every " << acc_step << ", gyroscope every " << gyr_step;
     }
   }
-  // The magnetometer in the merged file as well as apart: refused, not fitted twice.
-  auto s = sim::simulate(scenario(7));
-  ASSERT_TRUE(s);
-  const io::Recording joint = sim::to_recording(*s);
-  const io::Recording mag = every_nth(joint, Sensor::magnetometer, 1);
-  auto twice = calibrate_imu(joint, {}, &mag);
-  ASSERT_FALSE(twice);
-  EXPECT_NE(twice.error().message.find("as well"), std::string::npos) << twice.error().message;
 }
 
 TEST(ImuCalibration, SeparateRecordingsMergedByTime) {
