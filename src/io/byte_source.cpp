@@ -1,6 +1,7 @@
 #include "byte_source.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,6 +10,21 @@
 namespace triax::io::detail {
 namespace {
 constexpr std::size_t kBuffer = std::size_t{1} << 20;
+}
+
+Status require_regular_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return Ok{};
+  const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                     : S_ISFIFO(st.st_mode) ? "a pipe"
+                     : S_ISSOCK(st.st_mode) ? "a socket"
+                     : S_ISCHR(st.st_mode)  ? "a character device"
+                     : S_ISBLK(st.st_mode)  ? "a block device"
+                                            : "not a regular file";
+  return Error{fmt::format("{}: {}, where a file was expected: a recording is read more than once (its format, then "
+                           "its rows in blocks), which a stream cannot be; save it to a file first",
+                           path, what),
+               ErrorCode::bad_input};
 }
 
 Expected<ByteSource> ByteSource::open(const std::string& path) {

@@ -17,6 +17,11 @@
 
 namespace triax::io::detail {
 
+// Ok for a regular file, and for a path that cannot be stat'ed (its open then says why); an
+// error naming what it is for a pipe, a device, a socket or a directory: a recording is read
+// more than once (its format, then its rows in blocks), which a stream cannot be.
+Status require_regular_file(const std::string& path);
+
 class ByteSource {
  public:
   static Expected<ByteSource> open(const std::string& path);
@@ -46,9 +51,11 @@ class ByteSource {
   std::size_t begin_ = 0, end_ = 0;  // the buffered bytes not yet handed out
 };
 
-// Whether the file's first bytes are `magic` (false when it cannot be read).
+// Whether the file's first bytes are `magic` (false when it cannot be read, or is no regular file).
 template <std::size_t N>
 bool file_starts_with(const std::string& path, const std::array<std::uint8_t, N>& magic) {
+  // A pipe is not opened: that would wait for its writer, and take the bytes it gives.
+  if (!require_regular_file(path)) return false;
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return false;
   std::array<std::uint8_t, N> head{};

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "byte_source.hpp"
 #include "triax/io/dataflash.hpp"
 #include "triax/io/mcap.hpp"
 #include "triax/io/rosbag.hpp"
@@ -37,6 +38,7 @@ Expected<LogContents> inspect_log(const std::string& path, const ProgressCallbac
     case LogFormat::none:
       break;
   }
+  if (auto file = detail::require_regular_file(path); !file) return file.error();
   return Error{fmt::format("{}: not a log triax reads ({})", path, kLogFormats)};
 }
 

@@ -14,6 +14,8 @@
 #include <limits>
 #include <memory>
 
+#include "byte_source.hpp"
+
 namespace triax::io {
 namespace {
 
@@ -34,6 +36,7 @@ std::string dict_value(const std::string& dict, const std::string& key) {
 bool is_npy_path(const std::string& path) { return path.size() > 4 && path.compare(path.size() - 4, 4, ".npy") == 0; }
 
 Expected<NpyHeader> inspect_npy(const std::string& path) {
+  if (auto file = detail::require_regular_file(path); !file) return file.error();
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{fmt::format("{}: cannot open: {}", path, std::strerror(errno))};
   char magic[8] = {};

@@ -17,6 +17,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "byte_source.hpp"
 #include "file_blocks.hpp"
 #include "huge_pages.hpp"
 #include "line_fields.hpp"
@@ -453,6 +454,7 @@ Expected<FilePtr> open_file(const std::string& path) {
 }  // namespace
 
 Expected<TextFormat> inspect_text(const std::string& path, std::size_t skip_lines) {
+  if (auto file = detail::require_regular_file(path); !file) return file.error();
   auto file = open_file(path);
   if (!file) return file.error();
   std::ifstream in(path, std::ios::binary);

@@ -45,6 +45,23 @@ TEST(HostileInput, NpyHeadersThatLie) {
   expect_refused(kTriax + " compare " + kFuzz + "F01_npy_shape_digits.npy --sensor mag", {"a .npy array, where text"});
 }
 
+// A pipe, a directory or a device where a recording is read: said what it is, at once (a pipe
+// is not opened, so no writer is waited for); the readers read a file more than once.
+TEST(HostileInput, APipeOrADirectoryIsNotARecording) {
+  TempDir dir;
+  const std::string fifo = dir.file("stream.csv"), npy_fifo = dir.file("stream.npy"), folder = dir.file("folder");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo(npy_fifo.c_str(), 0600), 0);
+  std::filesystem::create_directory(folder);
+  for (const char* command : {" calibrate mag ", " calibrate imu ", " static ", " inspect "}) {
+    expect_refused(kTriax + command + fifo, {"stream.csv: a pipe, where a file was expected", "save it to a file"});
+    expect_refused(kTriax + command + folder, {"folder: a directory, where a file was expected"});
+  }
+  expect_refused(kTriax + " allan " + npy_fifo + " --rate 100", {"stream.npy: a pipe"});
+  expect_refused(kTriax + " calibrate mag " + npy_fifo, {"stream.npy: a pipe"});
+  expect_refused(kTriax + " calibrate mag /dev/null", {"/dev/null: a character device"});
+}
+
 TEST(HostileInput, CalibrationFieldsOfTheWrongType) {
   TempDir dir;
   const std::string cal = kFuzz + "F04_cal_wrong_type.json", rec = kFuzz + "F04_rec.csv";
