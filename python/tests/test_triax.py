@@ -164,30 +164,37 @@ def test_results_are_classes_also_read_by_key(six_position):
 
 
 def test_the_gil_is_released_during_long_fits():
-    """No timing: with thread switches all but off, the main thread runs before the fit returns
-    only if the fit lets go of the GIL."""
+    """No timing in what passes: with thread switches all but off, the main thread runs before
+    the fit returns only if the fit lets go of the GIL, so no attempt can see it while the GIL
+    is held. Where the machine is busy, the main thread may not be given a core before the fit
+    is done: that attempt shows nothing, and the next is made (a fit holding the GIL fails all)."""
     rng = np.random.default_rng(2)
     d = rng.normal(size=(1_000_000, 3))
     mag = 40 * d / np.linalg.norm(d, axis=1, keepdims=True) + [100, -20, 5]
-    entered = threading.Event()
-    returned = []
 
-    def fit():
-        entered.set()
-        triax.calibrate_mag(mag, method="merayo")
-        returned.append(True)
+    def main_thread_ran_during_the_fit():
+        entered = threading.Event()
+        returned = []
 
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(1000.0)
-    try:
+        def fit():
+            entered.set()
+            triax.calibrate_mag(mag, method="merayo")
+            returned.append(True)
+
         worker = threading.Thread(target=fit)
         worker.start()
         entered.wait()  # woken at once, but running only once the worker lets go of the GIL
         during = not returned
         worker.join()
+        assert returned
+        return during
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        assert any(main_thread_ran_during_the_fit() for _ in range(5))
     finally:
         sys.setswitchinterval(interval)
-    assert during and returned
 
 
 def test_allan_white_noise():
