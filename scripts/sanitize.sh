@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The library, the CLI and the unit and CLI tests built with AddressSanitizer and
-# UndefinedBehaviorSanitizer in ./build-sanitize (the fits with ASan alone: see
-# src/CMakeLists.txt), and run there (any report fails the run).
+# The library and the CLI built with AddressSanitizer and UndefinedBehaviorSanitizer in
+# ./build-sanitize (the fits with ASan alone: see src/CMakeLists.txt; the tests' own sources
+# with ASan alone at -O0: tests/CMakeLists.txt), and the unit and CLI tests run there (any
+# report fails the run).
 # The browser tests (browser_*) and the Python tests stay in the normal build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +11,7 @@ cd "$(dirname "$0")/.."
 flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTRIAX_WERROR=ON \
   -DTRIAX_BUILD_TESTS=ON -DTRIAX_UNITY_BUILD=ON \
-  -DTRIAX_BUILD_BENCHMARKS=OFF -DTRIAX_PYTHON=OFF -DTRIAX_FITS_WITHOUT_UBSAN=ON \
+  -DTRIAX_BUILD_BENCHMARKS=OFF -DTRIAX_PYTHON=OFF -DTRIAX_FITS_WITHOUT_UBSAN=ON -DTRIAX_TESTS_LIGHTLY_SANITIZED=ON \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
 cmake --build build-sanitize -j2 --target triax_tests triax_cli
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
