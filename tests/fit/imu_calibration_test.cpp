@@ -127,19 +127,36 @@ sim::SimulationOptions ferraris_scenario(std::uint64_t seed) {
   return o;
 }
 
-// One recording: the three revolutions are found and fitted beside the turns between poses.
-TEST(ImuCalibration, RevolutionsOfAKnownAngleJoinThePoseTurns) {
-  auto s = sim::simulate(ferraris_scenario(301));
-  ASSERT_TRUE(s) << s.error().message;
+// One such recording calibrated with the revolutions' angle stated, and without it.
+struct FerrarisFits {
+  sim::Simulation sim;
+  ImuCalibration with_revolutions, poses_only;
+};
+std::optional<FerrarisFits> ferraris_fits(std::uint64_t seed) {
+  auto s = sim::simulate(ferraris_scenario(seed));
+  EXPECT_TRUE(s) << s.error().message;
+  if (!s) return std::nullopt;
   ImuOptions options;
   options.turn_angle_deg = 360.0;
   auto both = calibrate_imu(sim::to_recording(*s), options);
-  ASSERT_TRUE(both) << both.error().message;
-  ASSERT_EQ(both->gyroscope.options.count("known_turns"), 1u);
-  EXPECT_EQ(both->gyroscope.options.at("known_turns"), "3");
+  EXPECT_TRUE(both) << both.error().message;
   auto poses_only = calibrate_imu(sim::to_recording(*s), {});
-  ASSERT_TRUE(poses_only) << poses_only.error().message;
-  EXPECT_EQ(poses_only->gyroscope.options.count("known_turns"), 0u);
+  EXPECT_TRUE(poses_only) << poses_only.error().message;
+  if (!both || !poses_only) return std::nullopt;
+  return FerrarisFits{*s, *both, *poses_only};
+}
+
+// The three revolutions are found and fitted beside the turns between poses.
+void expect_three_known_turns(const FerrarisFits& f) {
+  ASSERT_EQ(f.with_revolutions.gyroscope.options.count("known_turns"), 1u);
+  EXPECT_EQ(f.with_revolutions.gyroscope.options.at("known_turns"), "3");
+  EXPECT_EQ(f.poses_only.gyroscope.options.count("known_turns"), 0u);
+}
+
+TEST(ImuCalibration, RevolutionsOfAKnownAngleJoinThePoseTurns) {
+  const auto f = ferraris_fits(301);
+  ASSERT_TRUE(f);
+  expect_three_known_turns(*f);
 }
 
 // Over 10 seeds the errors with the revolutions stay honest, and smaller than the poses'
@@ -149,20 +166,13 @@ TEST(ImuCalibration, RevolutionsOfAKnownAngleKeepHonestErrors) {
   const int seeds = 10;
   double scale_std_with = 0, scale_std_without = 0;
   for (std::uint64_t seed = 301; seed < 301 + static_cast<std::uint64_t>(seeds); ++seed) {
-    auto s = sim::simulate(ferraris_scenario(seed));
-    ASSERT_TRUE(s) << s.error().message;
-    ImuOptions options;
-    options.turn_angle_deg = 360.0;
-    auto both = calibrate_imu(sim::to_recording(*s), options);
-    ASSERT_TRUE(both) << both.error().message;
-    ASSERT_EQ(both->gyroscope.options.count("known_turns"), 1u);
-    EXPECT_EQ(both->gyroscope.options.at("known_turns"), "3");
-    with.add(*s, *both);
-    auto poses_only = calibrate_imu(sim::to_recording(*s), {});
-    ASSERT_TRUE(poses_only) << poses_only.error().message;
-    without.add(*s, *poses_only);
-    scale_std_with += both->gyroscope.A_std->diagonal().mean();
-    scale_std_without += poses_only->gyroscope.A_std->diagonal().mean();
+    const auto f = ferraris_fits(seed);
+    ASSERT_TRUE(f);
+    expect_three_known_turns(*f);
+    with.add(f->sim, f->with_revolutions);
+    without.add(f->sim, f->poses_only);
+    scale_std_with += f->with_revolutions.gyroscope.A_std->diagonal().mean();
+    scale_std_without += f->poses_only.gyroscope.A_std->diagonal().mean();
   }
   for (const auto& [name, sum] : {std::pair{"gyro A", with.gyro_A}, {"gyro b", with.gyro_b}}) {
     const double rms = std::sqrt(sum / seeds);
