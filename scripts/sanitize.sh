@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The library and the CLI built with AddressSanitizer and UndefinedBehaviorSanitizer in
 # ./build-sanitize (the fits with ASan alone: see src/CMakeLists.txt; the tests' own sources
-# with ASan alone at -O0: tests/CMakeLists.txt), and the unit and CLI tests run there (any
+# with ASan alone: tests/CMakeLists.txt), and the unit and CLI tests run there (any
 # report fails the run).
 # The browser tests (browser_*) and the Python tests stay in the normal build.
 set -euo pipefail

@@ -68,11 +68,13 @@ triax_unity_build(triax_tests)
 # 12's libstdc++ strings): a file of its own.
 set_source_files_properties(io/ulog_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The sanitized build (scripts/sanitize.sh) watches the library and the CLI with ASan and UBSan;
-# the tests' own sources, which only call them, keep ASan at -O0: UBSan's checks on gtest's
-# macros, and -O1, were half of the tests' compile time there.
-option(TRIAX_TESTS_LIGHTLY_SANITIZED "Compile the tests' own sources without UBSan, at -O0 (the sanitized build)" OFF)
+# the tests' own sources, which only call them, keep ASan alone: UBSan's checks on gtest's macros
+# were a third of the tests' compile time there. They stay at the library's -O1: an inline
+# function both instantiate (Eigen's kernels) is linked once, from either, and with the tests
+# at -O0 the sanitized tests took two to four times as long.
+option(TRIAX_TESTS_LIGHTLY_SANITIZED "Compile the tests' own sources without UBSan (the sanitized build)" OFF)
 if(TRIAX_TESTS_LIGHTLY_SANITIZED)
-  target_compile_options(triax_tests PRIVATE -fno-sanitize=undefined -O0)
+  target_compile_options(triax_tests PRIVATE -fno-sanitize=undefined)
 endif()
 target_precompile_headers(triax_tests PRIVATE <gtest/gtest.h> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>)
 target_include_directories(triax_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
