@@ -8,7 +8,6 @@
 #include <charconv>
 #include <cmath>
 
-#include "byte_source.hpp"
 #include "huge_pages.hpp"
 #include "triax/io/log_file.hpp"
 
@@ -357,8 +356,6 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
     if (rec && options.on_rows) options.on_rows(*rec, 0, rec->size());
     return rec;
   }
-  // A ROS 2 bag may be a directory; anything else not a file is said as what it is.
-  if (auto file = detail::require_regular_file(path); !file) return file.error();
   auto format = inspect_text(path, options.skip_lines);
   if (!format) return format.error();
   auto map = resolve_columns(*format, options.columns, options.primary);
