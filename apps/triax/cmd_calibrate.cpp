@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 
@@ -35,6 +36,7 @@ namespace {
 struct MagWithAccel {
   io::Recording recording;
   MagCalibrator calibrator;
+  std::optional<StillSamples> still;  // the accelerometer's, for the check (found while the fit runs)
 };
 std::optional<MagWithAccel> read_mag_with_accel(const std::string& path, const InputFlags& in,
                                                 const MagCalibratorOptions& options) {
@@ -52,18 +54,26 @@ std::optional<MagWithAccel> read_mag_with_accel(const std::string& path, const I
   };
   auto rec = io::load_recording(path, *both);
   if (!rec) return std::nullopt;  // the streamed read says what is wrong with the magnetometer's columns
-  return MagWithAccel{std::move(*rec), std::move(calibrator)};
+  return MagWithAccel{std::move(*rec), std::move(calibrator), std::nullopt};
 }
 
 // The trusted magnetometer calibration, read with the accelerometer beside it into
-// `with_accel` where the file has one, else streamed from the file (bounded memory for any
-// length, with the share of the sphere covered in the progress line).
+// `with_accel` where the file has one (`accel` calibrating it for the check, when given),
+// else streamed from the file (bounded memory for any length, with the share of the sphere
+// covered in the progress line).
 Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const InputFlags& in, const MagFlags& m,
-                                                const FitOptions& fit, std::optional<MagWithAccel>& with_accel) {
+                                                const FitOptions& fit, const Calibration* accel,
+                                                std::optional<MagWithAccel>& with_accel) {
   auto options = mag_options(m, fit);
   if (!options) return options.error();
   if ((with_accel = read_mag_with_accel(path, in, *options))) {
-    return mag_calibration_run(with_accel->calibrator.finish(), path, fit);
+    // The check's still samples need the accelerometer only: found on the other core while
+    // the fit, which keeps it busy only part of the time, runs.
+    auto still = std::async(std::launch::async,
+                            [&] { return find_still_samples(with_accel->recording[Sensor::accelerometer], accel); });
+    auto run = mag_calibration_run(with_accel->calibrator.finish(), path, fit);
+    if (auto found = still.get()) with_accel->still = std::move(*found);
+    return run;
   }
   auto load = load_options(in, Sensor::magnetometer, {Sensor::magnetometer});
   if (!load) return load.error();
@@ -171,11 +181,11 @@ struct CalibrateFlags {
   ExportFlags exported;
 };
 
-// The outputs of one sensor's calibration: CAL.json (merged with --update), the check of the
-// field against gravity, the summary, and the export.
-int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, const std::string& field_source,
-                  const std::optional<MagWithAccel>& with_accel, const std::vector<KnownTurn>& found_turns,
-                  bool turns) {
+// The outputs of one sensor's calibration: CAL.json (`file`: the one --update merges into),
+// the check of the field against gravity, the summary, and the export.
+int write_outputs(const CalibrateFlags& f, io::CalibrationFile file, CalibrationRun& run, Sensor sensor,
+                  const std::string& field_source, const std::optional<MagWithAccel>& with_accel,
+                  const std::vector<KnownTurn>& found_turns, bool turns) {
   Calibration& cal = run.calibration;
   cal.options["input"] = f.input;
   cal.input_unit = f.exported.raw_units[sensor];
@@ -187,15 +197,10 @@ int write_outputs(const CalibrateFlags& f, CalibrationRun& run, Sensor sensor, c
     cal.options["static_threshold"] = fmt::format("{}", f.still.threshold_factor);
   }
 
-  io::CalibrationFile file;
-  if (f.update && std::filesystem::exists(f.output)) {
-    auto existing = io::read_calibration(f.output);
-    if (!existing) return fail(existing.error());
-    file = std::move(*existing);
-  }
   if (sensor == Sensor::magnetometer && with_accel) {
     const auto& accel = file[Sensor::accelerometer];
-    add_gravity_field_angle(with_accel->recording, cal, accel ? &*accel : nullptr, &with_accel->calibrator.scatter());
+    add_gravity_field_angle(with_accel->recording, cal, accel ? &*accel : nullptr, &with_accel->calibrator.scatter(),
+                            with_accel->still ? &*with_accel->still : nullptr);
   } else if (sensor == Sensor::magnetometer) {
     // The accelerometer beside it, when the file has one, checks the fit independently.
     auto both = load_options(f.in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
@@ -257,9 +262,20 @@ int calibrate_sensor(CalibrateFlags& f, const CLI::App& app, Sensor sensor, Meth
   }
   std::vector<KnownTurn> found_turns;
   const bool trusted_mag = sensor == Sensor::magnetometer && (method == Method::automatic || method == Method::ml);
+  // The file --update merges into: read first, for its accelerometer's calibration (the
+  // magnetometer's check against gravity uses it).
+  io::CalibrationFile file;
+  if (f.update && std::filesystem::exists(f.output)) {
+    auto existing = io::read_calibration(f.output);
+    if (!existing) return fail(existing.error());
+    file = std::move(*existing);
+  }
   std::optional<MagWithAccel> with_accel;  // the magnetometer's file, read with its accelerometer
   auto run = [&]() -> Expected<CalibrationRun> {
-    if (trusted_mag) return calibrate_mag_streamed(f.input, f.in, f.mag, co.fit, with_accel);
+    if (trusted_mag) {
+      const auto& accel = file[Sensor::accelerometer];
+      return calibrate_mag_streamed(f.input, f.in, f.mag, co.fit, accel ? &*accel : nullptr, with_accel);
+    }
     if (turns) {
       KnownTurnOptions k;
       k.angle_deg = f.turn_angle;
@@ -280,7 +296,7 @@ int calibrate_sensor(CalibrateFlags& f, const CLI::App& app, Sensor sensor, Meth
     return done;
   }();
   if (!run) return fail(run.error());
-  return write_outputs(f, *run, sensor, field_source, with_accel, found_turns, turns);
+  return write_outputs(f, std::move(file), *run, sensor, field_source, with_accel, found_turns, turns);
 }
 
 // The checks every sensor shares, then calibrate thermal, calibrate imu or one sensor.

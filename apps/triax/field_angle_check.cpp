@@ -1,12 +1,14 @@
 #include "field_angle_check.hpp"
 
+#include <optional>
+
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/quality/gravity_field_angle.hpp"
 
 namespace triax::cli {
 
 bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel,
-                             const QuadricScatter* scatter) {
+                             const QuadricScatter* scatter, const StillSamples* still) {
   if (!mag.magnetometer_quality || !rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
   if (mag.magnetometer_quality->model == MagModel::planar) return false;  // x_hat's third component is no field
   const Eigen::Matrix3Xd& a = rec[Sensor::accelerometer];
@@ -22,7 +24,14 @@ bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const C
   }
   const auto li = li_calibration(Sensor::magnetometer, *scatter, fo);
   if (!li) return false;
-  const auto angles = gravity_field_angles(a, h, {&mag, &*li}, accel);
+  std::optional<StillSamples> found;
+  if (!still) {
+    auto s = find_still_samples(a, accel);
+    if (!s) return false;
+    found = std::move(*s);
+    still = &*found;
+  }
+  const auto angles = gravity_field_angles(a, h, *still, {&mag, &*li});
   if (!angles) return false;
   const GravityFieldAngle* ours = &(*angles)[0];
   const GravityFieldAngle* theirs = &(*angles)[1];

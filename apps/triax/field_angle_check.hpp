@@ -7,14 +7,16 @@
 #include "triax/core/calibration.hpp"
 #include "triax/fit/quadric_scatter.hpp"
 #include "triax/io/recording.hpp"
+#include "triax/quality/gravity_field_angle.hpp"
 
 namespace triax::cli {
 
 // Fills mag's quality with the check when `rec` holds both sensors (at the same instants) and
 // enough still samples; `accel` calibrates the accelerometer first when given; `scatter`, li's
-// sums over rec's magnetometer where they were taken already (a calibrator's). Returns
+// sums over rec's magnetometer where they were taken already (a calibrator's); `still`, the
+// still samples of rec's accelerometer (under `accel`) where they were found already. Returns
 // whether it was done.
 bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel,
-                             const QuadricScatter* scatter = nullptr);
+                             const QuadricScatter* scatter = nullptr, const StillSamples* still = nullptr);
 
 }  // namespace triax::cli

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <future>
 
 #include "option_checks.hpp"
 #include "robust_sigma.hpp"
@@ -477,22 +478,35 @@ Expected<Calibration> MagCalibrator::finish() const {
   // The candidates' jackknife would go unused: the chosen one's errors are the polish's.
   if (models.size() > 1) ml.tolerance = 1e-8;
   const std::span<const int> candidate_blocks = models.size() > 1 ? std::span<const int>{} : fitted.block;
+  MlOptions polishing = ml;
+  polishing.tolerance = MlOptions{}.tolerance;
   std::vector<MlFit> fits(models.size());
+  // The largest model is chosen whenever the samples support it: its polish runs on the
+  // other core while the smaller ones are fitted (which keep that core busy only in part).
+  std::future<Expected<MlFit>> largest_polished;
   for (std::size_t k = models.size(); k-- > 0;) {
     ml.model = models[k];
     const bool from_larger = k + 1 < models.size() && fits[k + 1].determined;
     auto fit = fit_ml(x, from_larger ? fits[k + 1].calibration : *start, ml, candidate_blocks);
     if (!fit) return fit.error();
     fits[k] = std::move(*fit);
+    if (k > 0 && k + 1 == models.size() && fits[k].determined) {
+      polishing.model = models[k];
+      largest_polished = std::async(std::launch::async, [&x, &fitted, polishing, from = fits[k].calibration] {
+        return fit_ml(x, from, polishing, fitted.block);
+      });
+    }
   }
   const Coverage start_coverage = coverage(x, *start);
   const auto choice = choose_model(fits, options_, start_coverage);
   if (!choice) return choice.error();
   const std::size_t chosen = choice->chosen;
   if (models.size() > 1 && fits[chosen].determined) {
-    ml.model = fits[chosen].model;
-    ml.tolerance = MlOptions{}.tolerance;
-    auto polished = fit_ml(x, fits[chosen].calibration, ml, fitted.block);
+    polishing.model = fits[chosen].model;
+    ml.tolerance = polishing.tolerance;  // for the offset-only fit below, as for the polish
+    auto polished = chosen + 1 == models.size() && largest_polished.valid()
+                        ? largest_polished.get()
+                        : fit_ml(x, fits[chosen].calibration, polishing, fitted.block);
     if (!polished) return polished.error();
     fits[chosen] = std::move(*polished);
   }

@@ -21,28 +21,37 @@ Eigen::Matrix3d symmetric_part(const Eigen::Matrix3d& A) {
 
 }  // namespace
 
-Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc, const Samples& mag,
-                                                              const std::vector<const Calibration*>& mag_cals,
-                                                              const Calibration* accel, double still_tolerance) {
-  if (acc.cols() != mag.cols()) {
-    return Error{fmt::format("{} accelerometer and {} magnetometer samples: the angle needs them at the same instants",
-                             acc.cols(), mag.cols())};
-  }
-  const Eigen::Matrix3d A_g = accel ? accel->A : Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d b_g = accel ? accel->b : Eigen::Vector3d::Zero();
-  const auto gravity = [&](Eigen::Index i) { return (A_g * (acc.col(i) - b_g)).eval(); };
+Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration* accel, double still_tolerance) {
+  StillSamples still;
+  still.tolerance = still_tolerance;
+  if (accel) still.A_g = accel->A, still.b_g = accel->b;
   // The still samples: acceleration within the tolerance of its median norm.
   std::vector<double> norms(static_cast<std::size_t>(acc.cols()));
   in_two_halves(acc.cols(), Eigen::Index{100000}, [&](Eigen::Index first, Eigen::Index end) {
-    for (Eigen::Index i = first; i < end; ++i) norms[static_cast<std::size_t>(i)] = gravity(i).norm();
+    for (Eigen::Index i = first; i < end; ++i) {
+      norms[static_cast<std::size_t>(i)] = (still.A_g * (acc.col(i) - still.b_g)).norm();
+    }
   });
   if (norms.empty()) return Error{"no samples for the angle between gravity and the field"};
   std::vector<double> sorted = norms;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
   const double median = sorted[sorted.size() / 2];
-  std::vector<Eigen::Index> still;
   for (Eigen::Index i = 0; i < acc.cols(); ++i) {
-    if (std::abs(norms[static_cast<std::size_t>(i)] - median) <= still_tolerance * median) still.push_back(i);
+    const double norm = norms[static_cast<std::size_t>(i)];
+    if (std::abs(norm - median) <= still_tolerance * median) {
+      still.index.push_back(i);
+      still.gravity_norm.push_back(norm);
+    }
+  }
+  return still;
+}
+
+Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc, const Samples& mag,
+                                                              const StillSamples& still,
+                                                              const std::vector<const Calibration*>& mag_cals) {
+  if (acc.cols() != mag.cols()) {
+    return Error{fmt::format("{} accelerometer and {} magnetometer samples: the angle needs them at the same instants",
+                             acc.cols(), mag.cols())};
   }
   const auto angle_of = [&](const Calibration& cal) {
     const Eigen::Matrix3d S = symmetric_part(cal.A);
@@ -50,11 +59,13 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
     // calibration, and sum2 / n - mean^2 of the angles themselves would lose 3-4 digits.
     double pivot = NAN, sum = 0, sum2 = 0;
     std::size_t n = 0;
-    for (const Eigen::Index i : still) {
+    for (std::size_t k = 0; k < still.index.size(); ++k) {
+      const Eigen::Index i = still.index[k];
       const Eigen::Vector3d h = S * (mag.col(i) - cal.b);
-      const double a = norms[static_cast<std::size_t>(i)], m = h.norm();
+      const double a = still.gravity_norm[k], m = h.norm();
       if (!(m > 0)) continue;
-      const double c = std::clamp(gravity(i).dot(h) / (a * m), -1.0, 1.0);
+      const Eigen::Vector3d gravity = still.A_g * (acc.col(i) - still.b_g);
+      const double c = std::clamp(gravity.dot(h) / (a * m), -1.0, 1.0);
       const double deg = std::acos(c) * 180 / M_PI;
       if (n == 0) pivot = deg;
       const double d = deg - pivot;
@@ -71,7 +82,7 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
   // The calibrations are independent: half of them on another core when there are 10^4
   // still samples (an arccosine each), every sum in the same order as on one.
   std::vector<GravityFieldAngle> out(mag_cals.size());
-  const std::size_t min_parallel = still.size() >= 10000 ? 2 : SIZE_MAX;
+  const std::size_t min_parallel = still.index.size() >= 10000 ? 2 : SIZE_MAX;
   in_two_halves(mag_cals.size(), min_parallel, [&](std::size_t first, std::size_t end) {
     for (std::size_t k = first; k < end; ++k) out[k] = angle_of(*mag_cals[k]);
   });
@@ -80,10 +91,22 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
       return Error{
           fmt::format("only {} still samples (acceleration within {:g} % of its median): too few for the angle "
                       "between gravity and the field",
-                      angle.samples, 100 * still_tolerance)};
+                      angle.samples, 100 * still.tolerance)};
     }
   }
   return out;
+}
+
+Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc, const Samples& mag,
+                                                              const std::vector<const Calibration*>& mag_cals,
+                                                              const Calibration* accel, double still_tolerance) {
+  if (acc.cols() != mag.cols()) {
+    return Error{fmt::format("{} accelerometer and {} magnetometer samples: the angle needs them at the same instants",
+                             acc.cols(), mag.cols())};
+  }
+  auto still = find_still_samples(acc, accel, still_tolerance);
+  if (!still) return still.error();
+  return gravity_field_angles(acc, mag, *still, mag_cals);
 }
 
 Expected<GravityFieldAngle> gravity_field_angle(const Samples& acc, const Samples& mag, const Calibration& mag_cal,

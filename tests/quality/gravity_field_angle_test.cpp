@@ -82,6 +82,31 @@ TEST(GravityFieldAngle, SeveralCalibrationsEqualEachAlone) {
   EXPECT_NEAR(two->spread_deg, 2, 4 * 2 / std::sqrt(2 * 30000.0));
 }
 
+// The still samples found first (as the CLI does while the fit runs) give the same bits as
+// finding them with the angles; with a calibrated accelerometer, its calibration applied.
+TEST(GravityFieldAngle, StillSamplesFoundFirstGiveTheSameAngles) {
+  sim::Random rng(13);
+  std::vector<double> angles(12000);
+  for (double& a : angles) a = 135 + rng.normal();
+  Samples2 s = at_angles(angles, 9);
+  // A tenth of the samples in motion (3 % more acceleration): not still.
+  for (Eigen::Index i = 0; i < s.acc.cols(); i += 10) s.acc.col(i) *= 1.03;
+  Calibration accel = identity();
+  accel.A(1, 1) = 1.001;
+  accel.b = Eigen::Vector3d(0.001, 0, -0.002);
+  const Calibration mag = identity();
+  const auto still = find_still_samples(s.acc, &accel);
+  ASSERT_TRUE(still) << still.error().message;
+  EXPECT_EQ(still->index.size(), still->gravity_norm.size());
+  EXPECT_NEAR(static_cast<double>(still->index.size()), 0.9 * 12000, 1);
+  const auto first = gravity_field_angles(s.acc, s.mag, *still, {&mag});
+  const auto at_once = gravity_field_angles(s.acc, s.mag, {&mag}, &accel);
+  ASSERT_TRUE(first && at_once);
+  EXPECT_EQ((*first)[0].samples, (*at_once)[0].samples);
+  EXPECT_EQ((*first)[0].mean_deg, (*at_once)[0].mean_deg);
+  EXPECT_EQ((*first)[0].spread_deg, (*at_once)[0].spread_deg);
+}
+
 TEST(GravityFieldAngle, RefusesTooFewStillSamples) {
   const Samples2 s = at_angles(std::vector<double>(99, 100.0), 1);
   const auto angle = gravity_field_angle(s.acc, s.mag, identity());

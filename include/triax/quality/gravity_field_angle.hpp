@@ -30,6 +30,25 @@ struct GravityFieldAngle {
   double spread_deg = 0.0;  // its standard deviation over those samples
 };
 
+// The still samples of `acc`, found once for any number of magnetometer calibrations (and
+// before any: they need the accelerometer only): their columns, in order, and gravity's
+// norm at each, `accel` applied when given.
+struct StillSamples {
+  std::vector<Eigen::Index> index;
+  std::vector<double> gravity_norm;
+  Eigen::Matrix3d A_g = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
+  double tolerance = 0.02;
+};
+Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration* accel = nullptr,
+                                          double still_tolerance = 0.02);
+
+// The angle for each magnetometer calibration over the still samples of `acc` (found by
+// find_still_samples on it), in their order.
+Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc, const Samples& mag,
+                                                              const StillSamples& still,
+                                                              const std::vector<const Calibration*>& mag_cals);
+
 // `acc` and `mag`: the same instants, one column each. Refused with fewer than 100 still
 // samples.
 Expected<GravityFieldAngle> gravity_field_angle(const Samples& acc, const Samples& mag, const Calibration& mag_cal,
