@@ -148,51 +148,55 @@ inline const char* parse_simple_decimal(const char* p, const char* e, double& va
   return p;
 }
 
+// Sixteen-byte masks from one table: FF in the last k or the first k of sixteen bytes (k in
+// 0..16), one load where a broadcast and a compare would be four instructions.
+alignas(16) inline constexpr unsigned char kByteMasks[48] = {
+    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,
+    0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,
+    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0,    0};
+
 // A field known to be [p, e), when it is a plain decimal ("-123.4567", 15 bytes after the
 // sign at most): the same double as parse_simple_decimal (Clinger's exact path), without a
 // loop over the digits or a branch on the sign, whose exits and coin tosses no predictor
 // learns. The sixteen bytes ending at e are read at once (SSE2, which every x86-64 has):
-// checked, the digits before the dot moved up over it, summed eight at a time. Needs the
-// 16 bytes before e readable (a line not at its buffer's start). False for anything else
-// (an exponent, a '+', spaces), which then goes the general way.
+// checked, the digits before the dot moved up over it, then joined two, four and eight at a
+// time by multiply-adds of 16-bit pairs. Needs the 16 bytes before e readable (a line not at
+// its buffer's start). False for anything else (an exponent, a '+', spaces), which then goes
+// the general way.
 #if defined(__SSE2__)
 inline bool parse_decimal_field(const char* p, const char* e, double& value) {
   const bool negative = *p == '-';
   const char* s = p + (negative ? 1 : 0);
   const auto length = static_cast<unsigned>(e - s);
   if (length - 1 >= 15u) return false;  // 1..15 bytes: the dot and at most 15 digits fit
-  // The field's bytes at the top of the sixteen ending at e.
+  auto mask = [](unsigned offset) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(kByteMasks + offset)); };
   const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e - 16));
-  const __m128i shifted = _mm_sub_epi8(bytes, _mm_set1_epi8(static_cast<char>('0' + 128)));
-  const auto digit_mask =
-      static_cast<unsigned>(_mm_movemask_epi8(_mm_cmplt_epi8(shifted, _mm_set1_epi8(static_cast<char>(-128 + 10)))));
-  const auto dot_mask = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_set1_epi8('.'))));
-  const unsigned field = (0xFFFFu << (16 - length)) & 0xFFFFu;
-  const unsigned dots = dot_mask & field;
+  const __m128i in_field = mask(length);  // the last `length` bytes
+  const __m128i d = _mm_sub_epi8(bytes, _mm_set1_epi8('0'));
+  const __m128i is_digit = _mm_cmpeq_epi8(_mm_min_epu8(d, _mm_set1_epi8(9)), d);
+  const __m128i is_dot = _mm_cmpeq_epi8(bytes, _mm_set1_epi8('.'));
+  const auto field = static_cast<unsigned>(_mm_movemask_epi8(in_field));
+  const auto digits = static_cast<unsigned>(_mm_movemask_epi8(is_digit)) & field;
+  const auto dots = static_cast<unsigned>(_mm_movemask_epi8(is_dot)) & field;
   // Digits and at most one dot, at least one digit.
-  if ((((digit_mask | dots) & field) != field) | ((dots & (dots - 1)) != 0) | ((digit_mask & field) == 0)) return false;
-  // The digits before the dot move up a byte, over it; below the field, zeros.
-  const __m128i index = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const int dot = dots != 0 ? std::countr_zero(dots) : 0;  // no dot: nothing moves
-  const __m128i below_dot = _mm_cmplt_epi8(index, _mm_set1_epi8(static_cast<char>(dot)));
-  const __m128i in_field = _mm_cmpgt_epi8(index, _mm_set1_epi8(static_cast<char>(15 - static_cast<int>(length))));
-  const __m128i kept = _mm_and_si128(bytes, in_field);
-  const __m128i at_dot = _mm_cmpeq_epi8(index, _mm_set1_epi8(static_cast<char>(dots != 0 ? dot : -1)));
-  const __m128i moved = _mm_or_si128(_mm_slli_si128(_mm_and_si128(kept, below_dot), 1),
-                                     _mm_andnot_si128(_mm_or_si128(below_dot, at_dot), kept));
-  const __m128i digits = _mm_and_si128(moved, _mm_set1_epi8(0x0F));
-  const auto first_eight = static_cast<std::uint64_t>(_mm_cvtsi128_si64(digits));
-  const auto last_eight = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(digits, digits)));
-  auto eight = [](std::uint64_t w) {
-    w = w * 10 + (w >> 8);
-    constexpr std::uint64_t kMask = 0x000000FF000000FFull;
-    constexpr std::uint64_t kMul1 = 100 + (1000000ull << 32);
-    constexpr std::uint64_t kMul2 = 1 + (10000ull << 32);
-    return (((w & kMask) * kMul1) + (((w >> 16) & kMask) * kMul2)) >> 32;
-  };
-  const std::uint64_t mantissa = eight(first_eight) * 100000000ull + eight(last_eight);
-  const unsigned fraction = dots != 0 ? 15 - static_cast<unsigned>(dot) : 0;
-  if (mantissa > (std::uint64_t{1} << 53)) return false;
+  if (((digits | dots) != field) | ((dots & (dots - 1)) != 0) | (digits == 0)) return false;
+  // The digits' values (the dot's and those below the field zero), those before the dot
+  // moved up a byte over it.
+  const unsigned dot = dots != 0 ? static_cast<unsigned>(std::countr_zero(dots)) : 0;  // no dot: nothing moves
+  const __m128i values = _mm_andnot_si128(is_dot, _mm_and_si128(d, in_field));
+  const __m128i before_dot = mask(32 - dot);  // the first `dot` bytes
+  const __m128i moved =
+      _mm_or_si128(_mm_slli_si128(_mm_and_si128(values, before_dot), 1), _mm_andnot_si128(before_dot, values));
+  // 16 digits -> 8 of two (10 a + b) -> 4 of four (100 a + b) -> 2 of eight (10^4 a + b).
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i tens = _mm_set1_epi32(0x0001000A);
+  const __m128i two = _mm_packs_epi32(_mm_madd_epi16(_mm_unpacklo_epi8(moved, zero), tens),
+                                      _mm_madd_epi16(_mm_unpackhi_epi8(moved, zero), tens));
+  const __m128i four = _mm_madd_epi16(two, _mm_set1_epi32(0x00010064));
+  const __m128i eight = _mm_madd_epi16(_mm_packs_epi32(four, four), _mm_set1_epi32(0x00012710));
+  const auto halves = static_cast<std::uint64_t>(_mm_cvtsi128_si64(eight));
+  const std::uint64_t mantissa = (halves & 0xFFFFFFFFu) * 100000000u + (halves >> 32);  // below 10^15 < 2^53
+  const unsigned fraction = dots != 0 ? 15 - dot : 0;
   const double v = static_cast<double>(mantissa) / kExactPow10[fraction];
   value = std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (static_cast<std::uint64_t>(negative) << 63));
   return true;

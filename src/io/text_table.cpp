@@ -186,17 +186,17 @@ class BlockParser {
   static bool has_binary_byte(const char* begin, const char* end) {
     const char* q = begin;
 #if defined(__SSE2__)
-    // Sixty-four bytes at a time: a byte is binary at 0x00-0x08, 0x0E-0x1F or 0x7F.
+    // A kilobyte at a time: a byte is binary at 0x00-0x1F but for 0x09-0x0D, or at 0x7F.
     auto binary = [](__m128i b) {
-      const __m128i low = _mm_cmpeq_epi8(_mm_min_epu8(b, _mm_set1_epi8(0x08)), b);
-      const __m128i shifted = _mm_sub_epi8(b, _mm_set1_epi8(0x0E));
-      const __m128i control = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(0x11)), shifted);
-      return _mm_or_si128(_mm_or_si128(low, control), _mm_cmpeq_epi8(b, _mm_set1_epi8(0x7F)));
+      const __m128i control = _mm_cmpeq_epi8(_mm_min_epu8(b, _mm_set1_epi8(0x1F)), b);
+      const __m128i shifted = _mm_sub_epi8(b, _mm_set1_epi8(0x09));
+      const __m128i space = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(0x04)), shifted);
+      return _mm_or_si128(_mm_andnot_si128(space, control), _mm_cmpeq_epi8(b, _mm_set1_epi8(0x7F)));
     };
-    for (; end - q >= 64; q += 64) {
+    while (end - q >= 1024) {
       __m128i any = _mm_setzero_si128();
-      for (int k = 0; k < 4; ++k) {
-        any = _mm_or_si128(any, binary(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q + 16 * k))));
+      for (const char* stop = q + 1024; q < stop; q += 16) {
+        any = _mm_or_si128(any, binary(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q))));
       }
       if (_mm_movemask_epi8(any) != 0) return true;
     }
