@@ -241,13 +241,16 @@ void MagCalibrator::add(const Samples& block) {
       const double norm = h.norm();
       norm_min_ = std::min(norm_min_, norm);
       norm_max_ = std::max(norm_max_, norm);
+      const std::uint64_t index = first + static_cast<std::size_t>(k);
+      const std::uint64_t priority = priority_of(index);
+      // Every cell full (so every cell seen) and none would keep it: the commonest case of a
+      // long recording, decided before the direction is placed on the grid.
+      if (thinning_ && full_cells_ == model::SphereGrid::kCells && priority >= largest_top_) continue;
       int cell = -1;
       if (running_) {
         cell = grid.cell(running_->A * (h - running_->b));
         seen_cells_[static_cast<std::size_t>(cell)] = true;
       }
-      const std::uint64_t index = first + static_cast<std::size_t>(k);
-      const std::uint64_t priority = priority_of(index);
       if (thinning_) {
         // Most samples of a long recording lose to their full cell's largest priority.
         const auto& heap = cells_[static_cast<std::size_t>(cell)];
@@ -295,13 +298,17 @@ void MagCalibrator::place(std::size_t index) {
   if (heap.size() < options_.per_cell) {
     heap.push_back(index);
     std::push_heap(heap.begin(), heap.end(), by_priority);
+    if (heap.size() == options_.per_cell && ++full_cells_ == model::SphereGrid::kCells) update_largest_top();
     return;
   }
   const std::size_t top = heap.front();
   if (s.priority < kept_[top].priority) {
+    // The cell's largest priority falls: the largest of all only if it was this one.
+    const bool was_largest = kept_[top].priority == largest_top_;
     std::pop_heap(heap.begin(), heap.end(), by_priority);
     kept_[top] = s;
     std::push_heap(heap.begin(), heap.end(), by_priority);
+    if (was_largest && full_cells_ == model::SphereGrid::kCells) update_largest_top();
   }
   kept_.pop_back();
 }
@@ -313,12 +320,18 @@ void MagCalibrator::rebuild_cells(const Calibration& cal) {
   std::vector<Kept> old;
   old.swap(kept_);
   for (auto& c : cells_) c.clear();
+  full_cells_ = 0;
   std::sort(old.begin(), old.end(), [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
   for (Kept& s : old) {
     s.cell = grid.cell(cal.A * (s.h - cal.b));
     kept_.push_back(s);
     place(kept_.size() - 1);
   }
+}
+
+void MagCalibrator::update_largest_top() {
+  largest_top_ = 0;
+  for (const auto& heap : cells_) largest_top_ = std::max(largest_top_, kept_[heap.front()].priority);
 }
 
 int MagCalibrator::covered_cells() const {

@@ -96,6 +96,7 @@ class MagCalibrator {
   void refit();
   void place(std::size_t index);
   void rebuild_cells(const Calibration& cal);
+  void update_largest_top();
   Eigen::Matrix3Xd kept_samples() const;
   Expected<Calibration> finish_planar(const Eigen::Matrix3Xd& all) const;
   // finish's steps (fit/mag_calibrator.cpp): samples that cannot be an ellipsoid refused;
@@ -123,6 +124,10 @@ class MagCalibrator {
   // Per cell, the kept indices as a max-heap on priority: the top goes first.
   std::array<std::vector<std::size_t>, model::SphereGrid::kCells> cells_;
   std::array<bool, model::SphereGrid::kCells> seen_cells_{};  // by the running fit
+  // The cells holding per_cell samples; when all are, the largest of their largest
+  // priorities: a sample at or above it is dropped in any cell, so its cell need not be found.
+  int full_cells_ = 0;
+  std::uint64_t largest_top_ = 0;
   std::optional<Calibration> running_;
   std::size_t next_refit_ = 2000;
   bool thinning_ = false;  // the kept samples reached the capacity once
