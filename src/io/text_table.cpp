@@ -130,8 +130,6 @@ class BlockParser {
     out.first_row_line = 0;
     out.failed = false;
     out.bytes = static_cast<std::uint64_t>(end - begin);
-    // One vectorisable pass decides whether the careful path must check every byte.
-    const bool binary = has_binary_byte(begin, end);
     std::vector<Field> fields;
     fields.reserve(expected_fields_ + 4);
     std::vector<double> row(slots);
@@ -140,14 +138,22 @@ class BlockParser {
     double previous = 0.0;
     bool have_previous = false;
     while (p < end) {
-      const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
-      const char* line_end = nl ? nl : end;
       ++line_no;
-      std::string_view line(p, static_cast<std::size_t>(line_end - p));
-      p = nl ? nl + 1 : end;
-      if (detail::classify(line) != LineKind::data) continue;
-      if (binary || !fast_row(line, row.data(), begin)) {
-        if (!careful_row(line, line_no, fields, row.data(), out)) return;
+      std::string_view line;
+      // Most lines: plain numbers, indexed at once from their first byte (the 16 bytes before
+      // each field read with it: not the block's first line).
+      if (p - begin >= 16 && indexed_line(p, end, row.data(), line)) {
+        p += line.size() + 1;
+      } else {
+        const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+        const char* line_end = nl ? nl : end;
+        line = std::string_view(p, static_cast<std::size_t>(line_end - p));
+        p = nl ? nl + 1 : end;
+        if (detail::classify(line) != LineKind::data) continue;
+        // A binary byte in a field not asked for escapes fast_row: the careful path says where.
+        if (has_binary_byte(line.data(), line.data() + line.size()) || !fast_row(line, row.data())) {
+          if (!careful_row(line, line_no, fields, row.data(), out)) return;
+        }
       }
       if (increasing_slot_ >= 0) {
         const double value = row[static_cast<std::size_t>(increasing_slot_)];
@@ -183,25 +189,24 @@ class BlockParser {
   }
 
  private:
+  // Whether [begin, end) holds a byte of no text (0x00-0x08, 0x0E-0x1F, 0x7F).
   static bool has_binary_byte(const char* begin, const char* end) {
-    const char* q = begin;
 #if defined(__SSE2__)
-    // A kilobyte at a time: a byte is binary at 0x00-0x1F but for 0x09-0x0D, or at 0x7F.
-    auto binary = [](__m128i b) {
-      const __m128i control = _mm_cmpeq_epi8(_mm_min_epu8(b, _mm_set1_epi8(0x1F)), b);
-      const __m128i shifted = _mm_sub_epi8(b, _mm_set1_epi8(0x09));
-      const __m128i space = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(0x04)), shifted);
-      return _mm_or_si128(_mm_andnot_si128(space, control), _mm_cmpeq_epi8(b, _mm_set1_epi8(0x7F)));
-    };
-    while (end - q >= 1024) {
-      __m128i any = _mm_setzero_si128();
-      for (const char* stop = q + 1024; q < stop; q += 16) {
-        any = _mm_or_si128(any, binary(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q))));
-      }
-      if (_mm_movemask_epi8(any) != 0) return true;
+    if (end - begin >= 16) {
+      // Sixteen bytes at a time, the last sixteen overlapping the ones before.
+      auto binary = [](const char* at) {
+        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(at));
+        const __m128i control = _mm_cmpeq_epi8(_mm_min_epu8(b, _mm_set1_epi8(0x1F)), b);
+        const __m128i shifted = _mm_sub_epi8(b, _mm_set1_epi8(0x09));
+        const __m128i space = _mm_cmpeq_epi8(_mm_min_epu8(shifted, _mm_set1_epi8(0x04)), shifted);
+        return _mm_or_si128(_mm_andnot_si128(space, control), _mm_cmpeq_epi8(b, _mm_set1_epi8(0x7F)));
+      };
+      __m128i any = binary(end - 16);
+      for (const char* q = begin; end - q > 16; q += 16) any = _mm_or_si128(any, binary(q));
+      return _mm_movemask_epi8(any) != 0;
     }
 #endif
-    for (; q < end; ++q) {
+    for (const char* q = begin; q < end; ++q) {
       if (detail::is_binary_byte(static_cast<unsigned char>(*q))) return true;
     }
     return false;
@@ -209,9 +214,8 @@ class BlockParser {
 
   // The common case in one pass: every field well formed. Anything unusual (a '+',
   // a wrong field count, a non-number, NaN) returns false for the careful path.
-  // `buffer` is where the block's bytes begin: nothing before it may be read.
-  bool fast_row(std::string_view line, double* row, const char* buffer) const {
-    if (format_.delimiter != Delimiter::whitespace) return fast_delimited_row(line, row, buffer);
+  bool fast_row(std::string_view line, double* row) const {
+    if (format_.delimiter != Delimiter::whitespace) return fast_delimited_row(line, row);
     const char* s = line.data();
     const char* e = s + line.size();
     if (e > s && e[-1] == '\r') --e;
@@ -255,16 +259,13 @@ class BlockParser {
     return result.ptr;
   }
 
-  // The delimited common case: a line of plain numbers and nothing else is indexed first;
-  // else jump over unwanted fields eight bytes at a time.
-  bool fast_delimited_row(std::string_view line, double* row, const char* buffer) const {
+  // The delimited case indexed_line declined (a long line, spaces, an exponent): jump over
+  // unwanted fields eight bytes at a time.
+  bool fast_delimited_row(std::string_view line, double* row) const {
     const char* q = line.data();
     const char* e = q + line.size();
     if (e > q && e[-1] == '\r') --e;
-    const char sep = format_.delimiter == Delimiter::comma       ? ','
-                     : format_.delimiter == Delimiter::semicolon ? ';'
-                                                                 : '\t';
-    if (q - buffer >= 16 && indexed_row(q, e, sep, row)) return true;  // each field's 16 bytes before its end
+    const char sep = separator();
     const bool skip_tabs = sep != '\t';
     std::size_t column = 0;  // the field q is in
     for (const auto& [wanted_column, slot] : wanted_) {
@@ -288,53 +289,74 @@ class BlockParser {
     return column < expected_fields_ && count_separators(q, e, sep) + 1 == expected_fields_ - column;
   }
 
-  // A line of at most kIndexedBytes: every separator's place first, sixteen bytes at a time,
-  // then each wanted field parsed between two of them. No field's parse waits for the one
-  // before it to find its end, and no loop exits at a length no predictor knows: the byte
-  // loops' mispredicted exits cost more than the numbers did. False (nothing promised about
-  // `row`) for anything but plain numbers between single separators.
-  bool indexed_row(const char* q, const char* e, char sep, double* row) const {
+  char separator() const {
+    return format_.delimiter == Delimiter::comma ? ',' : format_.delimiter == Delimiter::semicolon ? ';' : '\t';
+  }
+
+  // The line starting at p when it is plain numbers between single separators, at most
+  // kIndexedBytes with its '\n' inside the block: its wanted fields into `row`, the line
+  // (without its '\n') into `line`. Every separator's and control byte's place first,
+  // sixteen bytes at a time (the first control byte must be the line's end: a '\n', or a
+  // "\r\n"); then each wanted field parsed between two separators. No field's parse waits for the one before it to find
+  // its end, and no loop exits at a length no predictor knows: the byte loops' mispredicted exits cost more than the
+  // numbers did. False (nothing promised about `row`) for anything else: the general path
+  // then reads the line, says what is wrong with it or skips it (a comment, a blank line).
+  bool indexed_line(const char* p, const char* end, double* row, std::string_view& line) const {
 #if defined(__SSE2__)
     static_assert(kIndexedBytes == 128, "two 64-bit masks");
-    const auto n = static_cast<std::size_t>(e - q);
-    if (n > kIndexedBytes || expected_fields_ > kIndexedBytes) return false;
-    const __m128i separator = _mm_set1_epi8(sep);
-    auto separators = [&](std::size_t from) {  // a bit a byte of [from, from + 64)
-      std::uint64_t m = 0;
+    if (format_.delimiter == Delimiter::whitespace || expected_fields_ > kIndexedBytes) return false;
+    const __m128i separator = _mm_set1_epi8(this->separator());
+    std::uint64_t separators[2] = {0, 0}, controls[2] = {0, 0};
+    for (std::size_t h = 0; h < 2; ++h) {
       for (std::size_t k = 0; k < 4; ++k) {
-        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + from + 16 * k));
-        m |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, separator))))
-             << (16 * k);
+        const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 64 * h + 16 * k));
+        const __m128i is_separator = _mm_cmpeq_epi8(b, separator);
+        // 0x00-0x1F and 0x7F, but the separator (a tab).
+        const __m128i control =
+            _mm_andnot_si128(is_separator, _mm_or_si128(_mm_cmpeq_epi8(_mm_min_epu8(b, _mm_set1_epi8(0x1F)), b),
+                                                        _mm_cmpeq_epi8(b, _mm_set1_epi8(0x7F))));
+        const auto shift = 16 * k;
+        separators[h] |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(is_separator))) << shift;
+        controls[h] |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm_movemask_epi8(control))) << shift;
       }
-      // Only the line's own bytes.
-      return m & (n >= from + 64 ? ~std::uint64_t{0} : n > from ? (std::uint64_t{1} << (n - from)) - 1 : 0);
+    }
+    if ((controls[0] | controls[1]) == 0) return false;  // a longer line
+    // The fields end at the first control byte: the line's '\n', or the '\r' before it.
+    const auto e =
+        static_cast<std::size_t>(controls[0] != 0 ? std::countr_zero(controls[0]) : 64 + std::countr_zero(controls[1]));
+    const std::size_t n = p[e] == '\r' ? e + 1 : e;            // the '\n'
+    if (e == 0 || p[n] != '\n' || p + n >= end) return false;  // binary; a blank line; the next block's '\n'
+    if (*p == '#' || *p == ' ') return false;                  // a comment, or spaces
+    auto below = [](std::size_t bits, std::size_t from) {
+      return bits >= from + 64 ? ~std::uint64_t{0} : bits > from ? (std::uint64_t{1} << (bits - from)) - 1 : 0;
     };
-    std::uint64_t low = separators(0), high = separators(64);
+    const std::uint64_t in_low = below(e, 0), in_high = below(e, 64);
+    std::uint64_t low = separators[0] & in_low, high = separators[1] & in_high;
     // Where each field ends: expected_fields_ - 1 separators, then the line's end. Selects,
     // not branches, from the two masks.
     std::uint32_t ends[kIndexedBytes + 1];
     bool enough = true;
     for (std::size_t c = 0; c + 1 < expected_fields_; ++c) {
-      const bool in_low = low != 0;
-      const std::uint64_t word = in_low ? low : high;
+      const bool from_low = low != 0;
+      const std::uint64_t word = from_low ? low : high;
       enough = enough && word != 0;
-      ends[c] = static_cast<std::uint32_t>(std::countr_zero(word | (word == 0 ? 1u : 0u))) + (in_low ? 0u : 64u);
+      ends[c] = static_cast<std::uint32_t>(std::countr_zero(word | (word == 0 ? 1u : 0u))) + (from_low ? 0u : 64u);
       const std::uint64_t rest = word & (word - 1);
-      low = in_low ? rest : low;
-      high = in_low ? high : rest;
+      low = from_low ? rest : low;
+      high = from_low ? high : rest;
     }
     if (!enough || (low | high) != 0) return false;  // another field count: the careful path says so
-    ends[expected_fields_ - 1] = static_cast<std::uint32_t>(n);
+    ends[expected_fields_ - 1] = static_cast<std::uint32_t>(e);
     for (const auto& [column, slot] : wanted_) {
-      const char* begin = q + (column == 0 ? 0 : ends[column - 1] + 1);
-      const char* end = q + ends[column];
+      const char* field_begin = p + (column == 0 ? 0 : ends[column - 1] + 1);
       double value;
-      if (!detail::parse_decimal_field(begin, end, value)) return false;
+      if (!detail::parse_decimal_field(field_begin, p + ends[column], value)) return false;
       row[slot] = value;
     }
+    line = std::string_view(p, n);
     return true;
 #else
-    (void)q, (void)e, (void)sep, (void)row;
+    (void)p, (void)end, (void)row, (void)line;
     return false;
 #endif
   }

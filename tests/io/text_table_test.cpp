@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "test_helpers.hpp"
 #include "triax/io/recording.hpp"
@@ -164,6 +165,36 @@ TEST(TextTable, EveryBinaryByteIsFoundWhereverItIs) {
       EXPECT_EQ(error, fmt::format("{}:42:10: found binary data (byte 0x{:02x}), expected text", path, byte));
     } else {
       EXPECT_EQ(error.find("binary"), std::string::npos) << "byte " << byte << ": " << error;
+    }
+  }
+}
+
+// A line of plain numbers is indexed whole and only the columns asked for are parsed: a byte
+// of no text in another column must be found all the same, with "\n" and "\r\n" line ends.
+TEST(TextTable, BinaryInAColumnNotAskedForIsFoundToo) {
+  TempDir dir;
+  for (const char* end : {"\n", "\r\n"}) {
+    std::string rows = std::string("t,x,y,z") + end;
+    for (int i = 0; i < 40; ++i) rows += fmt::format("{},1.5,-2.25,3{}", i, end);
+    for (int byte = 1; byte < 256; ++byte) {
+      if (byte == '\n' || byte == '\r' || byte == ',') continue;  // line ends, the separator
+      const std::string row = "40,1.5,-2" + std::string(1, static_cast<char>(byte)) + ".25,3" + end;
+      const auto path = dir.write("b.csv", rows + row + rows.substr(rows.find(end) + std::strlen(end)));
+      auto format = inspect_text(path);
+      ASSERT_TRUE(format) << format.error().message;
+      ReadOptions options;
+      options.columns = {1, 3};  // x and z: the byte is in y
+      const auto table = read_text_table(*format, options);
+      const bool binary = byte < 0x09 || (byte > 0x0D && byte < 0x20) || byte == 0x7F;
+      if (binary) {
+        ASSERT_FALSE(table) << "byte " << byte;
+        EXPECT_EQ(table.error().message,
+                  fmt::format("{}:42:10: found binary data (byte 0x{:02x}), expected text", path, byte));
+      } else {
+        ASSERT_TRUE(table) << "byte " << byte << ": " << table.error().message;
+        EXPECT_EQ(table->rows, 81u);
+        EXPECT_EQ(table->values[1][40], 3.0);
+      }
     }
   }
 }
