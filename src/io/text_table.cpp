@@ -304,8 +304,10 @@ class BlockParser {
   bool indexed_line(const char* p, const char* end, double* row, std::string_view& line) const {
 #if defined(__SSE2__)
     static_assert(kIndexedBytes == 128, "two 64-bit masks");
-    if (format_.delimiter == Delimiter::whitespace || expected_fields_ > kIndexedBytes) return false;
-    const __m128i separator = _mm_set1_epi8(this->separator());
+    if (expected_fields_ > kIndexedBytes) return false;
+    // Fields apart by whitespace are indexed where one space parts them (any other spacing
+    // gives another field count, or an empty field, which the general path then reads).
+    const __m128i separator = _mm_set1_epi8(format_.delimiter == Delimiter::whitespace ? ' ' : this->separator());
     std::uint64_t separators[2] = {0, 0}, controls[2] = {0, 0};
     for (std::size_t h = 0; h < 2; ++h) {
       for (std::size_t k = 0; k < 4; ++k) {

@@ -170,30 +170,39 @@ TEST(TextTable, EveryBinaryByteIsFoundWhereverItIs) {
 }
 
 // A line of plain numbers is indexed whole and only the columns asked for are parsed: a byte
-// of no text in another column must be found all the same, with "\n" and "\r\n" line ends.
+// of no text in another column must be found all the same, with "\n" and "\r\n" line ends,
+// commas or spaces between the fields.
 TEST(TextTable, BinaryInAColumnNotAskedForIsFoundToo) {
   TempDir dir;
-  for (const char* end : {"\n", "\r\n"}) {
-    std::string rows = std::string("t,x,y,z") + end;
-    for (int i = 0; i < 40; ++i) rows += fmt::format("{},1.5,-2.25,3{}", i, end);
-    for (int byte = 1; byte < 256; ++byte) {
-      if (byte == '\n' || byte == '\r' || byte == ',') continue;  // line ends, the separator
-      const std::string row = "40,1.5,-2" + std::string(1, static_cast<char>(byte)) + ".25,3" + end;
-      const auto path = dir.write("b.csv", rows + row + rows.substr(rows.find(end) + std::strlen(end)));
-      auto format = inspect_text(path);
-      ASSERT_TRUE(format) << format.error().message;
-      ReadOptions options;
-      options.columns = {1, 3};  // x and z: the byte is in y
-      const auto table = read_text_table(*format, options);
-      const bool binary = byte < 0x09 || (byte > 0x0D && byte < 0x20) || byte == 0x7F;
-      if (binary) {
-        ASSERT_FALSE(table) << "byte " << byte;
-        EXPECT_EQ(table.error().message,
-                  fmt::format("{}:42:10: found binary data (byte 0x{:02x}), expected text", path, byte));
-      } else {
-        ASSERT_TRUE(table) << "byte " << byte << ": " << table.error().message;
-        EXPECT_EQ(table->rows, 81u);
-        EXPECT_EQ(table->values[1][40], 3.0);
+  for (const char* sep : {",", " "}) {
+    for (const char* end : {"\n", "\r\n"}) {
+      const auto line = [&](const std::string& t, const std::string& y) {
+        return fmt::format("{1}{0}1.5{0}{2}{0}3{3}", sep, t, y, end);
+      };
+      std::string rows;
+      for (int i = 0; i < 40; ++i) rows += line(std::to_string(i), "-2.25");
+      const std::string header = fmt::format("t{0}x{0}y{0}z{1}", sep, end);
+      for (int byte = 1; byte < 256; ++byte) {
+        // Line ends, and what parts fields.
+        if (byte == '\n' || byte == '\r' || byte == sep[0] || (sep[0] == ' ' && byte == '\t')) continue;
+        const std::string odd = line("40", "-2" + std::string(1, static_cast<char>(byte)) + ".25");
+        const auto path = dir.write("b.csv", header + rows + odd + rows);
+        auto format = inspect_text(path);
+        ASSERT_TRUE(format) << format.error().message;
+        ReadOptions options;
+        options.columns = {1, 3};  // x and z: the byte is in y
+        const auto table = read_text_table(*format, options);
+        const bool binary = byte < 0x09 || (byte > 0x0D && byte < 0x20) || byte == 0x7F;
+        if (binary) {
+          ASSERT_FALSE(table) << "byte " << byte;
+          EXPECT_EQ(table.error().message,
+                    fmt::format("{}:42:10: found binary data (byte 0x{:02x}), expected text", path, byte));
+        } else {
+          ASSERT_TRUE(table) << "byte " << byte << ": " << table.error().message;
+          EXPECT_EQ(table->rows, 81u);
+          EXPECT_EQ(table->values[0][40], 1.5);
+          EXPECT_EQ(table->values[1][40], 3.0);
+        }
       }
     }
   }
