@@ -133,16 +133,25 @@ class BlockParser {
     std::vector<Field> fields;
     fields.reserve(expected_fields_ + 4);
     std::vector<double> row(slots);
+    std::vector<double*> column(slots);  // out.values' data, where the rows go
+    for (std::size_t k = 0; k < slots; ++k) column[k] = out.values[k].data();
     const char* p = begin;
     std::uint64_t line_no = 0;
     double previous = 0.0;
     bool have_previous = false;
     while (p < end) {
       ++line_no;
+      // One size check a row, not one a value.
+      if (slots > 0 && out.rows == out.values[0].size()) {
+        for (std::size_t k = 0; k < slots; ++k) {
+          out.values[k].resize(std::max<std::size_t>(1024, 2 * out.rows));
+          column[k] = out.values[k].data();
+        }
+      }
       std::string_view line;
       // Most lines: plain numbers, indexed at once from their first byte (the 16 bytes before
-      // each field read with it: not the block's first line).
-      if (p - begin >= 16 && indexed_line(p, end, row.data(), line)) {
+      // each field read with it: not the block's first line), their values stored in place.
+      if (p - begin >= 16 && indexed_line(p, end, column.data(), out.rows, line)) {
         p += line.size() + 1;
       } else {
         const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
@@ -154,9 +163,10 @@ class BlockParser {
         if (has_binary_byte(line.data(), line.data() + line.size()) || !fast_row(line, row.data())) {
           if (!careful_row(line, line_no, fields, row.data(), out)) return;
         }
+        for (std::size_t k = 0; k < slots; ++k) column[k][out.rows] = row[k];
       }
       if (increasing_slot_ >= 0) {
-        const double value = row[static_cast<std::size_t>(increasing_slot_)];
+        const double value = column[static_cast<std::size_t>(increasing_slot_)][out.rows];
         if (have_previous && !(value > previous)) {
           careful_row(line, line_no, fields, row.data(), out);  // for the token's position
           const Field f = fields[static_cast<std::size_t>(options_.increasing_column)];
@@ -177,11 +187,6 @@ class BlockParser {
         previous = value;
         have_previous = true;
       }
-      // One size check a row, not one a value.
-      if (slots > 0 && out.rows == out.values[0].size()) {
-        for (auto& v : out.values) v.resize(std::max<std::size_t>(1024, 2 * out.rows));
-      }
-      for (std::size_t k = 0; k < slots; ++k) out.values[k][out.rows] = row[k];
       if (out.rows == 0) out.first_row_line = line_no, out.first_row = line;
       ++out.rows;
     }
@@ -294,14 +299,16 @@ class BlockParser {
   }
 
   // The line starting at p when it is plain numbers between single separators, at most
-  // kIndexedBytes with its '\n' inside the block: its wanted fields into `row`, the line
-  // (without its '\n') into `line`. Every separator's and control byte's place first,
-  // sixteen bytes at a time (the first control byte must be the line's end: a '\n', or a
-  // "\r\n"); then each wanted field parsed between two separators. No field's parse waits for the one before it to find
-  // its end, and no loop exits at a length no predictor knows: the byte loops' mispredicted exits cost more than the
-  // numbers did. False (nothing promised about `row`) for anything else: the general path
-  // then reads the line, says what is wrong with it or skips it (a comment, a blank line).
-  bool indexed_line(const char* p, const char* end, double* row, std::string_view& line) const {
+  // kIndexedBytes with its '\n' inside the block: its wanted fields into column[slot][at],
+  // the line (without its '\n') into `line`. Every separator's and control byte's place
+  // first, sixteen bytes at a time (the first control byte must be the line's end: a '\n',
+  // or a "\r\n"); then each wanted field parsed between two separators. No field's parse
+  // waits for the one before it to find its end, and no loop exits at a length no predictor
+  // knows: the byte loops' mispredicted exits cost more than the numbers did. False (nothing
+  // promised about column[.][at]) for anything else: the general path then reads the line,
+  // says what is wrong with it or skips it (a comment, a blank line).
+  bool indexed_line(const char* p, const char* end, double* const* column, std::size_t at,
+                    std::string_view& line) const {
 #if defined(__SSE2__)
     static_assert(kIndexedBytes == 128, "two 64-bit masks");
     if (expected_fields_ > kIndexedBytes) return false;
@@ -349,16 +356,16 @@ class BlockParser {
     }
     if (!enough || (low | high) != 0) return false;  // another field count: the careful path says so
     ends[expected_fields_ - 1] = static_cast<std::uint32_t>(e);
-    for (const auto& [column, slot] : wanted_) {
-      const char* field_begin = p + (column == 0 ? 0 : ends[column - 1] + 1);
+    for (const auto& [wanted_column, slot] : wanted_) {
+      const char* field_begin = p + (wanted_column == 0 ? 0 : ends[wanted_column - 1] + 1);
       double value;
-      if (!detail::parse_decimal_field(field_begin, p + ends[column], value)) return false;
-      row[slot] = value;
+      if (!detail::parse_decimal_field(field_begin, p + ends[wanted_column], value)) return false;
+      column[slot][at] = value;
     }
     line = std::string_view(p, n);
     return true;
 #else
-    (void)p, (void)end, (void)row, (void)line;
+    (void)p, (void)end, (void)column, (void)at, (void)line;
     return false;
 #endif
   }
