@@ -294,46 +294,50 @@ TEST(TextTable, ParallelBlocksGiveTheSameRowsAndLines) {
 // 128 bytes, CR LF, a last line without its end) the general way: every value must be
 // fast_float's, whichever way its line went, and columns not asked for are never parsed.
 TEST(TextTable, EveryFormOfNumberReadsAsFastFloatsValue) {
-  TempDir dir;
-  sim::Random rng(31);
-  std::string text = "t,a,b,c,d\n";
-  std::vector<std::vector<std::string>> rows;
-  for (int i = 0; i < 30000; ++i) {
-    std::vector<std::string> fields{std::to_string(i)};
-    for (int c = 0; c < 4; ++c) {
-      const double v = (rng.uniform() < 0.5 ? -1 : 1) * std::pow(10.0, rng.uniform(-9, 6)) * rng.uniform();
-      const int form = static_cast<int>(rng.uniform() * 8);
-      fields.push_back(form == 0   ? fmt::format("{:.7e}", v)
-                       : form == 1 ? fmt::format("{:.17g}", v)
-                       : form == 2 ? fmt::format(" {:.6f} ", v)
-                       : form == 3 ? fmt::format("+{:.5f}", std::abs(v))
-                       : form == 4 ? fmt::format("{:.40f}", v)  // a line over 128 bytes
-                                   : fmt::format("{:.9g}", v));
+  // Commas, and spaces (one space parts most fields, and the lines so parted are indexed).
+  for (const char* sep : {",", " "}) {
+    TempDir dir;
+    sim::Random rng(31);
+    std::string text = fmt::format("t{0}a{0}b{0}c{0}d\n", sep);
+    std::vector<std::vector<std::string>> rows;
+    for (int i = 0; i < 30000; ++i) {
+      std::vector<std::string> fields{std::to_string(i)};
+      for (int c = 0; c < 4; ++c) {
+        const double v = (rng.uniform() < 0.5 ? -1 : 1) * std::pow(10.0, rng.uniform(-9, 6)) * rng.uniform();
+        const int form = static_cast<int>(rng.uniform() * 8);
+        fields.push_back(form == 0   ? fmt::format("{:.7e}", v)
+                         : form == 1 ? fmt::format("{:.17g}", v)
+                         : form == 2 ? fmt::format(" {:.6f} ", v)
+                         : form == 3 ? fmt::format("+{:.5f}", std::abs(v))
+                         : form == 4 ? fmt::format("{:.40f}", v)  // a line over 128 bytes
+                                     : fmt::format("{:.9g}", v));
+      }
+      rows.push_back(fields);
+      text += fmt::format("{}{}", fmt::join(fields, sep), i % 5 == 0 ? "\r\n" : "\n");
     }
-    rows.push_back(fields);
-    text += fmt::format("{}{}", fmt::join(fields, ","), i % 5 == 0 ? "\r\n" : "\n");
-  }
-  text.pop_back();  // the last line without its end
-  if (text.back() == '\r') text.pop_back();
-  const auto path = dir.write("forms.csv", text);
-  auto format = inspect_text(path);
-  ASSERT_TRUE(format) << format.error().message;
-  for (int threads : {1, 2}) {
-    ReadOptions options;
-    options.columns = {4, 0, 2};
-    options.threads = threads;
-    auto table = read_text_table(*format, options);
-    ASSERT_TRUE(table) << table.error().message;
-    ASSERT_EQ(table->rows, rows.size());
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-      for (std::size_t k = 0; k < options.columns.size(); ++k) {
-        std::string_view field = rows[r][static_cast<std::size_t>(options.columns[k])];
-        while (field.front() == ' ' || field.front() == '+') field.remove_prefix(1);
-        while (field.back() == ' ') field.remove_suffix(1);
-        double expected = 0;
-        fast_float::from_chars(field.data(), field.data() + field.size(), expected);
-        ASSERT_EQ(table->values[k][r], expected)
-            << "row " << r << ": " << rows[r][static_cast<std::size_t>(options.columns[k])];
+    text.pop_back();  // the last line without its end
+    if (text.back() == '\r') text.pop_back();
+    const auto path = dir.write("forms.csv", text);
+    auto format = inspect_text(path);
+    ASSERT_TRUE(format) << format.error().message;
+    EXPECT_EQ(format->delimiter, sep[0] == ',' ? Delimiter::comma : Delimiter::whitespace);
+    for (int threads : {1, 2}) {
+      ReadOptions options;
+      options.columns = {4, 0, 2};
+      options.threads = threads;
+      auto table = read_text_table(*format, options);
+      ASSERT_TRUE(table) << table.error().message;
+      ASSERT_EQ(table->rows, rows.size());
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        for (std::size_t k = 0; k < options.columns.size(); ++k) {
+          std::string_view field = rows[r][static_cast<std::size_t>(options.columns[k])];
+          while (field.front() == ' ' || field.front() == '+') field.remove_prefix(1);
+          while (field.back() == ' ') field.remove_suffix(1);
+          double expected = 0;
+          fast_float::from_chars(field.data(), field.data() + field.size(), expected);
+          ASSERT_EQ(table->values[k][r], expected)
+              << "row " << r << ": " << rows[r][static_cast<std::size_t>(options.columns[k])];
+        }
       }
     }
   }
