@@ -294,8 +294,19 @@ class BlockParser {
     return column < expected_fields_ && count_separators(q, e, sep) + 1 == expected_fields_ - column;
   }
 
+  // The byte that parts two fields (for whitespace, the one space of an indexed line).
   char separator() const {
-    return format_.delimiter == Delimiter::comma ? ',' : format_.delimiter == Delimiter::semicolon ? ';' : '\t';
+    switch (format_.delimiter) {
+      case Delimiter::comma:
+        return ',';
+      case Delimiter::semicolon:
+        return ';';
+      case Delimiter::tab:
+        return '\t';
+      case Delimiter::whitespace:
+        break;
+    }
+    return ' ';
   }
 
   // The line starting at p when it is plain numbers between single separators, at most
@@ -314,7 +325,7 @@ class BlockParser {
     if (expected_fields_ > kIndexedBytes) return false;
     // Fields apart by whitespace are indexed where one space parts them (any other spacing
     // gives another field count, or an empty field, which the general path then reads).
-    const __m128i separator = _mm_set1_epi8(format_.delimiter == Delimiter::whitespace ? ' ' : this->separator());
+    const __m128i separator = _mm_set1_epi8(this->separator());
     std::uint64_t separators[2] = {0, 0}, controls[2] = {0, 0};
     for (std::size_t h = 0; h < 2; ++h) {
       for (std::size_t k = 0; k < 4; ++k) {

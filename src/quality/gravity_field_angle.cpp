@@ -19,6 +19,13 @@ Eigen::Matrix3d symmetric_part(const Eigen::Matrix3d& A) {
   return eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
 }
 
+// The angle needs both sensors at the same instants.
+Status same_instants(const Samples& acc, const Samples& mag) {
+  if (acc.cols() == mag.cols()) return Ok{};
+  return Error{fmt::format("{} accelerometer and {} magnetometer samples: the angle needs them at the same instants",
+                           acc.cols(), mag.cols())};
+}
+
 }  // namespace
 
 Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration* accel, double still_tolerance) {
@@ -29,7 +36,7 @@ Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration*
   std::vector<double> norms(static_cast<std::size_t>(acc.cols()));
   in_two_halves(acc.cols(), Eigen::Index{100000}, [&](Eigen::Index first, Eigen::Index end) {
     for (Eigen::Index i = first; i < end; ++i) {
-      norms[static_cast<std::size_t>(i)] = (still.A_g * (acc.col(i) - still.b_g)).norm();
+      norms[static_cast<std::size_t>(i)] = still.gravity(acc, i).norm();
     }
   });
   if (norms.empty()) return Error{"no samples for the angle between gravity and the field"};
@@ -49,10 +56,7 @@ Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration*
 Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc, const Samples& mag,
                                                               const StillSamples& still,
                                                               const std::vector<const Calibration*>& mag_cals) {
-  if (acc.cols() != mag.cols()) {
-    return Error{fmt::format("{} accelerometer and {} magnetometer samples: the angle needs them at the same instants",
-                             acc.cols(), mag.cols())};
-  }
+  if (auto s = same_instants(acc, mag); !s) return s.error();
   const auto angle_of = [&](const Calibration& cal) {
     const Eigen::Matrix3d S = symmetric_part(cal.A);
     // Sums of the angles less the first one's: their spread is 1/60 of their mean on a good
@@ -64,8 +68,7 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
       const Eigen::Vector3d h = S * (mag.col(i) - cal.b);
       const double a = still.gravity_norm[k], m = h.norm();
       if (!(m > 0)) continue;
-      const Eigen::Vector3d gravity = still.A_g * (acc.col(i) - still.b_g);
-      const double c = std::clamp(gravity.dot(h) / (a * m), -1.0, 1.0);
+      const double c = std::clamp(still.gravity(acc, i).dot(h) / (a * m), -1.0, 1.0);
       const double deg = std::acos(c) * 180 / M_PI;
       if (n == 0) pivot = deg;
       const double d = deg - pivot;
@@ -100,10 +103,7 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
 Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc, const Samples& mag,
                                                               const std::vector<const Calibration*>& mag_cals,
                                                               const Calibration* accel, double still_tolerance) {
-  if (acc.cols() != mag.cols()) {
-    return Error{fmt::format("{} accelerometer and {} magnetometer samples: the angle needs them at the same instants",
-                             acc.cols(), mag.cols())};
-  }
+  if (auto s = same_instants(acc, mag); !s) return s.error();  // before the search, which is the cost
   auto still = find_still_samples(acc, accel, still_tolerance);
   if (!still) return still.error();
   return gravity_field_angles(acc, mag, *still, mag_cals);

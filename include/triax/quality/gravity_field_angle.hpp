@@ -39,6 +39,8 @@ struct StillSamples {
   Eigen::Matrix3d A_g = Eigen::Matrix3d::Identity();
   Eigen::Vector3d b_g = Eigen::Vector3d::Zero();
   double tolerance = 0.02;
+  // Gravity at column i of the accelerometer's samples, as the search saw it.
+  Eigen::Vector3d gravity(const Samples& acc, Eigen::Index i) const { return A_g * (acc.col(i) - b_g); }
 };
 Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration* accel = nullptr,
                                           double still_tolerance = 0.02);
