@@ -317,16 +317,25 @@ void MagCalibrator::place(std::size_t index) {
 // priorities.
 void MagCalibrator::rebuild_cells(const Calibration& cal) {
   const auto& grid = model::SphereGrid::instance();
-  std::vector<Kept> old;
-  old.swap(kept_);
   for (auto& c : cells_) c.clear();
   full_cells_ = 0;
-  std::sort(old.begin(), old.end(), [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
-  for (Kept& s : old) {
+  std::sort(kept_.begin(), kept_.end(), [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
+  // In order of priority each sample is its cell's next, or one more than a full cell keeps
+  // (place would drop it): kept in place, in the buffer the samples are in (a fresh one is
+  // megabytes of fresh pages, costly on a virtual machine).
+  const auto by_priority = [this](std::size_t a, std::size_t b) { return kept_[a].priority < kept_[b].priority; };
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < kept_.size(); ++i) {
+    Kept s = kept_[i];
     s.cell = grid.cell(cal.A * (s.h - cal.b));
-    kept_.push_back(s);
-    place(kept_.size() - 1);
+    auto& heap = cells_[static_cast<std::size_t>(s.cell)];
+    if (heap.size() >= options_.per_cell) continue;
+    kept_[kept] = s;
+    heap.push_back(kept++);
+    std::push_heap(heap.begin(), heap.end(), by_priority);
+    if (heap.size() == options_.per_cell && ++full_cells_ == model::SphereGrid::kCells) update_largest_top();
   }
+  kept_.resize(kept);
 }
 
 void MagCalibrator::update_largest_top() {

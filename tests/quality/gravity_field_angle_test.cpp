@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -105,6 +106,45 @@ TEST(GravityFieldAngle, StillSamplesFoundFirstGiveTheSameAngles) {
   EXPECT_EQ((*first)[0].samples, (*at_once)[0].samples);
   EXPECT_EQ((*first)[0].mean_deg, (*at_once)[0].mean_deg);
   EXPECT_EQ((*first)[0].spread_deg, (*at_once)[0].spread_deg);
+}
+
+// The still samples are those within the tolerance of the median norm as nth_element over a
+// copy of the norms finds it (the search's median takes another way, copying nothing): for
+// odd and even counts, with norms of many ties (quantized, as a 16-bit sensor's are), with
+// a wide spread (a drop: 0 g, and a knock: 8 g) and with every norm the same.
+TEST(GravityFieldAngle, StillSamplesAreWithinTheToleranceOfTheMedianNorm) {
+  for (const Eigen::Index n :
+       {Eigen::Index{1}, Eigen::Index{2}, Eigen::Index{1001}, Eigen::Index{250000}, Eigen::Index{250001}}) {
+    for (int kind = 0; kind < 4; ++kind) {
+      sim::Random rng(static_cast<std::uint64_t>(n) * 7 + static_cast<std::uint64_t>(kind));
+      Eigen::Matrix3Xd acc(3, n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double norm = kind == 0   ? 1 + 0.03 * rng.normal()
+                            : kind == 1 ? std::round((1 + 0.03 * rng.normal()) * 2048) / 2048
+                            : kind == 2 ? (i % 97 == 0   ? 0.0
+                                           : i % 89 == 0 ? 8.0
+                                                         : 1 + 0.03 * rng.normal())
+                                        : 1.0;
+        acc.col(i) = norm * Eigen::Vector3d::UnitZ();
+      }
+      std::vector<double> norms(static_cast<std::size_t>(n));
+      for (Eigen::Index i = 0; i < n; ++i) norms[static_cast<std::size_t>(i)] = acc.col(i).norm();
+      std::vector<double> sorted = norms;
+      std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+      const double median = sorted[sorted.size() / 2];
+      std::vector<Eigen::Index> expected;
+      for (std::size_t i = 0; i < norms.size(); ++i) {
+        if (std::abs(norms[i] - median) <= 0.02 * median) expected.push_back(static_cast<Eigen::Index>(i));
+      }
+      const auto still = find_still_samples(acc);
+      ASSERT_TRUE(still) << still.error().message;
+      EXPECT_EQ(still->index, expected) << n << " samples, kind " << kind;
+      ASSERT_EQ(still->gravity_norm.size(), expected.size());
+      for (std::size_t k = 0; k < expected.size(); ++k) {
+        ASSERT_EQ(still->gravity_norm[k], norms[static_cast<std::size_t>(expected[k])]);
+      }
+    }
+  }
 }
 
 TEST(GravityFieldAngle, RefusesTooFewStillSamples) {
