@@ -41,7 +41,8 @@ triax_layer(core
     core/error.cpp
     core/sensor.cpp
     core/thermal.cpp
-    core/mag_model.cpp)
+    core/mag_model.cpp
+    core/two_halves.cpp)
 triax_layer(geo
   DEPENDS core
   SOURCES
