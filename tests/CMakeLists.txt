@@ -8,6 +8,7 @@ add_executable(triax_tests
   io/text_table_test.cpp
   io/text_rows_test.cpp
   io/line_fields_test.cpp
+  io/block_order_test.cpp
   io/npy_test.cpp
   io/sections_test.cpp
   io/median_step_test.cpp

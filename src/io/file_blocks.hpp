@@ -5,6 +5,7 @@
 // (the errors, the time order, the rows' place) is done in file order. Internal header.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -58,28 +59,52 @@ class FileBlocks {
 
 // Blocks 0..count-1 on `workers` threads (this one among them): work(k, state) for each,
 // in any order and at once, then take_up(k, state) one at a time in order of k; a take_up
-// that returns false stops the blocks not yet begun. `State` is each worker's own (its
-// buffers, kept between its blocks).
+// that returns false stops the blocks not yet begun. A worker never waits for a block's
+// turn while there is a block to parse: a parsed block waits in its state (workers + 1 of
+// them, their buffers kept from block to block) and whichever worker is free takes it up.
 template <class State, class Work, class TakeUp>
 void for_each_block_in_order(int workers, std::uint64_t count, Work work, TakeUp take_up) {
-  std::atomic<std::uint64_t> next_block{0};
-  std::mutex turn_mutex;
-  std::condition_variable turn_changed;
-  std::uint64_t next_turn = 0;  // the block to be taken up next
-  bool stop = false;            // under turn_mutex: a block was bad, the rest is not needed
+  const auto states = static_cast<std::size_t>(std::max(workers, 1)) + (workers > 1 ? 1 : 0);
+  std::vector<State> state(states);
+  std::vector<State*> free_states;
+  for (State& s : state) free_states.push_back(&s);
+  std::vector<std::pair<std::uint64_t, State*>> parsed;  // not yet taken up
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::uint64_t next_block = 0;  // all under `mutex`
+  std::uint64_t next_turn = 0;   // the block to be taken up next
+  bool taking_up = false;
+  bool stop = false;  // a block was bad: the rest is not needed
   auto worker = [&] {
-    State state;
-    while (true) {
-      const std::uint64_t k = next_block.fetch_add(1);
-      if (k >= count) return;
-      work(k, state);
-      std::unique_lock turn(turn_mutex);
-      turn_changed.wait(turn, [&] { return next_turn == k || stop; });
-      if (stop) return;
-      if (!take_up(k, state)) stop = true;
-      ++next_turn;
-      turn.unlock();
-      turn_changed.notify_all();
+    std::unique_lock lock(mutex);
+    while (next_turn < count && !stop) {
+      const auto ready =
+          std::find_if(parsed.begin(), parsed.end(), [&](const auto& p) { return p.first == next_turn; });
+      if (!taking_up && ready != parsed.end()) {
+        const std::uint64_t k = next_turn;
+        State* s = ready->second;
+        parsed.erase(ready);
+        taking_up = true;
+        lock.unlock();
+        const bool go_on = take_up(k, *s);
+        lock.lock();
+        taking_up = false;
+        stop = stop || !go_on;
+        ++next_turn;
+        free_states.push_back(s);
+        changed.notify_all();
+      } else if (next_block < count && !free_states.empty()) {
+        const std::uint64_t k = next_block++;
+        State* s = free_states.back();
+        free_states.pop_back();
+        lock.unlock();
+        work(k, *s);
+        lock.lock();
+        parsed.emplace_back(k, s);
+        changed.notify_all();
+      } else {
+        changed.wait(lock);
+      }
     }
   };
   std::vector<std::thread> pool;
