@@ -1,7 +1,8 @@
 #include "triax/fit/quadric_scatter.hpp"
 
 #include <cmath>
-#include <thread>
+
+#include "triax/core/two_halves.hpp"
 
 namespace triax {
 namespace {
@@ -61,13 +62,17 @@ void QuadricScatter::add(const Samples& x) {
   if (!started_) start(x.col(0));
   // Large inputs: the second half on another core, same shift, then merged.
   constexpr Eigen::Index kParallelMin = 200000;
-  if (x.cols() >= kParallelMin && std::thread::hardware_concurrency() > 1) {
+  if (x.cols() >= kParallelMin && second_core()) {
     const Eigen::Index half = x.cols() / 2;
     QuadricScatter other;
     other.start(shift_);
-    std::thread worker([&] { other.add_block_range(x, half, x.cols()); });
-    add_block_range(x, 0, half);
-    worker.join();
+    // Two pieces, each summing into its own scatter: the helper thread's (when free) and this one.
+    in_two_halves(2, 2, [&](int first, int end) {
+      for (int piece = first; piece < end; ++piece) {
+        if (piece == 0) add_block_range(x, 0, half);
+        if (piece == 1) other.add_block_range(x, half, x.cols());
+      }
+    });
     merge(other);
     return;
   }
