@@ -73,7 +73,7 @@ static void BM_ParseOnly(benchmark::State& state) {
   for (int c = 0; c < 10; ++c) options.columns.push_back(c);
   options.threads = static_cast<int>(state.range(1));
   options.sink.reserve = [](std::size_t, std::size_t) {};
-  options.sink.store = [](const std::vector<std::vector<double>>& block, std::size_t, std::size_t) {
+  options.sink.store = [](const std::vector<io::BlockColumn>& block, std::size_t, std::size_t) {
     benchmark::DoNotOptimize(block.data());
   };
   const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(path));

@@ -20,7 +20,10 @@ FileBlocks::FileBlocks(std::FILE* file, std::string path, std::uint64_t total_by
 }
 
 std::optional<std::size_t> FileBlocks::read_at(FileBlock& b, std::uint64_t from, std::size_t n, std::size_t at) const {
-  if (b.buffer.size() < at + n + padding_) b.buffer.resize(at + n + padding_);
+  // Rounded up to 64 KiB: blocks a byte apart in length (the first has no byte before it)
+  // share a buffer instead of moving to a new one, megabytes of fresh pages.
+  constexpr std::size_t kRound = 64u << 10;
+  if (b.buffer.size() < at + n + padding_) b.buffer.resize((at + n + padding_ + kRound - 1) / kRound * kRound);
   std::size_t got = 0;
   while (got < n) {
     const ssize_t r = ::pread(fd_, b.buffer.data() + at + got, n - got, static_cast<off_t>(from + got));
@@ -32,6 +35,8 @@ std::optional<std::size_t> FileBlocks::read_at(FileBlock& b, std::uint64_t from,
     if (r == 0) break;
     got += static_cast<std::size_t>(r);
   }
+  // Word-wide reads past the bytes (at most the padding) see zeros, not an earlier block's.
+  std::memset(b.buffer.data() + at + got, 0, std::min(padding_, b.buffer.size() - (at + got)));
   return got;
 }
 

@@ -17,13 +17,14 @@
 #include <vector>
 
 #include "triax/core/expected.hpp"
+#include "triax/core/unset_allocator.hpp"
 
 namespace triax::io::detail {
 
 // One block read into `buffer` (`padding` bytes more than it holds): its lines' bytes are
 // [begin, end); `error` says why it could not be read.
 struct FileBlock {
-  std::vector<char> buffer;
+  UnsetVector<char> buffer;  // read into, not zeroed first (its padding is)
   std::size_t begin = 0, end = 0;
   std::uint64_t end_offset = 0;  // in the file, for the progress
   std::string error;

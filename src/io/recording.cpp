@@ -250,21 +250,21 @@ class RecordingBuilder {
   }
 
   // Rows [offset, offset + rows): safe on two threads for disjoint ranges.
-  void store(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {
+  void store(const std::vector<BlockColumn>& block, std::size_t rows, std::size_t offset) {
     if (time_slot_ >= 0) {
-      const std::vector<double>& t = block[static_cast<std::size_t>(time_slot_)];
+      const BlockColumn& t = block[static_cast<std::size_t>(time_slot_)];
       for (std::size_t i = 0; i < rows; ++i) rec_.t_ns[offset + i] = std::llround(t[i] * to_ns_);
     }
     if (temperature_slot_ >= 0) {
-      const std::vector<double>& T = block[static_cast<std::size_t>(temperature_slot_)];
+      const BlockColumn& T = block[static_cast<std::size_t>(temperature_slot_)];
       std::copy(T.begin(), T.begin() + static_cast<std::ptrdiff_t>(rows),
                 rec_.temperature.begin() + static_cast<std::ptrdiff_t>(offset));
     }
     for (const auto& [sensor, slots] : sensors_) {
       Eigen::Matrix3Xd& x = *rec_.sensors[sensor];
-      const std::vector<double>& vx = block[slots[0]];
-      const std::vector<double>& vy = block[slots[1]];
-      const std::vector<double>& vz = block[slots[2]];
+      const BlockColumn& vx = block[slots[0]];
+      const BlockColumn& vy = block[slots[1]];
+      const BlockColumn& vz = block[slots[2]];
       double* out = x.data() + 3 * offset;
       for (std::size_t i = 0; i < rows; ++i) {
         out[3 * i] = vx[i];
@@ -395,7 +395,7 @@ Expected<Recording> load_recording(const std::string& path, const LoadOptions& o
   if (map->time) read.increasing_limit = time_limit(options.time_unit);
   RecordingBuilder builder(rec, *map, read.columns, to_ns);
   read.sink.reserve = [&](std::size_t rows, std::size_t expected) { builder.reserve(rows, expected); };
-  read.sink.store = [&](const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset) {
+  read.sink.store = [&](const std::vector<BlockColumn>& block, std::size_t rows, std::size_t offset) {
     builder.store(block, rows, offset);
     if (options.on_rows) options.on_rows(rec, offset, rows);
   };

@@ -38,7 +38,9 @@ struct Block {
   std::vector<std::int64_t> t_ns;
 };
 
-Block to_block(const std::vector<std::vector<double>>& columns, std::size_t rows, bool timed, double to_ns) {
+// `Columns`: the npy reader's vectors, or the text reader's BlockColumns.
+template <class Columns>
+Block to_block(const Columns& columns, std::size_t rows, bool timed, double to_ns) {
   Block b;
   b.x.resize(3, static_cast<Eigen::Index>(rows));
   for (std::size_t i = 0; i < rows; ++i) {
@@ -115,7 +117,7 @@ Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& 
   const double to_ns = nanoseconds_per(options.time_unit);
   // Blocks arrive in row order, one at a time.
   read.sink.reserve = [](std::size_t, std::size_t) {};
-  read.sink.store = [&](const std::vector<std::vector<double>>& values, std::size_t rows, std::size_t) {
+  read.sink.store = [&](const std::vector<BlockColumn>& values, std::size_t rows, std::size_t) {
     const Block b = to_block(values, rows, timed, to_ns);
     sink({b.x, b.t_ns});
   };

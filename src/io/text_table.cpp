@@ -91,7 +91,7 @@ constexpr std::size_t kIndexedBytes = 128;
 constexpr std::size_t kPadding = kIndexedBytes;
 
 struct BlockResult {
-  std::vector<std::vector<double>> values;  // the first `rows` of each hold the block's (kept sized between blocks)
+  std::vector<BlockColumn> values;  // the first `rows` of each hold the block's (kept sized between blocks)
   std::size_t rows = 0;
   std::uint64_t lines = 0;           // lines consumed, for the next block's numbering
   std::uint64_t bytes = 0;           // bytes parsed
@@ -141,10 +141,12 @@ class BlockParser {
     bool have_previous = false;
     while (p < end) {
       ++line_no;
-      // One size check a row, not one a value.
+      // One size check a row, not one a value. Sized at first for rows of 16 bytes (more
+      // rows than most files' blocks hold): the columns are not zeroed, so only the pages
+      // the block's rows fill are touched, and a block of longer rows never grows them.
       if (slots > 0 && out.rows == out.values[0].size()) {
         for (std::size_t k = 0; k < slots; ++k) {
-          out.values[k].resize(std::max<std::size_t>(1024, 2 * out.rows));
+          out.values[k].resize(std::max<std::size_t>({1024, out.bytes / 16, 2 * out.rows}));
           column[k] = out.values[k].data();
         }
       }

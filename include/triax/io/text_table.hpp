@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "triax/core/expected.hpp"
+#include "triax/core/unset_allocator.hpp"
 
 namespace triax::io {
 
@@ -32,6 +33,9 @@ struct TextFormat {
 // Called now and then while reading; never from more than one thread at a time.
 using ProgressCallback = std::function<void(std::uint64_t bytes_done, std::uint64_t bytes_total)>;
 
+// One column of a block's values, as parsed.
+using BlockColumn = UnsetVector<double>;
+
 // Receives the values block by block instead of Table::values (which then stays
 // empty), so the caller builds its own layout without a second copy. The blocks come in
 // file order, one at a time (from whichever reading thread parsed them): `reserve` with
@@ -40,7 +44,7 @@ using ProgressCallback = std::function<void(std::uint64_t bytes_done, std::uint6
 // first `rows` values are the block's).
 struct BlockSink {
   std::function<void(std::size_t rows_needed, std::size_t expected_rows)> reserve;
-  std::function<void(const std::vector<std::vector<double>>& block, std::size_t rows, std::size_t offset)> store;
+  std::function<void(const std::vector<BlockColumn>& block, std::size_t rows, std::size_t offset)> store;
   explicit operator bool() const { return static_cast<bool>(store); }
 };
 
