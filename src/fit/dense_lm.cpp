@@ -5,42 +5,53 @@
 #include <cmath>
 
 #include "triax/core/two_halves.hpp"
+#include "triax/core/unset_allocator.hpp"
 
 namespace triax::detail {
 namespace {
 
-// 1/2 sum rho(r_i^2).
-double cost_of(const Eigen::VectorXd& r, const ceres::LossFunction* loss) {
-  if (!loss) return 0.5 * r.squaredNorm();
-  double sum = 0;
-  for (Eigen::Index i = 0; i < r.size(); ++i) {
-    double rho[3];
-    loss->Evaluate(r[i] * r[i], rho);
-    sum += rho[0];
+// rho(r_i^2) and its two derivatives for each residual, computed once: the cost sums the
+// first, and the correction of the rows (when the step is taken) uses the other two.
+class LossValues {
+ public:
+  explicit LossValues(const ceres::LossFunction* loss) : loss_(loss) {}
+
+  // 1/2 sum rho(r_i^2): the values in pieces on both cores, summed in order on this one
+  // (the same bits as one loop).
+  double cost_of(const Eigen::VectorXd& r) {
+    if (!loss_) return 0.5 * r.squaredNorm();
+    rho_.resize(3 * static_cast<std::size_t>(r.size()));
+    in_two_halves(r.size(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
+      for (Eigen::Index i = first; i < end; ++i) loss_->Evaluate(r[i] * r[i], rho_.data() + 3 * i);
+    });
+    double sum = 0;
+    for (Eigen::Index i = 0; i < r.size(); ++i) sum += rho_[3 * static_cast<std::size_t>(i)];
+    return 0.5 * sum;
   }
-  return 0.5 * sum;
-}
 
-// One residual and its row (J's row i) as the Gauss-Newton model of the robust cost sees them.
-void correct_row(double& r, Eigen::MatrixXd& J, Eigen::Index i, const ceres::LossFunction* loss) {
-  const double s = r * r;
-  double rho[3];
-  loss->Evaluate(s, rho);
-  const double sqrt_rho1 = std::sqrt(rho[1]);
-  double alpha = 0;
-  if (s > 0 && rho[2] > 0) alpha = 1 - std::sqrt(1 + 2 * s * rho[2] / rho[1]);
-  if (sqrt_rho1 == 1 && alpha == 0) return;  // where the loss is the square (Huber's inliers)
-  r *= sqrt_rho1 / (1 - alpha);
-  J.row(i) *= sqrt_rho1 * (1 - alpha);
-}
+  // Every residual and row as the Gauss-Newton model of the robust cost sees them, each
+  // alone (both cores, the same bits as on one); `r` is the one cost_of saw last.
+  void correct(Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
+    if (!loss_) return;
+    in_two_halves(r.size(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
+      for (Eigen::Index i = first; i < end; ++i) correct_row(r[i], J, i, rho_.data() + 3 * i);
+    });
+  }
 
-// Every residual and row, each alone (both cores, the same bits as on one).
-void correct_for_loss(Eigen::VectorXd& r, Eigen::MatrixXd& J, const ceres::LossFunction* loss) {
-  if (!loss) return;
-  in_two_halves(r.size(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
-    for (Eigen::Index i = first; i < end; ++i) correct_row(r[i], J, i, loss);
-  });
-}
+ private:
+  static void correct_row(double& r, Eigen::MatrixXd& J, Eigen::Index i, const double* rho) {
+    const double s = r * r;
+    const double sqrt_rho1 = std::sqrt(rho[1]);
+    double alpha = 0;
+    if (s > 0 && rho[2] > 0) alpha = 1 - std::sqrt(1 + 2 * s * rho[2] / rho[1]);
+    if (sqrt_rho1 == 1 && alpha == 0) return;  // where the loss is the square (Huber's inliers)
+    r *= sqrt_rho1 / (1 - alpha);
+    J.row(i) *= sqrt_rho1 * (1 - alpha);
+  }
+
+  const ceres::LossFunction* loss_;
+  UnsetVector<double> rho_;  // rho, rho', rho'' of each residual of the last cost_of
+};
 
 }  // namespace
 
@@ -51,13 +62,14 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
   Eigen::VectorXd r(residuals), trial_r(residuals);
   Eigen::MatrixXd J(residuals, n), trial_J(residuals, n);
   evaluate(x, r, &J);
-  summary.cost = cost_of(r, loss);
+  LossValues losses(loss);
+  summary.cost = losses.cost_of(r);
   if (!std::isfinite(summary.cost)) {
     summary.usable = false;
     summary.message = "the start's cost is not finite";
     return summary;
   }
-  correct_for_loss(r, J, loss);
+  losses.correct(r, J);
   double radius = 1e4, decrease = 2;
   while (true) {
     const Eigen::VectorXd gradient = J.transpose() * r;
@@ -95,7 +107,7 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
     if (ldlt.info() == Eigen::Success && step.allFinite()) {
       // The rows too: most steps are taken, and then they are the next iteration's.
       evaluate(trial, trial_r, &trial_J);
-      trial_cost = cost_of(trial_r, loss);
+      trial_cost = losses.cost_of(trial_r);
     }
     const double quality = (summary.cost - trial_cost) / predicted;
     if (std::isfinite(trial_cost) && predicted > 0 && quality > 1e-3) {
@@ -106,7 +118,7 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
       decrease = 2;
       r.swap(trial_r);
       J.swap(trial_J);
-      correct_for_loss(r, J, loss);
+      losses.correct(r, J);  // r is trial_r, the residuals cost_of saw last
       if (std::abs(change) <= options.function_tolerance * (summary.cost + change)) {
         summary.converged = true;
         summary.message = "function tolerance reached";
