@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dense_lm.hpp"
+#include "geometric_rows.hpp"
 #include "option_checks.hpp"
 #include "robust_sigma.hpp"
 #include "sandwich_covariance.hpp"
@@ -50,32 +51,6 @@ void expand(MagModel model, const T* p, T* upper) {
   upper[1] = upper[2] = upper[4] = T(0);
 }
 
-// One sample's residual (GeometricResidual) and, when J is not null, its gradient over
-// q = (the model's matrix parameters, b) as J's row i. With x = h - b, y = U x:
-//   r = |x| (1 - H / |y|),   dr/dU_jk = H |x| y_j x_k / |y|^3,
-//   dr/db = -(x / |x|) (1 - H / |y|) - H |x| U^T y / |y|^3.
-void row_of_sample(const Eigen::Vector3d& h, double H, MagModel model, const Eigen::Matrix3d& U,
-                   const Eigen::Vector3d& b, int m, double& r, Eigen::MatrixXd* J, Eigen::Index i) {
-  const Eigen::Vector3d x = h - b;
-  const Eigen::Vector3d y = U * x;
-  const double nx = x.norm(), ny = y.norm();
-  r = nx * (1 - H / ny);
-  if (!J) return;
-  const double c = H * nx / (ny * ny * ny);
-  const Eigen::Vector3d cy = c * y;
-  const double dU[6] = {cy[0] * x[0], cy[0] * x[1], cy[0] * x[2], cy[1] * x[1], cy[1] * x[2], cy[2] * x[2]};
-  auto row = J->row(i);
-  if (model == MagModel::full) {
-    for (int k = 0; k < 6; ++k) row[k] = dU[k];
-  } else if (model == MagModel::diagonal) {
-    row[0] = dU[0], row[1] = dU[3], row[2] = dU[5];
-  } else {
-    row[0] = dU[0] + dU[3] + dU[5];
-  }
-  const double along = nx > 0 ? -(1 - H / ny) / nx : 0.0;
-  row.segment<3>(m) = along * x - U.transpose() * cy;
-}
-
 // Every sample's residual, and their gradients as J's rows when J is not null. Each row
 // alone: both cores for the 10^4 samples of a fit, the same bits as on one.
 void geometric_rows(const Samples& h, double H, MagModel model, const Eigen::VectorXd& q, Eigen::VectorXd& r,
@@ -87,7 +62,15 @@ void geometric_rows(const Samples& h, double H, MagModel model, const Eigen::Vec
   Eigen::Matrix3d U;
   U << upper[0], upper[1], upper[2], 0, upper[3], upper[4], 0, 0, upper[5];
   in_two_halves(h.cols(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
-    for (Eigen::Index i = first; i < end; ++i) row_of_sample(h.col(i), H, model, U, b, m, r[i], J, i);
+    Eigen::Index i = first;
+#if defined(__SSE2__)
+    if (J) {
+      for (; i + 1 < end; i += 2)
+        detail::rows_of_two_samples(h.data() + i * h.outerStride(), h.data() + (i + 1) * h.outerStride(), H, model, U,
+                                    b, m, r.data(), *J, i);
+    }
+#endif
+    for (; i < end; ++i) detail::row_of_sample(h.col(i), H, model, U, b, m, r[i], J, i);
   });
 }
 
