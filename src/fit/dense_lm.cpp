@@ -41,6 +41,7 @@ class LossValues {
  private:
   static void correct_row(double& r, Eigen::MatrixXd& J, Eigen::Index i, const double* rho) {
     const double s = r * r;
+    if (rho[1] == 1 && !(s > 0 && rho[2] > 0)) return;  // the same as below, without its square root
     const double sqrt_rho1 = std::sqrt(rho[1]);
     double alpha = 0;
     if (s > 0 && rho[2] > 0) alpha = 1 - std::sqrt(1 + 2 * s * rho[2] / rho[1]);
