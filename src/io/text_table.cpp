@@ -739,15 +739,17 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
   const BlockParser parser(format, options, format.names.size());
   const int threads = options.threads > 0 ? options.threads : (std::thread::hardware_concurrency() > 1 ? 2 : 1);
 
-  // Blocks small enough that a file of a few MB still feeds both cores; a small file is
-  // read, parsed and taken up on this thread.
+  // Blocks small enough that a file of a few MB still feeds two cores (eight blocks each),
+  // and the same however many cores read them: a consumer fed block by block (calibrate
+  // mag's calibrator) then gives the same bits on one core as on two. A file under a MB is
+  // one block, read, parsed and taken up on this thread.
   constexpr std::size_t kBlock = 4u << 20;
   constexpr std::size_t kParallelMin = 1u << 20;
   const int workers = threads > 1 && total_bytes >= kParallelMin ? threads : 1;
   const std::size_t block_bytes =
-      workers > 1 ? static_cast<std::size_t>(std::clamp<std::uint64_t>(
-                        total_bytes / (8 * static_cast<std::uint64_t>(workers)), 256u << 10, kBlock))
-                  : kBlock;
+      total_bytes >= kParallelMin
+          ? static_cast<std::size_t>(std::clamp<std::uint64_t>(total_bytes / 16, 256u << 10, kBlock))
+          : kBlock;
   detail::FileBlocks blocks(file, format.path, total_bytes, block_bytes, kPadding);
   // The preamble (and the header with the comments above it) is passed over once.
   const auto preamble = blocks.skip_lines(format.has_header ? format.header_line : format.skip_lines);

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 #include "test_helpers.hpp"
 #include "triax/io/recording_merge.hpp"
 #include "triax/io/sensor_stream.hpp"
@@ -39,6 +42,31 @@ TEST(Recording, OnRowsPassesEveryRowOnceInOrder) {
     EXPECT_GT(calls, 1) << "a file of several blocks arrives in several";
     EXPECT_EQ(given, (*rec)[Sensor::magnetometer]);
   }
+}
+
+// The rows arrive in the same pieces on one thread as on two (the file alone fixes its
+// blocks): a calibrator fed with them (calibrate mag's) then gives the same bits on a
+// machine of one core as of two. A file of 3 MB: between the sizes read in one block and
+// those whose blocks are the largest.
+TEST(Recording, OnRowsPiecesAreTheSameOnOneThreadAsOnTwo) {
+  TempDir dir;
+  std::string text = "t,mx,my,mz\n";
+  for (int i = 0; i < 125000; ++i)
+    text += fmt::format("{:.2f},{}.125,{}.5,-{}.75\n", 0.01 * i, i % 977, i % 13, i % 101);
+  ASSERT_GT(text.size(), 3u << 20);
+  const auto path = dir.write("mid.csv", text);
+  std::vector<std::pair<std::size_t, std::size_t>> pieces[2];
+  for (int threads : {1, 2}) {
+    LoadOptions options;
+    options.threads = threads;
+    options.on_rows = [&](const Recording&, std::size_t first, std::size_t n) {
+      pieces[threads - 1].emplace_back(first, n);
+    };
+    auto rec = load_recording(path, options);
+    ASSERT_TRUE(rec) << rec.error().message;
+  }
+  EXPECT_GT(pieces[0].size(), 1u);
+  EXPECT_EQ(pieces[0], pieces[1]);
 }
 
 TEST(Recording, FindsColumnsByHeaderNameAnyCase) {
