@@ -41,11 +41,12 @@ class LossValues {
  private:
   static void correct_row(double& r, Eigen::MatrixXd& J, Eigen::Index i, const double* rho) {
     const double s = r * r;
-    if (rho[1] == 1 && !(s > 0 && rho[2] > 0)) return;  // the same as below, without its square root
-    const double sqrt_rho1 = std::sqrt(rho[1]);
     double alpha = 0;
     if (s > 0 && rho[2] > 0) alpha = 1 - std::sqrt(1 + 2 * s * rho[2] / rho[1]);
-    if (sqrt_rho1 == 1 && alpha == 0) return;  // where the loss is the square (Huber's inliers)
+    // Where the loss is the square (Huber's inliers) nothing changes. (Where rho' rounds to a
+    // root of 1 below, the scalings are exactly 1: the same bits.)
+    if (rho[1] == 1 && alpha == 0) return;
+    const double sqrt_rho1 = std::sqrt(rho[1]);
     r *= sqrt_rho1 / (1 - alpha);
     J.row(i) *= sqrt_rho1 * (1 - alpha);
   }
