@@ -115,7 +115,8 @@ triax_layer(quality
     quality/evaluate.cpp
     quality/coverage.cpp
     quality/heading_error.cpp
-    quality/gravity_field_angle.cpp)
+    quality/gravity_field_angle.cpp
+    quality/still_sample_stream.cpp)
 triax_layer(fit
   DEPENDS core io model noise quality static
   SOURCES

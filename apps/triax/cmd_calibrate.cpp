@@ -25,6 +25,7 @@
 #include "triax/io/npy.hpp"
 #include "triax/io/sections.hpp"
 #include "triax/io/sensor_stream.hpp"
+#include "triax/quality/still_sample_stream.hpp"
 
 namespace triax::cli {
 namespace {
@@ -32,29 +33,29 @@ namespace {
 // A text recording's magnetometer and accelerometer in one read, when it has both: the
 // check of the angle between gravity and the field needs them together, and one read of
 // the file costs half of two. The magnetometer's rows go to the calibrator as they arrive,
-// while the next are parsed. Otherwise nothing (the magnetometer is then streamed).
+// while the next are parsed; of both sensors only the samples the check may need are kept
+// (`accel` calibrating the accelerometer for it, when given). Otherwise nothing (the
+// magnetometer is then streamed).
 struct MagWithAccel {
-  io::Recording recording;
   MagCalibrator calibrator;
-  std::optional<StillSamples> still;  // the accelerometer's, for the check (found while the fit runs)
+  StillSampleStream kept;
+  std::optional<StillSamples> still;  // found while the fit runs; none: the check reads the file again
 };
 std::optional<MagWithAccel> read_mag_with_accel(const std::string& path, const InputFlags& in,
-                                                const MagCalibratorOptions& options) {
+                                                const MagCalibratorOptions& options, const Calibration* accel) {
   if (io::is_npy_path(path) || io::is_log(path)) return std::nullopt;
   auto both = load_options(in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
   if (!both) return std::nullopt;
-  both->only_required = true;
-  both->read_time = false;
   ProgressLine progress(path);
   both->progress = progress.callback();
-  MagCalibrator calibrator(options);
-  both->on_rows = [&](const io::Recording& partial, std::size_t first, std::size_t rows) {
-    calibrator.add(
-        partial[Sensor::magnetometer].middleCols(static_cast<Eigen::Index>(first), static_cast<Eigen::Index>(rows)));
-  };
-  auto rec = io::load_recording(path, *both);
-  if (!rec) return std::nullopt;  // the streamed read says what is wrong with the magnetometer's columns
-  return MagWithAccel{std::move(*rec), std::move(calibrator), std::nullopt};
+  MagWithAccel out{MagCalibrator(options), StillSampleStream(accel), std::nullopt};
+  constexpr Sensor sensors[] = {Sensor::accelerometer, Sensor::magnetometer};
+  auto read = io::stream_text_sensors(path, sensors, *both, [&](std::span<const Samples> blocks, std::size_t expected) {
+    out.calibrator.add(blocks[1]);
+    out.kept.add(blocks[0], blocks[1], expected);
+  });
+  if (!read) return std::nullopt;  // the streamed read says what is wrong with the magnetometer's columns
+  return out;
 }
 
 // The trusted magnetometer calibration, read with the accelerometer beside it into
@@ -66,13 +67,12 @@ Expected<CalibrationRun> calibrate_mag_streamed(const std::string& path, const I
                                                 std::optional<MagWithAccel>& with_accel) {
   auto options = mag_options(m, fit);
   if (!options) return options.error();
-  if ((with_accel = read_mag_with_accel(path, in, *options))) {
+  if ((with_accel = read_mag_with_accel(path, in, *options, accel))) {
     // The check's still samples need the accelerometer only: found on the other core while
     // the fit, which keeps it busy only part of the time, runs.
-    auto still = std::async(std::launch::async,
-                            [&] { return find_still_samples(with_accel->recording[Sensor::accelerometer], accel); });
+    auto still = std::async(std::launch::async, [&] { return with_accel->kept.finish(); });
     auto run = mag_calibration_run(with_accel->calibrator.finish(), path, fit);
-    if (auto found = still.get()) with_accel->still = std::move(*found);
+    with_accel->still = still.get();
     return run;
   }
   auto load = load_options(in, Sensor::magnetometer, {Sensor::magnetometer});
@@ -197,19 +197,22 @@ int write_outputs(const CalibrateFlags& f, io::CalibrationFile file, Calibration
     cal.options["static_threshold"] = fmt::format("{}", f.still.threshold_factor);
   }
 
-  if (sensor == Sensor::magnetometer && with_accel) {
+  if (sensor == Sensor::magnetometer) {
     const auto& accel = file[Sensor::accelerometer];
-    add_gravity_field_angle(with_accel->recording, cal, accel ? &*accel : nullptr, &with_accel->calibrator.scatter(),
-                            with_accel->still ? &*with_accel->still : nullptr);
-  } else if (sensor == Sensor::magnetometer) {
-    // The accelerometer beside it, when the file has one, checks the fit independently.
-    auto both = load_options(f.in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
-    if (both && !io::is_npy_path(f.input)) {
-      both->only_required = true;
-      both->read_time = false;
-      if (auto rec = io::load_recording(f.input, *both)) {
-        const auto& accel = file[Sensor::accelerometer];
-        add_gravity_field_angle(*rec, cal, accel ? &*accel : nullptr);
+    const Calibration* accel_cal = accel ? &*accel : nullptr;
+    // li's sums over the magnetometer, where the calibrator took them.
+    const QuadricScatter* scatter = with_accel ? &with_accel->calibrator.scatter() : nullptr;
+    if (with_accel && with_accel->still) {
+      const StillSampleStream& kept = with_accel->kept;
+      add_gravity_field_angle(kept.accelerometer(), kept.magnetometer(), cal, accel_cal, scatter, &*with_accel->still);
+    } else {
+      // The accelerometer beside it, when the file has one, checks the fit independently
+      // (read again where the samples kept in the first read could not decide its still ones).
+      auto both = load_options(f.in, Sensor::magnetometer, {Sensor::accelerometer, Sensor::magnetometer});
+      if (both && !io::is_npy_path(f.input)) {
+        both->only_required = true;
+        both->read_time = false;
+        if (auto rec = io::load_recording(f.input, *both)) add_gravity_field_angle(*rec, cal, accel_cal, scatter);
       }
     }
   }

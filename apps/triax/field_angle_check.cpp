@@ -9,10 +9,14 @@ namespace triax::cli {
 
 bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel,
                              const QuadricScatter* scatter, const StillSamples* still) {
-  if (!mag.magnetometer_quality || !rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
+  if (!rec.has(Sensor::accelerometer) || !rec.has(Sensor::magnetometer)) return false;
+  return add_gravity_field_angle(rec[Sensor::accelerometer], rec[Sensor::magnetometer], mag, accel, scatter, still);
+}
+
+bool add_gravity_field_angle(const Samples& a, const Samples& h, Calibration& mag, const Calibration* accel,
+                             const QuadricScatter* scatter, const StillSamples* still) {
+  if (!mag.magnetometer_quality) return false;
   if (mag.magnetometer_quality->model == MagModel::planar) return false;  // x_hat's third component is no field
-  const Eigen::Matrix3Xd& a = rec[Sensor::accelerometer];
-  const Eigen::Matrix3Xd& h = rec[Sensor::magnetometer];
   // li as fit_li fits it, without the fit statistics this check does not use (two more
   // passes over every sample).
   FitOptions fo;

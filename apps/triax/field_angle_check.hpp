@@ -19,4 +19,9 @@ namespace triax::cli {
 bool add_gravity_field_angle(const io::Recording& rec, Calibration& mag, const Calibration* accel,
                              const QuadricScatter* scatter = nullptr, const StillSamples* still = nullptr);
 
+// The same with the accelerometer's and the magnetometer's samples at the same instants (those
+// a StillSampleStream kept, `still` among them).
+bool add_gravity_field_angle(const Samples& acc, const Samples& h, Calibration& mag, const Calibration* accel,
+                             const QuadricScatter* scatter = nullptr, const StillSamples* still = nullptr);
+
 }  // namespace triax::cli

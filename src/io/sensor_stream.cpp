@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "triax/io/log_file.hpp"
 
@@ -120,6 +123,58 @@ Status stream_sensor(const std::string& path, Sensor sensor, const LoadOptions& 
   read.sink.store = [&](const std::vector<BlockColumn>& values, std::size_t rows, std::size_t) {
     const Block b = to_block(values, rows, timed, to_ns);
     sink({b.x, b.t_ns});
+  };
+  auto table = read_text_table(*format, read);
+  if (!table) return table.error();
+  return Ok{};
+}
+
+Status stream_text_sensors(const std::string& path, std::span<const Sensor> sensors, const LoadOptions& options,
+                           const SensorBlocksSink& sink) {
+  if (auto valid = options.validate(); !valid) return valid;
+  auto format = inspect_text(path, options.skip_lines);
+  if (!format) return format.error();
+  auto map = resolve_columns(*format, options.columns, options.primary);
+  if (!map) return map.error();
+  ReadOptions read;
+  read.threads = options.threads;
+  read.progress = options.progress;
+  std::vector<std::array<std::size_t, 3>> slots;  // each sensor's x, y, z among read.columns
+  for (Sensor s : sensors) {
+    if (!(*map)[s]) return missing_columns(*format, s);
+    std::array<std::size_t, 3> slot{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const int column = (*(*map)[s])[k];
+      auto at = std::find(read.columns.begin(), read.columns.end(), column);
+      if (at == read.columns.end()) at = read.columns.insert(at, column);
+      slot[k] = static_cast<std::size_t>(at - read.columns.begin());
+    }
+    slots.push_back(slot);
+  }
+  std::size_t expected = 0;
+  // Each sensor's block in a matrix kept from one block to the next, grown only for a longer
+  // block (fresh memory is what costs).
+  std::vector<Eigen::Matrix3Xd> buffers(sensors.size());
+  std::vector<Samples> blocks;
+  read.sink.reserve = [&](std::size_t, std::size_t expected_rows) { expected = expected_rows; };
+  read.sink.store = [&](const std::vector<BlockColumn>& values, std::size_t rows, std::size_t) {
+    const auto n = static_cast<Eigen::Index>(rows);
+    blocks.clear();
+    for (std::size_t s = 0; s < buffers.size(); ++s) {
+      Eigen::Matrix3Xd& x = buffers[s];
+      if (x.cols() < n) x.resize(3, n + n / 4);
+      const BlockColumn& vx = values[slots[s][0]];
+      const BlockColumn& vy = values[slots[s][1]];
+      const BlockColumn& vz = values[slots[s][2]];
+      double* out = x.data();
+      for (std::size_t i = 0; i < rows; ++i) {
+        out[3 * i] = vx[i];
+        out[3 * i + 1] = vy[i];
+        out[3 * i + 2] = vz[i];
+      }
+      blocks.emplace_back(x.leftCols(n));
+    }
+    sink(blocks, expected);
   };
   auto table = read_text_table(*format, read);
   if (!table) return table.error();

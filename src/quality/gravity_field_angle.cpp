@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "kth_smallest.hpp"
 #include "triax/core/two_halves.hpp"
 
 namespace triax {
@@ -29,29 +30,6 @@ Status same_instants(const Samples& acc, const Samples& mag) {
                            acc.cols(), mag.cols())};
 }
 
-// The value nth_element would put at position k of `v`, for values >= 0 (or NaN), whose bit
-// patterns sort as the values do; `v` left as it is. The bits between the smallest and the
-// largest value counted in 2^16 bins, then the k-th among the few in its bin: three passes,
-// no copy of `v`.
-double kth_smallest_nonnegative(std::span<const double> v, std::size_t k) {
-  const auto bits = [](double x) { return std::bit_cast<std::uint64_t>(x); };
-  std::uint64_t lo = UINT64_MAX, hi = 0;
-  for (double x : v) lo = std::min(lo, bits(x)), hi = std::max(hi, bits(x));
-  int shift = 0;
-  while (((hi - lo) >> shift) >= (1u << 16)) ++shift;
-  std::vector<std::uint32_t> count(std::size_t{1} << 16);
-  for (double x : v) ++count[(bits(x) - lo) >> shift];
-  std::size_t bin = 0;
-  while (k >= count[bin]) k -= count[bin++];
-  std::vector<std::uint64_t> in_bin;
-  in_bin.reserve(count[bin]);
-  for (double x : v) {
-    if (((bits(x) - lo) >> shift) == bin) in_bin.push_back(bits(x));
-  }
-  std::nth_element(in_bin.begin(), in_bin.begin() + static_cast<std::ptrdiff_t>(k), in_bin.end());
-  return std::bit_cast<double>(in_bin[k]);
-}
-
 }  // namespace
 
 Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration* accel, double still_tolerance) {
@@ -68,8 +46,8 @@ Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration*
     for (Eigen::Index i = first; i < end; ++i) norms[static_cast<std::size_t>(i)] = still.gravity(acc, i).norm();
   });
   const std::span<const double> all(norms.get(), n);
-  const double median = kth_smallest_nonnegative(all, n / 2);
-  const auto is_still = [&](double norm) { return std::abs(norm - median) <= still_tolerance * median; };
+  const double median = detail::kth_smallest_nonnegative(all, n / 2);
+  const auto is_still = [&](double norm) { return still.within(norm, median); };
   const auto count = static_cast<std::size_t>(std::count_if(all.begin(), all.end(), is_still));
   still.index.reserve(count);
   still.gravity_norm.reserve(count);

@@ -11,6 +11,8 @@
 #include "triax/io/calibration_json.hpp"
 #include "triax/io/npy.hpp"
 #include "triax/io/recording.hpp"
+#include "triax/io/recording_writer.hpp"
+#include "triax/quality/gravity_field_angle.hpp"
 
 namespace triax {
 namespace {
@@ -503,6 +505,30 @@ TEST(Cli, MagnetometerCheckedAgainstGravity) {
   EXPECT_EQ(q["jackknife_blocks"].get<int>(), 20);
   EXPECT_EQ(q["b_std_white"].size(), 3u);
   EXPECT_FALSE(q["uncertainty_reason"].get<std::string>().empty());
+}
+
+// The check keeps only the samples near the median norm of the first eighth of the file;
+// where the rest moves differently (here the accelerometer reads 15 % more after it) those
+// cannot decide the still samples, and the check reads the file again: the same figure as
+// over the whole recording.
+TEST(Cli, MagnetometerCheckReadsAgainWhereTheFirstRowsMisleadIt) {
+  TempDir dir;
+  const auto sim = dir.file("sim.csv");
+  ASSERT_EQ(run(kTriax + " simulate tumble --seed 3 --duration 600 -o " + sim), 0);
+  io::LoadOptions o;
+  auto rec = io::load_recording(sim, o);
+  ASSERT_TRUE(rec) << rec.error().message;
+  Eigen::Matrix3Xd& acc = (*rec)[Sensor::accelerometer];
+  acc.rightCols(acc.cols() - acc.cols() / 4) *= 1.15;
+  const auto changed = dir.file("changed.csv");
+  ASSERT_TRUE(io::write_recording_csv(changed, *rec));
+  const auto whole = find_still_samples(acc);
+  ASSERT_TRUE(whole);
+  std::string out;
+  ASSERT_EQ(run(kTriax + " calibrate mag " + changed + " -o " + dir.file("c.json"), &out), 0) << out;
+  const auto j = nlohmann::json::parse(test::read_text(dir.file("c.json")));
+  const auto& a = j["magnetometer"]["quality"]["gravity_field_angle"];
+  EXPECT_EQ(a["samples"].get<std::size_t>(), whole->index.size());
 }
 
 // --field-from-wmm: the reference from the shipped World Magnetic Model, recorded in

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -41,6 +42,8 @@ struct StillSamples {
   double tolerance = 0.02;
   // Gravity at column i of the accelerometer's samples, as the search saw it.
   Eigen::Vector3d gravity(const Samples& acc, Eigen::Index i) const { return A_g * (acc.col(i) - b_g); }
+  // Whether gravity of norm `norm` is still, the median norm being `median`.
+  bool within(double norm, double median) const { return std::abs(norm - median) <= tolerance * median; }
 };
 Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration* accel = nullptr,
                                           double still_tolerance = 0.02);
