@@ -238,9 +238,10 @@ void MagCalibrator::add(const Samples& block) {
       const Eigen::Vector3d h = block.col(i + k);
       if (first + static_cast<std::size_t>(k) > 0) difference_squares_ += (h - last_).squaredNorm();
       last_ = h;
-      const double norm = h.norm();
-      norm_min_ = std::min(norm_min_, norm);
-      norm_max_ = std::max(norm_max_, norm);
+      // The squares' extremes: their roots (correctly rounded, so monotone) are the norms'.
+      const double norm2 = h.squaredNorm();
+      norm2_min_ = std::min(norm2_min_, norm2);
+      norm2_max_ = std::max(norm2_max_, norm2);
       const std::uint64_t index = first + static_cast<std::size_t>(k);
       const std::uint64_t priority = priority_of(index);
       // Every cell full (so every cell seen) and none would keep it: the commonest case of a
@@ -262,7 +263,7 @@ void MagCalibrator::add(const Samples& block) {
       } else if (kept_.size() >= capacity(options_) && running_) {
         // Memory is full: from now on each cell keeps its share.
         thinning_ = true;
-        rebuild_cells(*running_);
+        rebuild_cells(*running_, /*cells_known=*/true);  // each placed under running_ as it came
       } else if (kept_.size() >= 2 * capacity(options_)) {
         // Still no fit to sort by direction: keep a uniform half.
         std::nth_element(kept_.begin(), kept_.begin() + static_cast<std::ptrdiff_t>(capacity(options_)), kept_.end(),
@@ -286,7 +287,7 @@ void MagCalibrator::refit() {
     s.cell = grid.cell(running_->A * (s.h - running_->b));
     seen_cells_[static_cast<std::size_t>(s.cell)] = true;
   }
-  if (thinning_) rebuild_cells(*running_);
+  if (thinning_) rebuild_cells(*running_, /*cells_known=*/true);
 }
 
 // Puts kept_[index] (just appended, its cell known) into its cell, or in the place of
@@ -314,8 +315,8 @@ void MagCalibrator::place(std::size_t index) {
 }
 
 // Sorts the kept samples into the cells of `cal`, each keeping its per_cell smallest
-// priorities.
-void MagCalibrator::rebuild_cells(const Calibration& cal) {
+// priorities; `cells_known`: each sample's cell under `cal` is in it already.
+void MagCalibrator::rebuild_cells(const Calibration& cal, bool cells_known) {
   const auto& grid = model::SphereGrid::instance();
   for (auto& c : cells_) c.clear();
   full_cells_ = 0;
@@ -327,7 +328,7 @@ void MagCalibrator::rebuild_cells(const Calibration& cal) {
   std::size_t kept = 0;
   for (std::size_t i = 0; i < kept_.size(); ++i) {
     Kept s = kept_[i];
-    s.cell = grid.cell(cal.A * (s.h - cal.b));
+    if (!cells_known) s.cell = grid.cell(cal.A * (s.h - cal.b));
     auto& heap = cells_[static_cast<std::size_t>(s.cell)];
     if (heap.size() >= options_.per_cell) continue;
     kept_[kept] = s;
@@ -391,12 +392,13 @@ Status MagCalibrator::check_ellipsoid(const Eigen::Matrix3Xd& all) const {
   }
   // A driver that normalises its output (the SparkFun Razor's ROS driver publishes vectors of
   // norm 1e-4 T) leaves the direction only: no offset can be recovered from it.
-  if (norm_max_ > 0 && norm_max_ - norm_min_ <= 1e-6 * norm_max_) {
+  const double norm_min = std::sqrt(norm2_min_), norm_max = std::sqrt(norm2_max_);
+  if (norm_max > 0 && norm_max - norm_min <= 1e-6 * norm_max) {
     return Error{fmt::format(
         "every one of the {} magnetometer samples has the norm {:.6g}: these are directions (a driver that "
         "normalises its output?), not a measured field, and no offset can be recovered from them; record the "
         "sensor's raw readings",
-        seen(), norm_max_)};
+        seen(), norm_max)};
   }
   return Ok{};
 }

@@ -95,7 +95,7 @@ class MagCalibrator {
   };
   void refit();
   void place(std::size_t index);
-  void rebuild_cells(const Calibration& cal);
+  void rebuild_cells(const Calibration& cal, bool cells_known = false);
   void update_largest_top();
   Eigen::Matrix3Xd kept_samples() const;
   Expected<Calibration> finish_planar(const Eigen::Matrix3Xd& all) const;
@@ -115,8 +115,8 @@ class MagCalibrator {
   QuadricScatter scatter_;
   std::vector<Kept> kept_;
   // The samples' smallest and largest norm: all alike, they are directions, not a field.
-  double norm_min_ = INFINITY;
-  double norm_max_ = 0.0;
+  double norm2_min_ = INFINITY;  // of |h|^2
+  double norm2_max_ = 0.0;
   // Neighbouring samples' differences, for the noise between them: the samples of a sensor
   // never turned spread no more than that.
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
