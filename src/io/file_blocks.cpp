@@ -7,6 +7,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "huge_pages.hpp"
+
 namespace triax::io::detail {
 
 FileBlocks::FileBlocks(std::FILE* file, std::string path, std::uint64_t total_bytes, std::size_t block_bytes,
@@ -23,7 +25,10 @@ std::optional<std::size_t> FileBlocks::read_at(FileBlock& b, std::uint64_t from,
   // Rounded up to 64 KiB: blocks a byte apart in length (the first has no byte before it)
   // share a buffer instead of moving to a new one, megabytes of fresh pages.
   constexpr std::size_t kRound = 64u << 10;
-  if (b.buffer.size() < at + n + padding_) b.buffer.resize((at + n + padding_ + kRound - 1) / kRound * kRound);
+  if (b.buffer.size() < at + n + padding_) {
+    b.buffer.resize((at + n + padding_ + kRound - 1) / kRound * kRound);
+    detail::advise_huge_pages(b.buffer.data(), b.buffer.size());
+  }
   std::size_t got = 0;
   while (got < n) {
     const ssize_t r = ::pread(fd_, b.buffer.data() + at + got, n - got, static_cast<off_t>(from + got));
