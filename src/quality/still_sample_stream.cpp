@@ -106,6 +106,8 @@ std::optional<StillSamples> StillSampleStream::finish() const {
     const double outside_high = std::nextafter(high_, std::numeric_limits<double>::infinity());
     if (still.within(outside_low, median) || still.within(outside_high, median)) return std::nullopt;
   }
+  still.index.reserve(norm_.size());  // at most; only the pages written to are touched
+  still.gravity_norm.reserve(norm_.size());
   for (std::size_t i = 0; i < norm_.size(); ++i) {
     if (still.within(norm_[i], median)) {
       still.index.push_back(static_cast<Eigen::Index>(i));
