@@ -25,6 +25,8 @@ class QuadricScatter {
   void merge(const QuadricScatter& other);
 
   std::size_t count() const { return n_; }
+  // The 35 sums of u^i v^j w^k (u = x - the first sample, i + j + k <= 4), i outermost.
+  const std::array<double, 35>& power_sums() const { return sums_; }
   Eigen::Vector3d mean() const;
   Eigen::Matrix3d covariance() const;
   // Root mean square of |x - origin|.
