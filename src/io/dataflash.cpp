@@ -197,6 +197,14 @@ std::optional<Kind> kind_of(const Format& f) {
   return k;
 }
 
+// A field that numbers something (an instance, a batch) as an int; none where it holds no
+// whole number in 0..most (a damaged or hostile message: a cast of 2e18 or NaN to int is
+// undefined).
+std::optional<int> whole_number(std::optional<double> v, int most) {
+  if (!v || !(*v >= 0 && *v <= most) || *v != std::floor(*v)) return std::nullopt;
+  return static_cast<int>(*v);
+}
+
 class Parser {
  public:
   Parser(std::string path, ByteSource source) : path_(std::move(path)), src_(std::move(source)) {}
@@ -230,6 +238,7 @@ class Parser {
   std::map<std::uint8_t, std::optional<Kind>> kinds_;
   std::map<std::string, std::size_t> parameters_;  // index in contents.parameters
   std::map<std::pair<std::string, int>, StreamCollector> streams_;
+  std::map<std::string, std::size_t> bad_instances_;  // messages skipped, by topic
   bool compass_without_parameters_ = false;
   // The batch sampler: ISBH announces a batch (sensor, instance, multiplier, first sample's
   // time, rate), its ISBD packets carry 32 samples a packet.
@@ -318,6 +327,11 @@ Status Parser::run(const ProgressCallback& progress) {
   }
   std::sort(contents.streams.begin(), contents.streams.end(),
             [](const LogStream& a, const LogStream& b) { return a.name < b.name; });
+  for (const auto& [topic, count] : bad_instances_) {
+    contents.warnings.push_back(
+        fmt::format("{}: {} {} message{} skipped: {} instance (I) is not a whole number 0-255, as ArduPilot logs it",
+                    path_, count, topic, count == 1 ? "" : "s", count == 1 ? "its" : "their"));
+  }
   if (compass_without_parameters_) {
     contents.warnings.push_back(
         fmt::format("{}: MAG logged before the log's COMPASS_* parameters: its calibration was undone with the "
@@ -458,11 +472,14 @@ void Parser::batch_header(const Format& f, const std::uint8_t* m) {
   Batch b;
   b.gyroscope = number(m, *type).value_or(-1) == 1;
   const bool accelerometer = number(m, *type).value_or(-1) == 0;
-  b.instance = instance ? static_cast<int>(number(m, *instance).value_or(0)) : 0;
+  const auto batch_instance = instance ? whole_number(number(m, *instance), 255) : std::optional<int>(0);
+  const auto number_of_batch = whole_number(number(m, *n), 65535);  // ISBH.N is a uint16
+  if (!batch_instance || !number_of_batch) return;                  // no batch to find its packets by
+  b.instance = *batch_instance;
   b.multiplier = number(m, *mul).value_or(0);
   b.first_us = number(m, *first).value_or(-1);
   b.rate_hz = number(m, *rate).value_or(0);
-  const int key = static_cast<int>(number(m, *n).value_or(-1));
+  const int key = *number_of_batch;
   // A batch that cannot be timed or scaled is no batch: its packets are left.
   if ((!b.gyroscope && !accelerometer) || !(b.multiplier > 0) || !(b.rate_hz > 0) || !(b.first_us >= 0)) {
     batches_.erase(key);
@@ -478,7 +495,9 @@ void Parser::batch_data(const Format& f, const std::uint8_t* m) {
   for (const Column* a : axes) {
     if (a->type != 'a') return;
   }
-  auto it = batches_.find(static_cast<int>(number(m, *n).value_or(-1)));
+  const auto number_of_batch = whole_number(number(m, *n), 65535);
+  if (!number_of_batch) return;
+  auto it = batches_.find(*number_of_batch);
   if (it == batches_.end()) return;
   const Batch& b = it->second;
   const Sensor sensor = b.gyroscope ? Sensor::gyroscope : Sensor::accelerometer;
@@ -565,7 +584,15 @@ Eigen::Vector3d Parser::raw_field(const Kind& k, int instance, const std::uint8_
 
 void Parser::sample(const Format& f, const Kind& k, const std::uint8_t* m) {
   int instance = k.fixed_instance;
-  if (k.instance) instance = static_cast<int>(number(m, *k.instance).value_or(0.0));
+  if (k.instance) {
+    // ArduPilot's instances are uint8: anything else is a damaged message, counted and said.
+    const auto i = whole_number(number(m, *k.instance), 255);
+    if (!i) {
+      ++bad_instances_[k.topic];
+      return;
+    }
+    instance = *i;
+  }
   const std::string note =
       k.compass ? "logged with ArduPilot's calibration applied (AP_Compass_Backend::correct_field); given back raw "
                   "(rotated to the body frame) with the log's COMPASS_* parameters"

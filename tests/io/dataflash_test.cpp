@@ -175,6 +175,42 @@ TEST(Dataflash, MagIsGivenBackRawWithTheParametersOfItsTime) {
 }
 
 // Damage inside the log is passed by scanning for the next header.
+// A log of its own: FMT defines ACC (TimeUS, I, AccX-Z), whose instance is a uint64 here.
+std::string message(std::uint8_t type, const std::string& payload) {
+  return std::string("\xA3\x95") + static_cast<char>(type) + payload;
+}
+template <class T>
+std::string bytes_of(T v) {
+  std::string b(sizeof v, '\0');
+  std::memcpy(b.data(), &v, sizeof v);
+  return b;
+}
+std::string padded(const std::string& s, std::size_t n) { return s + std::string(n - s.size(), '\0'); }
+
+// A message whose instance is no small whole number (a fuzzed log's 2e18, cast to int, was
+// undefined): skipped and counted, the others read.
+TEST(Dataflash, AnInstanceThatIsNoSmallNumberIsSkippedAndSaid) {
+  test::TempDir dir;
+  const std::string fmt_acc = std::string(1, static_cast<char>(200)) + static_cast<char>(3 + 8 + 8 + 12) +
+                              padded("ACC", 4) + padded("QQfff", 16) + padded("TimeUS,I,AccX,AccY,AccZ", 64);
+  std::string log = message(128, fmt_acc);
+  const auto acc = [](std::uint64_t t_us, std::uint64_t instance) {
+    return message(200, bytes_of(t_us) + bytes_of(instance) + bytes_of(0.1f) + bytes_of(-0.2f) + bytes_of(9.8f));
+  };
+  for (std::uint64_t k = 0; k < 4; ++k) log += acc(1000 + 1000 * k, 0);
+  log += acc(5000, 2000000000000000000ull);
+  log += acc(6000, 256);
+  log += acc(7000, 0);
+  auto c = inspect_dataflash(dir.write("instances.bin", log));
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_EQ(c->streams.size(), 1u);
+  EXPECT_EQ(c->streams[0].name, "ACC[0]");
+  EXPECT_EQ(c->streams[0].count, 5u);
+  bool said = false;
+  for (const auto& w : c->warnings) said = said || w.find("2 ACC messages skipped") != std::string::npos;
+  EXPECT_TRUE(said) << (c->warnings.empty() ? std::string("no warning") : c->warnings.front());
+}
+
 TEST(Dataflash, DamageIsSkippedToTheNextMessage) {
   test::TempDir dir;
   std::string bytes = test::read_text(kLog);
