@@ -24,6 +24,8 @@ StillSampleStream::StillSampleStream(const Calibration* accel, double still_tole
 }
 
 void StillSampleStream::add(const Samples& acc, const Samples& mag, std::size_t expected_rows) {
+  if (acc.cols() != mag.cols()) mismatched_ = true;  // not the same instants: finish gives none
+  if (mismatched_) return;
   expected_rows_ = std::max(expected_rows_, expected_rows);
   if (expected_rows_ > norm_.capacity()) {
     // Room for every row the recording may have: only the pages the kept samples fill are
@@ -93,7 +95,7 @@ std::size_t StillSampleStream::open_window() {
 }
 
 std::optional<StillSamples> StillSampleStream::finish() const {
-  if (seen_ == 0) return std::nullopt;
+  if (seen_ == 0 || mismatched_) return std::nullopt;
   // The median of every norm is the k-th of those kept, k counted past those below.
   const std::size_t k = seen_ / 2;
   if (k < below_ || k - below_ >= norm_.size()) return std::nullopt;

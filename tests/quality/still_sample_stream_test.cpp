@@ -107,6 +107,17 @@ TEST(StillSampleStream, AWindowThatMissesIsRefusedNotGuessed) {
   EXPECT_FALSE(StillSampleStream().finish());  // nothing streamed
 }
 
+// The two sensors' blocks of different lengths are not the same instants: nothing is read
+// past the shorter, and finish gives none.
+TEST(StillSampleStream, BlocksOfDifferentLengthsGiveNone) {
+  const Turned t = turned(5000, 9.81, 6);
+  StillSampleStream stream;
+  stream.add(t.acc.leftCols(3000), t.mag.leftCols(3000));
+  EXPECT_TRUE(stream.finish());
+  stream.add(t.acc.middleCols(3000, 2000), t.mag.middleCols(3000, 1000));
+  EXPECT_FALSE(stream.finish());
+}
+
 // The window's edge next to the still samples' edge: a median within the margin of the
 // first rows' still gives the whole recording's answer; past it, none.
 TEST(StillSampleStream, TheWindowHoldsTheStillSamplesOrRefuses) {

@@ -28,14 +28,16 @@ class StillSampleStream {
   // `accel`, when given, calibrates the accelerometer as find_still_samples' does.
   explicit StillSampleStream(const Calibration* accel = nullptr, double still_tolerance = 0.02, double margin = 0.01);
 
-  // The next rows: the accelerometer's and the magnetometer's samples at the same instants.
+  // The next rows: the accelerometer's and the magnetometer's samples at the same instants
+  // (blocks of different lengths are none: from then on finish gives nothing).
   // `expected_rows`: the whole recording's, as far as the reader can tell (0: unknown), so
   // the kept samples are stored once, not moved as they grow.
   void add(const Samples& acc, const Samples& mag, std::size_t expected_rows = 0);
 
   // The still samples, their columns in accelerometer() and magnetometer(), as
   // find_still_samples gives them on the whole recording (the same norms, bit for bit); none
-  // when the recording was empty, or when some of them fell outside the window.
+  // when the recording was empty, when some of them fell outside the window, or when the two
+  // sensors' blocks differed in length.
   std::optional<StillSamples> finish() const;
 
   Eigen::Map<const Eigen::Matrix3Xd> accelerometer() const;  // the kept samples
@@ -51,6 +53,7 @@ class StillSampleStream {
   StillSamples search_;  // the accelerometer's calibration and the tolerance
   double margin_;
   bool window_open_ = false;  // before: every sample kept
+  bool mismatched_ = false;
   double low_ = 0, high_ = 0;
   std::size_t below_ = 0, above_ = 0;  // samples outside [low_, high_], NaN above
   std::size_t seen_ = 0;
