@@ -221,11 +221,8 @@ Status MagCalibratorOptions::validate() const {
   return Ok{};
 }
 
-MagCalibrator::MagCalibrator(MagCalibratorOptions options) : options_(std::move(options)), valid_(options_.validate()) {
-  // The most add keeps at once (twice the capacity, before a running fit sorts them by
-  // direction), reserved: pages are touched only as they fill, and nothing moves as it grows.
-  // if (valid_) kept_.reserve(2 * capacity(options_) + 1);
-}
+MagCalibrator::MagCalibrator(MagCalibratorOptions options)
+    : options_(std::move(options)), valid_(options_.validate()) {}
 
 void MagCalibrator::add(const Samples& block) {
   if (!valid_) return;  // finish says why
