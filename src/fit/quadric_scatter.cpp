@@ -109,30 +109,21 @@ void QuadricScatter::add_block_range(const Samples& x, Eigen::Index first_col, E
       pv[p] = pv[p - 1] * pv[1];
       pw[p] = pw[p - 1] * pw[1];
     }
+#if defined(__SSE2__)
+    const double* pw_data[5] = {pw[0].data(), pw[1].data(), pw[2].data(), pw[3].data(), pw[4].data()};
+#endif
     int index = 0;
     for (int a = 0; a <= 4; ++a) {
       for (int b = 0; a + b <= 4; ++b) {
 #if defined(__SSE2__)
-        static_assert(kBlock == 256, "sums_over_chunk's order is that of 256 values");
-        const double* pw_data[5] = {pw[0].data(), pw[1].data(), pw[2].data(), pw[3].data(), pw[4].data()};
+        static_assert(kBlock == 256, "power_sums_of_block's order is that of 256 values");
+        // The kernel for the 5 - a - b sums of this (a, b).
+        using Kernel = void (*)(const double*, const double*, const double* const*, double*);
+        static constexpr Kernel kSums[5] = {detail::power_sums_of_block<1>, detail::power_sums_of_block<2>,
+                                            detail::power_sums_of_block<3>, detail::power_sums_of_block<4>,
+                                            detail::power_sums_of_block<5>};
         double sum[5];
-        switch (4 - a - b) {
-          case 4:
-            detail::power_sums_of_block<5>(pu[a].data(), pv[b].data(), pw_data, sum);
-            break;
-          case 3:
-            detail::power_sums_of_block<4>(pu[a].data(), pv[b].data(), pw_data, sum);
-            break;
-          case 2:
-            detail::power_sums_of_block<3>(pu[a].data(), pv[b].data(), pw_data, sum);
-            break;
-          case 1:
-            detail::power_sums_of_block<2>(pu[a].data(), pv[b].data(), pw_data, sum);
-            break;
-          default:
-            detail::power_sums_of_block<1>(pu[a].data(), pv[b].data(), pw_data, sum);
-            break;
-        }
+        kSums[4 - a - b](pu[a].data(), pv[b].data(), pw_data, sum);
         for (int c = 0; a + b + c <= 4; ++c) {
           sums_[static_cast<std::size_t>(index++)] += (a + b + c == 0) ? static_cast<double>(m) : sum[c];
         }
