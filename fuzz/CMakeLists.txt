@@ -26,6 +26,7 @@ add_library(triax_readers STATIC
   ${root}/src/core/thermal.cpp
   ${root}/src/core/mag_model.cpp
   ${root}/src/io/text_table.cpp
+  ${root}/src/io/wide_line_parser.cpp
   ${root}/src/io/file_blocks.cpp
   ${root}/src/io/recording.cpp
   ${root}/src/io/atomic_file.cpp

@@ -57,6 +57,7 @@ triax_layer(io
   DEPENDS core
   SOURCES
     io/text_table.cpp
+    io/wide_line_parser.cpp
     io/file_blocks.cpp
     io/text_rows.cpp
     io/recording.cpp

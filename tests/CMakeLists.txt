@@ -8,6 +8,7 @@ add_executable(triax_tests
   io/text_table_test.cpp
   io/text_rows_test.cpp
   io/line_fields_test.cpp
+  io/wide_line_parser_test.cpp
   io/block_order_test.cpp
   io/npy_test.cpp
   io/sections_test.cpp
@@ -88,6 +89,12 @@ target_compile_definitions(triax_tests PRIVATE
   TRIAX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(triax_tests triax_cli)
 gtest_discover_tests(triax_tests DISCOVERY_TIMEOUT 60)
+# Where the processor has AVX-512 the text reader takes most lines four fields at a time
+# (src/io/wide_line_parser.cpp); its tests again with that turned off keep the one-field-at-a-
+# time path, every other processor's, tested too.
+add_test(NAME text_reader_without_avx512
+  COMMAND triax_tests --gtest_filter=TextTable*:TextRows*:Recording*:BlockOrder*:LineFields*:WideLineParser*)
+set_tests_properties(text_reader_without_avx512 PROPERTIES ENVIRONMENT TRIAX_NO_AVX512=1)
 
 # The report in a real browser: Debian's Chromium driven by playwright-core (installed by
 # scripts/test.sh into tests/browser/node_modules). Screenshot and PNGs in build/test-artifacts.

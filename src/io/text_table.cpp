@@ -21,6 +21,7 @@
 #include "file_blocks.hpp"
 #include "huge_pages.hpp"
 #include "line_fields.hpp"
+#include "wide_line_parser.hpp"
 
 namespace triax::io {
 namespace detail {
@@ -117,6 +118,7 @@ class BlockParser {
     for (std::size_t c = 0; c < slot_of_column_.size(); ++c) {
       if (slot_of_column_[c] >= 0) wanted_.push_back({c, slot_of_column_[c]});
     }
+    if (expected_fields_ <= 63) wide_.emplace(expected_fields_, separator(), wanted_);
   }
 
   int increasing_slot() const { return increasing_slot_; }
@@ -135,6 +137,7 @@ class BlockParser {
     std::vector<double> row(slots);
     std::vector<double*> column(slots);  // out.values' data, where the rows go
     for (std::size_t k = 0; k < slots; ++k) column[k] = out.values[k].data();
+    const detail::WideLineParser* wide = wide_ && wide_->usable() ? &*wide_ : nullptr;
     const char* p = begin;
     std::uint64_t line_no = 0;
     double previous = 0.0;
@@ -151,9 +154,14 @@ class BlockParser {
         }
       }
       std::string_view line;
-      // Most lines: plain numbers, indexed at once from their first byte (the 16 bytes before
-      // each field read with it: not the block's first line), their values stored in place.
-      if (p - begin >= 16 && indexed_line(p, end, column.data(), out.rows, line)) {
+      // Most lines: plain numbers, indexed at once from their first byte, their values stored
+      // in place: four fields at a time where the processor has AVX-512, else one at a time
+      // (the 16 bytes before each field read with it: not the block's first line).
+      std::ptrdiff_t wide_length = -1;
+      if (wide && (wide_length = wide->parse(p, end, column.data(), out.rows)) >= 0) {
+        line = std::string_view(p, static_cast<std::size_t>(wide_length));
+        p += line.size() + 1;
+      } else if (!wide && p - begin >= 16 && indexed_line(p, end, column.data(), out.rows, line)) {
         p += line.size() + 1;
       } else {
         const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
@@ -481,6 +489,7 @@ class BlockParser {
   std::size_t expected_fields_;
   std::vector<int> slot_of_column_;
   std::vector<std::pair<std::size_t, int>> wanted_;  // (column, slot) by column
+  std::optional<detail::WideLineParser> wide_;
   int increasing_slot_ = -1;
 };
 
