@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "huge_pages.hpp"
+#include "interleave_xyz.hpp"
 #include "triax/io/log_file.hpp"
 
 namespace triax::io {
@@ -261,16 +262,8 @@ class RecordingBuilder {
                 rec_.temperature.begin() + static_cast<std::ptrdiff_t>(offset));
     }
     for (const auto& [sensor, slots] : sensors_) {
-      Eigen::Matrix3Xd& x = *rec_.sensors[sensor];
-      const BlockColumn& vx = block[slots[0]];
-      const BlockColumn& vy = block[slots[1]];
-      const BlockColumn& vz = block[slots[2]];
-      double* out = x.data() + 3 * offset;
-      for (std::size_t i = 0; i < rows; ++i) {
-        out[3 * i] = vx[i];
-        out[3 * i + 1] = vy[i];
-        out[3 * i + 2] = vz[i];
-      }
+      detail::interleave_xyz(block[slots[0]].data(), block[slots[1]].data(), block[slots[2]].data(), rows,
+                             rec_.sensors[sensor]->data() + 3 * offset);
     }
   }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "interleave_xyz.hpp"
 #include "triax/io/log_file.hpp"
 
 namespace triax::io {
@@ -46,9 +47,7 @@ template <class Columns>
 Block to_block(const Columns& columns, std::size_t rows, bool timed, double to_ns) {
   Block b;
   b.x.resize(3, static_cast<Eigen::Index>(rows));
-  for (std::size_t i = 0; i < rows; ++i) {
-    for (std::size_t k = 0; k < 3; ++k) b.x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(i)) = columns[k][i];
-  }
+  detail::interleave_xyz(columns[0].data(), columns[1].data(), columns[2].data(), rows, b.x.data());
   if (timed) {
     b.t_ns.resize(rows);
     for (std::size_t i = 0; i < rows; ++i) b.t_ns[i] = std::llround(columns[3][i] * to_ns);
@@ -163,15 +162,8 @@ Status stream_text_sensors(const std::string& path, std::span<const Sensor> sens
     for (std::size_t s = 0; s < buffers.size(); ++s) {
       Eigen::Matrix3Xd& x = buffers[s];
       if (x.cols() < n) x.resize(3, n + n / 4);
-      const BlockColumn& vx = values[slots[s][0]];
-      const BlockColumn& vy = values[slots[s][1]];
-      const BlockColumn& vz = values[slots[s][2]];
-      double* out = x.data();
-      for (std::size_t i = 0; i < rows; ++i) {
-        out[3 * i] = vx[i];
-        out[3 * i + 1] = vy[i];
-        out[3 * i + 2] = vz[i];
-      }
+      detail::interleave_xyz(values[slots[s][0]].data(), values[slots[s][1]].data(), values[slots[s][2]].data(), rows,
+                             x.data());
       blocks.emplace_back(x.leftCols(n));
     }
     sink(blocks, expected);
