@@ -11,7 +11,7 @@ import fs from "node:fs";
 import path from "node:path";
 
 import { launch } from "./open_page.mjs";
-import { fifoWriter, inkedCanvases, startLive } from "./live_session.mjs";
+import { fifoWriter, inkedCanvases, openLivePage, startLive } from "./live_session.mjs";
 
 const [triax, artefacts] = process.argv.slice(2);
 if (!triax || !artefacts) {
@@ -43,7 +43,7 @@ const session = await startLive(triax, ["--input", fifo, "-o", cal]);
 const { stream, write } = fifoWriter(fifo);
 
 const { browser, page, errors } = await launch();
-await page.goto(`http://127.0.0.1:${session.port}/`);
+await openLivePage(page, session);
 const updatesAtStart = await page.evaluate(() => window.triaxUpdates || 0);
 
 // 1. The upper hemisphere only: the gap, and where to turn.

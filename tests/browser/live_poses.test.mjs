@@ -11,7 +11,7 @@ import fs from "node:fs";
 import path from "node:path";
 
 import { launch } from "./open_page.mjs";
-import { fifoWriter, inkedCanvases, startLive } from "./live_session.mjs";
+import { fifoWriter, inkedCanvases, openLivePage, startLive } from "./live_session.mjs";
 
 const [triax, artefacts] = process.argv.slice(2);
 if (!triax || !artefacts) {
@@ -34,7 +34,7 @@ const session = await startLive(triax, ["--sensor", "accel", "--input", fifo, "-
 const { stream, write } = fifoWriter(fifo);
 
 const { browser, page, errors } = await launch();
-await page.goto(`http://127.0.0.1:${session.port}/`);
+await openLivePage(page, session);
 // What the page showed on the way: the face named while missing, the poses counted.
 await page.evaluate(() => {
   window.seen = { faceAdvice: false, poses: 0 };

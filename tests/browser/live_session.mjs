@@ -21,6 +21,29 @@ export async function startLive(triax, args) {
   return session;
 }
 
+// The page of `session` in `page`. A refused connection while triax live still runs is tried
+// again (CI once saw one, not reproduced since); if triax live has exited, the test ends with
+// its exit and what it said.
+export async function openLivePage(page, session) {
+  const url = `http://127.0.0.1:${session.port}/`;
+  let exit = null;
+  session.exited.then((e) => (exit = e));
+  for (let attempt = 1; ; ++attempt) {
+    try {
+      await page.goto(url);
+      return;
+    } catch (error) {
+      await new Promise((r) => setTimeout(r, 500));
+      if (exit || attempt === 3) {
+        console.error(`FAILED: ${url} after ${attempt} attempts: ${error.message.split("\n")[0]}; triax live ` +
+                      (exit ? `exited (${JSON.stringify(exit)})` : "still runs") + `, having said:\n${session.said}`);
+        process.exit(1);
+      }
+      console.error(`${url}: ${error.message.split("\n")[0]}; triax live still runs: trying again`);
+    }
+  }
+}
+
 // A writer into `fifo`: write(lines, perSecond) sends them in chunks of 1/100 s.
 export function fifoWriter(fifo) {
   const stream = fs.createWriteStream(fifo);
