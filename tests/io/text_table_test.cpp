@@ -232,6 +232,30 @@ TEST(TextTable, TimestampsMustIncrease) {
   EXPECT_EQ(read_error(p, 0, 0), p + ":4:1: found time \"0.1\" after 0.1, expected strictly increasing timestamps");
 }
 
+// Lines taken many at a time (the AVX-512 parser's) are checked row by row: the error names
+// the row that goes back, its line and its column, and the limit as the other path does.
+TEST(TextTable, TimestampsMustIncreaseWithinARunOfPlainLines) {
+  TempDir dir;
+  std::string text = "x,t,y\n";
+  for (int k = 0; k < 40; ++k) text += fmt::format("{}.5,{}.25,-7.125\n", k, k == 31 ? 29 : k);
+  const auto p = dir.write("t.csv", text);
+  EXPECT_EQ(read_error(p, 0, 1),
+            p + ":33:6: found time \"29.25\" after 30.25, expected strictly increasing timestamps");
+  std::string far = "x,t,y\n1.5,0.25,2\n2.5,0.5,2\n3.5,99999999999999.5,2\n";
+  const auto q = dir.write("far.csv", far);
+  auto format = inspect_text(q);
+  ASSERT_TRUE(format);
+  ReadOptions options;
+  options.columns = {0, 1, 2};
+  options.increasing_column = 1;
+  options.increasing_limit = 1e9;
+  auto table = read_text_table(*format, options);
+  ASSERT_FALSE(table);
+  EXPECT_EQ(table.error().message,
+            q + ":4:5: found time \"99999999999999.5\", expected within +-1e+09 in the time unit "
+                "(146 years: a clock in another unit, or a jump)");
+}
+
 TEST(TextTable, SkipLinesPassesOverAPreamble) {
   TempDir dir;
   const auto p = dir.write("mpu.csv",
