@@ -90,6 +90,10 @@ std::string binary_error(const std::string& path, std::uint64_t line, std::uint3
 // Lines up to kIndexedBytes are indexed whole, read 16 bytes at a time from their start.
 constexpr std::size_t kIndexedBytes = 128;
 constexpr std::size_t kPadding = kIndexedBytes;
+// After this many lines in a row the wide parser declined, it is tried once every
+// kWideRetryLines lines (and again on every line once it takes one).
+constexpr std::uint32_t kWideMissesInARow = 16;
+constexpr std::uint64_t kWideRetryLines = 256;
 
 struct BlockResult {
   std::vector<BlockColumn> values;  // the first `rows` of each hold the block's (kept sized between blocks)
@@ -142,6 +146,7 @@ class BlockParser {
     std::uint64_t line_no = 0;
     double previous = 0.0;
     bool have_previous = false;
+    std::uint32_t wide_misses = 0;  // lines in a row the wide parser declined
     while (p < end) {
       ++line_no;
       // One size check a row, not one a value. Sized at first for rows of 16 bytes (more
@@ -157,13 +162,19 @@ class BlockParser {
       // Most lines: plain numbers, indexed at once from their first byte, their values stored
       // in place: four fields at a time where the processor has AVX-512, else one at a time
       // (the 16 bytes before each field read with it: not the block's first line).
+      // Where the wide parser has declined many lines in a row (numbers with exponents, say),
+      // it is tried only now and then: a full attempt costs about what the line's careful
+      // parse does.
       std::ptrdiff_t wide_length = -1;
-      if (wide && (wide_length = wide->parse(p, end, column.data(), out.rows)) >= 0) {
+      const bool try_wide = wide && (wide_misses < kWideMissesInARow || line_no % kWideRetryLines == 0);
+      if (try_wide && (wide_length = wide->parse(p, end, column.data(), out.rows)) >= 0) {
+        wide_misses = 0;
         line = std::string_view(p, static_cast<std::size_t>(wide_length));
         p += line.size() + 1;
       } else if (!wide && p - begin >= 16 && indexed_line(p, end, column.data(), out.rows, line)) {
         p += line.size() + 1;
       } else {
+        if (try_wide) ++wide_misses;
         const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
         const char* line_end = nl ? nl : end;
         line = std::string_view(p, static_cast<std::size_t>(line_end - p));

@@ -234,6 +234,48 @@ TEST(TextTable, TimestampsMustIncrease) {
 
 // Lines taken many at a time (the AVX-512 parser's) are checked row by row: the error names
 // the row that goes back, its line and its column, and the limit as the other path does.
+// Runs of lines the fast paths decline (exponents) and take (plain decimals) in turn, long
+// and short, a comment among them: every value is fast_float's, wherever the reader switches
+// from one way to the other.
+TEST(TextTable, RunsOfExponentsAndPlainDecimalsReadAlike) {
+  TempDir dir;
+  sim::Random rng(53);
+  std::string text = "t,x,y\n";
+  std::vector<std::string> fields;
+  int row = 0;
+  const int runs[] = {3, 40, 700, 1, 300, 17, 2000, 600, 9};
+  for (std::size_t r = 0; r < std::size(runs); ++r) {
+    const int run = runs[r];
+    const bool exponents = r % 2 == 0;
+    for (int k = 0; k < run; ++k, ++row) {
+      const double v = (rng.uniform() - 0.5) * std::pow(10.0, rng.uniform(-3, 3));
+      const std::string t = fmt::format("{:.3f}", 0.01 * row);
+      const std::string x = exponents ? fmt::format("{:.8e}", v) : fmt::format("{:.7f}", v);
+      const std::string y = exponents ? fmt::format("{:.6e}", -v) : fmt::format("{:.5f}", -v);
+      text += t + "," + x + "," + y + "\n";
+      fields.insert(fields.end(), {t, x, y});
+    }
+    if (run == 300) text += "# a comment between the runs\n";
+  }
+  const auto p = dir.write("runs.csv", text);
+  auto format = inspect_text(p);
+  ASSERT_TRUE(format) << format.error().message;
+  ReadOptions options;
+  options.columns = {0, 1, 2};
+  options.increasing_column = 0;
+  auto table = read_text_table(*format, options);
+  ASSERT_TRUE(table) << table.error().message;
+  ASSERT_EQ(table->rows, static_cast<std::size_t>(row));
+  for (std::size_t i = 0; i < table->rows; ++i) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::string& f = fields[3 * i + c];
+      double expected = 0;
+      fast_float::from_chars(f.data(), f.data() + f.size(), expected);
+      ASSERT_EQ(table->values[c][i], expected) << "row " << i << " column " << c << " [" << f << "]";
+    }
+  }
+}
+
 TEST(TextTable, TimestampsMustIncreaseWithinARunOfPlainLines) {
   TempDir dir;
   std::string text = "x,t,y\n";
