@@ -94,6 +94,17 @@ inline NumberStatus parse_number(const char* begin, const char* end, double& val
   return NumberStatus::ok;
 }
 
+// An indexed line at p whose first control byte is at e (its separators found with it): the
+// place of its '\n' (at e, or after a '\r' there), or 0 where the indexed paths leave it to
+// the careful one: a control byte that is no line end (binary), a blank line, a '\n' not
+// before `end` (the next block's), a comment or a line starting with a space.
+inline std::size_t indexed_line_end(const char* p, const char* end, std::size_t e) {
+  const std::size_t n = p[e] == '\r' ? e + 1 : e;
+  if (e == 0 || p[n] != '\n' || p + n >= end) return 0;
+  if (*p == '#' || *p == ' ') return 0;
+  return n;
+}
+
 // The powers of ten a double holds exactly (10^22 is the last): Clinger's fast path
 // multiplies or divides by them, rounding once.
 inline constexpr double kExactPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,

@@ -122,7 +122,7 @@ class BlockParser {
     for (std::size_t c = 0; c < slot_of_column_.size(); ++c) {
       if (slot_of_column_[c] >= 0) wanted_.push_back({c, slot_of_column_[c]});
     }
-    if (expected_fields_ <= 63) wide_.emplace(expected_fields_, separator(), wanted_);
+    wide_.emplace(expected_fields_, separator(), wanted_);
   }
 
   int increasing_slot() const { return increasing_slot_; }
@@ -365,9 +365,8 @@ class BlockParser {
     // The fields end at the first control byte: the line's '\n', or the '\r' before it.
     const auto e =
         static_cast<std::size_t>(controls[0] != 0 ? std::countr_zero(controls[0]) : 64 + std::countr_zero(controls[1]));
-    const std::size_t n = p[e] == '\r' ? e + 1 : e;            // the '\n'
-    if (e == 0 || p[n] != '\n' || p + n >= end) return false;  // binary; a blank line; the next block's '\n'
-    if (*p == '#' || *p == ' ') return false;                  // a comment, or spaces
+    const std::size_t n = detail::indexed_line_end(p, end, e);
+    if (n == 0) return false;
     auto below = [](std::size_t bits, std::size_t from) {
       return bits >= from + 64 ? ~std::uint64_t{0} : bits > from ? (std::uint64_t{1} << (bits - from)) - 1 : 0;
     };

@@ -3,6 +3,8 @@
 #include <bit>
 #include <cstdlib>
 
+#include "line_fields.hpp"
+
 #if defined(__x86_64__)
 // GCC 12's AVX-512 headers leave the "undefined" vector of a masked intrinsic uninitialized
 // on purpose, and then warn of it where one is inlined (GCC bug 105593).
@@ -91,9 +93,8 @@ TRIAX_AVX512 std::ptrdiff_t WideLineParser::parse(const char* p, const char* end
   // The fields end at the first control byte: the line's '\n', or the '\r' before it.
   const auto e =
       static_cast<unsigned>(control_lo != 0 ? std::countr_zero(control_lo) : 64 + std::countr_zero(control_hi));
-  const std::size_t n = p[e] == '\r' ? e + 1 : e;         // the '\n'
-  if (e == 0 || p[n] != '\n' || p + n >= end) return -1;  // binary; a blank line; the next block's '\n'
-  if (*p == '#' || *p == ' ') return -1;                  // a comment, or spaces
+  const std::size_t n = indexed_line_end(p, end, e);
+  if (n == 0) return -1;
   const std::uint64_t in_lo = e >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << e) - 1;
   const std::uint64_t in_hi = e <= 64 ? 0 : (std::uint64_t{1} << (e - 64)) - 1;
   const std::uint64_t s_lo = sep_lo & in_lo, s_hi = sep_hi & in_hi;
