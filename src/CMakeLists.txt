@@ -133,6 +133,7 @@ triax_layer(fit
     fit/mag_alignment.cpp
     fit/imu_calibration.cpp
     fit/dense_lm.cpp
+    fit/normal_equations.cpp
     fit/sandwich_covariance.cpp
     fit/mag_ml.cpp
     fit/mag_planar.cpp

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "normal_equations.hpp"
 #include "triax/core/two_halves.hpp"
 #include "triax/core/unset_allocator.hpp"
 
@@ -73,8 +74,10 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
   }
   losses.correct(r, J);
   double radius = 1e4, decrease = 2;
+  Eigen::MatrixXd JtJ;
+  Eigen::VectorXd gradient;
   while (true) {
-    const Eigen::VectorXd gradient = J.transpose() * r;
+    normal_equations(J, r, JtJ, gradient);
     if (gradient.cwiseAbs().maxCoeff() <= options.gradient_tolerance) {
       summary.converged = true;
       summary.message = "gradient tolerance reached";
@@ -85,10 +88,6 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
       return summary;
     }
     ++summary.iterations;
-    // J^T J from its lower half (a symmetric rank update: half the products of J^T * J).
-    Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(n, n);
-    JtJ.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
-    JtJ = JtJ.selfadjointView<Eigen::Lower>();
     const Eigen::VectorXd scale = (1.0 + JtJ.diagonal().array().sqrt()).inverse().matrix();
     const Eigen::MatrixXd information = scale.asDiagonal() * JtJ * scale.asDiagonal();
     const Eigen::VectorXd g = scale.cwiseProduct(gradient);

@@ -6,6 +6,8 @@
 #include <immintrin.h>
 #endif
 
+#include "has_avx2.hpp"
+
 namespace triax::detail {
 
 // The sum of the 256 values f(t) in the order Eigen's .sum() of a 256-long fixed array adds
@@ -57,11 +59,6 @@ __attribute__((target("avx2"))) inline void power_sums_avx2(const double* pu, co
     const __m128d h = _mm_add_pd(_mm256_castpd256_pd128(r[c]), _mm256_extractf128_pd(r[c], 1));
     out[c] = _mm_cvtsd_f64(_mm_add_sd(h, _mm_unpackhi_pd(h, h)));
   }
-}
-
-inline bool has_avx2() {
-  static const bool yes = __builtin_cpu_supports("avx2");
-  return yes;
 }
 
 // The C sums of one (a, b) over a block.

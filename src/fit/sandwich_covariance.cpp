@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 
+#include "normal_equations.hpp"
+
 namespace triax::detail {
 
 namespace {
@@ -37,41 +39,35 @@ void SandwichCovariance::add(double r, const Eigen::VectorXd& g, int block) {
 
 void SandwichCovariance::add_rows(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, std::span<const int> block) {
   const Eigen::Index n = r.size();
-  Eigen::VectorXd dpsi(n), rho1(n), psi(n);
+  Eigen::VectorXd dpsi(n), rho1(n), psi(n), psi2(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Weights w = weights(r[i]);
-    psi[i] = w.psi, dpsi[i] = w.dpsi, rho1[i] = w.rho1;
+    psi[i] = w.psi, dpsi[i] = w.dpsi, rho1[i] = w.rho1, psi2[i] = w.psi * w.psi;
   }
-  Eigen::MatrixXd weighted = dpsi.asDiagonal() * J;
-  bread_.noalias() += J.transpose() * weighted;
-  weighted = rho1.asDiagonal() * J;
-  information_.noalias() += J.transpose() * weighted;
-  weighted = psi.cwiseAbs2().asDiagonal() * J;
-  meat_.noalias() += J.transpose() * weighted;
+  Eigen::MatrixXd gram;
+  weighted_gram(J, dpsi, gram);
+  bread_ += gram;
+  weighted_gram(J, rho1, gram);
+  information_ += gram;
+  weighted_gram(J, psi2, gram);
+  meat_ += gram;
   if (block.empty() || block_score_.empty()) return;
-  // The rows of each block together (a counting sort), then a product a block.
+  // Each row into its block's sums (the lower half, then mirrored): one pass, no copy of
+  // J sorted by block.
   const auto blocks = static_cast<int>(block_score_.size());
-  std::vector<Eigen::Index> start(static_cast<std::size_t>(blocks) + 1, 0);
+  const Eigen::Index p = J.cols();
   for (Eigen::Index i = 0; i < n; ++i) {
     const int k = block[static_cast<std::size_t>(i)];
-    if (k >= 0 && k < blocks) ++start[static_cast<std::size_t>(k) + 1];
+    if (k < 0 || k >= blocks) continue;
+    Eigen::MatrixXd& bread = block_bread_[static_cast<std::size_t>(k)];
+    Eigen::VectorXd& score = block_score_[static_cast<std::size_t>(k)];
+    for (Eigen::Index a = 0; a < p; ++a) {
+      const double weighted = dpsi[i] * J(i, a);
+      for (Eigen::Index b = 0; b <= a; ++b) bread(a, b) += weighted * J(i, b);
+      score[a] += psi[i] * J(i, a);
+    }
   }
-  for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(start.back()));
-  std::vector<Eigen::Index> next(start.begin(), start.end() - 1);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const int k = block[static_cast<std::size_t>(i)];
-    if (k >= 0 && k < blocks) order[static_cast<std::size_t>(next[static_cast<std::size_t>(k)]++)] = i;
-  }
-  const Eigen::MatrixXd sorted = J(order, Eigen::all);
-  const Eigen::VectorXd sorted_dpsi = dpsi(order), sorted_psi = psi(order);
-  weighted = sorted_dpsi.asDiagonal() * sorted;
-  for (std::size_t k = 0; k < block_score_.size(); ++k) {
-    const Eigen::Index first = start[k], rows = start[k + 1] - start[k];
-    if (rows == 0) continue;
-    block_bread_[k].noalias() += sorted.middleRows(first, rows).transpose() * weighted.middleRows(first, rows);
-    block_score_[k].noalias() += sorted.middleRows(first, rows).transpose() * sorted_psi.segment(first, rows);
-  }
+  for (auto& bread : block_bread_) bread.triangularView<Eigen::StrictlyUpper>() = bread.transpose();
 }
 
 std::optional<int> SandwichCovariance::undetermined(double ratio) const {
