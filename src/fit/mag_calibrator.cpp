@@ -255,7 +255,7 @@ void MagCalibrator::add(const Samples& block) {
       if (thinning_) {
         // Most samples of a long recording lose to their full cell's largest priority.
         const auto& heap = cells_[static_cast<std::size_t>(cell)];
-        if (heap.size() >= options_.per_cell && priority >= kept_[heap.front()].priority) continue;
+        if (heap.size() >= options_.per_cell && priority >= heap.front().priority) continue;
       }
       kept_.push_back({h, index, priority, cell});
       if (thinning_) {
@@ -293,22 +293,22 @@ void MagCalibrator::refit() {
 // Puts kept_[index] (just appended, its cell known) into its cell, or in the place of
 // the cell's largest priority, or drops it.
 void MagCalibrator::place(std::size_t index) {
-  Kept& s = kept_[index];
+  const Kept& s = kept_[index];
   auto& heap = cells_[static_cast<std::size_t>(s.cell)];
-  const auto by_priority = [this](std::size_t a, std::size_t b) { return kept_[a].priority < kept_[b].priority; };
   if (heap.size() < options_.per_cell) {
-    heap.push_back(index);
-    std::push_heap(heap.begin(), heap.end(), by_priority);
+    heap.push_back({s.priority, index});
+    std::push_heap(heap.begin(), heap.end(), ByPriority{});
     if (heap.size() == options_.per_cell && ++full_cells_ == model::SphereGrid::kCells) update_largest_top();
     return;
   }
-  const std::size_t top = heap.front();
-  if (s.priority < kept_[top].priority) {
+  const CellEntry top = heap.front();
+  if (s.priority < top.priority) {
     // The cell's largest priority falls: the largest of all only if it was this one.
-    const bool was_largest = kept_[top].priority == largest_top_;
-    std::pop_heap(heap.begin(), heap.end(), by_priority);
-    kept_[top] = s;
-    std::push_heap(heap.begin(), heap.end(), by_priority);
+    const bool was_largest = top.priority == largest_top_;
+    std::pop_heap(heap.begin(), heap.end(), ByPriority{});
+    heap.back() = {s.priority, top.index};
+    kept_[top.index] = s;
+    std::push_heap(heap.begin(), heap.end(), ByPriority{});
     if (was_largest && full_cells_ == model::SphereGrid::kCells) update_largest_top();
   }
   kept_.pop_back();
@@ -320,11 +320,10 @@ void MagCalibrator::rebuild_cells(const Calibration& cal, bool cells_known) {
   const auto& grid = model::SphereGrid::instance();
   for (auto& c : cells_) c.clear();
   full_cells_ = 0;
-  std::sort(kept_.begin(), kept_.end(), [](const Kept& a, const Kept& b) { return a.priority < b.priority; });
+  sort_kept_by_priority();
   // In order of priority each sample is its cell's next, or one more than a full cell keeps
   // (place would drop it): kept in place, in the buffer the samples are in (a fresh one is
   // megabytes of fresh pages, costly on a virtual machine).
-  const auto by_priority = [this](std::size_t a, std::size_t b) { return kept_[a].priority < kept_[b].priority; };
   std::size_t kept = 0;
   for (std::size_t i = 0; i < kept_.size(); ++i) {
     Kept s = kept_[i];
@@ -332,16 +331,54 @@ void MagCalibrator::rebuild_cells(const Calibration& cal, bool cells_known) {
     auto& heap = cells_[static_cast<std::size_t>(s.cell)];
     if (heap.size() >= options_.per_cell) continue;
     kept_[kept] = s;
-    heap.push_back(kept++);
-    std::push_heap(heap.begin(), heap.end(), by_priority);
+    heap.push_back({s.priority, kept++});
+    std::push_heap(heap.begin(), heap.end(), ByPriority{});
     if (heap.size() == options_.per_cell && ++full_cells_ == model::SphereGrid::kCells) update_largest_top();
   }
   kept_.resize(kept);
 }
 
+// kept_ in increasing priority (all distinct: the hash of distinct indices). The 16-byte
+// keys are sorted, by their top 12 bits first (the hashes are uniform: a few keys a bucket,
+// where a comparison sort of random keys mispredicts every other branch), and the 48-byte
+// samples then moved once each, along the cycles of the permutation (no second buffer of
+// samples).
+void MagCalibrator::sort_kept_by_priority() {
+  constexpr int kBucketBits = 12;
+  const auto bucket = [](std::uint64_t priority) { return static_cast<std::size_t>(priority >> (64 - kBucketBits)); };
+  std::vector<std::size_t> start((std::size_t{1} << kBucketBits) + 1, 0);
+  for (const Kept& k : kept_) ++start[bucket(k.priority) + 1];
+  for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+  std::vector<CellEntry> order(kept_.size());
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < kept_.size(); ++i) order[next[bucket(kept_[i].priority)]++] = {kept_[i].priority, i};
+  }
+  for (std::size_t b = 0; b + 1 < start.size(); ++b) {
+    if (start[b + 1] - start[b] > 1) {
+      std::sort(order.begin() + static_cast<std::ptrdiff_t>(start[b]),
+                order.begin() + static_cast<std::ptrdiff_t>(start[b + 1]), ByPriority{});
+    }
+  }
+  // order[i].index: where the sample that belongs at i is; set to i once it is there.
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (order[i].index == i) continue;
+    const Kept first = kept_[i];
+    std::size_t at = i;
+    while (order[at].index != i) {
+      const std::size_t from = order[at].index;
+      kept_[at] = kept_[from];
+      order[at].index = at;
+      at = from;
+    }
+    kept_[at] = first;
+    order[at].index = at;
+  }
+}
+
 void MagCalibrator::update_largest_top() {
   largest_top_ = 0;
-  for (const auto& heap : cells_) largest_top_ = std::max(largest_top_, kept_[heap.front()].priority);
+  for (const auto& heap : cells_) largest_top_ = std::max(largest_top_, heap.front().priority);
 }
 
 int MagCalibrator::covered_cells() const {

@@ -96,6 +96,7 @@ class MagCalibrator {
   void refit();
   void place(std::size_t index);
   void rebuild_cells(const Calibration& cal, bool cells_known = false);
+  void sort_kept_by_priority();
   void update_largest_top();
   Eigen::Matrix3Xd kept_samples() const;
   Expected<Calibration> finish_planar(const Eigen::Matrix3Xd& all) const;
@@ -121,8 +122,16 @@ class MagCalibrator {
   // never turned spread no more than that.
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
   double difference_squares_ = 0.0;
-  // Per cell, the kept indices as a max-heap on priority: the top goes first.
-  std::array<std::vector<std::size_t>, model::SphereGrid::kCells> cells_;
+  // Per cell, its kept samples (their priorities beside their places in kept_, so that the
+  // heap's comparisons read no sample) as a max-heap on priority: the top goes first.
+  struct CellEntry {
+    std::uint64_t priority;
+    std::size_t index;
+  };
+  struct ByPriority {
+    bool operator()(const CellEntry& a, const CellEntry& b) const { return a.priority < b.priority; }
+  };
+  std::array<std::vector<CellEntry>, model::SphereGrid::kCells> cells_;
   std::array<bool, model::SphereGrid::kCells> seen_cells_{};  // by the running fit
   // The cells holding per_cell samples; when all are, the largest of their largest
   // priorities: a sample at or above it is dropped in any cell, so its cell need not be found.
