@@ -7,6 +7,7 @@
 #include "triax/fit/mag_calibrator.hpp"
 #include "triax/fit/merayo.hpp"
 #include "triax/quality/gravity_field_angle.hpp"
+#include "triax/quality/still_sample_stream.hpp"
 #include "triax/sim/simulator.hpp"
 
 namespace triax::bench {
@@ -113,6 +114,25 @@ static void BM_GravityFieldAngle(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GravityFieldAngle)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// calibrate mag's take-up of the samples its check may need, block by block as the reader
+// hands them over (36,000 rows, a 4 MB block of the tumble CSV), then their still ones.
+static void BM_StillSampleStream(benchmark::State& state) {
+  const auto& [a, h] = tumble_accel_mag(static_cast<int>(state.range(0)));
+  constexpr Eigen::Index kBlock = 36000;
+  for (auto _ : state) {
+    StillSampleStream kept;
+    for (Eigen::Index done = 0; done < a.cols(); done += kBlock) {
+      const Eigen::Index n = std::min(kBlock, a.cols() - done);
+      kept.add(a.middleCols(done, n), h.middleCols(done, n), static_cast<std::size_t>(a.cols()));
+    }
+    auto still = kept.finish();
+    if (!still) state.SkipWithError("the window missed the still samples");
+    benchmark::DoNotOptimize(still);
+  }
+  state.SetItemsProcessed(state.iterations() * a.cols());
+}
+BENCHMARK(BM_StillSampleStream)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // calibrate imu on a 10-minute 100 Hz recording (30 s at rest, then 114 poses of 3 s
 // joined by 2 s turns; accelerometer, gyroscope and magnetometer): the sweep of ten

@@ -45,11 +45,23 @@ void StillSampleStream::add(const Samples& acc, const Samples& mag, std::size_t 
   norm_.resize(kept + n);
   acc_.resize(3 * (kept + n));
   mag_.resize(3 * (kept + n));
+  // The norms a stretch at a time, before the samples are placed: where each sample goes
+  // depends on the last one's norm, and waiting for each square root in turn was most of
+  // the time.
+  constexpr Eigen::Index kStretch = 256;
+  double norms[kStretch];
   for (Eigen::Index i = 0; i < acc.cols(); ++i) {
-    // As find_still_samples takes it, so that the norms are the same bits.
-    const double norm = search_.gravity(acc, i).norm();
-    std::copy_n(acc.col(i).data(), 3, &acc_[3 * kept]);
-    std::copy_n(mag.col(i).data(), 3, &mag_[3 * kept]);
+    if (i % kStretch == 0) {
+      const Eigen::Index m = std::min(kStretch, acc.cols() - i);
+      // As find_still_samples takes them, so that the norms are the same bits.
+      for (Eigen::Index j = 0; j < m; ++j) norms[j] = search_.gravity(acc, i + j).norm();
+    }
+    const double norm = norms[i % kStretch];
+    // Element by element: a copy of three doubles became a call to memcpy each.
+    for (int k = 0; k < 3; ++k) {
+      acc_[3 * kept + static_cast<std::size_t>(k)] = acc(k, i);
+      mag_[3 * kept + static_cast<std::size_t>(k)] = mag(k, i);
+    }
     norm_[kept] = norm;
     ++seen_;
     if (!window_open_) {
