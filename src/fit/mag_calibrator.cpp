@@ -10,6 +10,7 @@
 #include "option_checks.hpp"
 #include "robust_sigma.hpp"
 #include "triax/core/splitmix.hpp"
+#include "triax/core/two_halves.hpp"
 #include "triax/fit/ellipsoid_li.hpp"
 #include "triax/fit/mag_planar.hpp"
 #include "triax/noise/noise_fit.hpp"
@@ -478,8 +479,20 @@ Expected<Calibration> MagCalibrator::calibration_of(MlFit& fit, const std::strin
       std::sqrt(difference_squares_ / (2.0 * 3.0 * static_cast<double>(std::max<std::size_t>(seen(), 2) - 1)));
   if (auto s = check_fits_an_ellipsoid(cal.stats.norm_rms_after, spread, noise); !s) return s.error();
   if (auto s = apply_mag_bounds(cal, options_.bounds); !s) return s.error();
-  const Coverage cov = coverage(all, cal);
   MagnetometerQuality q;
+  // The coverage with the heading error, and the description of the uncertainty: apart,
+  // one on each core (each writes its own of q's fields).
+  Coverage cov;
+  in_two_halves(2, 2, [&](int first, int end) {
+    for (int piece = first; piece < end; ++piece) {
+      if (piece == 0) {
+        cov = coverage(all, cal);
+        q.heading_error_deg = predict_heading_error(cal, fit.covariance).deg;
+      } else {
+        describe_uncertainty(fit, geometric_residuals(fitted.x, cal), fitted.index, q);
+      }
+    }
+  });
   q.model = fit.model;
   q.model_reason = reason;
   q.loss = options_.loss;
@@ -495,8 +508,6 @@ Expected<Calibration> MagCalibrator::calibration_of(MlFit& fit, const std::strin
   for (const auto& m : cov.missing) {
     q.missing.push_back(fmt::format("{} ({} cell{})", m.direction, m.cells, m.cells == 1 ? "" : "s"));
   }
-  q.heading_error_deg = predict_heading_error(cal, fit.covariance).deg;
-  describe_uncertainty(fit, geometric_residuals(fitted.x, cal), fitted.index, q);
   if (cov.share < options_.coverage_warning) {
     cal.warnings.push_back(
         fmt::format("the samples cover only {}: turn the sensor through the missing orientations", cov.describe()));
