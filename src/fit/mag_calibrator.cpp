@@ -483,16 +483,12 @@ Expected<Calibration> MagCalibrator::calibration_of(MlFit& fit, const std::strin
   // The coverage with the heading error, and the description of the uncertainty: apart,
   // one on each core (each writes its own of q's fields).
   Coverage cov;
-  in_two_halves(2, 2, [&](int first, int end) {
-    for (int piece = first; piece < end; ++piece) {
-      if (piece == 0) {
+  on_both_cores(
+      [&] {
         cov = coverage(all, cal);
         q.heading_error_deg = predict_heading_error(cal, fit.covariance).deg;
-      } else {
-        describe_uncertainty(fit, geometric_residuals(fitted.x, cal), fitted.index, q);
-      }
-    }
-  });
+      },
+      [&] { describe_uncertainty(fit, geometric_residuals(fitted.x, cal), fitted.index, q); });
   q.model = fit.model;
   q.model_reason = reason;
   q.loss = options_.loss;

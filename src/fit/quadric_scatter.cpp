@@ -67,13 +67,8 @@ void QuadricScatter::add(const Samples& x) {
     const Eigen::Index half = x.cols() / 2;
     QuadricScatter other;
     other.start(shift_);
-    // Two pieces, each summing into its own scatter: the helper thread's (when free) and this one.
-    in_two_halves(2, 2, [&](int first, int end) {
-      for (int piece = first; piece < end; ++piece) {
-        if (piece == 0) add_block_range(x, 0, half);
-        if (piece == 1) other.add_block_range(x, half, x.cols());
-      }
-    });
+    // Two pieces, each summing into its own scatter.
+    on_both_cores([&] { add_block_range(x, 0, half); }, [&] { other.add_block_range(x, half, x.cols()); });
     merge(other);
     return;
   }

@@ -28,6 +28,16 @@ TEST(InTwoHalves, CoversEveryIndexOnce) {
   }
 }
 
+// Each of the two tasks runs once, whichever thread takes it.
+TEST(OnBothCores, RunsEachTaskOnce) {
+  for (int round = 0; round < 100; ++round) {
+    std::atomic<int> first{0}, second{0};
+    on_both_cores([&] { ++first; }, [&] { ++second; });
+    ASSERT_EQ(first.load(), 1);
+    ASSERT_EQ(second.load(), 1);
+  }
+}
+
 // A piece that throws: the exception comes out here, and only once no piece is running
 // any more (a piece on the helper may hold references into this frame), never as
 // std::terminate.

@@ -40,4 +40,19 @@ void in_two_halves(Index n, Index min_parallel, Work&& work) {
   detail::share_pieces(static_cast<std::size_t>(n), run, const_cast<void*>(static_cast<const void*>(&work)));
 }
 
+// first() and second(), which need nothing of each other, at once: one of them on the helper
+// thread when it is free (else both on this one, in turn).
+template <class First, class Second>
+void on_both_cores(First&& first, Second&& second) {
+  in_two_halves(2, 2, [&](int begin, int end) {
+    for (int piece = begin; piece < end; ++piece) {
+      if (piece == 0) {
+        first();
+      } else {
+        second();
+      }
+    }
+  });
+}
+
 }  // namespace triax
