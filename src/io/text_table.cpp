@@ -111,18 +111,15 @@ struct BlockResult {
 class BlockParser {
  public:
   BlockParser(const TextFormat& format, const ReadOptions& options, std::size_t expected_fields)
-      : format_(format), options_(options), expected_fields_(expected_fields) {
-    int max_col = -1;
-    for (int c : options.columns) max_col = std::max(max_col, c);
-    slot_of_column_.assign(static_cast<std::size_t>(std::max(max_col + 1, 0)), -1);
+      : format_(format),
+        options_(options),
+        expected_fields_(expected_fields),
+        slot_of_column_(slots_of_columns(options.columns)),
+        wanted_(wanted_columns(slot_of_column_)),
+        wide_(expected_fields_, separator(), wanted_) {
     for (std::size_t k = 0; k < options.columns.size(); ++k) {
-      slot_of_column_[static_cast<std::size_t>(options.columns[k])] = static_cast<int>(k);
       if (options.columns[k] == options.increasing_column) increasing_slot_ = static_cast<int>(k);
     }
-    for (std::size_t c = 0; c < slot_of_column_.size(); ++c) {
-      if (slot_of_column_[c] >= 0) wanted_.push_back({c, slot_of_column_[c]});
-    }
-    wide_.emplace(expected_fields_, separator(), wanted_);
   }
 
   int increasing_slot() const { return increasing_slot_; }
@@ -141,7 +138,7 @@ class BlockParser {
     std::vector<double> row(slots);
     std::vector<double*> column(slots);  // out.values' data, where the rows go
     for (std::size_t k = 0; k < slots; ++k) column[k] = out.values[k].data();
-    const detail::WideLineParser* wide = wide_ && wide_->usable() ? &*wide_ : nullptr;
+    const detail::WideLineParser* wide = wide_.usable() ? &wide_ : nullptr;
     const char* p = begin;
     std::uint64_t line_no = 0;
     double previous = 0.0;
@@ -316,6 +313,23 @@ class BlockParser {
   }
 
   // The byte that parts two fields (for whitespace, the one space of an indexed line).
+  // Each column's slot among `columns` (-1: not read), up to the last one read.
+  static std::vector<int> slots_of_columns(const std::vector<int>& columns) {
+    int max_col = -1;
+    for (int c : columns) max_col = std::max(max_col, c);
+    std::vector<int> slot(static_cast<std::size_t>(std::max(max_col + 1, 0)), -1);
+    for (std::size_t k = 0; k < columns.size(); ++k) slot[static_cast<std::size_t>(columns[k])] = static_cast<int>(k);
+    return slot;
+  }
+  // The (column, slot) pairs of the columns read, by column.
+  static std::vector<std::pair<std::size_t, int>> wanted_columns(const std::vector<int>& slot_of_column) {
+    std::vector<std::pair<std::size_t, int>> wanted;
+    for (std::size_t c = 0; c < slot_of_column.size(); ++c) {
+      if (slot_of_column[c] >= 0) wanted.push_back({c, slot_of_column[c]});
+    }
+    return wanted;
+  }
+
   char separator() const {
     switch (format_.delimiter) {
       case Delimiter::comma:
@@ -499,7 +513,7 @@ class BlockParser {
   std::size_t expected_fields_;
   std::vector<int> slot_of_column_;
   std::vector<std::pair<std::size_t, int>> wanted_;  // (column, slot) by column
-  std::optional<detail::WideLineParser> wide_;
+  detail::WideLineParser wide_;
   int increasing_slot_ = -1;
 };
 
