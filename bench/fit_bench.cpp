@@ -115,6 +115,24 @@ static void BM_GravityFieldAngle(benchmark::State& state) {
 }
 BENCHMARK(BM_GravityFieldAngle)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The angles alone, for the fit and for li, over still samples found before.
+static void BM_GravityFieldAnglesOfStill(benchmark::State& state) {
+  const auto& [a, h] = tumble_accel_mag(static_cast<int>(state.range(0)));
+  const auto fit = fit_li(Sensor::magnetometer, h, {});
+  const auto still = find_still_samples(a);
+  if (!fit || !still) {
+    state.SkipWithError("no li fit or no still samples");
+    return;
+  }
+  for (auto _ : state) {
+    auto angles = gravity_field_angles(a, h, *still, {&*fit, &*fit});
+    if (!angles) state.SkipWithError(angles.error().message.c_str());
+    benchmark::DoNotOptimize(angles);
+  }
+  state.SetItemsProcessed(state.iterations() * 2 * static_cast<std::int64_t>(still->index.size()));
+}
+BENCHMARK(BM_GravityFieldAnglesOfStill)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // calibrate mag's take-up of the samples its check may need, block by block as the reader
 // hands them over (36,000 rows, a 4 MB block of the tumble CSV), then their still ones.
 static void BM_StillSampleStream(benchmark::State& state) {

@@ -70,16 +70,29 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
     // calibration, and sum2 / n - mean^2 of the angles themselves would lose 3-4 digits.
     double pivot = NAN, sum = 0, sum2 = 0;
     std::size_t n = 0;
-    for (std::size_t k = 0; k < still.index.size(); ++k) {
-      const Eigen::Index i = still.index[k];
-      const Eigen::Vector3d h = S * (mag.col(i) - cal.b);
-      const double a = still.gravity_norm[k], m = h.norm();
-      if (!(m > 0)) continue;
-      const double c = std::clamp(still.gravity(acc, i).dot(h) / (a * m), -1.0, 1.0);
-      const double deg = std::acos(c) * 180 / M_PI;
-      if (n == 0) pivot = deg;
-      const double d = deg - pivot;
-      sum += d, sum2 += d * d, ++n;
+    // A stretch of samples at a time: their cosines, then their arccosines, then the sums.
+    // Sample after sample, each waited on its square root, division and arccosine before
+    // the next began; over a stretch they overlap. The same operations in the same order.
+    constexpr std::size_t kStretch = 256;
+    double cosine[kStretch], degrees[kStretch];
+    bool usable[kStretch];
+    for (std::size_t first = 0; first < still.index.size(); first += kStretch) {
+      const std::size_t m = std::min(kStretch, still.index.size() - first);
+      for (std::size_t t = 0; t < m; ++t) {
+        const std::size_t k = first + t;
+        const Eigen::Index i = still.index[k];
+        const Eigen::Vector3d h = S * (mag.col(i) - cal.b);
+        const double a = still.gravity_norm[k], norm = h.norm();
+        usable[t] = norm > 0;
+        cosine[t] = usable[t] ? std::clamp(still.gravity(acc, i).dot(h) / (a * norm), -1.0, 1.0) : 1.0;
+      }
+      for (std::size_t t = 0; t < m; ++t) degrees[t] = std::acos(cosine[t]) * 180 / M_PI;
+      for (std::size_t t = 0; t < m; ++t) {
+        if (!usable[t]) continue;
+        if (n == 0) pivot = degrees[t];
+        const double d = degrees[t] - pivot;
+        sum += d, sum2 += d * d, ++n;
+      }
     }
     GravityFieldAngle angle;
     angle.samples = n;
