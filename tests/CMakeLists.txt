@@ -40,6 +40,7 @@ add_executable(triax_tests
   fit/geometric_rows_test.cpp
   fit/power_sums_test.cpp
   fit/normal_equations_test.cpp
+  fit/loss_rho_test.cpp
   fit/sandwich_covariance_test.cpp
   fit/options_validate_test.cpp
   fit/mag_calibrator_test.cpp

@@ -11,35 +11,50 @@
 namespace triax::detail {
 namespace {
 
-// rho(r_i^2) and its two derivatives for each residual, computed once: the cost sums the
-// first, and the correction of the rows (when the step is taken) uses the other two.
-class LossValues {
+// The residuals and rows at x as the Gauss-Newton model of the robust cost sees them, and
+// the cost 1/2 sum rho(r_i^2). Each stretch of rows is computed, its losses evaluated and
+// its rows corrected while it is in cache (three passes over the 1.4 MB of J were most of
+// an iteration), on both cores; the cost is summed in order on this one, so the bits are
+// those of one loop.
+class CorrectedRows {
  public:
-  explicit LossValues(const ceres::LossFunction* loss) : loss_(loss) {}
+  CorrectedRows(const DenseResiduals& evaluate, const LossRho& loss, Eigen::Index rows)
+      : evaluate_(evaluate), loss_(loss), rho0_(static_cast<std::size_t>(rows)) {}
 
-  // 1/2 sum rho(r_i^2): the values in pieces on both cores, summed in order on this one
-  // (the same bits as one loop).
-  double cost_of(const Eigen::VectorXd& r) {
-    if (!loss_) return 0.5 * r.squaredNorm();
-    rho_.resize(3 * static_cast<std::size_t>(r.size()));
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+    constexpr Eigen::Index kStretch = LossRho::kMaxStretch;  // rows: 18 KB of a 9-column J
     in_two_halves(r.size(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
-      for (Eigen::Index i = first; i < end; ++i) loss_->Evaluate(r[i] * r[i], rho_.data() + 3 * i);
+      for (Eigen::Index begin = first; begin < end; begin += kStretch) {
+        const Eigen::Index stop = std::min(end, begin + kStretch);
+        evaluate_(x, begin, stop, r, J);
+        if (loss_.none()) continue;
+        if (loss_.huber()) {
+          // Huber's rho'' is never positive: each residual and row scaled by sqrt(rho'), the
+          // inliers' by 1 (x 1 is x: the bits of correct_row, which leaves them).
+          double root_rho1[kStretch];
+          const Eigen::Index m = stop - begin;
+          loss_.huber_values(r.data() + begin, m, rho0_.data() + begin, root_rho1);
+          const Eigen::Map<const Eigen::ArrayXd> factor(root_rho1, m);
+          r.segment(begin, m).array() *= factor;
+          for (Eigen::Index k = 0; k < J.cols(); ++k) J.col(k).segment(begin, m).array() *= factor;
+          continue;
+        }
+        for (Eigen::Index i = begin; i < stop; ++i) {
+          double rho[3];
+          loss_(r[i] * r[i], rho);
+          rho0_[static_cast<std::size_t>(i)] = rho[0];
+          correct_row(r[i], J, i, rho);
+        }
+      }
     });
+    if (loss_.none()) return 0.5 * r.squaredNorm();
     double sum = 0;
-    for (Eigen::Index i = 0; i < r.size(); ++i) sum += rho_[3 * static_cast<std::size_t>(i)];
+    for (const double rho0 : rho0_) sum += rho0;
     return 0.5 * sum;
   }
 
-  // Every residual and row as the Gauss-Newton model of the robust cost sees them, each
-  // alone (both cores, the same bits as on one); `r` is the one cost_of saw last.
-  void correct(Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
-    if (!loss_) return;
-    in_two_halves(r.size(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
-      for (Eigen::Index i = first; i < end; ++i) correct_row(r[i], J, i, rho_.data() + 3 * i);
-    });
-  }
-
  private:
+  // Triggs' correction of the row and residual whose loss values are rho.
   static void correct_row(double& r, Eigen::MatrixXd& J, Eigen::Index i, const double* rho) {
     const double s = r * r;
     double alpha = 0;
@@ -52,27 +67,26 @@ class LossValues {
     J.row(i) *= sqrt_rho1 * (1 - alpha);
   }
 
-  const ceres::LossFunction* loss_;
-  UnsetVector<double> rho_;  // rho, rho', rho'' of each residual of the last cost_of
+  const DenseResiduals& evaluate_;
+  const LossRho& loss_;
+  UnsetVector<double> rho0_;  // rho of each residual
 };
 
 }  // namespace
 
 DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index residuals, Eigen::VectorXd& x,
-                              const ceres::LossFunction* loss, const DenseLmOptions& options) {
+                              const LossRho& loss, const DenseLmOptions& options) {
   const Eigen::Index n = x.size();
   DenseLmSummary summary;
   Eigen::VectorXd r(residuals), trial_r(residuals);
   Eigen::MatrixXd J(residuals, n), trial_J(residuals, n);
-  evaluate(x, r, &J);
-  LossValues losses(loss);
-  summary.cost = losses.cost_of(r);
+  CorrectedRows rows(evaluate, loss, residuals);
+  summary.cost = rows(x, r, J);
   if (!std::isfinite(summary.cost)) {
     summary.usable = false;
     summary.message = "the start's cost is not finite";
     return summary;
   }
-  losses.correct(r, J);
   double radius = 1e4, decrease = 2;
   Eigen::MatrixXd JtJ;
   Eigen::VectorXd gradient;
@@ -107,8 +121,7 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
     double trial_cost = INFINITY;
     if (ldlt.info() == Eigen::Success && step.allFinite()) {
       // The rows too: most steps are taken, and then they are the next iteration's.
-      evaluate(trial, trial_r, &trial_J);
-      trial_cost = losses.cost_of(trial_r);
+      trial_cost = rows(trial, trial_r, trial_J);
     }
     const double quality = (summary.cost - trial_cost) / predicted;
     if (std::isfinite(trial_cost) && predicted > 0 && quality > 1e-3) {
@@ -119,7 +132,6 @@ DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index resid
       decrease = 2;
       r.swap(trial_r);
       J.swap(trial_J);
-      losses.correct(r, J);  // r is trial_r, the residuals cost_of saw last
       if (std::abs(change) <= options.function_tolerance * (summary.cost + change)) {
         summary.converged = true;
         summary.message = "function tolerance reached";

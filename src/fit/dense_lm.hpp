@@ -16,11 +16,11 @@
 // when the gradient's largest entry is under gradient_tolerance. Internal header.
 #pragma once
 
-#include <ceres/loss_function.h>
-
 #include <Eigen/Core>
 #include <functional>
 #include <string>
+
+#include "loss_rho.hpp"
 
 namespace triax::detail {
 
@@ -31,9 +31,11 @@ struct DenseLmOptions {
   double gradient_tolerance = 1e-16;
 };
 
-// Writes every residual into r and, when J is not null, their gradients as J's rows
-// (J already sized residuals x parameters).
-using DenseResiduals = std::function<void(const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd* J)>;
+// Writes residuals [first, end) into r and their gradients as J's rows (r and J already
+// sized for every residual); called for stretches of a few hundred at once, from two
+// threads at a time for stretches apart.
+using DenseResiduals = std::function<void(const Eigen::VectorXd& x, Eigen::Index first, Eigen::Index end,
+                                          Eigen::VectorXd& r, Eigen::MatrixXd& J)>;
 
 struct DenseLmSummary {
   int iterations = 0;      // steps tried, accepted or not (Ceres counts the same, plus its zeroth)
@@ -43,8 +45,8 @@ struct DenseLmSummary {
   std::string message;     // why it stopped
 };
 
-// Minimises from x (changed in place) over `residuals` residuals; `loss` may be null.
+// Minimises from x (changed in place) over `residuals` residuals.
 DenseLmSummary solve_dense_lm(const DenseResiduals& evaluate, Eigen::Index residuals, Eigen::VectorXd& x,
-                              const ceres::LossFunction* loss, const DenseLmOptions& options);
+                              const LossRho& loss, const DenseLmOptions& options);
 
 }  // namespace triax::detail

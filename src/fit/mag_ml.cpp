@@ -51,33 +51,32 @@ void expand(MagModel model, const T* p, T* upper) {
   upper[1] = upper[2] = upper[4] = T(0);
 }
 
-// Every sample's residual, and their gradients as J's rows when J is not null. Each row
-// alone: both cores for the 10^4 samples of a fit, the same bits as on one.
-void geometric_rows(const Samples& h, double H, MagModel model, const Eigen::VectorXd& q, Eigen::VectorXd& r,
-                    Eigen::MatrixXd* J) {
+// Samples [first, end)'s residuals into r and, when J is not null, their gradients as J's rows.
+void geometric_rows(const Samples& h, double H, MagModel model, const Eigen::VectorXd& q, Eigen::Index first,
+                    Eigen::Index end, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
   const int m = matrix_parameters(model);
   double upper[6];
   expand(model, q.data(), upper);
   const Eigen::Vector3d b = q.segment<3>(m);
   Eigen::Matrix3d U;
   U << upper[0], upper[1], upper[2], 0, upper[3], upper[4], 0, 0, upper[5];
-  in_two_halves(h.cols(), Eigen::Index{4096}, [&](Eigen::Index first, Eigen::Index end) {
-    Eigen::Index i = first;
+  Eigen::Index i = first;
 #if defined(__SSE2__)
-    if (J) {
-      for (; i + 1 < end; i += 2)
-        detail::rows_of_two_samples(h.data() + i * h.outerStride(), h.data() + (i + 1) * h.outerStride(), H, model, U,
-                                    b, m, r.data(), *J, i);
-    }
+  if (J) {
+    for (; i + 1 < end; i += 2)
+      detail::rows_of_two_samples(h.data() + i * h.outerStride(), h.data() + (i + 1) * h.outerStride(), H, model, U, b,
+                                  m, r.data(), *J, i);
+  }
 #endif
-    for (; i < end; ++i) detail::row_of_sample(h.col(i), H, model, U, b, m, r[i], J, i);
-  });
+  for (; i < end; ++i) detail::row_of_sample(h.col(i), H, model, U, b, m, r[i], J, i);
 }
 
-std::unique_ptr<ceres::LossFunction> make_loss(RobustLoss loss, double scale) {
-  if (loss == RobustLoss::huber) return std::make_unique<ceres::HuberLoss>(scale);
-  if (loss == RobustLoss::cauchy) return std::make_unique<ceres::CauchyLoss>(scale);
-  return nullptr;
+// Every sample's: each row alone, so both cores for the 10^4 samples of a fit give the same
+// bits as one.
+void geometric_rows(const Samples& h, double H, MagModel model, const Eigen::VectorXd& q, Eigen::VectorXd& r,
+                    Eigen::MatrixXd* J) {
+  in_two_halves(h.cols(), Eigen::Index{4096},
+                [&](Eigen::Index first, Eigen::Index end) { geometric_rows(h, H, model, q, first, end, r, J); });
 }
 
 std::vector<double> residuals(const Samples& x, const Eigen::Matrix3d& A, const Eigen::Vector3d& b, double H) {
@@ -137,18 +136,17 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
     if (!(fit.loss_scale > 0)) fit.loss_scale = 3.0 * detail::robust_sigma(residuals(x, U, start.b, H));
     if (!(fit.loss_scale > 0)) fit.loss_scale = 1e-9 * (x.colwise() - start.b).colwise().norm().mean();
   }
-  const auto loss = make_loss(options.loss, fit.loss_scale);
+  const detail::LossRho loss(options.loss, fit.loss_scale);
   Eigen::VectorXd parameters(np);
   for (int k = 0; k < m; ++k) parameters[k] = p[k];
   for (int k = 0; k < 3; ++k) parameters[m + k] = b[k];
-  const auto evaluate = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
-    geometric_rows(x, H, options.model, q, r, J);
-  };
+  const auto evaluate = [&](const Eigen::VectorXd& q, Eigen::Index first, Eigen::Index end, Eigen::VectorXd& r,
+                            Eigen::MatrixXd& J) { geometric_rows(x, H, options.model, q, first, end, r, &J); };
   detail::DenseLmOptions solver;
   solver.max_iterations = options.max_iterations;
   solver.function_tolerance = options.tolerance;
   solver.parameter_tolerance = options.tolerance;
-  const detail::DenseLmSummary summary = detail::solve_dense_lm(evaluate, x.cols(), parameters, loss.get(), solver);
+  const detail::DenseLmSummary summary = detail::solve_dense_lm(evaluate, x.cols(), parameters, loss, solver);
   if (!summary.usable) return Error{"ml: the solver found no usable solution: " + summary.message};
   for (int k = 0; k < m; ++k) p[k] = parameters[k];
   for (int k = 0; k < 3; ++k) b[k] = parameters[m + k];
@@ -172,13 +170,13 @@ Expected<MlFit> fit_ml(const Samples& x, const Calibration& start, const MlOptio
 
   // The sandwich covariance from each residual's value and gradient at the optimum.
   const int blocks = block.empty() ? 0 : *std::max_element(block.begin(), block.end()) + 1;
-  detail::SandwichCovariance sandwich(np, loss.get(), blocks);
+  detail::SandwichCovariance sandwich(np, loss.ceres(), blocks);
   Eigen::VectorXd r(x.cols());
   Eigen::MatrixXd J(x.cols(), np);
   geometric_rows(x, H, options.model, parameters, r, &J);
   sandwich.add_rows(r, J, block);
   std::vector<double> res(r.data(), r.data() + r.size());
-  if (loss) fit.downweighted = static_cast<std::size_t>((r.array().abs() > fit.loss_scale).count());
+  if (!loss.none()) fit.downweighted = static_cast<std::size_t>((r.array().abs() > fit.loss_scale).count());
   fit.sigma = detail::robust_sigma(res);
 
   // Determined: the information, scaled to unit diagonal, must be well conditioned.
