@@ -90,4 +90,21 @@ target_precompile_headers(triax_commands PRIVATE <CLI/CLI.hpp> <nlohmann/json.hp
 add_executable(triax_cli triax/main.cpp)
 set_target_properties(triax_cli PROPERTIES OUTPUT_NAME triax RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(triax_cli PRIVATE triax_commands triax_warnings)
+option(TRIAX_STATIC_DEPENDENCIES
+       "Link the command line's C and C++ dependencies from their static archives where the system has them" ON)
+if(TRIAX_STATIC_DEPENDENCIES)
+  include(${PROJECT_SOURCE_DIR}/cmake/triaxStaticDependencies.cmake)
+  triax_static_dependencies(static_link)
+  if(static_link)
+    # The layers' archives in the group too, so that what they call is found in it; the
+    # shared libraries that then go unused are not loaded (--as-needed).
+    get_target_property(layers triax INTERFACE_LINK_LIBRARIES)
+    set(layer_archives "")
+    foreach(layer IN LISTS layers)
+      list(APPEND layer_archives $<TARGET_FILE:${layer}>)
+    endforeach()
+    list(INSERT static_link 1 ${layer_archives})
+    target_link_libraries(triax_cli PRIVATE -Wl,--as-needed ${static_link})
+  endif()
+endif()
 install(TARGETS triax_cli)
