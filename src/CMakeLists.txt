@@ -116,6 +116,7 @@ triax_layer(quality
     quality/evaluate.cpp
     quality/coverage.cpp
     quality/heading_error.cpp
+    quality/batch_arccos.cpp
     quality/gravity_field_angle.cpp
     quality/still_sample_stream.cpp)
 triax_layer(fit

@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "has_avx2.hpp"
+#include "../core/has_avx2.hpp"
 
 #if defined(__SSE2__)
 #include <immintrin.h>

@@ -6,7 +6,7 @@
 #include <immintrin.h>
 #endif
 
-#include "has_avx2.hpp"
+#include "../core/has_avx2.hpp"
 
 namespace triax::detail {
 

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "fit/has_avx2.hpp"
+#include "core/has_avx2.hpp"
 #include "triax/sim/random.hpp"
 
 namespace triax::detail {

@@ -1,5 +1,6 @@
 // Whether this processor runs AVX2: the few kernels written for it (power sums, normal
-// equations) are chosen at run time, the build staying x86-64's baseline. Internal header.
+// equations, arccosines) are chosen at run time, the build staying x86-64's baseline.
+// Internal header.
 #pragma once
 
 namespace triax::detail {
