@@ -54,6 +54,7 @@ add_executable(triax_tests
   compare/compare_methods_test.cpp
   quality/heading_error_test.cpp
   quality/batch_arccos_test.cpp
+  quality/kth_smallest_test.cpp
   quality/gravity_field_angle_test.cpp
   quality/still_sample_stream_test.cpp
   sim/simulator_test.cpp

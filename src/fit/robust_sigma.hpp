@@ -3,16 +3,19 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "../quality/kth_smallest.hpp"
+
 namespace triax::detail {
 
+// The median found by counting (the same value nth_element puts there, without its
+// mispredicted comparisons: a fit takes a dozen of these over 2 x 10^4 residuals).
 inline double robust_sigma(std::vector<double> r) {
+  if (r.empty()) return NAN;  // no residual, no spread
   for (double& v : r) v = std::abs(v);
-  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-  return 1.4826 * r[r.size() / 2];
+  return 1.4826 * kth_smallest_nonnegative(r, r.size() / 2);
 }
 
 inline double robust_sigma(const Eigen::VectorXd& r) {
