@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "../core/has_avx2.hpp"
 #include "dense_lm.hpp"
 #include "geometric_rows.hpp"
 #include "option_checks.hpp"
@@ -63,6 +64,12 @@ void geometric_rows(const Samples& h, double H, MagModel model, const Eigen::Vec
   Eigen::Index i = first;
 #if defined(__SSE2__)
   if (J) {
+    // Four samples at once where the processor has AVX2, else two (the same bits).
+    if (detail::has_avx2()) {
+      for (; i + 3 < end; i += 4)
+        detail::rows_of_four_samples(h.data() + i * h.outerStride(), h.outerStride(), H, model, U, b, m, r.data(), *J,
+                                     i);
+    }
     for (; i + 1 < end; i += 2)
       detail::rows_of_two_samples(h.data() + i * h.outerStride(), h.data() + (i + 1) * h.outerStride(), H, model, U, b,
                                   m, r.data(), *J, i);
