@@ -59,6 +59,7 @@ triax_layer(io
     io/text_table.cpp
     io/wide_line_parser.cpp
     io/file_blocks.cpp
+    io/file_mapping.cpp
     io/text_rows.cpp
     io/recording.cpp
     io/recording_writer.cpp

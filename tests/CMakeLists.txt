@@ -6,6 +6,7 @@ add_executable(triax_tests
   core/two_halves_test.cpp
   core/error_test.cpp
   io/text_table_test.cpp
+  io/file_mapping_test.cpp
   io/text_rows_test.cpp
   io/line_fields_test.cpp
   io/wide_line_parser_test.cpp

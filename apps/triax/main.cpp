@@ -1,12 +1,32 @@
 // triax: calibrate accelerometers, gyroscopes and magnetometers without extra equipment.
+#include <signal.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "cli_common.hpp"
 #include "run_cli.hpp"
 #include "triax/io/atomic_file.hpp"
+#include "triax/io/file_mapping.hpp"
+
+namespace {
+
+// A text file read through its mapping that shrank meanwhile (SIGBUS at the first byte it
+// lost): said, with the file's name, and the exit an input error's. Nothing was written:
+// the outputs come after the reading. Only async-signal-safe calls.
+extern "C" void file_shrank(int) {
+  const auto say = [](const char* text) { (void)!::write(STDERR_FILENO, text, std::strlen(text)); };
+  const char* path = triax::io::file_being_mapped();
+  say("triax: error: ");
+  say(path ? path : "a file being read");
+  say(": it shrank while it was read, expected it to stay as it was when opened\n");
+  ::_exit(triax::cli::kExitInput);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // "-o -" puts the output on standard output: the messages go to standard error instead.
@@ -18,5 +38,9 @@ int main(int argc, char** argv) {
       break;
     }
   }
+  // Text files are read through their mappings (no copy of each block), their shrinking caught.
+  struct sigaction on_bus {};
+  on_bus.sa_handler = file_shrank;
+  if (::sigaction(SIGBUS, &on_bus, nullptr) == 0) triax::io::allow_file_mapping(true);
   return triax::cli::run_cli(std::vector<std::string>(argv + 1, argv + argc));
 }

@@ -1,6 +1,8 @@
 #include "file_blocks.hpp"
 
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 #include <cstring>
 
 #include "huge_pages.hpp"
+#include "triax/io/file_mapping.hpp"
 
 namespace triax::io::detail {
 
@@ -19,6 +22,30 @@ FileBlocks::FileBlocks(std::FILE* file, std::string path, std::uint64_t total_by
       block_bytes_(block_bytes),
       padding_(padding) {
   count_ = std::max<std::uint64_t>(1, (total_bytes_ + block_bytes_ - 1) / block_bytes_);
+  struct stat st {};
+  if (!file_mapping_allowed() || total_bytes_ == 0 || ::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) return;
+  if (static_cast<std::uint64_t>(st.st_size) != total_bytes_) return;
+  // Zero pages first, the file over their start: what lies past the file's end (the rest
+  // of its last page, then the padding and a page more) reads as zeros, as a buffer's padding.
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t file_pages = (static_cast<std::size_t>(total_bytes_) + page - 1) / page * page;
+  const std::size_t bytes = file_pages + (padding_ + page - 1) / page * page + page;
+  void* zeros = ::mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (zeros == MAP_FAILED) return;
+  void* file_part = ::mmap(zeros, static_cast<std::size_t>(total_bytes_), PROT_READ, MAP_PRIVATE | MAP_FIXED, fd_, 0);
+  if (file_part == MAP_FAILED) {
+    ::munmap(zeros, bytes);
+    return;
+  }
+  map_ = static_cast<char*>(zeros);
+  map_bytes_ = bytes;
+  set_file_being_mapped(path_.c_str());
+}
+
+FileBlocks::~FileBlocks() {
+  if (!map_) return;
+  ::munmap(map_, map_bytes_);
+  set_file_being_mapped(nullptr);
 }
 
 std::optional<std::size_t> FileBlocks::read_at(FileBlock& b, std::uint64_t from, std::size_t n, std::size_t at) const {
@@ -77,12 +104,16 @@ Expected<std::uint64_t> FileBlocks::skip_lines(std::uint64_t lines) {
 }
 
 bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
+  if (map_) release(b);  // the block b held before
   b.begin = b.end = 0;
+  b.data = b.buffer.data();
+  b.size = 0;
   const std::uint64_t first = data_start_ + k * block_bytes_;
   const bool last_block = k + 1 == count_;
   // From the byte before, where the block's first byte may not start a line.
   const std::uint64_t from = first > data_start_ ? first - 1 : first;
   const auto last = static_cast<std::size_t>(first - from) + block_bytes_ - 1;  // the block's last byte
+  if (map_) return read_mapped(from, last, last_block, b);
   std::size_t size = 0;
   std::size_t want = last + 1 + (64u << 10);
   // A small file needs no large buffer: one byte more than it has tells its end.
@@ -95,7 +126,9 @@ bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
     if (!last_block && size > last && std::memchr(b.buffer.data() + last, '\n', size - last)) break;
     want = size;  // a long line: read as much again
   }
-  const char* data = b.buffer.data();
+  b.data = b.buffer.data();
+  b.size = size;
+  const char* data = b.data;
   // The first line starting in the block: at its first byte, or after a '\n'.
   std::size_t begin = 0;
   if (first > data_start_) {
@@ -115,6 +148,52 @@ bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
   b.end = std::max(begin, end);
   b.end_offset = from + end;
   return true;
+}
+
+bool FileBlocks::read_mapped(std::uint64_t from, std::size_t last, bool last_block, FileBlock& b) const {
+  const auto file_end = static_cast<std::size_t>(total_bytes_);
+  const auto at = static_cast<std::size_t>(from);
+  b.data = map_ + at;
+  b.size = std::min(last + 1, file_end - std::min(at, file_end));
+  b.end_offset = from;
+  if (at >= file_end) return true;
+  const char* data = b.data;
+  std::size_t begin = 0;
+  if (from > data_start_) {
+    const void* nl = std::memchr(data, '\n', b.size);
+    if (!nl) return true;  // inside one long line that started before: none of its own
+    begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+    if (begin > last) return true;
+  }
+  // To the end of the line its last byte is in (the file's end for the last block).
+  std::size_t end = file_end - at;
+  if (!last_block && last < end) {
+    if (const void* nl = std::memchr(data + last, '\n', end - last)) {
+      end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+    }
+  }
+  b.size = end;
+  b.begin = begin;
+  b.end = std::max(begin, end);
+  b.end_offset = from + end;
+  // The block's page table entries at once, not a fault every 16 pages (where the kernel
+  // has MADV_POPULATE_READ, Linux 5.14; else the faults).
+#ifndef MADV_POPULATE_READ
+#define MADV_POPULATE_READ 22
+#endif
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto start = reinterpret_cast<std::uintptr_t>(data + begin) & ~(page - 1);
+  ::madvise(reinterpret_cast<void*>(start), reinterpret_cast<std::uintptr_t>(data + end) - start, MADV_POPULATE_READ);
+  return true;
+}
+
+void FileBlocks::release(const FileBlock& b) const {
+  if (!b.data || b.end <= b.begin) return;
+  // The whole pages of the block's lines: another block's share of a page it ends in stays.
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto start = (reinterpret_cast<std::uintptr_t>(b.data + b.begin) + page - 1) & ~(page - 1);
+  const auto stop = reinterpret_cast<std::uintptr_t>(b.data + b.end) & ~(page - 1);
+  if (stop > start) ::madvise(reinterpret_cast<void*>(start), stop - start, MADV_DONTNEED);
 }
 
 }  // namespace triax::io::detail

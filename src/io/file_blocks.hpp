@@ -20,10 +20,16 @@
 
 namespace triax::io::detail {
 
-// One block read into `buffer` (`padding` bytes more than it holds): its lines' bytes are
-// [begin, end); `error` says why it could not be read.
+// For file_being_mapped(): the path of the file a FileBlocks maps now (null: none).
+void set_file_being_mapped(const char* path);
+
+// One block: its bytes at `data`, read into `buffer` (`padding` bytes more than it holds) or
+// in the file's mapping; its lines' bytes are data[begin, end); `error` says why it could
+// not be read.
 struct FileBlock {
   UnsetVector<char> buffer;  // read into, not zeroed first (its padding is)
+  const char* data = nullptr;
+  std::size_t size = 0;  // bytes at data
   std::size_t begin = 0, end = 0;
   std::uint64_t end_offset = 0;  // in the file, for the progress
   std::string error;
@@ -32,8 +38,13 @@ struct FileBlock {
 class FileBlocks {
  public:
   // `padding`: the bytes every buffer has beyond what it holds (for word-wide reads).
+  // Mapped when file_mapping_allowed() and the file is a regular one, else read by copies.
   FileBlocks(std::FILE* file, std::string path, std::uint64_t total_bytes, std::size_t block_bytes,
              std::size_t padding);
+  ~FileBlocks();
+  FileBlocks(const FileBlocks&) = delete;
+  FileBlocks& operator=(const FileBlocks&) = delete;
+  bool mapped() const { return map_ != nullptr; }
 
   // Passes over a UTF-8 byte order mark and the first `lines` lines (a preamble, a header):
   // the blocks start after them. How many there were (fewer in a file that ends first).
@@ -41,10 +52,15 @@ class FileBlocks {
 
   std::uint64_t count() const { return count_; }
   // Block k into `b`; false with b.error set when the file cannot be read. A block inside a
-  // line that started before it holds nothing (begin == end).
+  // line that started before it holds nothing (begin == end). A mapped block's pages are
+  // given back (the file stays in the page cache) when `b` is read into again, so that the
+  // process holds a few blocks of the file, never all of it.
   bool read(std::uint64_t k, FileBlock& b) const;
 
  private:
+  bool read_mapped(std::uint64_t from, std::size_t last, bool last_block, FileBlock& b) const;
+  void release(const FileBlock& b) const;
+
   // Bytes [from, from + n) of the file into b.buffer[at..]; how many there were (fewer at its end).
   std::optional<std::size_t> read_at(FileBlock& b, std::uint64_t from, std::size_t n, std::size_t at) const;
 
@@ -55,6 +71,8 @@ class FileBlocks {
   std::size_t padding_;
   std::uint64_t data_start_ = 0;
   std::uint64_t count_ = 1;
+  char* map_ = nullptr;  // the file, then zero pages (reads past its end see zeros)
+  std::size_t map_bytes_ = 0;
 };
 
 // Blocks 0..count-1 on `workers` threads (this one among them): work(k, state) for each,

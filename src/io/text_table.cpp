@@ -794,7 +794,7 @@ Expected<Table> read_text_table(const TextFormat& format, const ReadOptions& opt
       [&](std::uint64_t k, BlockWork& w) {
         // A block that cannot be read, or holds no line of its own, is parsed as empty.
         if (!blocks.read(k, w.block)) w.block.begin = w.block.end = 0;
-        parser.parse(w.block.buffer.data() + w.block.begin, w.block.buffer.data() + w.block.end, w.part);
+        parser.parse(w.block.data + w.block.begin, w.block.data + w.block.end, w.part);
       },
       [&](std::uint64_t, const BlockWork& w) { return assembly.take_up(w.block, w.part); });
   if (assembly.failure()) return *assembly.failure();

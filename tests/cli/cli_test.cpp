@@ -1,6 +1,11 @@
 // End to end through the built binary: simulate -> calibrate -> evaluate -> apply.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
@@ -134,6 +139,47 @@ TEST(Cli, BadInputExitsTwoWithFileLineColumnAndKeepsOutputs) {
   EXPECT_EQ(run(kTriax + " calibrate wheel " + bad, &out), 2);
   EXPECT_EQ(run(kTriax + " frobnicate", &out), 2);
   EXPECT_EQ(run(kTriax + " calibrate accel " + bad + " --method li --gravity -1", &out), 2);
+}
+
+// A text file read through its mapping that shrinks meanwhile raises SIGBUS at the first
+// byte it lost: the command line says so and exits as for bad input, not with a crash. The
+// signal is sent while triax waits at a FIFO it opened (live reads one: so after main
+// installed its handler).
+TEST(Cli, AFileThatShrinksWhileReadIsAnErrorNotACrash) {
+  TempDir dir;
+  const std::string fifo = dir.file("input.csv");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  int err[2];
+  ASSERT_EQ(::pipe(err), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(err[1], STDERR_FILENO);
+    ::close(err[0]);
+    const std::string out = dir.file("out.json");
+    ::execl(kTriax.c_str(), kTriax.c_str(), "live", "--input", fifo.c_str(), "-o", out.c_str(), "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(err[1]);
+  // A writer opens without waiting once triax holds the FIFO open for reading.
+  int writer = -1;
+  for (int k = 0; k < 60000 && writer < 0; ++k) {
+    writer = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (writer < 0) ::usleep(500);
+  }
+  ASSERT_GE(writer, 0) << "triax never opened the FIFO";
+  ::kill(pid, SIGBUS);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(writer);
+  std::string said;
+  char buffer[512];
+  for (ssize_t n; (n = ::read(err[0], buffer, sizeof buffer)) > 0;) said.append(buffer, static_cast<std::size_t>(n));
+  ::close(err[0]);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(said.find("triax: error: "), std::string::npos) << said;
+  EXPECT_NE(said.find("shrank while it was read"), std::string::npos) << said;
 }
 
 TEST(Cli, DegenerateDataIsExplainedNotFitted) {
