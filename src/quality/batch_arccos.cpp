@@ -1,6 +1,5 @@
 #include "batch_arccos.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
@@ -19,29 +18,25 @@ constexpr double kP[13] = {0.16666666666666669,  0.0749999999999834,   0.0446428
                            0.01033337215296726,  0.005413184483715509, 0.01751883397953867, -0.015032162599250314,
                            0.028878362746452394};
 
-// Stretches of at most 256 values, their arrays on the stack.
-void arccos_arrays(const double* c, double* out, std::size_t n) {
-  constexpr Eigen::Index kStretch = 256;
-  using Values = Eigen::Array<double, Eigen::Dynamic, 1, 0, kStretch, 1>;
-  for (std::size_t first = 0; first < n; first += kStretch) {
-    const auto m = static_cast<Eigen::Index>(std::min<std::size_t>(kStretch, n - first));
-    const Eigen::Map<const Eigen::ArrayXd> x(c + first, m);
-    const Values ax = x.abs();
-    const auto big = ax > 0.5;
-    const Values z = big.select((1.0 - ax) * 0.5, ax * ax);
-    const Values s = big.select(z.sqrt(), ax);
-    Values p = Values::Constant(m, kP[12]);
+// One value at a time: the same operations as each lane of the AVX2 path.
+void arccos_each(const double* c, double* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = c[i], ax = std::abs(x);
+    const bool big = ax > 0.5;
+    const double z = big ? (1.0 - ax) * 0.5 : ax * ax;
+    const double s = big ? std::sqrt(z) : ax;
+    double p = kP[12];
     for (int k = 11; k >= 0; --k) p = p * z + kP[k];
-    const Values r = s + s * (z * p);  // asin(s)
-    const auto negative = x < 0.0;
-    Eigen::Map<Eigen::ArrayXd>(out + first, m) =
-        big.select(negative.select(M_PI - 2.0 * r, 2.0 * r), negative.select(M_PI_2 + r, M_PI_2 - r));
+    const double r = s + s * (z * p);  // asin(s)
+    const bool negative = x < 0.0;
+    out[i] = big ? (negative ? M_PI - 2.0 * r : 2.0 * r) : (negative ? M_PI_2 + r : M_PI_2 - r);
   }
 }
 
 #if defined(__SSE2__)
 // target("avx2") without "fma": the compiler cannot fuse a multiply into an add.
-__attribute__((target("avx2"))) void arccos_avx2(const double* c, double* out, std::size_t n) {
+// The values four at a time; how many were done (the rest, fewer than four, are left).
+__attribute__((target("avx2"))) std::size_t arccos_avx2(const double* c, double* out, std::size_t n) {
   const __m256d half = _mm256_set1_pd(0.5), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
   const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
   const __m256d pi = _mm256_set1_pd(M_PI), half_pi = _mm256_set1_pd(M_PI_2);
@@ -61,7 +56,9 @@ __attribute__((target("avx2"))) void arccos_avx2(const double* c, double* out, s
     const __m256d below = _mm256_blendv_pd(_mm256_sub_pd(half_pi, r), _mm256_add_pd(half_pi, r), negative);
     _mm256_storeu_pd(out + i, _mm256_blendv_pd(below, above, big));
   }
-  arccos_arrays(c + i, out + i, n - i);
+  // Returned, not passed on in a tail call: a call out of here without the compiler's
+  // vzeroupper left the upper halves dirty, and the SSE code after it ran at half speed.
+  return i;
 }
 #endif
 
@@ -70,13 +67,14 @@ __attribute__((target("avx2"))) void arccos_avx2(const double* c, double* out, s
 void batch_arccos(const double* c, double* out, std::size_t n, bool avx2) {
 #if defined(__SSE2__)
   if (avx2) {
-    arccos_avx2(c, out, n);
+    const std::size_t done = arccos_avx2(c, out, n);
+    arccos_each(c + done, out + done, n - done);
     return;
   }
 #else
   (void)avx2;
 #endif
-  arccos_arrays(c, out, n);
+  arccos_each(c, out, n);
 }
 
 void batch_arccos(const double* c, double* out, std::size_t n) { batch_arccos(c, out, n, has_avx2()); }

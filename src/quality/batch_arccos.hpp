@@ -6,9 +6,9 @@
 // s = sqrt((1 - |x|) / 2) above it (acos |x| = 2 asin s, pi - that for x < 0), where
 // 1 - |x| is exact. asin(s) = s + s z P(z), z = s^2, with P the Taylor series of degree 60
 // economized to degree 12 (scripts/arcsine_polynomial.py: within 1.5e-17 of P). Within
-// 1 ulp of std::acos (a test holds it to that); both regions computed and one chosen, the
-// same operations (multiplies and adds never fused) with SSE2 and AVX2, so the same bits
-// on every x86-64 processor.
+// 1 ulp of std::acos (a test holds it to that). Four at a time where the processor has AVX2
+// (both regions computed and one chosen), else one at a time: the same operations
+// (multiplies and adds never fused), so the same bits on every x86-64 processor.
 #pragma once
 
 #include <cstddef>

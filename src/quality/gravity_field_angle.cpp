@@ -71,34 +71,26 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
     // calibration, and sum2 / n - mean^2 of the angles themselves would lose 3-4 digits.
     double pivot = NAN, sum = 0, sum2 = 0;
     std::size_t n = 0;
-    // A stretch of samples at a time, each step for all of them in turn, as arrays: their
-    // cosines, then their arccosines, then the sums (one sample after another, each waited
-    // on its square root, division and arccosine before the next began).
-    constexpr Eigen::Index kStretch = 256;
-    using Values = Eigen::Array<double, Eigen::Dynamic, 1, 0, kStretch, 1>;  // on the stack
-    Values g[3], x[3];
-    double cosine[kStretch], radians[kStretch];
+    // A stretch of samples at a time: their cosines, then their arccosines (four at a time),
+    // then the sums. Sample after sample, each waited on its square root, division and
+    // arccosine before the next began; over a stretch they overlap.
+    constexpr std::size_t kStretch = 256;
+    double cosine[kStretch], degrees[kStretch];
+    bool usable[kStretch];
     for (std::size_t first = 0; first < still.index.size(); first += kStretch) {
-      const auto m = static_cast<Eigen::Index>(std::min<std::size_t>(kStretch, still.index.size() - first));
-      for (int k = 0; k < 3; ++k) g[k].resize(m), x[k].resize(m);
-      for (Eigen::Index t = 0; t < m; ++t) {
-        const Eigen::Index i = still.index[first + static_cast<std::size_t>(t)];
-        const Eigen::Vector3d gravity = still.gravity(acc, i);
-        for (int k = 0; k < 3; ++k) g[k][t] = gravity[k], x[k][t] = mag(k, i) - cal.b[k];
+      const std::size_t m = std::min(kStretch, still.index.size() - first);
+      for (std::size_t t = 0; t < m; ++t) {
+        const std::size_t k = first + t;
+        const Eigen::Index i = still.index[k];
+        const Eigen::Vector3d h = S * (mag.col(i) - cal.b);
+        const double a = still.gravity_norm[k], norm = h.norm();
+        usable[t] = norm > 0;
+        cosine[t] = usable[t] ? std::clamp(still.gravity(acc, i).dot(h) / (a * norm), -1.0, 1.0) : 1.0;
       }
-      // h = S x and the rest as Eigen's 3-vectors sum them: ((0 + 1) + 2).
-      Values h[3];
-      for (int k = 0; k < 3; ++k) h[k] = (S(k, 0) * x[0] + S(k, 1) * x[1]) + S(k, 2) * x[2];
-      const Values norm = ((h[0] * h[0] + h[1] * h[1]) + h[2] * h[2]).sqrt();
-      const Values dot = (g[0] * h[0] + g[1] * h[1]) + g[2] * h[2];
-      const auto a = Eigen::Map<const Eigen::ArrayXd>(still.gravity_norm.data() + first, m);
-      const auto usable = norm > 0.0;
-      // std::clamp(v, -1, 1): max, then min, each keeping a NaN as it does.
-      Eigen::Map<Eigen::ArrayXd>(cosine, m) = usable.select((dot / (a * norm)).max(-1.0).min(1.0), 1.0);
-      detail::batch_arccos(cosine, radians, static_cast<std::size_t>(m));
-      for (Eigen::Index t = 0; t < m; ++t) {
+      detail::batch_arccos(cosine, degrees, m);
+      for (std::size_t t = 0; t < m; ++t) {
         if (!usable[t]) continue;
-        const double deg = radians[t] * 180 / M_PI;
+        const double deg = degrees[t] * 180 / M_PI;
         if (n == 0) pivot = deg;
         const double d = deg - pivot;
         sum += d, sum2 += d * d, ++n;

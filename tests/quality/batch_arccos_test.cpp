@@ -72,16 +72,16 @@ TEST(BatchArccos, EndsAndOutsideTheDomain) {
   EXPECT_TRUE(std::isnan(out[5]));
 }
 
-// Four at a time and through the arrays, every length's tail included: the same bits.
-TEST(BatchArccos, AvxAndArraysGiveTheSameBits) {
+// Four at a time and one at a time, every length's tail included: the same bits.
+TEST(BatchArccos, FourAtATimeAndOneAtATimeGiveTheSameBits) {
   if (!has_avx2()) GTEST_SKIP() << "no AVX2 on this processor";
   const std::vector<double> c = cosines();
   for (const std::size_t n : {c.size(), std::size_t{1}, std::size_t{3}, std::size_t{7}, std::size_t{257}}) {
-    std::vector<double> four(n), arrays(n);
+    std::vector<double> four(n), one(n);
     batch_arccos(c.data() + 5, four.data(), n, true);
-    batch_arccos(c.data() + 5, arrays.data(), n, false);
+    batch_arccos(c.data() + 5, one.data(), n, false);
     for (std::size_t i = 0; i < n; ++i) {
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(four[i]), std::bit_cast<std::uint64_t>(arrays[i])) << "at " << c[i + 5];
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(four[i]), std::bit_cast<std::uint64_t>(one[i])) << "at " << c[i + 5];
     }
   }
 }
