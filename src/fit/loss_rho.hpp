@@ -13,7 +13,12 @@
 #include <limits>
 #include <memory>
 
+#include "../core/has_avx2.hpp"
 #include "triax/core/mag_model.hpp"
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace triax::detail {
 
@@ -52,25 +57,49 @@ class LossRho {
   }
 
   // Huber's only: rho(r_i^2) and sqrt(rho'(r_i^2)) (Triggs' scaling of the residual and its
-  // row: Huber's rho'' is never positive) for the m residuals r, both regions computed and
-  // one chosen (which region a residual is in is a coin toss for a model that misfits, and
-  // a mispredicted branch cost more than the other region's arithmetic). The bits of
-  // operator() and std::sqrt.
-  static constexpr Eigen::Index kMaxStretch = 256;  // m at most: the stretch's arrays on the stack
+  // row: Huber's rho'' is never positive) for the m residuals r. Four at a time where the
+  // processor has AVX2, both regions computed and one chosen (which region a residual is in
+  // is a coin toss for a model that misfits, and a mispredicted branch cost more than the
+  // other region's arithmetic); the rest one at a time. The bits of operator() and std::sqrt.
+  static constexpr Eigen::Index kMaxStretch = 256;  // the stretches callers pass at most
   void huber_values(const double* r, Eigen::Index m, double* rho0, double* root_rho1) const {
-    using Map = Eigen::Map<Eigen::ArrayXd>;
-    using Values = Eigen::Array<double, Eigen::Dynamic, 1, 0, kMaxStretch, 1>;
-    const Eigen::Map<const Eigen::ArrayXd> x(r, m);
-    const Values s = x * x;
-    const Values root = s.sqrt();
-    const auto beyond = s > b_;
-    Map(rho0, m) = beyond.select(two_a_ * root - b_, s);
-    // max(rho', DBL_MIN) as Ceres takes it (they differ only for a NaN, which is never beyond).
-    const Values rho1 = (a_ / root).max(std::numeric_limits<double>::min());
-    Map(root_rho1, m) = beyond.select(rho1.sqrt(), 1.0);
+    Eigen::Index i = 0;
+#if defined(__SSE2__)
+    if (has_avx2()) i = huber_values_avx2(r, m, rho0, root_rho1);
+#endif
+    for (; i < m; ++i) {
+      const double s = r[i] * r[i];
+      const bool beyond = s > b_;
+      const double root = beyond ? std::sqrt(s) : 0.0;
+      rho0[i] = beyond ? two_a_ * root - b_ : s;
+      // max(rho', DBL_MIN) as Ceres takes it.
+      root_rho1[i] = beyond ? std::sqrt(std::max(std::numeric_limits<double>::min(), a_ / root)) : 1.0;
+    }
   }
 
  private:
+#if defined(__SSE2__)
+  // How many were done (the rest, fewer than four, are left; returned, not passed on in a
+  // tail call, so that the compiler's vzeroupper comes first). target("avx2") without "fma".
+  __attribute__((target("avx2"))) Eigen::Index huber_values_avx2(const double* r, Eigen::Index m, double* rho0,
+                                                                 double* root_rho1) const {
+    const __m256d a = _mm256_set1_pd(a_), b = _mm256_set1_pd(b_), two_a = _mm256_set1_pd(two_a_);
+    const __m256d one = _mm256_set1_pd(1.0), least = _mm256_set1_pd(std::numeric_limits<double>::min());
+    Eigen::Index i = 0;
+    for (; i + 4 <= m; i += 4) {
+      const __m256d x = _mm256_loadu_pd(r + i);
+      const __m256d s = _mm256_mul_pd(x, x);
+      const __m256d root = _mm256_sqrt_pd(s);
+      const __m256d beyond = _mm256_cmp_pd(s, b, _CMP_GT_OQ);
+      _mm256_storeu_pd(rho0 + i, _mm256_blendv_pd(s, _mm256_sub_pd(_mm256_mul_pd(two_a, root), b), beyond));
+      // max(DBL_MIN, rho'): where a residual is beyond, rho' is a number (no NaN to order).
+      const __m256d rho1 = _mm256_max_pd(least, _mm256_div_pd(a, root));
+      _mm256_storeu_pd(root_rho1 + i, _mm256_blendv_pd(one, _mm256_sqrt_pd(rho1), beyond));
+    }
+    return i;
+  }
+#endif
+
   std::shared_ptr<const ceres::LossFunction> ceres_;
   double a_ = 0, b_ = 0;  // Huber's scale and its square, as Ceres names them; 0: not Huber
   double two_a_ = 0;
