@@ -11,8 +11,10 @@
 #include <span>
 #include <vector>
 
+#include "../core/has_avx2.hpp"
 #include "batch_arccos.hpp"
 #include "kth_smallest.hpp"
+#include "still_cosines.hpp"
 #include "triax/core/two_halves.hpp"
 
 namespace triax {
@@ -65,28 +67,22 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
                                                               const StillSamples& still,
                                                               const std::vector<const Calibration*>& mag_cals) {
   if (auto s = same_instants(acc, mag); !s) return s.error();
+  const bool avx2 = detail::has_avx2();
   const auto angle_of = [&](const Calibration& cal) {
     const Eigen::Matrix3d S = symmetric_part(cal.A);
     // Sums of the angles less the first one's: their spread is 1/60 of their mean on a good
     // calibration, and sum2 / n - mean^2 of the angles themselves would lose 3-4 digits.
     double pivot = NAN, sum = 0, sum2 = 0;
     std::size_t n = 0;
-    // A stretch of samples at a time: their cosines, then their arccosines (four at a time),
-    // then the sums. Sample after sample, each waited on its square root, division and
-    // arccosine before the next began; over a stretch they overlap.
+    // A stretch of samples at a time: their cosines, then their arccosines (each four at a
+    // time where the processor has AVX2), then the sums. Sample after sample, each waited on its square root, division
+    // and arccosine before the next began; over a stretch they overlap.
     constexpr std::size_t kStretch = 256;
     double cosine[kStretch], degrees[kStretch];
     bool usable[kStretch];
     for (std::size_t first = 0; first < still.index.size(); first += kStretch) {
       const std::size_t m = std::min(kStretch, still.index.size() - first);
-      for (std::size_t t = 0; t < m; ++t) {
-        const std::size_t k = first + t;
-        const Eigen::Index i = still.index[k];
-        const Eigen::Vector3d h = S * (mag.col(i) - cal.b);
-        const double a = still.gravity_norm[k], norm = h.norm();
-        usable[t] = norm > 0;
-        cosine[t] = usable[t] ? std::clamp(still.gravity(acc, i).dot(h) / (a * norm), -1.0, 1.0) : 1.0;
-      }
+      detail::still_cosines(acc, mag, still, S, cal.b, first, m, cosine, usable, avx2);
       detail::batch_arccos(cosine, degrees, m);
       for (std::size_t t = 0; t < m; ++t) {
         if (!usable[t]) continue;
