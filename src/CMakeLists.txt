@@ -119,6 +119,7 @@ triax_layer(quality
     quality/heading_error.cpp
     quality/batch_arccos.cpp
     quality/gravity_field_angle.cpp
+    quality/gravity_norms.cpp
     quality/still_cosines.cpp
     quality/still_sample_stream.cpp)
 triax_layer(fit

@@ -57,6 +57,7 @@ add_executable(triax_tests
   quality/batch_arccos_test.cpp
   quality/kth_smallest_test.cpp
   quality/still_cosines_test.cpp
+  quality/gravity_norms_test.cpp
   quality/gravity_field_angle_test.cpp
   quality/still_sample_stream_test.cpp
   sim/simulator_test.cpp

@@ -13,6 +13,7 @@
 
 #include "../core/has_avx2.hpp"
 #include "batch_arccos.hpp"
+#include "gravity_norms.hpp"
 #include "kth_smallest.hpp"
 #include "still_cosines.hpp"
 #include "triax/core/two_halves.hpp"
@@ -46,7 +47,7 @@ Expected<StillSamples> find_still_samples(const Samples& acc, const Calibration*
   // costs more in page faults than the arithmetic.
   const auto norms = std::make_unique_for_overwrite<double[]>(n);
   in_two_halves(acc.cols(), Eigen::Index{100000}, [&](Eigen::Index first, Eigen::Index end) {
-    for (Eigen::Index i = first; i < end; ++i) norms[static_cast<std::size_t>(i)] = still.gravity(acc, i).norm();
+    detail::gravity_norms(acc, still, first, end - first, norms.get() + first);
   });
   const std::span<const double> all(norms.get(), n);
   const double median = detail::kth_smallest_nonnegative(all, n / 2);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "../io/huge_pages.hpp"
+#include "gravity_norms.hpp"
 #include "kth_smallest.hpp"
 
 namespace triax {
@@ -54,7 +55,7 @@ void StillSampleStream::add(const Samples& acc, const Samples& mag, std::size_t 
     if (i % kStretch == 0) {
       const Eigen::Index m = std::min(kStretch, acc.cols() - i);
       // As find_still_samples takes them, so that the norms are the same bits.
-      for (Eigen::Index j = 0; j < m; ++j) norms[j] = search_.gravity(acc, i + j).norm();
+      detail::gravity_norms(acc, search_, i, m, norms);
     }
     const double norm = norms[i % kStretch];
     // Element by element: a copy of three doubles became a call to memcpy each.
