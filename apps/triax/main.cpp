@@ -15,8 +15,9 @@
 namespace {
 
 // A text file read through its mapping that shrank meanwhile (SIGBUS at the first byte it
-// lost): said, with the file's name, and the exit an input error's. Nothing was written:
-// the outputs come after the reading. Only async-signal-safe calls.
+// lost): said, with the file's name, and the exit an input error's. No output is renamed
+// into place (they are written atomically); one being written may leave its temporary file
+// beside it. Only async-signal-safe calls.
 extern "C" void file_shrank(int) {
   const auto say = [](const char* text) { (void)!::write(STDERR_FILENO, text, std::strlen(text)); };
   const char* path = triax::io::file_being_mapped();

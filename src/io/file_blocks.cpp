@@ -12,6 +12,12 @@
 #include "huge_pages.hpp"
 #include "triax/io/file_mapping.hpp"
 
+// Linux 5.14's; older headers lack it (older kernels refuse it: the faults then fill the
+// pages as they are read).
+#ifndef MADV_POPULATE_READ
+#define MADV_POPULATE_READ 22
+#endif
+
 namespace triax::io::detail {
 
 FileBlocks::FileBlocks(std::FILE* file, std::string path, std::uint64_t total_bytes, std::size_t block_bytes,
@@ -107,7 +113,6 @@ bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
   if (map_) release(b);  // the block b held before
   b.begin = b.end = 0;
   b.data = b.buffer.data();
-  b.size = 0;
   const std::uint64_t first = data_start_ + k * block_bytes_;
   const bool last_block = k + 1 == count_;
   // From the byte before, where the block's first byte may not start a line.
@@ -127,7 +132,6 @@ bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
     want = size;  // a long line: read as much again
   }
   b.data = b.buffer.data();
-  b.size = size;
   const char* data = b.data;
   // The first line starting in the block: at its first byte, or after a '\n'.
   std::size_t begin = 0;
@@ -154,13 +158,12 @@ bool FileBlocks::read_mapped(std::uint64_t from, std::size_t last, bool last_blo
   const auto file_end = static_cast<std::size_t>(total_bytes_);
   const auto at = static_cast<std::size_t>(from);
   b.data = map_ + at;
-  b.size = std::min(last + 1, file_end - std::min(at, file_end));
   b.end_offset = from;
   if (at >= file_end) return true;
   const char* data = b.data;
   std::size_t begin = 0;
   if (from > data_start_) {
-    const void* nl = std::memchr(data, '\n', b.size);
+    const void* nl = std::memchr(data, '\n', std::min(last + 1, file_end - at));
     if (!nl) return true;  // inside one long line that started before: none of its own
     begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
     if (begin > last) return true;
@@ -172,15 +175,11 @@ bool FileBlocks::read_mapped(std::uint64_t from, std::size_t last, bool last_blo
       end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
     }
   }
-  b.size = end;
   b.begin = begin;
   b.end = std::max(begin, end);
   b.end_offset = from + end;
   // The block's page table entries at once, not a fault every 16 pages (where the kernel
-  // has MADV_POPULATE_READ, Linux 5.14; else the faults).
-#ifndef MADV_POPULATE_READ
-#define MADV_POPULATE_READ 22
-#endif
+  // has MADV_POPULATE_READ; else the faults).
   const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
   const auto start = reinterpret_cast<std::uintptr_t>(data + begin) & ~(page - 1);
   ::madvise(reinterpret_cast<void*>(start), reinterpret_cast<std::uintptr_t>(data + end) - start, MADV_POPULATE_READ);

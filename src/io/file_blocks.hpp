@@ -20,7 +20,8 @@
 
 namespace triax::io::detail {
 
-// For file_being_mapped(): the path of the file a FileBlocks maps now (null: none).
+// For file_being_mapped(): the path of the file a FileBlocks mapped last, while it is mapped
+// (null: none).
 void set_file_being_mapped(const char* path);
 
 // One block: its bytes at `data`, read into `buffer` (`padding` bytes more than it holds) or
@@ -29,7 +30,6 @@ void set_file_being_mapped(const char* path);
 struct FileBlock {
   UnsetVector<char> buffer;  // read into, not zeroed first (its padding is)
   const char* data = nullptr;
-  std::size_t size = 0;  // bytes at data
   std::size_t begin = 0, end = 0;
   std::uint64_t end_offset = 0;  // in the file, for the progress
   std::string error;
@@ -44,7 +44,6 @@ class FileBlocks {
   ~FileBlocks();
   FileBlocks(const FileBlocks&) = delete;
   FileBlocks& operator=(const FileBlocks&) = delete;
-  bool mapped() const { return map_ != nullptr; }
 
   // Passes over a UTF-8 byte order mark and the first `lines` lines (a preamble, a header):
   // the blocks start after them. How many there were (fewer in a file that ends first).
