@@ -28,6 +28,7 @@ add_library(triax_readers STATIC
   ${root}/src/io/text_table.cpp
   ${root}/src/io/wide_line_parser.cpp
   ${root}/src/io/file_blocks.cpp
+  ${root}/src/io/file_mapping.cpp
   ${root}/src/io/recording.cpp
   ${root}/src/io/atomic_file.cpp
   ${root}/src/io/calibration_json.cpp
