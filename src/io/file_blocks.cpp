@@ -109,6 +109,31 @@ Expected<std::uint64_t> FileBlocks::skip_lines(std::uint64_t lines) {
   return passed;
 }
 
+// The block's lines in b.data[0, size) (from the byte before the block, when `after_start`,
+// to the file's end or past the line end after its last byte): the first line starting in
+// it (at its first byte, or after a '\n'), to the end of the line its last byte is in (the
+// file's end for the last block). None (begin == end) inside one line that started before.
+void FileBlocks::set_lines(FileBlock& b, std::size_t size, std::size_t last, std::uint64_t from, bool after_start,
+                           bool last_block) {
+  const char* data = b.data;
+  std::size_t begin = 0;
+  if (after_start) {
+    const void* nl = std::memchr(data, '\n', std::min(last + 1, size));
+    if (!nl) return;
+    begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+    if (begin > last) return;
+  }
+  std::size_t end = size;
+  if (!last_block && last < size) {
+    if (const void* nl = std::memchr(data + last, '\n', size - last)) {
+      end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
+    }
+  }
+  b.begin = begin;
+  b.end = std::max(begin, end);
+  b.end_offset = from + end;
+}
+
 bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
   if (map_) release(b);  // the block b held before
   b.begin = b.end = 0;
@@ -118,6 +143,7 @@ bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
   // From the byte before, where the block's first byte may not start a line.
   const std::uint64_t from = first > data_start_ ? first - 1 : first;
   const auto last = static_cast<std::size_t>(first - from) + block_bytes_ - 1;  // the block's last byte
+  b.end_offset = from;                                                          // a block holding no line of its own
   if (map_) return read_mapped(from, last, last_block, b);
   std::size_t size = 0;
   std::size_t want = last + 1 + (64u << 10);
@@ -132,25 +158,7 @@ bool FileBlocks::read(std::uint64_t k, FileBlock& b) const {
     want = size;  // a long line: read as much again
   }
   b.data = b.buffer.data();
-  const char* data = b.data;
-  // The first line starting in the block: at its first byte, or after a '\n'.
-  std::size_t begin = 0;
-  if (first > data_start_) {
-    const void* nl = std::memchr(data, '\n', size);
-    if (!nl) return true;  // inside one long line that started before: none of its own
-    begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
-    if (begin > last) return true;
-  }
-  // To the end of the line its last byte is in (the file's end for the last block).
-  std::size_t end = size;
-  if (!last_block && last < size) {
-    if (const void* nl = std::memchr(data + last, '\n', size - last)) {
-      end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
-    }
-  }
-  b.begin = begin;
-  b.end = std::max(begin, end);
-  b.end_offset = from + end;
+  set_lines(b, size, last, from, first > data_start_, last_block);
   return true;
 }
 
@@ -158,31 +166,15 @@ bool FileBlocks::read_mapped(std::uint64_t from, std::size_t last, bool last_blo
   const auto file_end = static_cast<std::size_t>(total_bytes_);
   const auto at = static_cast<std::size_t>(from);
   b.data = map_ + at;
-  b.end_offset = from;
   if (at >= file_end) return true;
+  set_lines(b, file_end - at, last, from, from > data_start_, last_block);
+  if (b.end <= b.begin) return true;
   const char* data = b.data;
-  std::size_t begin = 0;
-  if (from > data_start_) {
-    const void* nl = std::memchr(data, '\n', std::min(last + 1, file_end - at));
-    if (!nl) return true;  // inside one long line that started before: none of its own
-    begin = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
-    if (begin > last) return true;
-  }
-  // To the end of the line its last byte is in (the file's end for the last block).
-  std::size_t end = file_end - at;
-  if (!last_block && last < end) {
-    if (const void* nl = std::memchr(data + last, '\n', end - last)) {
-      end = static_cast<std::size_t>(static_cast<const char*>(nl) - data) + 1;
-    }
-  }
-  b.begin = begin;
-  b.end = std::max(begin, end);
-  b.end_offset = from + end;
   // The block's page table entries at once, not a fault every 16 pages (where the kernel
   // has MADV_POPULATE_READ; else the faults).
   const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto start = reinterpret_cast<std::uintptr_t>(data + begin) & ~(page - 1);
-  ::madvise(reinterpret_cast<void*>(start), reinterpret_cast<std::uintptr_t>(data + end) - start, MADV_POPULATE_READ);
+  const auto start = reinterpret_cast<std::uintptr_t>(data + b.begin) & ~(page - 1);
+  ::madvise(reinterpret_cast<void*>(start), reinterpret_cast<std::uintptr_t>(data + b.end) - start, MADV_POPULATE_READ);
   return true;
 }
 

@@ -58,6 +58,8 @@ class FileBlocks {
 
  private:
   bool read_mapped(std::uint64_t from, std::size_t last, bool last_block, FileBlock& b) const;
+  static void set_lines(FileBlock& b, std::size_t size, std::size_t last, std::uint64_t from, bool after_start,
+                        bool last_block);
   void release(const FileBlock& b) const;
 
   // Bytes [from, from + n) of the file into b.buffer[at..]; how many there were (fewer at its end).
