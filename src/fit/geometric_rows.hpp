@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "../core/lanes4.hpp"
 #include "triax/core/mag_model.hpp"
 
 #if defined(__SSE2__)
@@ -97,13 +98,6 @@ TRIAX_AVX2 inline __m256d all4(double v) { return _mm256_set1_pd(v); }
 TRIAX_AVX2 inline __m256d mul4(__m256d a, __m256d c) { return _mm256_mul_pd(a, c); }
 TRIAX_AVX2 inline __m256d add4(__m256d a, __m256d c) { return _mm256_add_pd(a, c); }
 TRIAX_AVX2 inline __m256d sub4(__m256d a, __m256d c) { return _mm256_sub_pd(a, c); }
-// (a0 v0 + a1 v1) + a2 v2, as Eigen's 3 x 3 products sum.
-TRIAX_AVX2 inline __m256d combine4(double a0, double a1, double a2, const __m256d* v) {
-  return add4(add4(mul4(all4(a0), v[0]), mul4(all4(a1), v[1])), mul4(all4(a2), v[2]));
-}
-TRIAX_AVX2 inline __m256d norm4(const __m256d* v) {
-  return _mm256_sqrt_pd(add4(add4(mul4(v[0], v[0]), mul4(v[1], v[1])), mul4(v[2], v[2])));
-}
 
 // Samples i .. i + 3 (h: sample i's x, y, z; each next one `stride` further) as
 // rows_of_two_samples does two: lane by lane the same operations in the same order, so the
@@ -116,8 +110,9 @@ TRIAX_AVX2 inline void rows_of_four_samples(const double* h, Eigen::Index stride
     x[k] = sub4(_mm256_set_pd(h[3 * stride + k], h[2 * stride + k], h[stride + k], h[k]), all4(b[k]));
   }
   __m256d y[3];
-  for (int k = 0; k < 3; ++k) y[k] = combine4(U(k, 0), U(k, 1), U(k, 2), x);
-  const __m256d nx = norm4(x), ny = norm4(y);
+  // Every row (0 + 1) + 2, as rows_of_two_samples sums them.
+  for (int k = 0; k < 3; ++k) y[k] = lanes4::combine(U(k, 0), U(k, 1), U(k, 2), x);
+  const __m256d nx = lanes4::norm(x), ny = lanes4::norm(y);
   const __m256d one_less = sub4(all4(1.0), _mm256_div_pd(all4(H), ny));  // 1 - H / |y|
   _mm256_storeu_pd(r + i, mul4(nx, one_less));
   const __m256d c = _mm256_div_pd(mul4(all4(H), nx), mul4(mul4(ny, ny), ny));
@@ -139,7 +134,7 @@ TRIAX_AVX2 inline void rows_of_four_samples(const double* h, Eigen::Index stride
   const __m256d negated = _mm256_xor_pd(one_less, all4(-0.0));
   const __m256d along = _mm256_and_pd(_mm256_cmp_pd(nx, _mm256_setzero_pd(), _CMP_GT_OQ), _mm256_div_pd(negated, nx));
   for (int k = 0; k < 3; ++k) {
-    const __m256d back = combine4(U(0, k), U(1, k), U(2, k), cy);  // (U^T cy)_k
+    const __m256d back = lanes4::combine(U(0, k), U(1, k), U(2, k), cy);  // (U^T cy)_k
     _mm256_storeu_pd(row + (m + k) * rows, sub4(mul4(along, x[k]), back));
   }
 }

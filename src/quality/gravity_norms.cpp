@@ -1,19 +1,12 @@
 #include "gravity_norms.hpp"
 
 #include "../core/has_avx2.hpp"
-
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
+#include "../core/lanes4.hpp"
 
 namespace triax::detail {
 namespace {
 
 #if defined(__SSE2__)
-__attribute__((target("avx2"))) inline __m256d times(double s, __m256d v) {
-  return _mm256_mul_pd(_mm256_set1_pd(s), v);
-}
-
 // How many were done, four at a time (the rest are left; returned, not passed on in a tail
 // call, so that the compiler's vzeroupper comes first). target("avx2") without "fma".
 __attribute__((target("avx2"))) Eigen::Index norms_avx2(const Samples& acc, const StillSamples& search,
@@ -28,13 +21,8 @@ __attribute__((target("avx2"))) Eigen::Index norms_avx2(const Samples& acc, cons
                            _mm256_set1_pd(search.b_g[k]));
     }
     __m256d g[3];
-    for (int k = 0; k < 2; ++k) {
-      g[k] = _mm256_add_pd(_mm256_add_pd(times(A(k, 0), d[0]), times(A(k, 1), d[1])), times(A(k, 2), d[2]));
-    }
-    g[2] = _mm256_add_pd(times(A(2, 0), d[0]), _mm256_add_pd(times(A(2, 1), d[1]), times(A(2, 2), d[2])));
-    _mm256_storeu_pd(norm + t,
-                     _mm256_sqrt_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(g[0], g[0]), _mm256_mul_pd(g[1], g[1])),
-                                                  _mm256_mul_pd(g[2], g[2]))));
+    lanes4::product(A, d, g);
+    _mm256_storeu_pd(norm + t, lanes4::norm(g));
   }
   return t;
 }

@@ -2,9 +2,7 @@
 
 #include <algorithm>
 
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
+#include "../core/lanes4.hpp"
 
 namespace triax::detail {
 namespace {
@@ -22,10 +20,6 @@ void cosines_each(const Samples& acc, const Samples& mag, const StillSamples& st
 }
 
 #if defined(__SSE2__)
-__attribute__((target("avx2"))) inline __m256d times(double s, __m256d v) {
-  return _mm256_mul_pd(_mm256_set1_pd(s), v);
-}
-
 // How many were done, four at a time (the rest, fewer than four, are left; returned, not
 // passed on in a tail call, so that the compiler's vzeroupper comes first). target("avx2")
 // without "fma": no multiply is fused into an add.
@@ -45,14 +39,8 @@ __attribute__((target("avx2"))) std::size_t cosines_avx2(const Samples& acc, con
     __m256d xs[3], gs[3];
     for (int k = 0; k < 3; ++k) xs[k] = _mm256_load_pd(x[k]), gs[k] = _mm256_load_pd(g[k]);
     __m256d h[3];
-    for (int k = 0; k < 2; ++k) {
-      h[k] = _mm256_add_pd(_mm256_add_pd(times(S(k, 0), xs[0]), times(S(k, 1), xs[1])), times(S(k, 2), xs[2]));
-    }
-    h[2] = _mm256_add_pd(times(S(2, 0), xs[0]), _mm256_add_pd(times(S(2, 1), xs[1]), times(S(2, 2), xs[2])));
-    const __m256d norm = _mm256_sqrt_pd(
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(h[0], h[0]), _mm256_mul_pd(h[1], h[1])), _mm256_mul_pd(h[2], h[2])));
-    const __m256d dot = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gs[0], h[0]), _mm256_mul_pd(gs[1], h[1])),
-                                      _mm256_mul_pd(gs[2], h[2]));
+    lanes4::product(S, xs, h);
+    const __m256d norm = lanes4::norm(h), dot = lanes4::dot(gs, h);
     const __m256d a = _mm256_loadu_pd(still.gravity_norm.data() + first + t);
     // std::clamp(v, -1, 1): max, then min, with v second (a NaN, where it is, stays).
     const __m256d clamped = _mm256_min_pd(one, _mm256_max_pd(minus_one, _mm256_div_pd(dot, _mm256_mul_pd(a, norm))));
