@@ -68,12 +68,10 @@ class LossRho {
     if (has_avx2()) i = huber_values_avx2(r, m, rho0, root_rho1);
 #endif
     for (; i < m; ++i) {
-      const double s = r[i] * r[i];
-      const bool beyond = s > b_;
-      const double root = beyond ? std::sqrt(s) : 0.0;
-      rho0[i] = beyond ? two_a_ * root - b_ : s;
-      // max(rho', DBL_MIN) as Ceres takes it.
-      root_rho1[i] = beyond ? std::sqrt(std::max(std::numeric_limits<double>::min(), a_ / root)) : 1.0;
+      double rho[3];
+      (*this)(r[i] * r[i], rho);
+      rho0[i] = rho[0];
+      root_rho1[i] = std::sqrt(rho[1]);  // an inlier's rho' is 1, its root 1
     }
   }
 

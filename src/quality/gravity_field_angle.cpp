@@ -76,8 +76,9 @@ Expected<std::vector<GravityFieldAngle>> gravity_field_angles(const Samples& acc
     double pivot = NAN, sum = 0, sum2 = 0;
     std::size_t n = 0;
     // A stretch of samples at a time: their cosines, then their arccosines (each four at a
-    // time where the processor has AVX2), then the sums. Sample after sample, each waited on its square root, division
-    // and arccosine before the next began; over a stretch they overlap.
+    // time where the processor has AVX2), then the sums. Sample after sample, each waited on
+    // its square root, division and arccosine before the next began; over a stretch they
+    // overlap.
     constexpr std::size_t kStretch = 256;
     double cosine[kStretch], degrees[kStretch];
     bool usable[kStretch];
